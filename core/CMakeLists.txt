@@ -1,0 +1,19 @@
+# kpmp::core: value types, scene and run loading, the robot model, the physics interface.
+# No engine, OMPL or Prolog header may be included here.
+kpmp_add_library(kpmp_core kpmp::core
+  SOURCES
+    types.cpp
+    error.cpp
+    robot_model.cpp
+    scene.cpp
+    scene_loader.cpp
+    run_config.cpp
+    world_state.cpp
+    body_table.cpp
+    engine_registry.cpp
+  PUBLIC_LIBS
+    Eigen3::Eigen
+  PRIVATE_LIBS
+    yaml-cpp
+    PkgConfig::URDFDOM
+)

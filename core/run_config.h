@@ -1,0 +1,69 @@
+// A run file: which scene, which engine, and how to plan in it (configs/runs/*.yaml).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "core/physics_world.h"
+#include "core/scene.h"
+
+namespace kpmp {
+
+struct KnowledgeConfig {
+  std::string ontology;     ///< absolute path of the TBox (OWL, RDF/XML)
+  std::string rules;        ///< absolute path of the Prolog rules (Alg. 1 predicates)
+  std::string individuals;  ///< optional OWL file with the scene's individuals; empty = from YAML
+};
+
+/// Pre-grasp goal region R_goal (paper Alg. 4 line 2).
+struct GoalConfig {
+  double positionTolerance = 0.02;     ///< m, TCP distance to the target's grasp axis centre
+  double orientationTolerance = 0.35;  ///< rad, closing axis away from horizontal / approach
+  double uncertaintySigmas = 2.0;      ///< the target's k-sigma region must fit the aperture
+};
+
+/// Validity-checker thresholds (paper Sec. 4.2).
+struct ValidityConfig {
+  double contactVelocityThreshold = 0.3;  ///< m/s, max robot-object approach speed at contact
+  double targetMoveTolerance = 0.01;      ///< m, max displacement of the target
+  double fallHeight = 0.02;               ///< m, an object this far below the table top fell
+};
+
+/// KRRT and baseline parameters; names in comments are the paper's.
+struct PlannerConfig {
+  std::string type = "krrt";          ///< krrt | rrt | kpiece | sst | est | pdst
+  double maxTime = 60.0;              ///< s, T_max
+  std::uint64_t maxIterations = 0;    ///< 0 = unlimited; a budget makes tests deterministic
+  double bias = 0.3;                  ///< B, probability of sampling p_rand in the target region
+  double robustnessThreshold = 0.6;   ///< R_threshold, in [0, 1]
+  int confidenceSamples = 10;         ///< n, trials of the confidence index (Alg. 2)
+  int controlSamples = 10;            ///< k, controls tried by direct control sampling
+  std::array<int, 2> controlDuration{{5, 40}};  ///< [min, max] propagation steps per control
+  double velocityScale = 0.5;         ///< fraction of the URDF velocity limits used by controls
+  double rotationWeight = 0.2;        ///< w, m per rad in the end-effector pose distance
+  std::uint64_t seed = 1;
+  int threads = 2;
+};
+
+struct RunConfig {
+  std::string sourcePath;  ///< absolute path of the run file
+  std::string scenePath;   ///< absolute
+  SceneHandle scene;
+  std::string engine = "ode";
+  PhysicsOptions physics;
+  KnowledgeConfig knowledge;
+  GoalConfig goal;
+  ValidityConfig validity;
+  PlannerConfig planner;
+};
+
+/// Loads a run file and the scene it names, validating both. Throws Error with every problem.
+RunConfig loadRun(const std::string& path);
+
+/// Semantic checks of the planner/physics parameters (ranges), as diagnostics without a line.
+std::vector<Diagnostic> validateRunParameters(const RunConfig& run);
+
+}  // namespace kpmp
