@@ -8,6 +8,7 @@ kpmp_add_library(kpmp_core kpmp::core
     scene.cpp
     scene_loader.cpp
     run_config.cpp
+    yaml_util.cpp
     world_state.cpp
     body_table.cpp
     engine_registry.cpp

@@ -14,8 +14,8 @@ namespace kpmp {
 enum class JointType { Fixed, Revolute, Continuous, Prismatic };
 
 struct JointLimits {
-  double lower = 0.0;     ///< rad or m
-  double upper = 0.0;     ///< rad or m
+  double lower = 0.0;     ///< rad or m; -infinity for continuous joints
+  double upper = 0.0;     ///< rad or m; +infinity for continuous joints
   double velocity = 0.0;  ///< rad/s or m/s
   double effort = 0.0;    ///< N m or N
 };
@@ -85,7 +85,10 @@ class RobotModel {
                 double fingerPosition = 0.0) const;
 
   /// Finger joint value that gives a total gripper opening (m) between the fingers, clamped to
-  /// the finger joints' limits. Both fingers move symmetrically.
+  /// the finger joints' limits. Both fingers move symmetrically. Convention (kept by
+  /// configs/robots/kuka_lwr_gripper.urdf): finger value 0 = fingers closed, inner faces touching;
+  /// value v moves each finger v away from the closing plane, so the opening is 2 v and this
+  /// returns clamp(opening / 2, lower, upper). Throws Error when the robot has no finger joints.
   double fingerPositionForOpening(double opening) const;
 
  private:

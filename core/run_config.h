@@ -63,6 +63,16 @@ struct RunConfig {
 /// Loads a run file and the scene it names, validating both. Throws Error with every problem.
 RunConfig loadRun(const std::string& path);
 
+/// As loadRun, and also reports an `engine:` that is not one of `availableEngines` (with its
+/// line), so a caller that knows the compiled engines gets every problem in one pass. core/
+/// itself knows no engine names.
+RunConfig loadRun(const std::string& path, const std::vector<std::string>& availableEngines);
+
+/// True when the file is a YAML mapping with a top-level `scene:` key, i.e. a run file rather
+/// than a scene file. False for scene files and for files that do not parse (load them to get
+/// the errors).
+bool isRunFile(const std::string& path);
+
 /// Semantic checks of the planner/physics parameters (ranges), as diagnostics without a line.
 std::vector<Diagnostic> validateRunParameters(const RunConfig& run);
 

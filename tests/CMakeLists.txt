@@ -12,9 +12,10 @@ function(kpmp_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE kpmp_catch_main kpmp::options ${ARG_LIBS})
   target_compile_definitions(${name} PRIVATE
-    KPMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KPMP_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    KPMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KPMP_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    KPMP_CLI_PATH="$<TARGET_FILE:kpmp>")
   catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-    PROPERTIES ENVIRONMENT "KPMP_CLI=$<TARGET_FILE:kpmp>")
+    PROPERTIES ENVIRONMENT "KPMP_CLI=${PROJECT_BINARY_DIR}/apps/kpmp/kpmp")
 endfunction()
 
 foreach(area support core engines knowledge planner bench)
@@ -22,3 +23,7 @@ foreach(area support core engines knowledge planner bench)
     add_subdirectory(${area})
   endif()
 endforeach()
+
+# Tests that drive the command line find it through KPMP_CLI; the full build (scripts/build.sh)
+# builds it. No add_dependencies on purpose: iterating on one layer's tests must not rebuild every
+# subcommand.

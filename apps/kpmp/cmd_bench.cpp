@@ -1,0 +1,93 @@
+// kpmp bench BENCH.yaml [--out DIR] [--jobs N] [--resume] [--shard i/N] [--report-only]:
+// run a benchmark sweep, appending one CSV row per finished run, then rebuild the OMPL logs, the
+// Planner Arena database, the plots and summary.md from the CSV(s) in DIR.
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "apps/kpmp/commands.h"
+#include "bench/runner.h"
+#include "bench/sweep.h"
+#include "core/error.h"
+#include "engines/builtin.h"
+
+namespace kpmp::cli {
+
+namespace {
+
+struct BenchArgs {
+  std::string sweep;
+  std::string out;
+  int jobs = 1;
+  bool resume = false;
+  std::string shard;
+  bool reportOnly = false;
+  bool noPlots = false;
+  std::string only;
+  // Hidden: the parent's worker processes run exactly one run each.
+  std::string worker;
+  std::string workerOut;
+};
+
+}  // namespace
+
+CommandRunner addBenchCommand(CLI::App& app) {
+  auto a = std::make_shared<BenchArgs>();
+  auto* sub = app.add_subcommand(
+      "bench", "Run a benchmark sweep (configs/bench/*.yaml): CSV, OMPL logs, Planner Arena DB, plots");
+  sub->add_option("sweep", a->sweep, "sweep file (BENCH.yaml)")->required();
+  sub->add_option("--out", a->out, "output directory (default: bench-<sweep name>)");
+  sub->add_option("-j,--jobs", a->jobs, "runs in parallel, each in its own process")->check(CLI::Range(1, 256));
+  sub->add_flag("--resume", a->resume, "continue an interrupted sweep: skip runs already in the CSV");
+  sub->add_option("--shard", a->shard, "run only slice i of N (0 <= i < N), e.g. $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT");
+  sub->add_flag("--report-only", a->reportOnly, "run nothing; rebuild logs, database, plots from the CSVs in --out");
+  sub->add_flag("--no-plots", a->noPlots, "skip plots.py (CSV, logs and database only)");
+  sub->add_option("--only", a->only, "run just the run with this id (see the CSV's id column)");
+  sub->add_option("--worker", a->worker)->group("");
+  sub->add_option("--worker-out", a->workerOut)->group("");
+
+  return [a]() {
+    const auto engines = builtinEngines();
+    const auto sweep = bench::loadSweep(a->sweep, engines.names());
+    bench::RunContext context(engines);
+
+    if (!a->worker.empty()) {
+      if (a->workerOut.empty()) throw Error("--worker needs --worker-out");
+      bench::runWorker(sweep, a->worker, a->workerOut, context);
+      return kExitOk;
+    }
+
+    const std::string out = a->out.empty() ? "bench-" + sweep.name : a->out;
+    if (!a->reportOnly) {
+      bench::SweepOptions options;
+      options.outDir = out;
+      options.jobs = a->jobs;
+      options.resume = a->resume;
+      if (!a->shard.empty()) options.shard = bench::Shard::parse(a->shard);
+      options.log = &std::cout;
+      options.workerArgv = {"/proc/self/exe", "bench", std::filesystem::absolute(a->sweep).string()};
+      if (!a->only.empty()) options.only = {a->only};
+      const auto result = bench::runSweep(sweep, options, context);
+      std::cout << "sweep '" << sweep.name << "': " << result.ran << " run(s) done";
+      if (result.skipped) std::cout << ", " << result.skipped << " already done";
+      if (result.failed) std::cout << ", " << result.failed << " failed (status error/crash in the CSV)";
+      std::cout << "; results in " << result.csvPath << std::endl;
+    }
+
+    auto reportOptions = bench::defaultReportOptions();
+    reportOptions.log = &std::cout;
+    if (a->noPlots) reportOptions.plotsScript.clear();
+    const auto report = bench::writeReports(sweep, out, reportOptions);
+    std::cout << "reports: " << report.rows << " rows, " << report.logs.size() << " OMPL logs in " << out
+              << "/logs, database " << report.database;
+    if (report.plotted) std::cout << ", plots and summary.md in " << out;
+    std::cout << std::endl;
+    return kExitOk;
+  };
+}
+
+}  // namespace kpmp::cli

@@ -1,0 +1,77 @@
+// kpmp execute plan.json: replay a plan open-loop from perturbed initial states, in the planning
+// engine or another one, and report the execution success rate with a 95% Wilson interval.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "apps/kpmp/commands.h"
+#include "core/error.h"
+#include "core/run_config.h"
+#include "engines/builtin.h"
+#include "knowledge/reasoner.h"
+#include "planner/plan_run.h"
+
+namespace kpmp::cli {
+
+namespace {
+
+struct ExecuteArgs {
+  std::string plan;
+  std::string run;
+  std::string engine;
+  int trials = 20;
+  double sigma = -1.0;
+  std::uint64_t seed = 1;
+  int threads = 2;
+  bool nominal = false;
+};
+
+int runExecute(const ExecuteArgs& args) {
+  const Plan plan = readPlanJson(args.plan);
+  if (!plan.stats.solved || plan.edges.empty())
+    throw Error(Diagnostic{args.plan, 0, 0, "solved", "the plan file holds no solution to execute"});
+  const std::string runPath = args.run.empty() ? plan.runPath : args.run;
+  if (runPath.empty()) throw Error(Diagnostic{args.plan, 0, 0, "run.path", "no run file recorded; pass --run"});
+  const RunConfig run = loadRun(runPath);
+  const ManipulationKnowledge km = reason(run);
+  ExecutionOptions options;
+  options.engines = builtinEngines();
+  if (!args.engine.empty()) options.engine = args.engine;
+  options.trials = args.trials;
+  if (args.sigma >= 0) options.sigma = args.sigma;
+  options.seed = args.seed;
+  options.threads = args.threads;
+  options.includeNominal = args.nominal;
+  const ExecutionReport r = executePlan(plan, run, km, options);
+  std::printf("plan %s (planned in %s, %zu edges) executed %d times in %s", args.plan.c_str(), plan.engine.c_str(),
+              plan.edges.size(), r.trials, r.engine.c_str());
+  if (options.sigma) std::printf(" with sigma %.4g", *options.sigma);
+  else std::printf(" with the scene's uncertainty");
+  std::printf("\nsuccess: %d/%d = %.1f %% (95%% CI %.1f %% - %.1f %%)\n", r.successes, r.trials, 100.0 * r.successRate,
+              100.0 * r.ciLow, 100.0 * r.ciHigh);
+  if (!r.failures.empty()) {
+    std::printf("failures:\n");
+    for (const auto& [reason, n] : r.failures) std::printf("  %-28s %d\n", reason.c_str(), n);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+CommandRunner addExecuteCommand(CLI::App& app) {
+  auto args = std::make_shared<ExecuteArgs>();
+  CLI::App* sub = app.add_subcommand("execute", "Replay a plan open-loop under pose uncertainty");
+  sub->add_option("plan", args->plan, "Plan file written by kpmp plan --out")->required();
+  sub->add_option("--run", args->run, "Run file (default: the one recorded in the plan)");
+  sub->add_option("--engine", args->engine, "Engine to execute in (default: the planning engine)");
+  sub->add_option("--trials", args->trials, "Number of perturbed executions")->check(CLI::PositiveNumber);
+  sub->add_option("--sigma", args->sigma, "Std. dev. of x, y (m) and yaw (rad) instead of the scene's");
+  sub->add_option("--seed", args->seed, "Seed of the perturbations");
+  sub->add_option("--threads", args->threads, "Worker threads")->check(CLI::PositiveNumber);
+  sub->add_flag("--nominal", args->nominal, "Make trial 0 the unperturbed start");
+  return [args] { return runExecute(*args); };
+}
+
+}  // namespace kpmp::cli

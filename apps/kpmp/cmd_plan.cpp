@@ -1,0 +1,131 @@
+// kpmp plan RUN.yaml: plan the grasp approach of a run (KRRT or a baseline), show progress, print
+// a summary and optionally write the plan file. Exit 0 solved, 3 not solved in time, 2 bad input.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "apps/kpmp/commands.h"
+#include "core/error.h"
+#include "core/run_config.h"
+#include "engines/builtin.h"
+#include "knowledge/reasoner.h"
+#include "planner/plan_run.h"
+
+namespace kpmp::cli {
+
+namespace {
+
+struct PlanArgs {
+  std::string run;
+  std::string engine;
+  std::string planner;
+  std::string out;
+  std::uint64_t seed = 0;
+  double time = 0.0;
+  std::uint64_t iterations = 0;
+  int threads = 0;
+  bool profile = false;
+  bool quiet = false;
+};
+
+void printProfile(const Plan& plan) {
+  const auto& s = plan.stats;
+  const double wall = s.planningTime > 0 ? s.planningTime : 1e-9;
+  const double busy = s.cpuSeconds > 0 ? s.cpuSeconds : s.engineStepSeconds + s.restoreSeconds + s.validitySeconds;
+  auto pct = [&](double x) { return busy > 0 ? 100.0 * x / busy : 0.0; };
+  std::printf("profile:\n");
+  std::printf("  wall %.3f s, worker busy %.3f s (%.2f workers busy on average)\n", wall, busy, busy / wall);
+  std::printf("  engine step  %8.3f s  %5.1f %%\n", s.engineStepSeconds, pct(s.engineStepSeconds));
+  std::printf("  restore      %8.3f s  %5.1f %%\n", s.restoreSeconds, pct(s.restoreSeconds));
+  std::printf("  validity     %8.3f s  %5.1f %%\n", s.validitySeconds, pct(s.validitySeconds));
+  const double other = busy - s.engineStepSeconds - s.restoreSeconds - s.validitySeconds;
+  std::printf("  other        %8.3f s  %5.1f %%\n", other > 0 ? other : 0.0, pct(other > 0 ? other : 0.0));
+  std::printf("  %.0f propagations/s, %.0f steps/s, %.2f us per step\n", s.propagations / wall, s.steps / wall,
+              s.steps ? 1e6 * s.engineStepSeconds / s.steps : 0.0);
+  std::printf("  rejections per step:");
+  if (s.rejections.empty()) std::printf(" none");
+  for (const auto& [reason, n] : s.rejections) std::printf(" %s=%llu", reason.c_str(), static_cast<unsigned long long>(n));
+  std::printf("\n");
+}
+
+int runPlan(const PlanArgs& args) {
+  const RunConfig run = loadRun(args.run);
+  const ManipulationKnowledge km = reason(run);
+  PlanOptions options;
+  options.engines = builtinEngines();
+  if (!args.engine.empty()) options.engine = args.engine;
+  if (args.seed) options.seed = args.seed;
+  if (args.time > 0) options.maxTime = args.time;
+  if (args.threads > 0) options.threads = args.threads;
+  RunConfig effective = run;
+  if (!args.planner.empty()) effective.planner.type = args.planner;
+  if (args.iterations) effective.planner.maxIterations = args.iterations;
+  const std::string engine = options.engine ? *options.engine : run.engine;
+  std::printf("planning %s: scene %s, engine %s, planner %s, seed %llu, T_max %.0f s, %d thread(s)\n",
+              run.sourcePath.c_str(), run.scene->name.c_str(), engine.c_str(), effective.planner.type.c_str(),
+              static_cast<unsigned long long>(options.seed ? *options.seed : run.planner.seed),
+              options.maxTime ? *options.maxTime : run.planner.maxTime,
+              options.threads ? *options.threads : run.planner.threads);
+  std::fflush(stdout);
+  if (!args.quiet) {
+    options.progress = [](const Progress& p) {
+      std::fprintf(stderr, "  [%6.1f s] iterations %-7llu tree %-6llu propagations %-8llu best goal distance %.3f\n",
+                   p.elapsed, static_cast<unsigned long long>(p.iterations),
+                   static_cast<unsigned long long>(p.treeSize), static_cast<unsigned long long>(p.propagations),
+                   p.bestGoalDistance);
+    };
+  }
+  const Plan plan = planRun(effective, km, options);
+  const auto& s = plan.stats;
+  std::printf("%s in %.2f s: %llu iterations, tree %llu nodes, %llu propagations, %llu steps",
+              s.solved ? "SOLVED" : "NOT SOLVED", s.planningTime, static_cast<unsigned long long>(s.iterations),
+              static_cast<unsigned long long>(s.treeSize), static_cast<unsigned long long>(s.propagations),
+              static_cast<unsigned long long>(s.steps));
+  if (plan.plannerType == "krrt")
+    std::printf(", %llu controls below R, %llu iterations without a valid control",
+                static_cast<unsigned long long>(s.rejectedByConfidence), static_cast<unsigned long long>(s.noValidControl));
+  std::printf("\n");
+  if (s.solved) {
+    const double dt = plan.config.physics.timeStep;
+    int steps = 0;
+    for (const auto& e : plan.edges) steps += e.steps;
+    std::printf("plan: %zu edges, %.2f s of motion\n", plan.edges.size(), steps * dt);
+    for (std::size_t i = 0; i < plan.edges.size(); ++i) {
+      const auto& e = plan.edges[i];
+      std::printf("  edge %2zu: %3d steps, confidence %.2f, TCP (%.3f, %.3f, %.3f)\n", i, e.steps, e.confidence,
+                  e.endEffector.position.x(), e.endEffector.position.y(), e.endEffector.position.z());
+    }
+  } else {
+    std::printf("best goal distance reached: %.3f\n", s.bestGoalDistance);
+  }
+  if (args.profile) printProfile(plan);
+  if (!args.out.empty()) {
+    writePlanJson(plan, args.out);
+    std::printf("plan written to %s\n", args.out.c_str());
+  }
+  return s.solved ? kExitOk : kExitNotSolved;
+}
+
+}  // namespace
+
+CommandRunner addPlanCommand(CLI::App& app) {
+  auto args = std::make_shared<PlanArgs>();
+  CLI::App* sub = app.add_subcommand("plan", "Plan the grasp approach of a run file (KRRT or a baseline)");
+  sub->add_option("run", args->run, "Run file (configs/runs/*.yaml)")->required();
+  sub->add_option("--engine", args->engine, "Physics engine (overrides the run file)");
+  sub->add_option("--seed", args->seed, "Random seed (overrides planner.seed)");
+  sub->add_option("--time", args->time, "Time limit T_max in s (overrides planner.max_time)");
+  sub->add_option("--iterations", args->iterations, "Iteration budget (overrides planner.max_iterations)");
+  sub->add_option("--planner", args->planner, "krrt | rrt | kpiece | sst | est | pdst (overrides planner.type)");
+  sub->add_option("--out", args->out, "Write the plan file (JSON) here");
+  sub->add_option("--threads", args->threads, "Worker threads (overrides planner.threads)");
+  sub->add_flag("--profile", args->profile, "Print where the planning time went");
+  sub->add_flag("--quiet", args->quiet, "No progress lines");
+  return [args] { return runPlan(*args); };
+}
+
+}  // namespace kpmp::cli

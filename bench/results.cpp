@@ -1,0 +1,359 @@
+#include "bench/results.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace kpmp::bench {
+
+namespace fs = std::filesystem;
+
+double RunResult::executionSuccessRate() const {
+  int trials = 0, successes = 0;
+  for (const auto& [engine, t] : execution) {
+    trials += t.trials;
+    successes += t.successes;
+  }
+  return trials > 0 ? static_cast<double>(successes) / trials : -1.0;
+}
+
+namespace {
+
+// Columns before the parameters, the parameters (sweepParameters() order), the measurements,
+// then per execution engine two columns, then the trailer.
+const std::vector<std::string> kLead = {"id",     "index",   "experiment", "run", "scene",
+                                        "engine", "planner", "seed",       "time_limit"};
+const std::vector<std::string> kMeasures = {
+    "status",          "solved",           "planning_time",   "iterations",
+    "tree_size",       "propagations",     "engine_steps",    "validity_checks",
+    "rejected_by_confidence", "engine_step_time", "restore_time", "validity_time",
+    "cpu_time",        "goal_distance",    "plan_controls",   "plan_duration"};
+const std::vector<std::string> kTrail = {"wall_time", "error"};
+
+std::string oneLine(std::string text) {
+  for (auto& c : text)
+    if (c == '\n' || c == '\r') c = ' ';
+  return text;
+}
+
+std::string quote(const std::string& field) {
+  if (field.find_first_of(",\"") == std::string::npos) return field;
+  std::string out = "\"";
+  for (char c : field) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+// Splits one CSV record (RFC 4180 quoting, no embedded newlines). False on an unterminated quote.
+bool splitCsv(const std::string& line, std::vector<std::string>& fields) {
+  fields.clear();
+  std::string cur;
+  bool inQuotes = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (inQuotes) {
+      if (c == '"') {
+        if (i + 1 < line.size() && line[i + 1] == '"') {
+          cur += '"';
+          ++i;
+        } else {
+          inQuotes = false;
+        }
+      } else {
+        cur += c;
+      }
+    } else if (c == '"') {
+      inQuotes = true;
+    } else if (c == ',') {
+      fields.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  fields.push_back(cur);
+  return !inQuotes;
+}
+
+std::string u64(std::uint64_t v) { return std::to_string(v); }
+
+template <typename T>
+bool parseNumber(const std::string& s, T& out) {
+  if (s.empty()) return false;
+  auto res = std::from_chars(s.data(), s.data() + s.size(), out);
+  return res.ec == std::errc() && res.ptr == s.data() + s.size();
+}
+
+std::string readAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(Diagnostic{path, 0, 0, "", "cannot open results CSV"});
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+std::vector<std::string> csvHeader(const std::vector<std::string>& executionEngines) {
+  std::vector<std::string> h = kLead;
+  for (const auto& p : sweepParameters()) h.push_back(p.name);
+  h.insert(h.end(), kMeasures.begin(), kMeasures.end());
+  for (const auto& e : executionEngines) {
+    h.push_back("exec_" + e + "_trials");
+    h.push_back("exec_" + e + "_successes");
+  }
+  h.insert(h.end(), kTrail.begin(), kTrail.end());
+  return h;
+}
+
+std::string formatCsvRow(const RunResult& r, const std::vector<std::string>& header) {
+  std::string line;
+  bool first = true;
+  for (const auto& col : header) {
+    std::string v;
+    if (col == "id") v = r.id;
+    else if (col == "index") v = u64(r.index);
+    else if (col == "experiment") v = r.experiment;
+    else if (col == "run") v = r.run;
+    else if (col == "scene") v = r.scene;
+    else if (col == "engine") v = r.engine;
+    else if (col == "planner") v = r.planner;
+    else if (col == "seed") v = u64(r.seed);
+    else if (col == "time_limit") v = formatNumber(r.timeLimit);
+    else if (col == "status") v = r.status;
+    else if (col == "solved") v = r.solved ? "1" : "0";
+    else if (col == "planning_time") v = formatNumber(r.planningTime);
+    else if (col == "iterations") v = u64(r.iterations);
+    else if (col == "tree_size") v = u64(r.treeSize);
+    else if (col == "propagations") v = u64(r.propagations);
+    else if (col == "engine_steps") v = u64(r.engineSteps);
+    else if (col == "engine_step_time") v = formatNumber(r.engineStepTime);
+    else if (col == "validity_checks") v = u64(r.validityChecks);
+    else if (col == "rejected_by_confidence") v = u64(r.rejectedByConfidence);
+    else if (col == "restore_time") v = formatNumber(r.restoreTime);
+    else if (col == "validity_time") v = formatNumber(r.validityTime);
+    else if (col == "cpu_time") v = formatNumber(r.cpuTime);
+    else if (col == "goal_distance") v = formatNumber(r.goalDistance);
+    else if (col == "plan_controls") v = u64(r.planControls);
+    else if (col == "plan_duration") v = formatNumber(r.planDuration);
+    else if (col == "wall_time") v = formatNumber(r.wallTime);
+    else if (col == "error") v = oneLine(r.error);
+    else if (findSweepParameter(col)) {
+      auto it = r.parameters.find(col);
+      if (it != r.parameters.end()) v = formatNumber(it->second);
+    } else if (col.rfind("exec_", 0) == 0) {
+      // exec_<engine>_trials | exec_<engine>_successes; engine names contain no '_'-suffix clash
+      // because the suffix is matched from the end.
+      const bool trials = col.size() > 7 && col.compare(col.size() - 7, 7, "_trials") == 0;
+      const std::string engine =
+          trials ? col.substr(5, col.size() - 5 - 7) : col.substr(5, col.size() - 5 - 10);
+      auto it = r.execution.find(engine);
+      if (it != r.execution.end()) v = std::to_string(trials ? it->second.trials : it->second.successes);
+    }
+    if (!first) line += ',';
+    first = false;
+    line += quote(v);
+  }
+  return line;
+}
+
+CsvContents readResultsCsv(const std::vector<std::string>& paths) {
+  CsvContents out;
+  for (const auto& path : paths) {
+    const std::string text = readAll(path);
+    std::size_t pos = 0;
+    int lineNo = 0;
+    std::vector<std::string> header;
+    out.tornTail = false;
+    while (pos < text.size()) {
+      const auto nl = text.find('\n', pos);
+      if (nl == std::string::npos) {
+        // A line without its newline was cut by a crash mid-write: not a finished run.
+        out.tornTail = true;
+        break;
+      }
+      std::string line = text.substr(pos, nl - pos);
+      pos = nl + 1;
+      ++lineNo;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (line.empty()) continue;
+      std::vector<std::string> f;
+      if (!splitCsv(line, f))
+        throw Error(Diagnostic{path, lineNo, 0, "", "unterminated quoted field"});
+      if (header.empty()) {
+        header = f;
+        if (out.header.empty()) out.header = header;
+        else if (header != out.header)
+          throw Error(Diagnostic{path, lineNo, 0, "",
+                                 "header differs from " + paths.front() + " (results of another sweep?)"});
+        if (header.empty() || header.front() != "id")
+          throw Error(Diagnostic{path, lineNo, 0, "", "not a kpmp results CSV (first column must be 'id')"});
+        continue;
+      }
+      if (f == header) continue;  // concatenated shard files repeat the header
+      if (f.size() != header.size())
+        throw Error(Diagnostic{path, lineNo, 0, "",
+                               "expected " + std::to_string(header.size()) + " fields, found " +
+                                   std::to_string(f.size())});
+      RunResult r;
+      std::map<std::string, ExecutionTally> exec;
+      for (std::size_t i = 0; i < header.size(); ++i) {
+        const auto& col = header[i];
+        const auto& v = f[i];
+        bool ok = true;
+        auto bad = [&](const std::string& what) {
+          throw Error(Diagnostic{path, lineNo, static_cast<int>(i + 1), col,
+                                 "expected " + what + ", got '" + v + "'"});
+        };
+        if (col == "id") r.id = v;
+        else if (col == "index") ok = parseNumber(v, r.index);
+        else if (col == "experiment") r.experiment = v;
+        else if (col == "run") r.run = v;
+        else if (col == "scene") r.scene = v;
+        else if (col == "engine") r.engine = v;
+        else if (col == "planner") r.planner = v;
+        else if (col == "seed") ok = parseNumber(v, r.seed);
+        else if (col == "time_limit") ok = parseNumber(v, r.timeLimit);
+        else if (col == "status") r.status = v;
+        else if (col == "solved") {
+          if (v != "0" && v != "1") bad("0 or 1");
+          r.solved = v == "1";
+        } else if (col == "planning_time") ok = parseNumber(v, r.planningTime);
+        else if (col == "iterations") ok = parseNumber(v, r.iterations);
+        else if (col == "tree_size") ok = parseNumber(v, r.treeSize);
+        else if (col == "propagations") ok = parseNumber(v, r.propagations);
+        else if (col == "engine_steps") ok = parseNumber(v, r.engineSteps);
+        else if (col == "engine_step_time") ok = parseNumber(v, r.engineStepTime);
+        else if (col == "validity_checks") ok = parseNumber(v, r.validityChecks);
+        else if (col == "rejected_by_confidence") ok = parseNumber(v, r.rejectedByConfidence);
+        else if (col == "restore_time") ok = parseNumber(v, r.restoreTime);
+        else if (col == "validity_time") ok = parseNumber(v, r.validityTime);
+        else if (col == "cpu_time") ok = parseNumber(v, r.cpuTime);
+        else if (col == "goal_distance") ok = parseNumber(v, r.goalDistance);
+        else if (col == "plan_controls") ok = parseNumber(v, r.planControls);
+        else if (col == "plan_duration") ok = parseNumber(v, r.planDuration);
+        else if (col == "wall_time") ok = parseNumber(v, r.wallTime);
+        else if (col == "error") r.error = v;
+        else if (findSweepParameter(col)) {
+          if (!v.empty()) {
+            double x = 0;
+            ok = parseNumber(v, x);
+            r.parameters[col] = x;
+          }
+        } else if (col.rfind("exec_", 0) == 0 && !v.empty()) {
+          const bool trials = col.size() > 7 && col.compare(col.size() - 7, 7, "_trials") == 0;
+          const std::string engine =
+              trials ? col.substr(5, col.size() - 5 - 7) : col.substr(5, col.size() - 5 - 10);
+          int n = 0;
+          ok = parseNumber(v, n);
+          (trials ? exec[engine].trials : exec[engine].successes) = n;
+        }
+        if (!ok) bad("a number");
+      }
+      r.execution = std::move(exec);
+      if (r.id.empty()) throw Error(Diagnostic{path, lineNo, 1, "id", "empty run id"});
+      out.rows.push_back(std::move(r));
+    }
+  }
+  return out;
+}
+
+std::set<std::string> finishedIds(const std::vector<RunResult>& rows) {
+  std::set<std::string> ids;
+  for (const auto& r : rows) ids.insert(r.id);
+  return ids;
+}
+
+namespace {
+[[noreturn]] void sysError(const std::string& path, const std::string& what) {
+  throw Error(Diagnostic{path, 0, 0, "", what + ": " + std::strerror(errno)});
+}
+
+void writeAll(int fd, const std::string& data, const std::string& path) {
+  std::size_t done = 0;
+  while (done < data.size()) {
+    const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      sysError(path, "write failed");
+    }
+    done += static_cast<std::size_t>(n);
+  }
+}
+
+std::string joinHeader(const std::vector<std::string>& header) {
+  std::string line;
+  for (std::size_t i = 0; i < header.size(); ++i) line += (i ? "," : "") + quote(header[i]);
+  return line;
+}
+}  // namespace
+
+CsvAppender::CsvAppender(const std::string& path, std::vector<std::string> header)
+    : path_(path), header_(std::move(header)) {
+  std::error_code ec;
+  const bool exists = fs::exists(path, ec) && fs::file_size(path, ec) > 0;
+  if (exists) {
+    const std::string text = readAll(path);
+    const auto lastNl = text.rfind('\n');
+    // Cut a torn last row so the next append starts on its own line.
+    const std::size_t keep = lastNl == std::string::npos ? 0 : lastNl + 1;
+    if (keep < text.size()) {
+      if (::truncate(path.c_str(), static_cast<off_t>(keep)) != 0) sysError(path, "cannot truncate torn row");
+    }
+    if (keep > 0) {
+      std::vector<std::string> first;
+      splitCsv(text.substr(0, text.find('\n')), first);
+      if (!first.empty() && !first.back().empty() && first.back().back() == '\r') first.back().pop_back();
+      if (first != header_)
+        throw Error(Diagnostic{path, 1, 0, "",
+                               "existing results CSV has a different header (another sweep's "
+                               "results?); use another --out directory"});
+    }
+  }
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd_ < 0) sysError(path, "cannot open for appending");
+  if (::lseek(fd_, 0, SEEK_END) == 0) {
+    writeAll(fd_, joinHeader(header_) + "\n", path_);
+    if (::fsync(fd_) != 0) sysError(path_, "fsync failed");
+  }
+}
+
+CsvAppender::~CsvAppender() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void CsvAppender::append(const RunResult& result) {
+  writeAll(fd_, formatCsvRow(result, header_) + "\n", path_);
+  if (::fsync(fd_) != 0) sysError(path_, "fsync failed");
+}
+
+void writeFileAtomically(const std::string& path, const std::string& text) {
+  const fs::path target(path);
+  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()));
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) sysError(tmp.string(), "cannot create");
+  try {
+    writeAll(fd, text, tmp.string());
+    if (::fsync(fd) != 0) sysError(tmp.string(), "fsync failed");
+  } catch (...) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw;
+  }
+  ::close(fd);
+  if (::rename(tmp.c_str(), target.c_str()) != 0) {
+    ::unlink(tmp.c_str());
+    sysError(path, "cannot rename into place");
+  }
+}
+
+}  // namespace kpmp::bench

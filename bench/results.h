@@ -1,0 +1,110 @@
+// One row per finished run, and the CSV that holds them. The CSV is the sweep's source of truth:
+// rows are appended (one write + fsync each) as runs finish, so an interrupted sweep loses at most
+// the run in flight; --resume reads it back and skips what is done; OMPL logs, the SQLite database,
+// plots and summary.md are all regenerated from it. Shards' CSVs merge by concatenation (a
+// repeated header line is skipped by the reader).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "bench/sweep.h"
+
+namespace kpmp::bench {
+
+/// Execution outcome of one plan in one engine.
+struct ExecutionTally {
+  int trials = 0;
+  int successes = 0;
+};
+
+/// Outcome of one run, as recorded. Times in seconds. Counters are 0 when the planner did not
+/// report them.
+struct RunResult {
+  std::string id;
+  std::size_t index = 0;  ///< expansion index in the sweep that produced it
+  std::string experiment;
+  std::string run;     ///< run file stem
+  std::string scene;   ///< scene name from the scene file (empty if the run never loaded)
+  std::string engine;  ///< plan engine
+  std::string planner;
+  std::uint64_t seed = 0;
+  double timeLimit = 0.0;
+  /// Effective value of every sweepParameters() entry (after the run file and overrides).
+  std::map<std::string, double> parameters;
+
+  /// "exact" | "approximate" | "timeout" | "error" (bad input, exception) | "crash" (the worker
+  /// process died).
+  std::string status;
+  bool solved = false;  ///< exact solution: the goal region was reached
+  double planningTime = 0.0;
+  std::uint64_t iterations = 0;
+  std::uint64_t treeSize = 0;        ///< nodes in the tree
+  std::uint64_t propagations = 0;    ///< control propagations (each a run of engine steps)
+  std::uint64_t engineSteps = 0;
+  std::uint64_t validityChecks = 0;  ///< per-step validity checks
+  std::uint64_t rejectedByConfidence = 0;  ///< KRRT: controls with c <= R_threshold
+  double engineStepTime = 0.0;       ///< s inside IPhysicsWorld::step(), summed over threads
+  double restoreTime = 0.0;          ///< s inside setState, summed over threads
+  double validityTime = 0.0;         ///< s inside the validity checker, summed over threads
+  double cpuTime = 0.0;              ///< s of busy worker time, summed over threads
+  double goalDistance = 0.0;         ///< m + w*rad, best tree node to the goal pose
+  std::uint64_t planControls = 0;    ///< controls in the plan
+  double planDuration = 0.0;         ///< s of simulated motion in the plan
+  /// Per execution engine; engines a run did not execute in are absent.
+  std::map<std::string, ExecutionTally> execution;
+  double wallTime = 0.0;             ///< s for the whole run, loading and execution included
+  std::string error;                 ///< one line; empty unless status is error or crash
+
+  /// Fraction of successful executions over every engine, or -1 when nothing was executed.
+  double executionSuccessRate() const;
+};
+
+/// The CSV column names for a sweep whose runs execute in `executionEngines` (sorted), in order.
+std::vector<std::string> csvHeader(const std::vector<std::string>& executionEngines);
+
+/// One CSV line (no newline) for `result` under `header`. Newlines in text become spaces.
+std::string formatCsvRow(const RunResult& result, const std::vector<std::string>& header);
+
+/// Rows of one or more CSV files. A last line without a newline (a row torn by a crash) is ignored;
+/// so is a repeated header line. Throws Error naming file:line for a complete line that does not
+/// parse (wrong field count, bad number) or a header that differs from the first file's.
+struct CsvContents {
+  std::vector<std::string> header;
+  std::vector<RunResult> rows;
+  bool tornTail = false;  ///< the (last) file ended in a partial row
+};
+CsvContents readResultsCsv(const std::vector<std::string>& paths);
+
+/// Appends rows to a results CSV, durably. Not thread-safe: one writer (the sweep's parent
+/// process) per file.
+class CsvAppender {
+ public:
+  /// Opens `path` for appending; writes the header if the file is new or empty. With an existing
+  /// file, its header must equal `header` (else Error: results of a different sweep) and a torn
+  /// last line is cut off first so the next row starts on a line of its own.
+  CsvAppender(const std::string& path, std::vector<std::string> header);
+  ~CsvAppender();
+  CsvAppender(const CsvAppender&) = delete;
+  CsvAppender& operator=(const CsvAppender&) = delete;
+
+  /// One write() of the whole line, then fsync(), so a row is either absent or complete.
+  void append(const RunResult& result);
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::vector<std::string> header_;
+  int fd_ = -1;
+};
+
+/// Writes `text` to `path` atomically: a temporary file in the same directory, fsync, rename.
+void writeFileAtomically(const std::string& path, const std::string& text);
+
+/// Ids of rows in `rows`, for --resume.
+std::set<std::string> finishedIds(const std::vector<RunResult>& rows);
+
+}  // namespace kpmp::bench

@@ -1,0 +1,458 @@
+#include "bench/runner.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <deque>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include "bench/ompl_log.h"
+#include "knowledge/reasoner.h"
+#include "planner/plan_run.h"
+
+extern char** environ;
+
+namespace kpmp::bench {
+
+namespace fs = std::filesystem;
+
+void applyRunSpec(const RunSpec& spec, RunConfig& run) {
+  run.engine = spec.engine;
+  run.planner.type = spec.planner;
+  run.planner.seed = spec.seed;
+  if (spec.timeLimit > 0) run.planner.maxTime = spec.timeLimit;
+  for (const auto& [name, value] : spec.parameters) {
+    auto& p = run.planner;
+    if (name == "bias") p.bias = value;
+    else if (name == "robustness_threshold") p.robustnessThreshold = value;
+    else if (name == "confidence_samples") p.confidenceSamples = static_cast<int>(value);
+    else if (name == "control_samples") p.controlSamples = static_cast<int>(value);
+    else if (name == "velocity_scale") p.velocityScale = value;
+    else if (name == "rotation_weight") p.rotationWeight = value;
+    else if (name == "max_iterations") p.maxIterations = static_cast<std::uint64_t>(value);
+    else if (name == "threads") p.threads = static_cast<int>(value);
+    else if (name == "time_step") run.physics.timeStep = value;
+    else if (name == "solver_iterations") run.physics.solverIterations = static_cast<int>(value);
+    else throw Error("sweep parameter '" + name + "' has no run-file field");
+  }
+}
+
+std::map<std::string, double> effectiveParameters(const RunConfig& run) {
+  const auto& p = run.planner;
+  return {{"bias", p.bias},
+          {"robustness_threshold", p.robustnessThreshold},
+          {"confidence_samples", p.confidenceSamples},
+          {"control_samples", p.controlSamples},
+          {"velocity_scale", p.velocityScale},
+          {"rotation_weight", p.rotationWeight},
+          {"max_iterations", static_cast<double>(p.maxIterations)},
+          {"threads", p.threads},
+          {"time_step", run.physics.timeStep},
+          {"solver_iterations", run.physics.solverIterations}};
+}
+
+namespace {
+
+std::string describe(const Error& e) {
+  std::string text;
+  for (const auto& d : e.diagnostics()) text += (text.empty() ? "" : "; ") + d.format();
+  return text;
+}
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Execution perturbations come from their own seed stream, the same for every execution engine,
+// so the transfer matrix compares engines on identical perturbed starts.
+constexpr std::uint64_t kExecutionSeedOffset = 1000003;
+
+}  // namespace
+
+RunContext::RunContext(EngineRegistry engines) : engines_(std::move(engines)) {}
+
+const RunContext::Loaded& RunContext::load(const std::string& runFile) {
+  auto it = cache_.find(runFile);
+  if (it != cache_.end()) return *it->second;
+  auto loaded = std::make_unique<Loaded>();
+  try {
+    loaded->config = loadRun(runFile);
+    loaded->km = reason(loaded->config);
+  } catch (const Error& e) {
+    loaded->error = describe(e);
+  } catch (const std::exception& e) {
+    loaded->error = e.what();
+  }
+  return *cache_.emplace(runFile, std::move(loaded)).first->second;
+}
+
+RunResult RunContext::run(const RunSpec& spec) {
+  const auto start = std::chrono::steady_clock::now();
+  RunResult r;
+  r.id = spec.id;
+  r.index = spec.index;
+  r.experiment = spec.experiment;
+  r.run = spec.runName;
+  r.engine = spec.engine;
+  r.planner = spec.planner;
+  r.seed = spec.seed;
+  r.timeLimit = spec.timeLimit;
+  const Loaded& loaded = load(spec.runFile);
+  if (!loaded.error.empty()) {
+    r.status = "error";
+    r.error = loaded.error;
+    r.wallTime = secondsSince(start);
+    return r;
+  }
+  RunConfig config = loaded.config;
+  r.scene = config.scene ? config.scene->name : "";
+  try {
+    applyRunSpec(spec, config);
+    r.timeLimit = config.planner.maxTime;
+    r.parameters = effectiveParameters(config);
+    if (auto problems = validateRunParameters(config); !problems.empty()) throw Error(problems);
+
+    PlanOptions options;
+    options.engines = engines_;
+    const Plan plan = planRun(config, loaded.km, options);
+    const auto& s = plan.stats;
+    r.solved = s.solved;
+    r.status = s.solved ? "exact" : (s.approximate ? "approximate" : "timeout");
+    r.planningTime = s.planningTime;
+    r.iterations = s.iterations;
+    r.treeSize = s.treeSize;
+    r.propagations = s.propagations;
+    r.engineSteps = s.steps;
+    r.validityChecks = s.validityChecks;
+    r.rejectedByConfidence = s.rejectedByConfidence;
+    r.engineStepTime = s.engineStepSeconds;
+    r.restoreTime = s.restoreSeconds;
+    r.validityTime = s.validitySeconds;
+    r.cpuTime = s.cpuSeconds;
+    r.goalDistance = s.bestGoalDistance;
+    r.planControls = plan.edges.size();
+    long long steps = 0;
+    for (const auto& e : plan.edges) steps += e.steps;
+    r.planDuration = static_cast<double>(steps) * config.physics.timeStep;
+
+    // Only an exact plan is executed: an unsolved run has no plan to replay, and counts as an
+    // execution failure in the success rates (plots.py), as in the paper's protocol.
+    if (s.solved && spec.execution.trials > 0) {
+      const auto engines = spec.execution.engines.empty() ? std::vector<std::string>{spec.engine}
+                                                          : spec.execution.engines;
+      for (const auto& engine : engines) {
+        ExecutionOptions ex;
+        ex.engines = engines_;
+        ex.engine = engine;
+        ex.trials = spec.execution.trials;
+        if (spec.execution.sigma >= 0) ex.sigma = spec.execution.sigma;
+        ex.seed = spec.seed + kExecutionSeedOffset;
+        ex.threads = std::max(1, config.planner.threads);
+        const auto report = executePlan(plan, config, loaded.km, ex);
+        r.execution[engine] = ExecutionTally{report.trials, report.successes};
+      }
+    }
+  } catch (const Error& e) {
+    r.status = "error";
+    r.solved = false;
+    r.error = describe(e);
+  } catch (const std::exception& e) {
+    r.status = "error";
+    r.solved = false;
+    r.error = std::string("internal error: ") + e.what();
+  }
+  r.wallTime = secondsSince(start);
+  return r;
+}
+
+std::string csvPathFor(const std::string& outDir, const Shard& shard) {
+  if (shard.isWhole()) return (fs::path(outDir) / "results.csv").string();
+  return (fs::path(outDir) / ("results.shard-" + std::to_string(shard.index) + "-of-" +
+                              std::to_string(shard.count) + ".csv"))
+      .string();
+}
+
+namespace {
+
+std::string selfExe(const std::string& fallback) {
+  std::error_code ec;
+  auto p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fallback : p.string();
+}
+
+struct Child {
+  pid_t pid = -1;
+  RunSpec spec;
+  std::string rowFile;
+  std::string outputFile;
+  std::chrono::steady_clock::time_point start;
+};
+
+pid_t spawnWorker(const std::vector<std::string>& argv, const std::string& outputFile) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  // The worker's chatter (planner progress, warnings) goes to a per-run file, kept for failures.
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, outputFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw Error(std::string("cannot start a worker process (") + args[0] + "): " + std::strerror(rc));
+  return pid;
+}
+
+RunResult crashResult(const RunSpec& spec, const std::string& why, double wall) {
+  RunResult r;
+  r.id = spec.id;
+  r.index = spec.index;
+  r.experiment = spec.experiment;
+  r.run = spec.runName;
+  r.engine = spec.engine;
+  r.planner = spec.planner;
+  r.seed = spec.seed;
+  r.timeLimit = spec.timeLimit;
+  r.status = "crash";
+  r.error = why;
+  r.wallTime = wall;
+  return r;
+}
+
+void logLine(std::ostream* log, std::size_t done, std::size_t total, const RunResult& r) {
+  if (!log) return;
+  std::ostringstream line;
+  line << "[" << done << "/" << total << "] " << r.id << ": " << r.status;
+  if (r.status == "exact" || r.status == "approximate" || r.status == "timeout") {
+    line.setf(std::ios::fixed);
+    line.precision(2);
+    line << " in " << r.planningTime << " s";
+    for (const auto& [engine, t] : r.execution) line << ", exec " << engine << " " << t.successes << "/" << t.trials;
+  } else if (!r.error.empty()) {
+    line << " (" << r.error << ")";
+  }
+  *log << line.str() << std::endl;
+}
+
+}  // namespace
+
+SweepOutcome runSweep(const SweepSpec& sweep, const SweepOptions& options, RunContext& context) {
+  SweepOutcome outcome;
+  fs::create_directories(options.outDir);
+  outcome.csvPath = csvPathFor(options.outDir, options.shard);
+  const auto header = csvHeader(sweep.executionEngines());
+
+  std::set<std::string> done;
+  std::error_code ec;
+  if (fs::exists(outcome.csvPath, ec) && fs::file_size(outcome.csvPath, ec) > 0) {
+    if (!options.resume)
+      throw Error(Diagnostic{outcome.csvPath, 0, 0, "--resume",
+                             "results already exist; pass --resume to continue this sweep or choose another --out"});
+    done = finishedIds(readResultsCsv({outcome.csvPath}).rows);
+  }
+  CsvAppender csv(outcome.csvPath, header);
+
+  auto selected = options.shard.select(sweep.expand());
+  if (!options.only.empty()) {
+    std::set<std::string> all;
+    for (const auto& r : sweep.expand()) all.insert(r.id);
+    for (const auto& id : options.only)
+      if (!all.count(id)) throw Error(Diagnostic{sweep.sourcePath, 0, 0, "--only", "the sweep has no run '" + id + "'"});
+    selected.erase(std::remove_if(selected.begin(), selected.end(),
+                                  [&](const RunSpec& r) { return !options.only.count(r.id); }),
+                   selected.end());
+  }
+  outcome.selected = selected.size();
+  std::deque<RunSpec> todo;
+  for (const auto& r : selected) {
+    if (done.count(r.id)) ++outcome.skipped;
+    else todo.push_back(r);
+  }
+  const std::size_t total = todo.size();
+  if (options.log && outcome.skipped > 0)
+    *options.log << "resuming: " << outcome.skipped << " of " << selected.size() << " runs already done" << std::endl;
+
+  auto record = [&](const RunResult& r) {
+    csv.append(r);
+    ++outcome.ran;
+    if (r.status == "error" || r.status == "crash") ++outcome.failed;
+    logLine(options.log, outcome.ran, total, r);
+  };
+
+  if (options.jobs <= 1) {
+    for (const auto& spec : todo) record(context.run(spec));
+    return outcome;
+  }
+
+  if (options.workerArgv.empty()) throw Error("runSweep: jobs > 1 needs the worker command line");
+  const fs::path work = fs::path(options.outDir) / "work";
+  fs::create_directories(work);
+  std::vector<std::string> base = options.workerArgv;
+  base[0] = selfExe(base[0]);
+  std::vector<Child> running;
+  while (!todo.empty() || !running.empty()) {
+    while (!todo.empty() && static_cast<int>(running.size()) < options.jobs) {
+      Child c;
+      c.spec = todo.front();
+      todo.pop_front();
+      const auto stem = "run-" + std::to_string(c.spec.index);
+      c.rowFile = (work / (stem + ".row.csv")).string();
+      c.outputFile = (work / (stem + ".out")).string();
+      fs::remove(c.rowFile, ec);
+      auto argv = base;
+      argv.insert(argv.end(), {"--worker", c.spec.id, "--worker-out", c.rowFile});
+      c.start = std::chrono::steady_clock::now();
+      c.pid = spawnWorker(argv, c.outputFile);
+      running.push_back(std::move(c));
+    }
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      throw Error(std::string("waitpid failed: ") + std::strerror(errno));
+    }
+    auto it = std::find_if(running.begin(), running.end(), [&](const Child& c) { return c.pid == pid; });
+    if (it == running.end()) continue;  // not one of ours
+    Child c = std::move(*it);
+    running.erase(it);
+    const double wall = secondsSince(c.start);
+    RunResult result;
+    bool ok = false;
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(c.rowFile, ec)) {
+      try {
+        auto rows = readResultsCsv({c.rowFile}).rows;
+        if (rows.size() == 1 && rows[0].id == c.spec.id) {
+          result = std::move(rows[0]);
+          ok = true;
+        }
+      } catch (const Error&) {
+      }
+    }
+    if (!ok) {
+      std::string why = WIFSIGNALED(status) ? "worker killed by signal " + std::to_string(WTERMSIG(status))
+                                            : "worker exited with status " + std::to_string(WEXITSTATUS(status));
+      result = crashResult(c.spec, why + "; its output is in " + c.outputFile, wall);
+    } else {
+      fs::remove(c.outputFile, ec);
+    }
+    fs::remove(c.rowFile, ec);
+    record(result);
+  }
+  fs::remove(work, ec);  // only succeeds when empty (no failed run left its output)
+  return outcome;
+}
+
+void runWorker(const SweepSpec& sweep, const std::string& id, const std::string& outFile, RunContext& context) {
+  for (const auto& spec : sweep.expand()) {
+    if (spec.id != id) continue;
+    const auto result = context.run(spec);
+    const auto header = csvHeader(sweep.executionEngines());
+    std::string text;
+    for (std::size_t i = 0; i < header.size(); ++i) text += (i ? "," : "") + header[i];
+    text += "\n" + formatCsvRow(result, header) + "\n";
+    writeFileAtomically(outFile, text);
+    return;
+  }
+  throw Error(Diagnostic{sweep.sourcePath, 0, 0, "--worker", "the sweep has no run '" + id + "'"});
+}
+
+namespace {
+
+std::string isoNow() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// Quotes an argument for /bin/sh.
+std::string shellQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'') out += "'\\''";
+    else out += c;
+  }
+  return out + "'";
+}
+
+}  // namespace
+
+ReportOptions defaultReportOptions() {
+  ReportOptions o;
+#ifdef KPMP_BENCH_PYTHON
+  o.python = KPMP_BENCH_PYTHON;
+#endif
+#ifdef KPMP_BENCH_PLOTS
+  o.plotsScript = KPMP_BENCH_PLOTS;
+#endif
+  if (const char* p = std::getenv("KPMP_PYTHON")) o.python = p;
+  if (const char* p = std::getenv("KPMP_PLOTS_SCRIPT")) o.plotsScript = p;
+  std::error_code ec;
+  if (!o.plotsScript.empty() && !fs::exists(o.plotsScript, ec)) o.plotsScript.clear();
+  return o;
+}
+
+ReportOutcome writeReports(const SweepSpec& sweep, const std::string& outDir, const ReportOptions& options) {
+  ReportOutcome outcome;
+  std::vector<std::string> csvs;
+  for (const auto& entry : fs::directory_iterator(outDir)) {
+    const auto name = entry.path().filename().string();
+    if (entry.is_regular_file() && name.rfind("results", 0) == 0 && entry.path().extension() == ".csv")
+      csvs.push_back(entry.path().string());
+  }
+  std::sort(csvs.begin(), csvs.end());
+  if (csvs.empty()) throw Error(Diagnostic{outDir, 0, 0, "--out", "no results*.csv to report on"});
+  auto contents = readResultsCsv(csvs);
+  std::vector<RunResult> rows;
+  std::set<std::string> seen;
+  for (auto& r : contents.rows)
+    if (seen.insert(r.id).second) rows.push_back(std::move(r));
+  std::sort(rows.begin(), rows.end(), [](const RunResult& a, const RunResult& b) {
+    return a.index != b.index ? a.index < b.index : a.id < b.id;
+  });
+  outcome.rows = rows.size();
+
+  const fs::path logDir = fs::path(outDir) / "logs";
+  fs::create_directories(logDir);
+  std::set<std::string> written;
+  for (const auto& e : buildExperiments(sweep.name, rows, hostName(), cpuInfo(), isoNow())) {
+    const auto path = (logDir / logFileName(e)).string();
+    writeFileAtomically(path, formatOmplLog(e));
+    written.insert(path);
+    outcome.logs.push_back(path);
+  }
+  // Logs of configurations no longer in the results would pollute the database.
+  for (const auto& entry : fs::directory_iterator(logDir))
+    if (entry.path().extension() == ".log" && !written.count(entry.path().string())) fs::remove(entry.path());
+  outcome.database = (fs::path(outDir) / "benchmark.db").string();
+  if (!outcome.logs.empty()) convertLogsToDatabase(outcome.logs, outcome.database);
+
+  if (!options.plotsScript.empty()) {
+    std::string cmd = shellQuote(options.python) + " " + shellQuote(options.plotsScript) + " --out " +
+                      shellQuote(outDir) + " --name " + shellQuote(sweep.name);
+    for (const auto& c : csvs) cmd += " " + shellQuote(c);
+    if (options.log) *options.log << "plots: " << cmd << std::endl;
+    const int rc = std::system(cmd.c_str());
+    outcome.plotted = rc == 0;
+    if (!outcome.plotted && options.log)
+      *options.log << "warning: plots.py failed (status " << rc << "); the CSV, logs and database are complete"
+                   << std::endl;
+  }
+  return outcome;
+}
+
+}  // namespace kpmp::bench

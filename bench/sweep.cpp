@@ -1,0 +1,607 @@
+#include "bench/sweep.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace kpmp::bench {
+
+namespace fs = std::filesystem;
+
+const std::vector<SweepParameter>& sweepParameters() {
+  static const std::vector<SweepParameter> params = {
+      {"bias", false, 0.0, 1.0, "B, probability of sampling in the target region"},
+      {"robustness_threshold", false, 0.0, 1.0, "R_threshold, minimum confidence index"},
+      {"confidence_samples", true, 1, 1000, "n, trials of the confidence index"},
+      {"control_samples", true, 1, 1000, "k, controls tried per expansion"},
+      {"velocity_scale", false, 1e-6, 1.0, "fraction of the URDF joint velocity limits"},
+      {"rotation_weight", false, 0.0, 100.0, "w, m per rad in the end-effector distance"},
+      {"max_iterations", true, 0, 1e12, "iteration budget, 0 = unlimited"},
+      {"threads", true, 1, 256, "planner worker threads"},
+      {"time_step", false, 1e-5, 0.1, "s, physics step"},
+      {"solver_iterations", true, 1, 10000, "iterative solver iterations"},
+  };
+  return params;
+}
+
+const SweepParameter* findSweepParameter(const std::string& name) {
+  for (const auto& p : sweepParameters())
+    if (name == p.name) return &p;
+  return nullptr;
+}
+
+const std::vector<std::string>& knownPlanners() {
+  static const std::vector<std::string> planners = {"krrt", "rrt", "kpiece", "sst", "est", "pdst"};
+  return planners;
+}
+
+std::string formatNumber(double value) {
+  char buf[64];
+  auto res = std::to_chars(buf, buf + sizeof buf, value);
+  return std::string(buf, res.ptr);
+}
+
+double RunSpec::parameter(const std::string& name, double fallback) const {
+  for (const auto& [n, v] : parameters)
+    if (n == name) return v;
+  return fallback;
+}
+
+namespace {
+
+// Collects every problem of one file before throwing, like the scene loader.
+class Parser {
+ public:
+  explicit Parser(std::string file) : file_(std::move(file)) {}
+
+  void error(const YAML::Node& node, const std::string& key, const std::string& message) {
+    Diagnostic d;
+    d.file = file_;
+    if (node.IsDefined() && node.Mark().line >= 0) {
+      d.line = node.Mark().line + 1;
+      d.column = node.Mark().column + 1;
+    }
+    d.key = key;
+    d.message = message;
+    diags_.push_back(std::move(d));
+  }
+  void errorAt(int line, const std::string& key, const std::string& message) {
+    diags_.push_back(Diagnostic{file_, line, 0, key, message});
+  }
+  bool failed() const { return !diags_.empty(); }
+  std::vector<Diagnostic>& diagnostics() { return diags_; }
+
+  // Flags keys outside `allowed`.
+  void checkKeys(const YAML::Node& map, const std::string& prefix,
+                 const std::set<std::string>& allowed) {
+    for (const auto& kv : map) {
+      const auto key = kv.first.as<std::string>();
+      if (!allowed.count(key)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        error(kv.first, join(prefix, key), "unknown key (expected one of: " + list + ")");
+      }
+    }
+  }
+
+  static std::string join(const std::string& prefix, const std::string& key) {
+    return prefix.empty() ? key : prefix + "." + key;
+  }
+
+  bool number(const YAML::Node& node, const std::string& key, double& out) {
+    if (!node.IsScalar()) {
+      error(node, key, "expected a number");
+      return false;
+    }
+    const auto text = node.Scalar();
+    double v = 0;
+    const char* begin = text.data();
+    const char* end = text.data() + text.size();
+    auto res = std::from_chars(begin, end, v);
+    if (res.ec != std::errc() || res.ptr != end || !std::isfinite(v)) {
+      error(node, key, "expected a finite number, got '" + text + "'");
+      return false;
+    }
+    out = v;
+    return true;
+  }
+
+  bool integer(const YAML::Node& node, const std::string& key, long long minValue, long long& out) {
+    double v = 0;
+    if (!number(node, key, v)) return false;
+    if (v != std::floor(v) || v < static_cast<double>(minValue) || v > 9.0e15) {
+      error(node, key,
+            "expected a whole number >= " + std::to_string(minValue) + ", got '" + node.Scalar() +
+                "'");
+      return false;
+    }
+    out = static_cast<long long>(v);
+    return true;
+  }
+
+  bool string(const YAML::Node& node, const std::string& key, std::string& out) {
+    if (!node.IsScalar() || node.Scalar().empty()) {
+      error(node, key, "expected a non-empty string");
+      return false;
+    }
+    out = node.Scalar();
+    return true;
+  }
+
+  bool stringList(const YAML::Node& node, const std::string& key, std::vector<std::string>& out) {
+    out.clear();
+    if (node.IsScalar()) {
+      std::string s;
+      if (string(node, key, s)) out.push_back(s);
+      return !out.empty();
+    }
+    if (!node.IsSequence() || node.size() == 0) {
+      error(node, key, "expected a non-empty list of strings");
+      return false;
+    }
+    bool ok = true;
+    std::set<std::string> seen;
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      std::string s;
+      const auto k = key + "[" + std::to_string(i) + "]";
+      if (!string(node[i], k, s)) {
+        ok = false;
+        continue;
+      }
+      if (!seen.insert(s).second) {
+        error(node[i], k, "duplicate entry '" + s + "'");
+        ok = false;
+        continue;
+      }
+      out.push_back(s);
+    }
+    return ok;
+  }
+
+ private:
+  std::string file_;
+  std::vector<Diagnostic> diags_;
+};
+
+// The keys an experiment may inherit from the top level.
+struct Defaults {
+  std::vector<std::string> runFiles;
+  std::vector<std::string> engines;
+  std::vector<std::string> planners;
+  std::vector<std::uint64_t> seeds;
+  double timeLimit = 0.0;
+  std::vector<std::pair<std::string, double>> set;
+  ExecutionSpec execution;
+  bool hasRuns = false, hasEngines = false, hasPlanners = false, hasSeeds = false;
+};
+
+class SweepReader {
+ public:
+  SweepReader(std::string file, fs::path baseDir, std::vector<std::string> knownEngines)
+      : p_(std::move(file)), base_(std::move(baseDir)), engines_(std::move(knownEngines)) {}
+
+  SweepSpec read(const YAML::Node& root) {
+    SweepSpec spec;
+    if (!root.IsMap()) {
+      p_.error(root, "", "a sweep file is a map with at least 'name', 'runs' and 'experiments'");
+      throw Error(p_.diagnostics());
+    }
+    p_.checkKeys(root, "",
+                 {"name", "description", "runs", "engines", "planners", "seeds", "time_limit",
+                  "set", "vary", "execution", "experiments"});
+    if (root["experiments"] && root["vary"])
+      p_.error(root["vary"], "vary", "put 'vary' inside an experiment (top-level 'vary' is only for a sweep without 'experiments')");
+    if (!root["name"]) p_.error(root, "name", "missing key");
+    else p_.string(root["name"], "name", spec.name);
+    if (root["description"] && !root["description"].IsScalar())
+      p_.error(root["description"], "description", "expected a string");
+
+    Defaults defaults;
+    readCommon(root, "", defaults, defaults);
+
+    const auto exps = root["experiments"];
+    if (!exps) {
+      // A sweep without experiments is one experiment named after the sweep.
+      ExperimentSpec e = finish(spec.name, root, "", defaults, root);
+      spec.experiments.push_back(std::move(e));
+    } else if (!exps.IsSequence() || exps.size() == 0) {
+      p_.error(exps, "experiments", "expected a non-empty list of experiments");
+    } else {
+      std::set<std::string> names;
+      for (std::size_t i = 0; i < exps.size(); ++i) {
+        const auto node = exps[i];
+        const auto key = "experiments[" + std::to_string(i) + "]";
+        if (!node.IsMap()) {
+          p_.error(node, key, "expected a map with at least 'name'");
+          continue;
+        }
+        p_.checkKeys(node, key,
+                     {"name", "description", "runs", "engines", "planners", "seeds", "time_limit",
+                      "set", "vary", "execution"});
+        std::string name;
+        if (!node["name"]) p_.error(node, key + ".name", "missing key");
+        else if (p_.string(node["name"], key + ".name", name)) {
+          if (name.find_first_of("/ \t") != std::string::npos)
+            p_.error(node["name"], key + ".name", "must not contain '/' or blanks: '" + name + "'");
+          else if (!names.insert(name).second)
+            p_.error(node["name"], key + ".name", "duplicate experiment name '" + name + "'");
+        }
+        Defaults mine = defaults;
+        readCommon(node, key, mine, defaults);
+        spec.experiments.push_back(finish(name, node, key, mine, root));
+      }
+    }
+    if (p_.failed()) throw Error(p_.diagnostics());
+    return spec;
+  }
+
+ private:
+  // Reads runs/engines/planners/seeds/time_limit/set/execution of `node` into `out`, starting
+  // from `inherited`.
+  void readCommon(const YAML::Node& node, const std::string& prefix, Defaults& out,
+                  const Defaults& inherited) {
+    out = inherited;
+    if (const auto n = node["runs"]) {
+      std::vector<std::string> files;
+      const auto key = Parser::join(prefix, "runs");
+      if (p_.stringList(n, key, files)) {
+        out.runFiles.clear();
+        std::set<std::string> stems;
+        for (std::size_t i = 0; i < files.size(); ++i) {
+          const auto item = n.IsSequence() ? n[i] : n;
+          const auto itemKey = n.IsSequence() ? key + "[" + std::to_string(i) + "]" : key;
+          fs::path path = files[i];
+          if (path.is_relative()) path = base_ / path;
+          path = path.lexically_normal();
+          std::error_code ec;
+          if (!fs::is_regular_file(path, ec))
+            p_.error(item, itemKey, "run file not found: " + path.string());
+          else
+            path = fs::canonical(path, ec);
+          // The stem names the run in ids and plots; two files with one stem would collide.
+          if (!stems.insert(path.stem().string()).second)
+            p_.error(item, itemKey,
+                     "two run files named '" + path.stem().string() + "' (ids use the file stem)");
+          out.runFiles.push_back(path.string());
+        }
+        out.hasRuns = true;
+      }
+    }
+    if (const auto n = node["engines"]) {
+      const auto key = Parser::join(prefix, "engines");
+      if (p_.stringList(n, key, out.engines)) {
+        for (std::size_t i = 0; i < out.engines.size(); ++i)
+          if (out.engines[i].find_first_of("/ \t,") != std::string::npos)
+            p_.error(n, key, "bad engine name '" + out.engines[i] + "'");
+        checkEngines(n, key, out.engines);
+        out.hasEngines = true;
+      }
+    }
+    if (const auto n = node["planners"]) {
+      const auto key = Parser::join(prefix, "planners");
+      if (p_.stringList(n, key, out.planners)) {
+        for (std::size_t i = 0; i < out.planners.size(); ++i) {
+          const auto& known = knownPlanners();
+          if (std::find(known.begin(), known.end(), out.planners[i]) == known.end()) {
+            std::string list;
+            for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+            p_.error(n.IsSequence() ? n[i] : n,
+                     n.IsSequence() ? key + "[" + std::to_string(i) + "]" : key,
+                     "unknown planner '" + out.planners[i] + "' (known: " + list + ")");
+          }
+        }
+        out.hasPlanners = true;
+      }
+    }
+    if (const auto n = node["seeds"]) readSeeds(n, Parser::join(prefix, "seeds"), out);
+    if (const auto n = node["time_limit"]) {
+      double t = 0;
+      const auto key = Parser::join(prefix, "time_limit");
+      if (p_.number(n, key, t)) {
+        if (t <= 0) p_.error(n, key, "must be > 0 s, got " + n.Scalar());
+        else out.timeLimit = t;
+      }
+    }
+    if (const auto n = node["set"]) {
+      const auto key = Parser::join(prefix, "set");
+      if (!n.IsMap()) {
+        p_.error(n, key, "expected a map of parameter: value");
+      } else {
+        for (const auto& kv : n) {
+          const auto name = kv.first.as<std::string>();
+          double v = 0;
+          if (!parameterValue(kv.first, kv.second, Parser::join(key, name), name, v)) continue;
+          auto it = std::find_if(out.set.begin(), out.set.end(),
+                                 [&](const auto& e) { return e.first == name; });
+          if (it != out.set.end()) it->second = v;
+          else out.set.emplace_back(name, v);
+        }
+      }
+    }
+    if (const auto n = node["execution"]) readExecution(n, Parser::join(prefix, "execution"), out);
+  }
+
+  void readSeeds(const YAML::Node& n, const std::string& key, Defaults& out) {
+    out.seeds.clear();
+    if (n.IsScalar()) {
+      long long count = 0;
+      if (p_.integer(n, key, 1, count)) {
+        if (count > 100000) p_.error(n, key, "more than 100000 seeds");
+        for (long long s = 1; s <= count && s <= 100000; ++s) out.seeds.push_back(static_cast<std::uint64_t>(s));
+        out.hasSeeds = true;
+      }
+      return;
+    }
+    if (!n.IsSequence() || n.size() == 0) {
+      p_.error(n, key, "expected a count (seeds 1..N) or a non-empty list of seeds");
+      return;
+    }
+    std::set<std::uint64_t> seen;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      long long s = 0;
+      const auto k = key + "[" + std::to_string(i) + "]";
+      if (!p_.integer(n[i], k, 0, s)) continue;
+      if (!seen.insert(static_cast<std::uint64_t>(s)).second) {
+        p_.error(n[i], k, "duplicate seed " + std::to_string(s));
+        continue;
+      }
+      out.seeds.push_back(static_cast<std::uint64_t>(s));
+    }
+    out.hasSeeds = true;
+  }
+
+  void readExecution(const YAML::Node& n, const std::string& key, Defaults& out) {
+    if (!n.IsMap()) {
+      p_.error(n, key, "expected a map with 'trials', 'engines', 'sigma'");
+      return;
+    }
+    p_.checkKeys(n, key, {"trials", "engines", "sigma"});
+    if (const auto t = n["trials"]) {
+      long long trials = 0;
+      if (p_.integer(t, key + ".trials", 0, trials)) out.execution.trials = static_cast<int>(trials);
+    }
+    if (const auto e = n["engines"])
+      if (p_.stringList(e, key + ".engines", out.execution.engines))
+        checkEngines(e, key + ".engines", out.execution.engines);
+    if (const auto s = n["sigma"]) {
+      double v = 0;
+      if (p_.number(s, key + ".sigma", v)) {
+        if (v < 0 || v > 1) p_.error(s, key + ".sigma", "perturbation std. dev. must be in [0, 1] (m, rad), got " + s.Scalar());
+        else out.execution.sigma = v;
+      }
+    }
+  }
+
+  bool parameterValue(const YAML::Node& keyNode, const YAML::Node& value, const std::string& key,
+                      const std::string& name, double& out) {
+    const auto* param = findSweepParameter(name);
+    if (!param) {
+      std::string list;
+      for (const auto& sp : sweepParameters()) list += (list.empty() ? "" : ", ") + std::string(sp.name);
+      p_.error(keyNode, key, "unknown parameter (known: " + list + ")");
+      return false;
+    }
+    if (!p_.number(value, key, out)) return false;
+    if (param->integer && out != std::floor(out)) {
+      p_.error(value, key, std::string(param->meaning) + ": expected a whole number, got " + value.Scalar());
+      return false;
+    }
+    if (out < param->min || out > param->max) {
+      p_.error(value, key,
+               std::string(param->meaning) + ": " + value.Scalar() + " is outside [" +
+                   formatNumber(param->min) + ", " + formatNumber(param->max) + "]");
+      return false;
+    }
+    return true;
+  }
+
+  ExperimentSpec finish(const std::string& name, const YAML::Node& node, const std::string& prefix,
+                        const Defaults& d, const YAML::Node& root) {
+    ExperimentSpec e;
+    e.name = name;
+    e.line = node.Mark().line + 1;
+    e.runFiles = d.runFiles;
+    e.engines = d.engines;
+    e.planners = d.planners;
+    e.seeds = d.seeds;
+    e.timeLimit = d.timeLimit;
+    e.set = d.set;
+    e.execution = d.execution;
+    const auto where = prefix.empty() ? std::string("the sweep") : prefix;
+    // A missing list is reported once, at the experiment, unless the top level already erred.
+    if (!d.hasRuns && !root["runs"]) p_.error(node, Parser::join(prefix, "runs"), "missing key (no run files for " + where + ")");
+    if (!d.hasEngines && !root["engines"]) p_.error(node, Parser::join(prefix, "engines"), "missing key (no engines for " + where + ")");
+    if (!d.hasPlanners && !root["planners"]) p_.error(node, Parser::join(prefix, "planners"), "missing key (no planners for " + where + ")");
+    if (!d.hasSeeds && !root["seeds"]) p_.error(node, Parser::join(prefix, "seeds"), "missing key (no seeds for " + where + ")");
+
+    if (const auto v = node["vary"]) {
+      const auto key = Parser::join(prefix, "vary");
+      if (!v.IsMap() || v.size() == 0) {
+        p_.error(v, key, "expected a map of parameter: [values]");
+      } else {
+        for (const auto& kv : v) {
+          const auto pname = kv.first.as<std::string>();
+          const auto pkey = Parser::join(key, pname);
+          std::vector<double> values;
+          if (!kv.second.IsSequence() || kv.second.size() == 0) {
+            p_.error(kv.second, pkey, "expected a non-empty list of values");
+            continue;
+          }
+          bool ok = true;
+          for (std::size_t i = 0; i < kv.second.size(); ++i) {
+            double x = 0;
+            if (!parameterValue(kv.first, kv.second[i], pkey + "[" + std::to_string(i) + "]", pname, x)) {
+              ok = false;
+              continue;
+            }
+            if (std::find(values.begin(), values.end(), x) != values.end()) {
+              p_.error(kv.second[i], pkey + "[" + std::to_string(i) + "]", "duplicate value " + kv.second[i].Scalar());
+              ok = false;
+              continue;
+            }
+            values.push_back(x);
+          }
+          if (std::any_of(e.set.begin(), e.set.end(), [&](const auto& s) { return s.first == pname; })) {
+            // Varying what is also set is ambiguous: the experiment's own set wins nowhere.
+            if (node["set"] && node["set"][pname]) {
+              p_.error(kv.first, pkey, "'" + pname + "' is both set and varied in this experiment");
+              ok = false;
+            } else {
+              e.set.erase(std::remove_if(e.set.begin(), e.set.end(),
+                                         [&](const auto& s) { return s.first == pname; }),
+                          e.set.end());
+            }
+          }
+          if (ok) e.vary.emplace_back(pname, std::move(values));
+        }
+      }
+    }
+    if (e.execution.trials > 0 && e.execution.engines.empty()) e.execution.engines = e.engines;
+    return e;
+  }
+
+  // Flags engine names this build does not have.
+  void checkEngines(const YAML::Node& n, const std::string& key, const std::vector<std::string>& names) {
+    if (engines_.empty()) return;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (std::find(engines_.begin(), engines_.end(), names[i]) != engines_.end()) continue;
+      std::string list;
+      for (const auto& k : engines_) list += (list.empty() ? "" : ", ") + k;
+      p_.error(n.IsSequence() ? n[i] : n, n.IsSequence() ? key + "[" + std::to_string(i) + "]" : key,
+               "unknown engine '" + names[i] + "' (this build has: " + list + ")");
+    }
+  }
+
+  Parser p_;
+  fs::path base_;
+  std::vector<std::string> engines_;
+};
+
+}  // namespace
+
+SweepSpec parseSweep(const std::string& yaml, const std::string& sourceName,
+                     const std::vector<std::string>& knownEngines) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& ex) {
+    throw Error(Diagnostic{sourceName, ex.mark.line + 1, ex.mark.column + 1, "", ex.msg});
+  }
+  fs::path base = fs::path(sourceName).parent_path();
+  if (base.empty()) base = fs::current_path();
+  SweepReader reader(sourceName, fs::absolute(base), knownEngines);
+  auto spec = reader.read(root);
+  spec.sourcePath = sourceName;
+  spec.expand();  // duplicate ids are a file error, found at load time
+  return spec;
+}
+
+SweepSpec loadSweep(const std::string& path, const std::vector<std::string>& knownEngines) {
+  std::ifstream in(path);
+  if (!in) throw Error(Diagnostic{path, 0, 0, "", "cannot open sweep file"});
+  std::stringstream text;
+  text << in.rdbuf();
+  std::error_code ec;
+  const auto absolute = fs::absolute(path, ec).lexically_normal().string();
+  return parseSweep(text.str(), absolute, knownEngines);
+}
+
+std::vector<RunSpec> SweepSpec::expand() const {
+  std::vector<RunSpec> runs;
+  std::size_t maxSeeds = 0;
+  for (const auto& e : experiments) maxSeeds = std::max(maxSeeds, e.seeds.size());
+  std::map<std::string, int> idLine;
+  for (std::size_t k = 0; k < maxSeeds; ++k) {
+    for (const auto& e : experiments) {
+      if (k >= e.seeds.size()) continue;
+      // Cartesian product of the varied values, first-listed parameter outermost.
+      std::vector<std::size_t> pos(e.vary.size(), 0);
+      std::size_t combos = 1;
+      for (const auto& v : e.vary) combos *= v.second.size();
+      for (const auto& runFile : e.runFiles)
+        for (const auto& engine : e.engines)
+          for (const auto& planner : e.planners)
+            for (std::size_t c = 0; c < combos; ++c) {
+              std::size_t rest = c;
+              for (std::size_t i = e.vary.size(); i-- > 0;) {
+                pos[i] = rest % e.vary[i].second.size();
+                rest /= e.vary[i].second.size();
+              }
+              RunSpec r;
+              r.experiment = e.name;
+              r.runFile = runFile;
+              r.runName = fs::path(runFile).stem().string();
+              r.engine = engine;
+              r.planner = planner;
+              r.seed = e.seeds[k];
+              r.timeLimit = e.timeLimit;
+              r.execution = e.execution;
+              std::map<std::string, double> values(e.set.begin(), e.set.end());
+              std::string variedText;
+              for (std::size_t i = 0; i < e.vary.size(); ++i) {
+                const auto& name = e.vary[i].first;
+                const double value = e.vary[i].second[pos[i]];
+                values[name] = value;
+                r.varied.push_back(name);
+                variedText += (variedText.empty() ? "" : ",") + name + "=" + formatNumber(value);
+              }
+              for (const auto& sp : sweepParameters()) {
+                auto it = values.find(sp.name);
+                if (it != values.end()) r.parameters.emplace_back(sp.name, it->second);
+              }
+              r.id = e.name + "/" + r.runName + "/" + engine + "/" + planner + "/" +
+                     (variedText.empty() ? "" : variedText + "/") + "seed=" + std::to_string(r.seed);
+              r.index = runs.size();
+              if (!idLine.emplace(r.id, e.line).second)
+                throw Error(Diagnostic{sourcePath, e.line, 0, "experiments",
+                                       "two runs have the id '" + r.id + "'"});
+              runs.push_back(std::move(r));
+            }
+    }
+  }
+  return runs;
+}
+
+std::vector<std::string> SweepSpec::executionEngines() const {
+  std::set<std::string> engines;
+  for (const auto& e : experiments)
+    if (e.execution.trials > 0)
+      for (const auto& x : e.execution.engines.empty() ? e.engines : e.execution.engines)
+        engines.insert(x);
+  return {engines.begin(), engines.end()};
+}
+
+Shard Shard::parse(const std::string& text) {
+  const auto slash = text.find('/');
+  auto bad = [&](const std::string& why) {
+    return Error(Diagnostic{"<command line>", 0, 0, "--shard",
+                            "expected i/N with 0 <= i < N, got '" + text + "'" + (why.empty() ? "" : ": " + why)});
+  };
+  if (slash == std::string::npos) throw bad("");
+  auto num = [&](const std::string& s, std::size_t& out) {
+    if (s.empty()) return false;
+    auto res = std::from_chars(s.data(), s.data() + s.size(), out);
+    return res.ec == std::errc() && res.ptr == s.data() + s.size();
+  };
+  Shard shard;
+  if (!num(text.substr(0, slash), shard.index) || !num(text.substr(slash + 1), shard.count)) throw bad("");
+  if (shard.count == 0) throw bad("N must be >= 1");
+  if (shard.index >= shard.count) throw bad("i must be < N (shards count from 0)");
+  return shard;
+}
+
+std::vector<RunSpec> Shard::select(const std::vector<RunSpec>& runs) const {
+  std::vector<RunSpec> out;
+  for (const auto& r : runs)
+    if (r.index % count == index) out.push_back(r);
+  return out;
+}
+
+}  // namespace kpmp::bench

@@ -1,0 +1,20 @@
+# Plan in configs/scenes/scenario1.yaml with KRRT on ODE.
+scene: ../scenes/scenario1.yaml
+engine: ode                      # ode | bullet
+physics: {time_step: 0.005, solver_iterations: 50, max_speed: 50}
+knowledge: {ontology: ../knowledge/kpmp.owl, rules: ../knowledge/reasoning.pl}
+goal: {position_tolerance: 0.02, orientation_tolerance: 0.35, uncertainty_sigmas: 2}
+validity: {contact_velocity_threshold: 0.3, target_move_tolerance: 0.01, fall_height: 0.02}
+planner:
+  type: krrt                     # krrt | rrt | kpiece | sst | est | pdst (OMPL baselines)
+  max_time: 60                   # s, T_max
+  max_iterations: 0              # 0 = until max_time
+  bias: 0.3                      # B
+  robustness_threshold: 0.6      # R_threshold
+  confidence_samples: 10         # n
+  control_samples: 10            # k
+  control_duration: [5, 40]      # propagation steps
+  velocity_scale: 0.5            # of the URDF velocity limits
+  rotation_weight: 0.2           # m per rad
+  seed: 1
+  threads: 2

@@ -1,0 +1,23 @@
+# The real robot's scene (paper Fig. 7): grasp a yellow cylinder standing behind a white box.
+#
+# What makes it hard: the white box (16 cm wide, 12 cm high) hides the yellow cylinder from the
+# front; the hand cannot reach around it (the cylinder is too close behind the box for the
+# gripper body, and going over the box leaves the fingers too high to straddle the cylinder), so
+# the box must be pushed aside first. The box is light and smooth; a careless push slides it far
+# or rotates it into the cylinder. There are no fixed obstacles, as on the real table, but the
+# measured poses are the least certain of all scenes (a camera-based estimate).
+name: real_robot
+robot:
+  urdf: ../robots/kuka_lwr_gripper.urdf
+  base_pose: {xyz: [0, 0, 0.4], rpy: [0, 0, 0]}
+  end_effector: gripper_tcp
+  initial_joints: [0.0, 0.1, 0.0, 1.9, 0.0, -0.6, 0.0]
+  gripper_opening: 0.09
+  friction: 0.8
+table: {size: [1.0, 1.2, 0.04], pose: {xyz: [0.65, 0, 0.38]}, friction: 0.45}
+objects:
+  - {name: yellow_cylinder, role: target, shape: {type: cylinder, radius: 0.03, length: 0.12},
+     pose: {xyz: [0.70, -0.02, 0.46]}, mass: 0.15, friction: 0.6}
+  - {name: white_box, role: manipulatable, shape: {type: box, size: [0.08, 0.16, 0.12]},
+     pose: {xyz: [0.57, -0.01, 0.46], rpy: [0, 0, 0.1]}, mass: 0.25, friction: 0.4}
+uncertainty: {position_sigma: 0.015, yaw_sigma: 0.08}

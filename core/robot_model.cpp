@@ -1,0 +1,363 @@
+#include "core/robot_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <sstream>
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include "core/error.h"
+
+namespace kpmp {
+namespace {
+
+[[noreturn]] void fail(const std::string& file, const std::string& message) {
+  Diagnostic d;
+  d.file = file;
+  d.key = "urdf";
+  d.message = message;
+  throw Error(std::move(d));
+}
+
+// urdfdom reports why it rejected a file only through console_bridge. While we parse, collect
+// those messages so the Error can carry them; on success, pass warnings on to whoever was
+// listening before. console_bridge's handler is process-global, hence the lock.
+class CapturingHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char* filename,
+           int line) override {
+    messages.push_back({text, level, filename ? filename : "", line});
+  }
+  struct Message {
+    std::string text;
+    console_bridge::LogLevel level;
+    std::string filename;
+    int line;
+  };
+  std::vector<Message> messages;
+
+  std::string errors() const {
+    std::string out;
+    for (const auto& m : messages) {
+      if (m.level < console_bridge::CONSOLE_BRIDGE_LOG_WARN) continue;
+      if (!out.empty()) out += "; ";
+      out += m.text;
+    }
+    return out;
+  }
+};
+
+std::mutex& consoleMutex() {
+  static std::mutex m;
+  return m;
+}
+
+urdf::ModelInterfaceSharedPtr parseCapturing(const std::string& xml, const std::string& file) {
+  std::lock_guard<std::mutex> lock(consoleMutex());
+  console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
+  CapturingHandler capture;
+  console_bridge::useOutputHandler(&capture);
+  urdf::ModelInterfaceSharedPtr model;
+  std::string thrown;
+  try {
+    model = urdf::parseURDF(xml);
+  } catch (const std::exception& e) {
+    thrown = e.what();
+  }
+  console_bridge::useOutputHandler(previous);
+  if (!model) {
+    std::string why = capture.errors();
+    if (!thrown.empty()) why += (why.empty() ? "" : "; ") + thrown;
+    fail(file, "not a valid URDF" + (why.empty() ? std::string() : ": " + why));
+  }
+  if (previous) {
+    for (const auto& m : capture.messages)
+      if (m.level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN)
+        previous->log(file + ": " + m.text, m.level, m.filename.c_str(), m.line);
+  }
+  return model;
+}
+
+Pose toPose(const urdf::Pose& p) {
+  Quat q(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z);
+  q.normalize();
+  return Pose(Vec3(p.position.x, p.position.y, p.position.z), q);
+}
+
+bool finitePose(const Pose& p) {
+  return p.position.allFinite() && p.orientation.coeffs().allFinite();
+}
+
+JointType toJointType(const urdf::Joint& j, const std::string& file) {
+  switch (j.type) {
+    case urdf::Joint::FIXED:
+      return JointType::Fixed;
+    case urdf::Joint::REVOLUTE:
+      return JointType::Revolute;
+    case urdf::Joint::CONTINUOUS:
+      return JointType::Continuous;
+    case urdf::Joint::PRISMATIC:
+      return JointType::Prismatic;
+    default:
+      fail(file, "joint '" + j.name +
+                     "' has a type kpmp cannot simulate (floating or planar); use fixed, "
+                     "revolute, continuous or prismatic");
+  }
+}
+
+Shape toShape(const urdf::Geometry& g, const std::string& link, const std::string& file) {
+  const auto positive = [&](double v, const char* what) {
+    if (!(std::isfinite(v) && v > 0.0))
+      fail(file, "link '" + link + "': collision " + what +
+                     " must be a positive finite number, got " + std::to_string(v));
+  };
+  switch (g.type) {
+    case urdf::Geometry::BOX: {
+      const auto& b = static_cast<const urdf::Box&>(g);
+      positive(b.dim.x, "box size x");
+      positive(b.dim.y, "box size y");
+      positive(b.dim.z, "box size z");
+      return Shape::box(Vec3(b.dim.x, b.dim.y, b.dim.z));
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& c = static_cast<const urdf::Cylinder&>(g);
+      positive(c.radius, "cylinder radius");
+      positive(c.length, "cylinder length");
+      return Shape::cylinder(c.radius, c.length);
+    }
+    case urdf::Geometry::SPHERE: {
+      const auto& s = static_cast<const urdf::Sphere&>(g);
+      positive(s.radius, "sphere radius");
+      return Shape::sphere(s.radius);
+    }
+    case urdf::Geometry::MESH: {
+      const auto& m = static_cast<const urdf::Mesh&>(g);
+      fail(file, "link '" + link + "' has a mesh collision geometry ('" + m.filename +
+                     "'); kpmp simulates only box, cylinder and sphere primitives");
+    }
+  }
+  fail(file, "link '" + link + "' has an unknown collision geometry type");
+}
+
+}  // namespace
+
+std::shared_ptr<const RobotModel> RobotModel::loadUrdf(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "cannot open URDF file '" + path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) fail(path, "cannot read URDF file '" + path + "'");
+  auto model = fromUrdfString(text.str(), path);
+  return model;
+}
+
+std::shared_ptr<const RobotModel> RobotModel::fromUrdfString(const std::string& xml,
+                                                             const std::string& sourceName) {
+  const urdf::ModelInterfaceSharedPtr urdfModel = parseCapturing(xml, sourceName);
+  const urdf::LinkConstSharedPtr root = urdfModel->getRoot();
+  if (!root) fail(sourceName, "URDF has no root link");
+
+  std::shared_ptr<RobotModel> model(new RobotModel());
+  model->name_ = urdfModel->getName();
+  model->sourcePath_ = sourceName;
+
+  // Depth-first order from the root: every link comes after its parent, and links_[k + 1] is the
+  // child of joints_[k]. urdfdom keeps each link's children sorted by joint name, so the order is
+  // deterministic.
+  struct Entry {
+    urdf::LinkConstSharedPtr link;
+    urdf::JointConstSharedPtr joint;  // null for the root
+  };
+  std::vector<Entry> order;
+  std::vector<Entry> stack{{root, nullptr}};
+  while (!stack.empty()) {
+    Entry e = stack.back();
+    stack.pop_back();
+    order.push_back(e);
+    // Push children in reverse so they are visited in urdfdom's order.
+    for (auto it = e.link->child_joints.rbegin(); it != e.link->child_joints.rend(); ++it) {
+      const urdf::LinkConstSharedPtr child = urdfModel->getLink((*it)->child_link_name);
+      if (!child) fail(sourceName, "joint '" + (*it)->name + "' names a missing child link");
+      stack.push_back({child, *it});
+    }
+  }
+
+  for (const Entry& e : order) {
+    const urdf::Link& ul = *e.link;
+    Link link;
+    link.name = ul.name;
+    if (e.joint) {
+      const urdf::Joint& uj = *e.joint;
+      Joint joint;
+      joint.name = uj.name;
+      joint.type = toJointType(uj, sourceName);
+      joint.parentLink = model->findLink(uj.parent_link_name);
+      if (joint.parentLink < 0)
+        fail(sourceName, "joint '" + uj.name + "' names a missing parent link");
+      joint.childLink = static_cast<int>(model->links_.size());
+      joint.origin = toPose(uj.parent_to_joint_origin_transform);
+      if (!finitePose(joint.origin))
+        fail(sourceName, "joint '" + uj.name + "': origin has a non-finite number");
+      joint.axis = Vec3(uj.axis.x, uj.axis.y, uj.axis.z);
+      if (joint.type != JointType::Fixed) {
+        const double n = joint.axis.norm();
+        if (!std::isfinite(n) || n < 1e-9)
+          fail(sourceName, "joint '" + uj.name + "' has a zero or non-finite axis");
+        joint.axis /= n;
+      }
+      if (uj.limits && joint.type != JointType::Fixed) {
+        joint.limits.lower = uj.limits->lower;
+        joint.limits.upper = uj.limits->upper;
+        joint.limits.velocity = uj.limits->velocity;
+        joint.limits.effort = uj.limits->effort;
+      }
+      if (joint.type == JointType::Continuous) {
+        // URDF ignores position limits on continuous joints.
+        joint.limits.lower = -std::numeric_limits<double>::infinity();
+        joint.limits.upper = std::numeric_limits<double>::infinity();
+      }
+      const JointLimits& l = joint.limits;
+      if ((joint.type == JointType::Revolute || joint.type == JointType::Prismatic) &&
+          (!std::isfinite(l.lower) || !std::isfinite(l.upper) || l.lower > l.upper))
+        fail(sourceName, "joint '" + uj.name + "' has invalid position limits [" +
+                             std::to_string(l.lower) + ", " + std::to_string(l.upper) + "]");
+      if (!(std::isfinite(l.velocity) && l.velocity >= 0.0 && std::isfinite(l.effort) &&
+            l.effort >= 0.0))
+        fail(sourceName,
+             "joint '" + uj.name + "' has a negative or non-finite velocity or effort limit");
+      link.parentJoint = static_cast<int>(model->joints_.size());
+      if (joint.type == JointType::Revolute || joint.type == JointType::Continuous)
+        model->armJoints_.push_back(link.parentJoint);
+      else if (joint.type == JointType::Prismatic)
+        model->fingerJoints_.push_back(link.parentJoint);
+      model->joints_.push_back(std::move(joint));
+    }
+    if (ul.inertial) {
+      const urdf::Inertial& ui = *ul.inertial;
+      Inertial inertial;
+      inertial.mass = ui.mass;
+      inertial.origin = toPose(ui.origin);
+      inertial.inertia << ui.ixx, ui.ixy, ui.ixz,  //
+          ui.ixy, ui.iyy, ui.iyz,                  //
+          ui.ixz, ui.iyz, ui.izz;
+      if (!std::isfinite(inertial.mass) || inertial.mass < 0.0)
+        fail(sourceName, "link '" + ul.name + "': mass must be finite and not negative, got " +
+                             std::to_string(inertial.mass));
+      if (!inertial.inertia.allFinite() || !finitePose(inertial.origin))
+        fail(sourceName, "link '" + ul.name + "': inertial has a non-finite number");
+      // A zero-mass inertial is how URDF writes "this link is a massless frame".
+      if (inertial.mass > 0.0) link.inertial = inertial;
+    }
+    for (const auto& uc : ul.collision_array) {
+      if (!uc || !uc->geometry) continue;
+      CollisionShape cs;
+      cs.shape = toShape(*uc->geometry, ul.name, sourceName);
+      cs.origin = toPose(uc->origin);
+      if (!finitePose(cs.origin))
+        fail(sourceName, "link '" + ul.name + "': collision origin has a non-finite number");
+      link.collisions.push_back(cs);
+    }
+    model->links_.push_back(std::move(link));
+  }
+  return model;
+}
+
+int RobotModel::findLink(const std::string& name) const {
+  for (std::size_t i = 0; i < links_.size(); ++i)
+    if (links_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+int RobotModel::findJoint(const std::string& name) const {
+  for (std::size_t i = 0; i < joints_.size(); ++i)
+    if (joints_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+namespace {
+
+// The child frame of a joint at `value` (rad or m), in the parent link frame.
+Pose jointTransform(const Joint& j, double value) {
+  switch (j.type) {
+    case JointType::Revolute:
+    case JointType::Continuous:
+      return j.origin * Pose(Vec3::Zero(), Quat(Eigen::AngleAxisd(value, j.axis)));
+    case JointType::Prismatic:
+      return j.origin * Pose(j.axis * value, Quat::Identity());
+    case JointType::Fixed:
+      break;
+  }
+  return j.origin;
+}
+
+}  // namespace
+
+std::vector<Pose> RobotModel::linkPoses(const Pose& base, const std::vector<double>& q,
+                                        double fingerPosition) const {
+  if (q.size() != armJoints_.size())
+    throw Error("RobotModel::linkPoses: got " + std::to_string(q.size()) +
+                " joint values, robot '" + name_ + "' has " + std::to_string(armJoints_.size()) +
+                " arm joints");
+  std::vector<Pose> poses(links_.size());
+  poses[0] = base;
+  std::size_t arm = 0;
+  // links_[k] is the child of joints_[k - 1] and its parent precedes it.
+  for (std::size_t k = 1; k < links_.size(); ++k) {
+    const Joint& j = joints_[k - 1];
+    double value = 0.0;
+    if (j.type == JointType::Revolute || j.type == JointType::Continuous)
+      value = q[arm++];
+    else if (j.type == JointType::Prismatic)
+      value = fingerPosition;
+    poses[k] = poses[j.parentLink] * jointTransform(j, value);
+  }
+  return poses;
+}
+
+Pose RobotModel::linkPose(int link, const Pose& base, const std::vector<double>& q,
+                          double fingerPosition) const {
+  if (link < 0 || link >= static_cast<int>(links_.size()))
+    throw Error("RobotModel::linkPose: link index " + std::to_string(link) + " out of range for '" +
+                name_ + "' (" + std::to_string(links_.size()) + " links)");
+  if (q.size() != armJoints_.size())
+    throw Error("RobotModel::linkPose: got " + std::to_string(q.size()) + " joint values, robot '" +
+                name_ + "' has " + std::to_string(armJoints_.size()) + " arm joints");
+  // Walk up to the root, then compose downwards (root side first) in the same order as
+  // linkPoses(), so both give bit-identical results.
+  std::vector<int> chain;
+  for (int l = link; links_[l].parentJoint >= 0; l = joints_[links_[l].parentJoint].parentLink)
+    chain.push_back(links_[l].parentJoint);
+  Pose pose = base;
+  for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+    const Joint& j = joints_[*it];
+    double value = 0.0;
+    if (j.type == JointType::Revolute || j.type == JointType::Continuous) {
+      // armJoints_ is sorted (tree order), so the position in it is the control index.
+      const auto pos = std::lower_bound(armJoints_.begin(), armJoints_.end(), *it);
+      value = q[static_cast<std::size_t>(pos - armJoints_.begin())];
+    } else if (j.type == JointType::Prismatic) {
+      value = fingerPosition;
+    }
+    pose = pose * jointTransform(j, value);
+  }
+  return pose;
+}
+
+double RobotModel::fingerPositionForOpening(double opening) const {
+  if (fingerJoints_.empty())
+    throw Error("robot '" + name_ + "' (" + sourcePath_ + ") has no prismatic finger joints");
+  double lower = -std::numeric_limits<double>::infinity();
+  double upper = std::numeric_limits<double>::infinity();
+  for (int j : fingerJoints_) {
+    lower = std::max(lower, joints_[j].limits.lower);
+    upper = std::min(upper, joints_[j].limits.upper);
+  }
+  // Each finger moves by its joint value from the closed position, so two fingers open by 2v.
+  return std::clamp(opening / 2.0, lower, std::max(lower, upper));
+}
+
+}  // namespace kpmp

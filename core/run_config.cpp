@@ -1,0 +1,272 @@
+// loadRun: a run file -> RunConfig (with its scene), every problem with file, line and key.
+#include "core/run_config.h"
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "core/yaml_util.h"
+
+namespace kpmp {
+
+namespace {
+
+using detail::MapReader;
+using detail::Need;
+using detail::Reader;
+
+const std::vector<std::string>& plannerTypes() {
+  static const std::vector<std::string> types{"krrt", "rrt", "kpiece", "sst", "est", "pdst"};
+  return types;
+}
+
+std::string fmt(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%g", value);
+  return buffer;
+}
+
+// Reads an integer key into an int, reporting values that do not fit.
+void readInt(MapReader& map, const std::string& key, int& out) {
+  long long value = 0;
+  if (!map.integer(key, value, Need::Optional)) return;
+  if (value < INT_MIN || value > INT_MAX) {
+    map.reader().error(map.keyLocation(key), map.keyPath(key),
+                       "value " + std::to_string(value) + " is out of range");
+    return;
+  }
+  out = static_cast<int>(value);
+}
+
+void parsePhysics(MapReader& top, PhysicsOptions& physics) {
+  const YAML::Node* node = top.get("physics", Need::Optional);
+  if (!node) return;
+  MapReader map(top.reader(), *node, "physics",
+                {"time_step", "solver_iterations", "max_speed", "motor_gain"});
+  if (!map.ok()) return;
+  map.number("time_step", physics.timeStep, Need::Optional);
+  readInt(map, "solver_iterations", physics.solverIterations);
+  map.number("max_speed", physics.maxSpeed, Need::Optional);
+  map.number("motor_gain", physics.motorGain, Need::Optional);
+}
+
+void parseKnowledge(MapReader& top, KnowledgeConfig& knowledge) {
+  const YAML::Node* node = top.get("knowledge", Need::Required);
+  if (!node) return;
+  MapReader map(top.reader(), *node, "knowledge", {"ontology", "rules", "individuals"});
+  if (!map.ok()) return;
+  map.existingFile("ontology", knowledge.ontology, Need::Required);
+  map.existingFile("rules", knowledge.rules, Need::Required);
+  map.existingFile("individuals", knowledge.individuals, Need::Optional);
+}
+
+void parseGoal(MapReader& top, GoalConfig& goal) {
+  const YAML::Node* node = top.get("goal", Need::Optional);
+  if (!node) return;
+  MapReader map(top.reader(), *node, "goal",
+                {"position_tolerance", "orientation_tolerance", "uncertainty_sigmas"});
+  if (!map.ok()) return;
+  map.number("position_tolerance", goal.positionTolerance, Need::Optional);
+  map.number("orientation_tolerance", goal.orientationTolerance, Need::Optional);
+  map.number("uncertainty_sigmas", goal.uncertaintySigmas, Need::Optional);
+}
+
+void parseValidity(MapReader& top, ValidityConfig& validity) {
+  const YAML::Node* node = top.get("validity", Need::Optional);
+  if (!node) return;
+  MapReader map(top.reader(), *node, "validity",
+                {"contact_velocity_threshold", "target_move_tolerance", "fall_height"});
+  if (!map.ok()) return;
+  map.number("contact_velocity_threshold", validity.contactVelocityThreshold, Need::Optional);
+  map.number("target_move_tolerance", validity.targetMoveTolerance, Need::Optional);
+  map.number("fall_height", validity.fallHeight, Need::Optional);
+}
+
+void parsePlanner(MapReader& top, PlannerConfig& planner) {
+  const YAML::Node* node = top.get("planner", Need::Required);
+  if (!node) return;
+  MapReader map(top.reader(), *node, "planner",
+                {"type", "max_time", "max_iterations", "bias", "robustness_threshold",
+                 "confidence_samples", "control_samples", "control_duration", "velocity_scale",
+                 "rotation_weight", "seed", "threads"});
+  if (!map.ok()) return;
+  map.string("type", planner.type, Need::Optional);
+  map.number("max_time", planner.maxTime, Need::Optional);
+  map.unsignedInteger("max_iterations", planner.maxIterations, Need::Optional);
+  map.number("bias", planner.bias, Need::Optional);
+  map.number("robustness_threshold", planner.robustnessThreshold, Need::Optional);
+  readInt(map, "confidence_samples", planner.confidenceSamples);
+  readInt(map, "control_samples", planner.controlSamples);
+  std::vector<long long> duration;
+  if (map.integers("control_duration", duration, Need::Optional)) {
+    if (duration.size() != 2) {
+      map.reader().error(map.keyLocation("control_duration"), "planner.control_duration",
+                         duration.empty()
+                             ? "empty duration range; expected [min, max] propagation steps"
+                             : "expected [min, max] propagation steps, got " +
+                                   std::to_string(duration.size()) + " numbers");
+    } else if (duration[0] < INT_MIN || duration[0] > INT_MAX || duration[1] < INT_MIN ||
+               duration[1] > INT_MAX) {
+      map.reader().error(map.keyLocation("control_duration"), "planner.control_duration",
+                         "duration out of range");
+    } else {
+      planner.controlDuration = {{static_cast<int>(duration[0]), static_cast<int>(duration[1])}};
+    }
+  }
+  map.number("velocity_scale", planner.velocityScale, Need::Optional);
+  map.number("rotation_weight", planner.rotationWeight, Need::Optional);
+  map.unsignedInteger("seed", planner.seed, Need::Optional);
+  readInt(map, "threads", planner.threads);
+}
+
+RunConfig loadRunImpl(const std::string& path, const std::vector<std::string>* engines) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path absolute = fs::absolute(path, ec).lexically_normal();
+  Reader reader(path, absolute.parent_path().string());
+  const YAML::Node doc = detail::loadDocument(reader, path);
+  if (reader.hasErrors()) throw Error(reader.takeDiagnostics());
+
+  RunConfig run;
+  run.sourcePath = absolute.string();
+  MapReader top(reader, doc, "",
+                {"scene", "engine", "physics", "knowledge", "goal", "validity", "planner"});
+  if (!top.ok()) throw Error(reader.takeDiagnostics());
+
+  // The scene's own diagnostics name the scene file, so they are passed on unchanged.
+  if (top.existingFile("scene", run.scenePath, Need::Required)) {
+    try {
+      run.scene = loadScene(run.scenePath);
+    } catch (const Error& e) {
+      for (const auto& d : e.diagnostics()) reader.add(d);
+    }
+  }
+  if (top.string("engine", run.engine, Need::Optional) && engines &&
+      std::find(engines->begin(), engines->end(), run.engine) == engines->end()) {
+    std::string list;
+    for (const auto& e : *engines) list += (list.empty() ? "" : ", ") + e;
+    std::string message = "unknown or not compiled engine '" + run.engine +
+                          "'; available: " + (list.empty() ? "none" : list);
+    const std::string best = detail::closestMatch(run.engine, *engines);
+    if (!best.empty()) message += "; did you mean '" + best + "'?";
+    reader.error(top.keyLocation("engine"), "engine", message);
+  }
+  parsePhysics(top, run.physics);
+  parseKnowledge(top, run.knowledge);
+  parseGoal(top, run.goal);
+  parseValidity(top, run.validity);
+  parsePlanner(top, run.planner);
+
+  for (auto d : validateRunParameters(run)) {
+    if (reader.broken(d.key)) continue;  // already reported as unparsable
+    const auto at = reader.locate(d.key);
+    d.file = reader.file();
+    d.line = at.line;
+    d.column = at.column;
+    reader.add(std::move(d));
+  }
+  if (reader.hasErrors()) throw Error(reader.takeDiagnostics());
+  return run;
+}
+
+}  // namespace
+
+RunConfig loadRun(const std::string& path) { return loadRunImpl(path, nullptr); }
+
+RunConfig loadRun(const std::string& path, const std::vector<std::string>& availableEngines) {
+  return loadRunImpl(path, &availableEngines);
+}
+
+bool isRunFile(const std::string& path) {
+  try {
+    const YAML::Node doc = YAML::LoadFile(path);
+    return doc.IsMap() && doc["scene"];
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
+std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
+  std::vector<Diagnostic> out;
+  auto add = [&](const std::string& key, const std::string& message) {
+    Diagnostic d;
+    d.file = run.sourcePath;
+    d.key = key;
+    d.message = message;
+    out.push_back(std::move(d));
+  };
+  auto positive = [&](const std::string& key, double value, const char* unit) {
+    if (!(std::isfinite(value) && value > 0.0))
+      add(key, std::string("must be a positive number (") + unit + "), got " + fmt(value));
+  };
+  auto unitInterval = [&](const std::string& key, double value) {
+    if (!(value >= 0.0 && value <= 1.0)) add(key, "must lie in [0, 1], got " + fmt(value));
+  };
+
+  if (run.engine.empty()) add("engine", "the engine name is empty");
+
+  const auto& ph = run.physics;
+  positive("physics.time_step", ph.timeStep, "s");
+  // Beyond 0.1 s a rigid-body step cannot resolve a push at all; it is surely a unit mistake.
+  if (std::isfinite(ph.timeStep) && ph.timeStep > 0.1)
+    add("physics.time_step", "time step " + fmt(ph.timeStep) + " s is too large (at most 0.1 s)");
+  if (ph.solverIterations < 1)
+    add("physics.solver_iterations",
+        "must be at least 1, got " + std::to_string(ph.solverIterations));
+  positive("physics.max_speed", ph.maxSpeed, "m/s");
+  positive("physics.motor_gain", ph.motorGain, "dimensionless");
+
+  if (run.knowledge.ontology.empty()) add("knowledge.ontology", "no ontology file given");
+  if (run.knowledge.rules.empty()) add("knowledge.rules", "no rules file given");
+
+  const auto& g = run.goal;
+  positive("goal.position_tolerance", g.positionTolerance, "m");
+  positive("goal.orientation_tolerance", g.orientationTolerance, "rad");
+  if (std::isfinite(g.orientationTolerance) && g.orientationTolerance > M_PI)
+    add("goal.orientation_tolerance",
+        "must be at most pi rad, got " + fmt(g.orientationTolerance));
+  positive("goal.uncertainty_sigmas", g.uncertaintySigmas, "standard deviations");
+
+  const auto& v = run.validity;
+  positive("validity.contact_velocity_threshold", v.contactVelocityThreshold, "m/s");
+  positive("validity.target_move_tolerance", v.targetMoveTolerance, "m");
+  positive("validity.fall_height", v.fallHeight, "m");
+
+  const auto& p = run.planner;
+  if (std::find(plannerTypes().begin(), plannerTypes().end(), p.type) == plannerTypes().end()) {
+    std::string message = "unknown planner type '" + p.type + "'";
+    const std::string best = detail::closestMatch(p.type, plannerTypes());
+    message += best.empty() ? "; expected krrt, rrt, kpiece, sst, est or pdst"
+                            : "; did you mean '" + best + "'?";
+    add("planner.type", message);
+  }
+  positive("planner.max_time", p.maxTime, "s");
+  unitInterval("planner.bias", p.bias);
+  unitInterval("planner.robustness_threshold", p.robustnessThreshold);
+  if (p.confidenceSamples < 1)
+    add("planner.confidence_samples",
+        "the confidence index needs at least 1 sample, got " + std::to_string(p.confidenceSamples));
+  if (p.controlSamples < 1)
+    add("planner.control_samples",
+        "direct control sampling needs at least 1 control, got " +
+            std::to_string(p.controlSamples));
+  const auto [dmin, dmax] = p.controlDuration;
+  if (dmin < 1)
+    add("planner.control_duration",
+        "a control lasts at least 1 propagation step, got minimum " + std::to_string(dmin));
+  else if (dmin > dmax)
+    add("planner.control_duration", "reversed duration range [" + std::to_string(dmin) + ", " +
+                                        std::to_string(dmax) + "]; expected [min, max]");
+  if (!(std::isfinite(p.velocityScale) && p.velocityScale > 0.0 && p.velocityScale <= 1.0))
+    add("planner.velocity_scale", "must lie in (0, 1], got " + fmt(p.velocityScale));
+  if (!(std::isfinite(p.rotationWeight) && p.rotationWeight >= 0.0))
+    add("planner.rotation_weight", "must be a finite number >= 0 (m/rad), got " +
+                                       fmt(p.rotationWeight));
+  if (p.threads < 1) add("planner.threads", "needs at least 1 thread, got " + std::to_string(p.threads));
+  return out;
+}
+
+}  // namespace kpmp

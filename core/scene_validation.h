@@ -1,0 +1,33 @@
+// Private to core/: the semantic scene checks shared by validateScene() (scenes built in memory)
+// and loadScene() (which knows the line of every key and which keys already failed to parse).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/scene.h"
+
+namespace kpmp::detail {
+
+/// Geometric tolerances of the start-state checks (m). Documented in configs/scenes/README-like
+/// comments of the shipped scenes: objects must rest on the table top within kRestTolerance and
+/// may touch each other, but not overlap by more than kOverlapTolerance.
+inline constexpr double kRestTolerance = 0.002;
+inline constexpr double kOverlapTolerance = 0.001;
+
+struct ValidationContext {
+  std::string file;
+  /// 1-based line/column of a key path (0 when unknown).
+  std::function<std::pair<int, int>(const std::string& key)> locate;
+  /// True when the key (or something below it) already failed to parse: checks that would use
+  /// its defaulted value are skipped so one mistake gives one message.
+  std::function<bool(const std::string& key)> broken;
+  /// The URDF could not be loaded and that was already reported.
+  bool robotAlreadyReported = false;
+};
+
+std::vector<Diagnostic> validateScene(const SceneDescription& scene,
+                                      const ValidationContext& context);
+
+}  // namespace kpmp::detail

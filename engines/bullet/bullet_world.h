@@ -1,0 +1,38 @@
+// The Bullet 3 backend of IPhysicsWorld (Debian's float64 build, btMultiBodyDynamicsWorld).
+// This header deliberately includes no Bullet header: only engines/bullet/*.cpp see Bullet, so
+// BT_USE_DOUBLE_PRECISION reaches exactly the translation units that include Bullet.
+//
+// What the backend builds from a scene (all SI, world frame z up):
+//  - the arm as one btMultiBody with a fixed base at the URDF root link; revolute joints driven by
+//    velocity motors (btMultiBodyJointMotor, max impulse = URDF effort * time step) plus URDF
+//    joint-limit constraints; prismatic finger joints position-held at the scene's opening; one
+//    btMultiBodyLinkCollider per link (no compound gripper), no collision between a link and its
+//    parent, self-collision between non-adjacent links on;
+//  - the table and fixed objects as static btRigidBody, manipulatable objects and the target as
+//    dynamic btRigidBody with their mass and the core's shape inertia;
+//  - collision margins of 1 mm (Bullet's 4 cm default is larger than the objects); per-body
+//    friction sqrt(mu) because Bullet multiplies the two coefficients of a pair, so a pair gets
+//    the geometric mean the contract asks for (restitution is mapped the same way);
+//  - deactivation disabled, m_deterministicOverlappingPairs on, one fixed sub-step per step().
+//
+// Determinism after setState: every contact manifold is emptied (points and warm-start impulses),
+// so a restored run never sees contacts of whatever ran before; with the deterministic pair and
+// manifold ordering this makes every run from a restored state bit-identical. A restored run is
+// therefore not bit-identical to an uninterrupted one (Bullet's persistent manifolds are not part
+// of the engine-neutral WorldState); see bullet_world.cpp for why this was chosen.
+//
+// Thread-safety: a world is not thread-safe; worlds (and clones) share only the immutable scene
+// and may run concurrently on different threads.
+#pragma once
+
+#include <memory>
+
+#include "core/physics_world.h"
+
+namespace kpmp {
+
+/// Builds a Bullet world for the scene (which must carry its RobotModel). Throws Error for scenes
+/// Bullet cannot represent (e.g. a movable joint whose child link has no mass).
+std::unique_ptr<IPhysicsWorld> makeBulletWorld(SceneHandle scene, const PhysicsOptions& options);
+
+}  // namespace kpmp

@@ -1,0 +1,134 @@
+// Private to engines/bullet: the Bullet world behind makeBulletWorld(). Includes Bullet headers, so
+// it may only be included by engines/bullet/*.cpp (compiled with BT_USE_DOUBLE_PRECISION).
+#pragma once
+
+#include <btBulletDynamicsCommon.h>
+
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include <memory>
+#include <vector>
+
+#include "core/physics_world.h"
+
+#ifndef BT_USE_DOUBLE_PRECISION
+#error "kpmp's Bullet backend needs Bullet's float64 build (pkg-config bullet-float64)"
+#endif
+
+namespace kpmp::bullet {
+
+inline btVector3 toBt(const Vec3& v) { return btVector3(v.x(), v.y(), v.z()); }
+inline Vec3 fromBt(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
+inline btQuaternion toBt(const Quat& q) { return btQuaternion(q.x(), q.y(), q.z(), q.w()); }
+inline Quat fromBt(const btQuaternion& q) { return Quat(q.w(), q.x(), q.y(), q.z()); }
+inline btTransform toBt(const Pose& p) { return btTransform(toBt(p.orientation), toBt(p.position)); }
+inline Pose fromBt(const btTransform& t) { return Pose(fromBt(t.getOrigin()), fromBt(t.getRotation())); }
+
+/// Collision margin of every convex shape (m). Bullet's default 0.04 m is larger than the objects;
+/// box and cylinder shapes keep their full extents (the margin is taken from inside).
+constexpr double kCollisionMargin = 0.001;
+
+/// A manifold point counts as a reported contact when the surfaces are at most this far apart
+/// (m): Bullet keeps speculative points up to its breaking threshold (~cm), which are not touches.
+constexpr double kContactReportDistance = 0.0005;
+
+/// One multibody link as built from a URDF link.
+struct ArmLink {
+  int modelLink = -1;    ///< index into RobotModel::links()
+  int modelJoint = -1;   ///< joint to the parent, index into RobotModel::joints(); -1 for the base
+  int btLink = -1;       ///< Bullet link index, -1 for the base
+  BodyId body = -1;      ///< -1 for a pure frame kept only to carry children
+  Pose comInLink;        ///< Bullet link frame (centre of mass, principal axes) in the URDF link frame
+  int armIndex = -1;     ///< index into q / qd, or -1
+  int fingerIndex = -1;  ///< index into fingers, or -1
+};
+
+/// Everything Bullet owns for one world. Destruction order matters (world before its parts), so it
+/// is spelled out in the destructor.
+class BulletWorld final : public IPhysicsWorld {
+ public:
+  BulletWorld(SceneHandle scene, const PhysicsOptions& options);
+  ~BulletWorld() override;
+  BulletWorld(const BulletWorld&) = delete;
+  BulletWorld& operator=(const BulletWorld&) = delete;
+
+  const char* engineName() const override { return "bullet"; }
+  const SceneDescription& scene() const override { return *scene_; }
+  const BodyTable& bodies() const override { return bodies_; }
+  const PhysicsOptions& options() const override { return options_; }
+
+  WorldState state() const override { return cache_; }
+  void setState(const WorldState& state) override;
+  void setJointVelocityCommand(const std::vector<double>& qdot) override;
+  StepStatus step() override;
+  const std::vector<Contact>& contacts() const override { return contacts_; }
+  Pose bodyPose(BodyId id) const override;
+  Pose endEffectorPose() const override;
+  std::unique_ptr<IPhysicsWorld> clone() const override;
+
+ private:
+  // bullet_build.cpp
+  void buildWorld();
+  void buildObjects();
+  void buildArm();
+  btCollisionShape* makeShape(const Shape& shape, const Pose& shapeInFrame);
+  btCollisionShape* makePrimitive(const Shape& shape);
+
+  // bullet_world.cpp
+  void validateState(const WorldState& state) const;
+  void restoreArm(const WorldState& state);
+  void restoreObjects(const WorldState& state);
+  void clearContactCaches();
+  void applyCommand();
+  void refreshCache();
+  void refreshContacts();
+  bool blownUp() const;
+
+  SceneHandle scene_;
+  PhysicsOptions options_;
+  BodyTable bodies_;
+
+  std::unique_ptr<btDefaultCollisionConfiguration> collisionConfig_;
+  std::unique_ptr<btCollisionDispatcher> dispatcher_;
+  std::unique_ptr<btBroadphaseInterface> broadphase_;
+  std::unique_ptr<btMultiBodyConstraintSolver> solver_;
+  std::unique_ptr<btMultiBodyDynamicsWorld> world_;
+
+  std::vector<std::unique_ptr<btCollisionShape>> shapes_;
+  std::vector<std::unique_ptr<btRigidBody>> rigidBodies_;  ///< table and objects, BodyTable order
+  std::unique_ptr<btMultiBody> arm_;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
+  std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints_;
+  std::vector<btMultiBodyJointMotor*> armMotors_;     ///< per arm joint (q order)
+  std::vector<btMultiBodyJointMotor*> fingerMotors_;  ///< per finger joint
+
+  std::vector<ArmLink> armLinks_;        ///< [0] = base, then Bullet link order (parents first)
+  std::vector<int> armJointLink_;        ///< q index -> Bullet link index
+  std::vector<int> fingerJointLink_;     ///< finger index -> Bullet link index
+  std::vector<btCollisionObject*> bodyObject_;  ///< BodyId -> its collision object
+  std::vector<int> bodyArmLink_;         ///< BodyId -> index into armLinks_, or -1
+  int eeArmLink_ = -1;                   ///< armLinks_ index the end-effector frame hangs from
+  Pose eeInLink_;                        ///< end-effector frame in that link's URDF frame
+  double fingerTarget_ = 0.0;            ///< m, finger joint value for the scene's opening
+
+  std::vector<double> command_;          ///< rad/s per arm joint
+  double time_ = 0.0;
+  bool blownUp_ = false;
+  WorldState cache_;                     ///< state() after the last step()/setState()
+  std::vector<Contact> contacts_;
+
+  // Scratch for forward kinematics and link velocities (sized numLinks + 1).
+  btAlignedObjectArray<btQuaternion> worldToLocal_;
+  btAlignedObjectArray<btVector3> localOrigin_;
+  std::vector<btVector3> linkOmega_;
+  std::vector<btVector3> linkVel_;
+  std::vector<Twist> comTwist_;          ///< per BodyId: world twist of the centre of mass
+  std::vector<Vec3> comPosition_;        ///< per BodyId: world centre of mass
+};
+
+}  // namespace kpmp::bullet

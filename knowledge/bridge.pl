@@ -1,0 +1,519 @@
+/*  kpmp's side of the C++/Prolog bridge (compiled into the kpmp_knowledge library; not a user
+    file). reasoner.cpp calls kpmp_reason/2 once per reasoning call. It
+
+      1. empties the RDF store and loads the ontology (and the user's individuals, if named),
+      2. asserts the scene's robot and objects as individuals (unless the individuals file gives
+         them),
+      3. checks that every class an object is asserted to be is a class of the ontology,
+      4. consults the rules file afresh into a new module,
+      5. calls the Algorithm 1 predicates there, each under a time limit,
+
+    and returns K_m as a plain term, or kpmp_failed(File, Line, Message) naming the file at
+    fault. Messages Prolog would print while loading a file are captured instead (message_hook),
+    so nothing reaches the terminal and nothing waits for input.
+*/
+:- module(kpmp_bridge, [kpmp_reason/2, kpmp_init/0]).
+
+:- use_module(library(semweb/rdf_db)).
+:- use_module(library(semweb/rdfs)).
+:- use_module(library(time)).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+:- use_module(library(uri)).
+:- use_module(library(error)).
+:- use_module(library(sgml)).
+
+:- rdf_register_prefix(kpmp, 'http://kpmp.org/ontology/kpmp.owl#', [force(true)]).
+:- rdf_register_prefix(scene, 'http://kpmp.org/scene#', [force(true)]).
+
+scene_namespace('http://kpmp.org/scene#').
+
+%   The rule predicates reasoner.cpp relies on, with their arities.
+required_rule(compute_target_region/2).
+required_rule(objects_in_target_region/2).
+required_rule(object_class/2).
+required_rule(compute_manipulation_regions/2).
+
+%   Classes the bridge asserts individuals of; an ontology without them cannot describe a scene.
+required_class('Robot').
+required_class('Gripper').
+required_class('ArmJoint').
+required_class('FingerJoint').
+required_class('Link').
+required_class('CollisionPrimitive').
+required_class('Table').
+required_class('FixedObject').
+required_class('ManipulatableObject').
+required_class('TargetObject').
+required_class('ShapedObject').
+
+
+                 /*******************************************
+                  *  Capturing messages                     *
+                  *******************************************/
+
+:- dynamic capturing/1, captured/2.
+
+:- multifile user:message_hook/3.
+:- dynamic user:message_hook/3.
+
+%   While capturing(File) holds, error messages are recorded, warnings are dropped (rules files
+%   and ontologies are often lint-dirty; only errors make them unusable).
+user:message_hook(Term, Kind, _Lines) :-
+    capturing(_),
+    (   Kind == error
+    ->  message_line(Term, Line),
+        term_message(Term, Text),
+        assertz(captured(Line, Text))
+    ;   Kind == warning
+    ;   Kind == informational
+    ;   Kind == silent
+    ).
+
+term_message(Term, Text) :-
+    (   catch(message_to_codes(Term, Codes), _, fail)
+    ->  string_codes(Text0, Codes),
+        split_string(Text0, "", "\n ", [Text1]),
+        strip_location(Text1, Text)
+    ;   term_string(Term, Text)
+    ).
+
+%   "File:Line:Col: Syntax error: ..." -> "Syntax error: ...": the location travels separately.
+strip_location(Text, Stripped) :-
+    (   sub_string(Text, B, _, A, ": "),
+        sub_string(Text, 0, B, _, Loc),
+        split_string(Loc, ":", "", Parts),
+        append([_File|_], [L], Parts),
+        number_string(_, L)
+    ->  sub_string(Text, _, A, 0, Stripped)
+    ;   Stripped = Text
+    ).
+
+message_to_codes(Term, Codes) :-
+    '$messages':translate_message(Term, Lines, []),
+    with_output_to(codes(Codes), print_message_lines(current_output, '', Lines)).
+
+%   message_line(+Term, -Pos): pos(Line, Column) (1-based) where the message says, or the line
+%   being loaded, or 0 when unknown.
+message_line(error(_, file(_, Line, LinePos, _)), pos(Line, Col)) :-
+    integer(Line), !,
+    ( integer(LinePos) -> Col is LinePos + 1 ; Col = 0 ).
+message_line(error(_, stream(_, Line, LinePos, _)), pos(Line, Col)) :-
+    integer(Line), !,
+    ( integer(LinePos) -> Col is LinePos + 1 ; Col = 0 ).
+message_line(_, Line) :- source_location(_, Line), integer(Line), !.
+message_line(_, 0).
+
+%!  with_capture(+File, :Goal) is det.
+%   Runs Goal once. An exception, a failure or an error message printed meanwhile throws
+%   kpmp_failed(File, Line, Message).
+with_capture(File, Goal) :-
+    retractall(captured(_, _)),
+    setup_call_cleanup(
+        asserta(capturing(File)),
+        (   catch(Goal, E, true) -> Ok = true ; Ok = false ),
+        retractall(capturing(_))),
+    (   nonvar(E), E = kpmp_failed(_, _, _)
+    ->  throw(E)
+    ;   nonvar(E)
+    ->  message_line(E, Line), term_message(E, Msg),
+        throw(kpmp_failed(File, Line, Msg))
+    ;   Ok == false
+    ->  throw(kpmp_failed(File, 0, "loading failed"))
+    ;   captured(Line1, Msg1)
+    ->  throw(kpmp_failed(File, Line1, Msg1))
+    ;   true
+    ).
+
+fail_with(File, Line, Fmt, Args) :-
+    format(string(Msg), Fmt, Args),
+    throw(kpmp_failed(File, Line, Msg)).
+
+
+                 /*******************************************
+                  *  Entry point                            *
+                  *******************************************/
+
+%!  kpmp_init is det.
+%   Called once after this module is loaded: standard input becomes an empty stream, so a rule
+%   that reads (or a debugger prompt) gets end-of-file instead of waiting for the terminal.
+kpmp_init :-
+    open_string("", In),
+    set_stream(In, alias(user_input)).
+
+%!  kpmp_reason(+Request, -Result) is det.
+%
+%   Request = request(Ontology, Individuals, SceneFile, Rules, TimeLimit, Facts, Target)
+%     Ontology, Rules: absolute paths; Individuals: path or ''; SceneFile: the scene YAML (or '')
+%     for diagnostics of asserted facts; TimeLimit: seconds per rule call; Facts: the scene as
+%     robot/4, table/4 and object/8 terms (see assert_fact/2); Target: the target's scene name.
+%   Result = km(TargetRegion, InRegionNames, Objects), Objects a list of
+%     object(Name, ClassLocalName, Regions) in the order of the object/8 facts; or
+%     kpmp_failed(File, Line, Message).
+kpmp_reason(Request, Result) :-
+    catch(reason(Request, Result0), E, true),
+    (   var(E) -> Result = Result0
+    ;   E = kpmp_failed(_, _, _) -> Result = E
+    ;   E = time_limit_exceeded -> Result = kpmp_failed('', 0, "time limit exceeded")
+    ;   term_message(E, Msg), Result = kpmp_failed('', 0, Msg)
+    ).
+
+reason(request(Ontology, Individuals, SceneFile, Rules, TimeLimit, Facts, TargetName),
+       km(TRgn, InNames, Objects)) :-
+    rdf_reset_db,
+    load_rdf_file(Ontology, ontology),
+    check_ontology(Ontology),
+    include([F]>>functor(F, object, _), Facts, ObjectFacts),
+    (   Individuals == ''
+    ->  forall(member(F, Facts), assert_fact(F, scene)),
+        Source = SceneFile
+    ;   load_rdf_file(Individuals, individuals),
+        % A file that describes only the objects still gets the robot (and table) of the scene.
+        (   rdfs_individual_of(_, kpmp:'Robot') -> true
+        ;   forall(member(F, Facts), ( functor(F, robot, _) -> assert_fact(F, scene) ; true ))
+        ),
+        Source = Individuals
+    ),
+    maplist(resolve_object(Source, Individuals), ObjectFacts, Pairs),
+    check_no_extra_objects(Individuals, Pairs),
+    (   Individuals == '' -> FromScene = true ; FromScene = false ),
+    maplist(check_classes(Source, Ontology, FromScene), Pairs),
+    memberchk(TargetName-TargetIri-_, Pairs),
+    check_target(Source, TargetName, TargetIri),
+    load_rules(Rules, Module),
+    rule_call(Rules, Module, TimeLimit, compute_target_region(TargetIri, TRgn)),
+    check_region(Rules, compute_target_region, TRgn),
+    rule_call(Rules, Module, TimeLimit, objects_in_target_region(TRgn, InIris)),
+    (   is_list(InIris) -> true
+    ;   fail_with(Rules, 0, "objects_in_target_region/2 returned ~q, not a list", [InIris])
+    ),
+    in_region_names(Rules, Pairs, InIris, InNames),
+    maplist(object_knowledge(Rules, Module, TimeLimit), Pairs, Objects).
+
+
+                 /*******************************************
+                  *  Loading                                *
+                  *******************************************/
+
+load_rdf_file(File, Graph) :-
+    (   exists_file(File) -> true ; fail_with(File, 0, "file not found", []) ),
+    % The RDF/XML parser recovers from malformed XML silently (a truncated file still loads);
+    % a strict XML parse first turns the first XML error into a message with its line.
+    with_capture(File, load_structure(File, _, [dialect(xmlns), max_errors(0)])),
+    with_capture(File, rdf_load(File, [graph(Graph), format(xml), silent(true), cache(false)])),
+    aggregate_all(count, rdf(_, _, _, Graph), N),
+    (   N > 0 -> true
+    ;   fail_with(File, 0, "no RDF triples found (is it an OWL file in RDF/XML?)", [])
+    ).
+
+check_ontology(Ontology) :-
+    forall(required_class(C),
+           (   declared_class_local(C) -> true
+           ;   fail_with(Ontology, 0, "the ontology does not declare the class kpmp:~w", [C])
+           )).
+
+declared_class_local(Local) :-
+    rdf_global_id(kpmp:Local, Iri),
+    declared_class(Iri).
+
+declared_class(Iri) :-
+    (   rdf(Iri, rdf:type, owl:'Class')
+    ;   rdf(Iri, rdf:type, rdfs:'Class')
+    ), !.
+
+%   A fresh module per call, so a rule removed from the file is gone, and predicates of an
+%   earlier rules file cannot answer for this one.
+load_rules(Rules, Module) :-
+    (   exists_file(Rules) -> true ; fail_with(Rules, 0, "file not found", []) ),
+    flag(kpmp_rules_module, N, N + 1),
+    format(atom(Module), 'kpmp_rules_~d', [N]),
+    % Loaded from a stream under a new source name each call: SWI-Prolog refuses to load one
+    % non-module file into a second module, and would skip a file it considers loaded. The
+    % name keeps the file's directory, so relative use_module/1 directives in it still work.
+    format(atom(SourceId), '~w#~d', [Rules, N]),
+    with_capture(Rules,
+                 setup_call_cleanup(
+                     open(Rules, read, In, [encoding(utf8)]),
+                     load_files(Module:SourceId, [stream(In), if(true), redefine_module(true)]),
+                     close(In))),
+    forall(required_rule(Name/Arity),
+           (   functor(Head, Name, Arity),
+               predicate_property(Module:Head, defined)
+           ->  true
+           ;   fail_with(Rules, 0, "the rules file does not define ~w/~w", [Name, Arity])
+           )).
+
+
+                 /*******************************************
+                  *  Individuals from the scene             *
+                  *******************************************/
+
+individual(Name, Iri) :-
+    scene_namespace(NS),
+    uri_encoded(segment, Name, Enc),
+    atom_concat(NS, Enc, Iri).
+
+kpmp(Local, Iri) :- rdf_global_id(kpmp:Local, Iri).
+
+add(S, PLocal, Value, G) :-
+    kpmp(PLocal, P),
+    (   integer(Value)
+    ->  atom_number(Lex, Value),
+        rdf_assert(S, P, literal(type(xsd:integer, Lex)), G)
+    ;   number(Value)
+    ->  Num is float(Value),
+        format(atom(Lex), '~w', [Num]),   % shortest text that reads back to the same double
+        rdf_assert(S, P, literal(type(xsd:double, Lex)), G)
+    ;   atom_string(A, Value),
+        rdf_assert(S, P, literal(type(xsd:string, A)), G)
+    ).
+
+is_a(S, ClassLocal, G) :-
+    kpmp(ClassLocal, C),
+    rdf_assert(S, rdf:type, C, G).
+
+link(S, PLocal, O, G) :-
+    kpmp(PLocal, P),
+    rdf_assert(S, P, O, G).
+
+%!  assert_fact(+Fact, +Graph) is det.
+%   robot(Name, Pose, gripper(Aperture, MaxAperture, FingerLength, FingerWidth, FingerThickness),
+%         Joints, Links): Joints = [joint(Name, Class, Index, Lower, Upper, Velocity, Effort)],
+%         Links = [link(Name, Mass, [prim(Shape, Pose)...])]; a gripper value may be `none`.
+%   table(Size, Pose, Friction, Line), object(Name, Role, Class, Shape, Pose, Mass, Friction, Line)
+%   Shape = box(SX, SY, SZ) | cylinder(R, L) | sphere(R) | capsule(R, L) (m);
+%   Pose = pose(X, Y, Z, QX, QY, QZ, QW) (world frame; link primitives: link frame).
+assert_fact(robot(Name, Pose, gripper(A, MaxA, FL, FW, FT), Joints, Links), G) :-
+    individual(Name, R),
+    is_a(R, 'Robot', G),
+    add(R, hasName, Name, G),
+    add_pose(R, Pose, G),
+    atom_concat(Name, '/gripper', GName),
+    individual(GName, Gr),
+    is_a(Gr, 'Gripper', G),
+    link(R, hasGripper, Gr, G),
+    forall(member(P-V, [hasAperture-A, hasMaxAperture-MaxA, hasFingerLength-FL,
+                        hasFingerWidth-FW, hasFingerThickness-FT]),
+           ( V == none -> true ; add(Gr, P, V, G) )),
+    forall(member(joint(JN, Class, Index, Lo, Up, Vel, Eff), Joints),
+           (   atomic_list_concat([Name, '/joint/', JN], JName),
+               individual(JName, J),
+               is_a(J, Class, G),
+               link(R, hasJoint, J, G),
+               add(J, hasName, JN, G),
+               add(J, hasIndex, Index, G),
+               add(J, hasLowerLimit, Lo, G),
+               add(J, hasUpperLimit, Up, G),
+               add(J, hasVelocityLimit, Vel, G),
+               add(J, hasEffortLimit, Eff, G)
+           )),
+    forall(member(link(LN, Mass, Prims), Links),
+           (   atomic_list_concat([Name, '/link/', LN], LName),
+               individual(LName, L),
+               is_a(L, 'Link', G),
+               link(R, hasLink, L, G),
+               add(L, hasName, LN, G),
+               ( Mass == none -> true ; add(L, hasMass, Mass, G) ),
+               forall(nth0(I, Prims, prim(Shape, PPose)),
+                      (   format(atom(PName), '~w/collision/~d', [LName, I]),
+                          individual(PName, Pr),
+                          is_a(Pr, 'CollisionPrimitive', G),
+                          link(L, hasCollisionPrimitive, Pr, G),
+                          add_shape(Pr, Shape, G),
+                          add_pose(Pr, PPose, G)
+                      ))
+           )).
+assert_fact(table(Size, Pose, Friction, _Line), G) :-
+    individual(table, T),
+    is_a(T, 'Table', G),
+    add(T, hasName, table, G),
+    add_shape(T, Size, G),
+    add_pose(T, Pose, G),
+    add(T, hasFriction, Friction, G).
+assert_fact(object(Name, Role, Class, Shape, Pose, Mass, Friction, _Line), G) :-
+    individual(Name, O),
+    is_a(O, Role, G),
+    (   Class == '' -> true ; is_a(O, Class, G) ),
+    add(O, hasName, Name, G),
+    add_shape(O, Shape, G),
+    add_pose(O, Pose, G),
+    (   Role == 'FixedObject' -> true ; add(O, hasMass, Mass, G) ),
+    add(O, hasFriction, Friction, G),
+    individual(table, T),
+    link(O, supportedBy, T, G).
+
+add_pose(S, pose(X, Y, Z, QX, QY, QZ, QW), G) :-
+    forall(member(P-V, [hasPositionX-X, hasPositionY-Y, hasPositionZ-Z, hasOrientationX-QX,
+                        hasOrientationY-QY, hasOrientationZ-QZ, hasOrientationW-QW]),
+           add(S, P, V, G)).
+
+add_shape(S, box(SX, SY, SZ), G) :-
+    add(S, hasShapeType, box, G),
+    add(S, hasSizeX, SX, G), add(S, hasSizeY, SY, G), add(S, hasSizeZ, SZ, G).
+add_shape(S, cylinder(R, L), G) :-
+    add(S, hasShapeType, cylinder, G), add(S, hasRadius, R, G), add(S, hasLength, L, G).
+add_shape(S, capsule(R, L), G) :-
+    add(S, hasShapeType, capsule, G), add(S, hasRadius, R, G), add(S, hasLength, L, G).
+add_shape(S, sphere(R), G) :-
+    add(S, hasShapeType, sphere, G), add(S, hasRadius, R, G).
+
+
+                 /*******************************************
+                  *  Scene objects <-> individuals          *
+                  *******************************************/
+
+%   resolve_object(+Source, +Individuals, +ObjectFact, -Name-Iri-Line)
+resolve_object(_, '', Fact, Name-Iri-Line) :- !,
+    arg(1, Fact, Name),
+    arg(8, Fact, Line),
+    individual(Name, Iri).
+resolve_object(Source, _, Fact, Name-Iri-0) :-
+    arg(1, Fact, Name),
+    (   named_individual(Name, Iri)
+    ->  true
+    ;   fail_with(Source, 0,
+                  "no individual for scene object '~w' (give it kpmp:hasName \"~w\")",
+                  [Name, Name])
+    ).
+
+%   An individual of the file is a scene object by its kpmp:hasName, else by its IRI's local name.
+named_individual(Name, Iri) :-
+    kpmp(hasName, P),
+    rdf(Iri, P, Lit),
+    literal_text(Lit, Text),
+    atom_string(Name, Text), !.
+named_individual(Name, Iri) :-
+    rdfs_individual_of(Iri, kpmp:'Obstacle'),
+    iri_local(Iri, Name), !.
+
+iri_local(Iri, Local) :-
+    (   sub_atom(Iri, B, 1, _, '#') -> true
+    ;   findall(B0, sub_atom(Iri, B0, 1, _, '/'), Bs), last(Bs, B)
+    ),
+    B1 is B + 1,
+    sub_atom(Iri, B1, _, 0, Local).
+
+literal_text(literal(type(_, T)), T) :- !.
+literal_text(literal(lang(_, T)), T) :- !.
+literal_text(literal(T), T).
+
+%   A manipulatable individual the scene does not know would be planned around without physics.
+check_no_extra_objects('', _) :- !.
+check_no_extra_objects(Individuals, Pairs) :-
+    forall(rdfs_individual_of(I, kpmp:'ManipulatableObject'),
+           (   memberchk(_-I-_, Pairs) -> true
+           ;   fail_with(Individuals, 0,
+                         "individual ~w is a kpmp:ManipulatableObject but no object of the scene",
+                         [I])
+           )).
+
+%   Every class an object is asserted to be must be a class of the ontology, and a class given in
+%   the scene file (objects[i].class) a shape class.
+check_classes(Source, Ontology, FromScene, Name-Iri-Line) :-
+    forall(rdf(Iri, rdf:type, C),
+           (   declared_class(C) -> true
+           ;   rdf_equal(C, owl:'NamedIndividual') -> true
+           ;   rdf_equal(C, owl:'Thing') -> true
+           ;   short_iri(C, Short),
+               fail_with(Source, Line, "object '~w': class ~w is not a class of the ontology ~w",
+                         [Name, Short, Ontology])
+           )),
+    (   FromScene == true -> check_shape_class(Source, Name, Iri, Line) ; true ).
+
+check_shape_class(Source, Name, Iri, Line) :-
+    forall(( rdf(Iri, rdf:type, C),
+             \+ rdf_equal(C, kpmp:'FixedObject'),
+             \+ rdf_equal(C, kpmp:'ManipulatableObject'),
+             \+ rdf_equal(C, kpmp:'TargetObject') ),
+           (   rdfs_subclass_of(C, kpmp:'ShapedObject'), \+ rdf_equal(C, kpmp:'ShapedObject')
+           ->  true
+           ;   short_iri(C, Short),
+               fail_with(Source, Line,
+                         "object '~w': class ~w is not a subclass of kpmp:ShapedObject",
+                         [Name, Short])
+           )).
+
+check_target(Source, Name, Iri) :-
+    (   rdfs_individual_of(Iri, kpmp:'TargetObject') -> true
+    ;   fail_with(Source, 0, "the target '~w' (~w) is not a kpmp:TargetObject", [Name, Iri])
+    ).
+
+short_iri(Iri, Short) :-
+    (   rdf_global_id(P:L, Iri) -> format(atom(Short), '~w:~w', [P, L]) ; Short = Iri ).
+
+
+                 /*******************************************
+                  *  Calling the rules                      *
+                  *******************************************/
+
+%!  rule_call(+Rules, +Module, +TimeLimit, +Goal) is det.
+%   First solution of Module:Goal within TimeLimit seconds; failure, an exception or the time
+%   limit throw kpmp_failed naming the rules file and the goal.
+rule_call(Rules, Module, TimeLimit, Goal) :-
+    goal_text(Goal, Text),
+    % A rule's prints go to stderr, never into kpmp's stdout (which may be JSON).
+    catch(with_output_to(string(Out), call_with_time_limit(TimeLimit, once(Module:Goal))),
+          E, true),
+    !,
+    (   var(E), Out \== "" -> format(user_error, "~w", [Out]) ; true ),
+    (   var(E) -> true
+    ;   E == time_limit_exceeded
+    ->  fail_with(Rules, 0, "~w did not finish within ~w s", [Text, TimeLimit])
+    ;   E = kpmp_failed(_, _, _) -> throw(E)
+    ;   message_line(E, Line), term_message(E, Msg),
+        fail_with(Rules, Line, "~w raised: ~w", [Text, Msg])
+    ).
+rule_call(Rules, _, _, Goal) :-
+    goal_text(Goal, Text),
+    fail_with(Rules, 0, "~w failed", [Text]).
+
+goal_text(Goal, Text) :-
+    Goal =.. [Name|Args],
+    maplist(arg_text, Args, Texts),
+    atomic_list_concat(Texts, ', ', ArgText),
+    format(string(Text), "~w(~w)", [Name, ArgText]).
+
+arg_text(A, T) :- var(A), !, T = '_'.
+arg_text(A, T) :- atom(A), short_iri(A, T), !.
+arg_text(region(R, _), T) :- !, format(atom(T), 'region(~w, ...)', [R]).
+arg_text(A, T) :- format(atom(T), '~q', [A]).
+
+check_region(Rules, Pred, Region) :-
+    (   valid_region(Region) -> true
+    ;   fail_with(Rules, 0,
+                  "~w returned ~q, not region(Rule, box(CX, CY, CZ, HX, HY, HZ)) with halves >= 0",
+                  [Pred, Region])
+    ).
+
+valid_region(region(Rule, box(CX, CY, CZ, HX, HY, HZ))) :-
+    atom(Rule),
+    maplist(number, [CX, CY, CZ, HX, HY, HZ]),
+    maplist([H]>>(H >= 0), [HX, HY, HZ]).
+
+in_region_names(Rules, Pairs, Iris, Names) :-
+    maplist(iri_name(Rules, Pairs), Iris, Names0),
+    exclude(==(''), Names0, Names).
+
+%   The table or an individual outside the scene may be reported by a user's rule; only scene
+%   objects reach the planner.
+iri_name(_, Pairs, Iri, Name) :-
+    memberchk(Name-Iri-_, Pairs), !.
+iri_name(_, _, _, '').
+
+object_knowledge(Rules, Module, TimeLimit, Name-Iri-_, object(Name, ClassName, Regions)) :-
+    rule_call(Rules, Module, TimeLimit, object_class(Iri, Class)),
+    (   atom(Class), declared_class(Class)
+    ->  iri_local(Class, ClassName)
+    ;   short_iri_or_term(Class, Shown),
+        fail_with(Rules, 0, "object_class(~w, _) returned ~w, not a class of the ontology",
+                  [Name, Shown])
+    ),
+    rule_call(Rules, Module, TimeLimit, compute_manipulation_regions(Iri, Regions)),
+    (   is_list(Regions) -> true
+    ;   fail_with(Rules, 0, "compute_manipulation_regions(~w, _) returned ~q, not a list",
+                  [Name, Regions])
+    ),
+    forall(member(R, Regions), check_region(Rules, compute_manipulation_regions, R)).
+
+short_iri_or_term(T, S) :- atom(T), !, short_iri(T, S).
+short_iri_or_term(T, S) :- format(atom(S), '~q', [T]).

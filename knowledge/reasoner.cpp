@@ -1,0 +1,352 @@
+// The C++ side of the bridge to SWI-Prolog: embeds the engine once, hands the scene to
+// kpmp_bridge:kpmp_reason/2 (knowledge/bridge.pl) as a term, and turns its answer into
+// ManipulationKnowledge or kpmp::Error.
+#include "knowledge/reasoner.h"
+
+#include <SWI-cpp2.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <mutex>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "knowledge/bridge_pl.h"
+
+namespace kpmp {
+namespace {
+
+// ----------------------------------------------------------------------------- term building
+// Thin helpers over the C interface: SWI-cpp2.h (9.0) has no n-ary compound or list builder.
+
+PlTerm atomTerm(const std::string& text) {
+  PlTerm_var t;
+  PlCheck(PL_unify_chars(t.C_, PL_ATOM | REP_UTF8, text.size(), text.data()));
+  return t;
+}
+
+PlTerm floatTerm(double v) { return PlTerm_float(v); }
+
+PlTerm compound(const char* name, const std::vector<PlTerm>& args) {
+  PlTermv av(args.size());
+  for (std::size_t i = 0; i < args.size(); ++i) PlCheck(PL_put_term(av[i].C_, args[i].C_));
+  PlTerm_var t;
+  PlCheck(PL_cons_functor_v(t.C_, PL_new_functor(PL_new_atom(name), args.size()), av.termv()));
+  return t;
+}
+
+PlTerm listTerm(const std::vector<PlTerm>& items) {
+  PlTerm_var list;
+  PlCheck(PL_put_nil(list.C_));
+  for (auto it = items.rbegin(); it != items.rend(); ++it)
+    PlCheck(PL_cons_list(list.C_, it->C_, list.C_));
+  return list;
+}
+
+PlTerm poseTerm(const Pose& p) {
+  const Quat q = p.orientation.normalized();
+  return compound("pose", {floatTerm(p.position.x()), floatTerm(p.position.y()),
+                           floatTerm(p.position.z()), floatTerm(q.x()), floatTerm(q.y()),
+                           floatTerm(q.z()), floatTerm(q.w())});
+}
+
+PlTerm shapeTerm(const Shape& s) {
+  switch (s.type) {
+    case ShapeType::Box:
+      return compound("box", {floatTerm(s.size.x()), floatTerm(s.size.y()), floatTerm(s.size.z())});
+    case ShapeType::Cylinder:
+      return compound("cylinder", {floatTerm(s.radius), floatTerm(s.length)});
+    case ShapeType::Sphere:
+      return compound("sphere", {floatTerm(s.radius)});
+    case ShapeType::Capsule:
+      return compound("capsule", {floatTerm(s.radius), floatTerm(s.length)});
+  }
+  throw Error("knowledge: unknown shape type");
+}
+
+// `none` marks a value the model does not give; the rules then report what they miss.
+PlTerm optionalFloat(double v) { return v > 0.0 ? floatTerm(v) : atomTerm("none"); }
+
+const char* roleClass(BodyRole role, const std::string& object) {
+  switch (role) {
+    case BodyRole::Fixed: return "FixedObject";
+    case BodyRole::Manipulatable: return "ManipulatableObject";
+    case BodyRole::Target: return "TargetObject";
+    default: break;
+  }
+  throw Error("knowledge: object '" + object + "' has role " + toString(role) +
+              ", expected fixed, manipulatable or target");
+}
+
+PlTerm robotFact(const SceneDescription& scene) {
+  const RobotModel& robot = *scene.robotModel;
+  const GripperGeometry g = gripperGeometry(robot);
+  PlTerm gripper = compound("gripper", {floatTerm(scene.robot.gripperOpening),
+                                        optionalFloat(g.maxAperture), optionalFloat(g.fingerLength),
+                                        optionalFloat(g.fingerWidth),
+                                        optionalFloat(g.fingerThickness)});
+  std::vector<PlTerm> joints;
+  auto addJoints = [&](const std::vector<int>& indices, const char* cls) {
+    for (std::size_t i = 0; i < indices.size(); ++i) {
+      const Joint& j = robot.joints()[indices[i]];
+      joints.push_back(compound("joint", {atomTerm(j.name), atomTerm(cls),
+                                          PlTerm_integer(static_cast<long>(i)),
+                                          floatTerm(j.limits.lower), floatTerm(j.limits.upper),
+                                          floatTerm(j.limits.velocity),
+                                          floatTerm(j.limits.effort)}));
+    }
+  };
+  addJoints(robot.armJoints(), "ArmJoint");
+  addJoints(robot.fingerJoints(), "FingerJoint");
+  std::vector<PlTerm> links;
+  for (const Link& l : robot.links()) {
+    if (l.isFrame()) continue;
+    std::vector<PlTerm> prims;
+    for (const CollisionShape& c : l.collisions)
+      prims.push_back(compound("prim", {shapeTerm(c.shape), poseTerm(c.origin)}));
+    links.push_back(compound("link", {atomTerm(l.name),
+                                      l.inertial ? floatTerm(l.inertial->mass) : atomTerm("none"),
+                                      listTerm(prims)}));
+  }
+  const std::string name = robot.name().empty() ? std::string("robot") : robot.name();
+  return compound("robot", {atomTerm(name), poseTerm(scene.robot.basePose), gripper,
+                            listTerm(joints), listTerm(links)});
+}
+
+PlTerm sceneFacts(const SceneDescription& scene) {
+  std::vector<PlTerm> facts;
+  facts.push_back(robotFact(scene));
+  facts.push_back(compound("table", {shapeTerm(Shape::box(scene.table.size)),
+                                     poseTerm(scene.table.pose), floatTerm(scene.table.friction),
+                                     PlTerm_integer(0)}));
+  for (const ObjectDescription& o : scene.objects)
+    facts.push_back(compound("object", {atomTerm(o.name), atomTerm(roleClass(o.role, o.name)),
+                                        atomTerm(o.objectClass), shapeTerm(o.shape),
+                                        poseTerm(o.pose), floatTerm(o.mass), floatTerm(o.friction),
+                                        PlTerm_integer(static_cast<long>(o.sourceLine))}));
+  return listTerm(facts);
+}
+
+// ----------------------------------------------------------------------------- term reading
+
+PlTerm arg(const PlTerm& t, int i) {
+  PlTerm_var a;
+  if (!PL_get_arg(i, t.C_, a.C_)) throw Error("knowledge: malformed answer from the bridge");
+  return a;
+}
+
+std::string text(const PlTerm& t) {
+  char* s = nullptr;
+  size_t len = 0;
+  if (!PL_get_nchars(t.C_, &len, &s, CVT_ATOM | CVT_STRING | CVT_NUMBER | BUF_STACK | REP_UTF8))
+    throw Error("knowledge: malformed answer from the bridge (text expected)");
+  return std::string(s, len);
+}
+
+double number(const PlTerm& t) {
+  double v = 0.0;
+  if (!PL_get_float(t.C_, &v)) throw Error("knowledge: malformed answer (number expected)");
+  return v;
+}
+
+std::vector<PlTerm> items(const PlTerm& list) {
+  std::vector<PlTerm> out;
+  PlTerm_var head;
+  PlTerm_var tail;
+  PlCheck(PL_put_term(tail.C_, list.C_));
+  while (PL_get_list(tail.C_, head.C_, tail.C_)) {
+    PlTerm_var copy;
+    PlCheck(PL_put_term(copy.C_, head.C_));
+    out.push_back(copy);
+  }
+  return out;
+}
+
+bool isFunctor(const PlTerm& t, const char* name, int arity) {
+  return PL_is_functor(t.C_, PL_new_functor(PL_new_atom(name), arity));
+}
+
+// region(Rule, box(CX, CY, CZ, HX, HY, HZ)) -> axis-aligned box (validated by the bridge).
+Box regionBox(const PlTerm& region, std::string* rule) {
+  *rule = text(arg(region, 1));
+  const PlTerm b = arg(region, 2);
+  Box box;
+  box.pose.position = Vec3(number(arg(b, 1)), number(arg(b, 2)), number(arg(b, 3)));
+  box.halfExtents = Vec3(number(arg(b, 4)), number(arg(b, 5)), number(arg(b, 6)));
+  return box;
+}
+
+// The run-file key a user fixes for a problem in `file`: the knowledge file it names, or the
+// scene object the message is about.
+std::string keyFor(const std::string& file, const std::string& message,
+                   const KnowledgeConfig& config, const SceneDescription& scene) {
+  if (file == config.rules) return "knowledge.rules";
+  if (file == config.ontology) return "knowledge.ontology";
+  if (file == config.individuals) return "knowledge.individuals";
+  for (std::size_t i = 0; i < scene.objects.size(); ++i)
+    if (message.find("object '" + scene.objects[i].name + "'") != std::string::npos)
+      return "objects[" + std::to_string(i) + "].class";
+  return "knowledge";
+}
+
+// kpmp_failed(File, Line | pos(Line, Col), Message) -> Error.
+[[noreturn]] void throwFailure(const PlTerm& failed, const std::string& fallbackFile,
+                               const KnowledgeConfig& config, const SceneDescription& scene) {
+  Diagnostic d;
+  d.file = text(arg(failed, 1));
+  if (d.file.empty()) d.file = fallbackFile;
+  const PlTerm pos = arg(failed, 2);
+  if (isFunctor(pos, "pos", 2)) {
+    d.line = static_cast<int>(arg(pos, 1).as_long());
+    d.column = static_cast<int>(arg(pos, 2).as_long());
+  } else if (pos.is_integer()) {
+    d.line = static_cast<int>(pos.as_long());
+  }
+  d.message = text(arg(failed, 3));
+  d.key = keyFor(d.file, d.message, config, scene);
+  throw Error(d);
+}
+
+// ----------------------------------------------------------------------------- the engine
+
+std::mutex& engineMutex() {
+  static std::mutex m;
+  return m;
+}
+
+std::string prologHome() {
+  if (const char* env = std::getenv("SWI_HOME_DIR"); env && *env) return env;
+  return KPMP_SWIPL_HOME;
+}
+
+// Called with engineMutex held. Initialises SWI-Prolog on first use, without signal handlers
+// (the host owns them), terminal control, init files or packs, and loads the bridge.
+void ensureEngine() {
+  static bool ready = false;
+  if (ready) {
+    // A later call may come from another thread; give it a Prolog engine of its own.
+    if (PL_thread_self() < 0 && PL_thread_attach_engine(nullptr) < 0)
+      throw Error("knowledge: cannot attach a Prolog engine to this thread");
+    return;
+  }
+  if (!PL_is_initialised(nullptr, nullptr)) {
+    static std::string home = "--home=" + prologHome();
+    static const char* argv[] = {"kpmp",    home.c_str(), "-q", "--no-signals", "--no-tty",
+                                 "--no-packs", "-f",      "none", "-F",         "none",
+                                 nullptr};
+    if (!PL_initialise(static_cast<int>(sizeof(argv) / sizeof(argv[0]) - 1),
+                       const_cast<char**>(argv)))
+      throw Error("knowledge: cannot initialise SWI-Prolog (home " + prologHome() +
+                  "; set SWI_HOME_DIR to the directory `swipl --dump-runtime-variables` calls "
+                  "PLBASE)");
+  }
+  PlFrame frame;
+  PlTerm_var stream;
+  PlTerm_string source(knowledge_detail::kBridgeSource);
+  PlTerm options = listTerm({compound("stream", {stream}), compound("silent", {atomTerm("true")})});
+  try {
+    if (!PlCall("open_string", PlTermv(source, stream)) ||
+        !PlCall("load_files", PlTermv(atomTerm("kpmp_bridge"), options)) ||
+        !PlCall("close", PlTermv(stream)) || !PlCall("kpmp_bridge", "kpmp_init", PlTermv(0)))
+      throw Error("knowledge: the built-in Prolog bridge did not load");
+  } catch (const PlException& e) {
+    throw Error("knowledge: the built-in Prolog bridge did not load: " + e.as_string());
+  }
+  ready = true;
+}
+
+std::string sceneLabel(const SceneDescription& scene) {
+  return scene.sourcePath.empty() ? "<scene " + scene.name + ">" : scene.sourcePath;
+}
+
+}  // namespace
+
+GripperGeometry gripperGeometry(const RobotModel& robot) {
+  GripperGeometry g;
+  if (robot.fingerJoints().empty()) return g;
+  const Joint& finger = robot.joints()[robot.fingerJoints().front()];
+  // The opening that puts the finger joints at their upper limit: fingerPositionForOpening is
+  // monotone and clamps there, so bisect for where it saturates.
+  double lo = 0.0, hi = 2.0;
+  const double upper = finger.limits.upper;
+  if (robot.fingerPositionForOpening(hi) >= upper - 1e-12) {
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (robot.fingerPositionForOpening(mid) >= upper - 1e-12 ? hi : lo) = mid;
+    }
+    g.maxAperture = hi;
+  }
+  const Link& link = robot.links()[finger.childLink];
+  if (!link.collisions.empty()) {
+    Vec3 e = 2.0 * link.collisions.front().shape.localHalfExtents();
+    std::vector<double> s{e.x(), e.y(), e.z()};
+    std::sort(s.begin(), s.end());
+    g.fingerThickness = s[0];
+    g.fingerWidth = s[1];
+    g.fingerLength = s[2];
+  }
+  return g;
+}
+
+ManipulationKnowledge reason(const SceneDescription& scene, const KnowledgeConfig& config,
+                             const ReasonerOptions& options) {
+  if (!scene.robotModel)
+    throw Error("knowledge: scene '" + scene.name + "' has no robot model (the rules need the "
+                "gripper's aperture and finger size)");
+  if (config.ontology.empty() || config.rules.empty())
+    throw Error("knowledge: the run names no ontology or no rules file (knowledge.ontology, "
+                "knowledge.rules)");
+  if (!(options.ruleTimeLimit > 0.0))
+    throw Error("knowledge: ruleTimeLimit must be > 0 s");
+  const int target = scene.targetIndex();
+
+  std::lock_guard<std::mutex> lock(engineMutex());
+  ensureEngine();
+  PlFrame frame;  // every term ref of this call is released on return
+  try {
+    PlTerm request = compound(
+        "request", {atomTerm(config.ontology), atomTerm(config.individuals),
+                    atomTerm(scene.sourcePath.empty() ? sceneLabel(scene) : scene.sourcePath),
+                    atomTerm(config.rules), floatTerm(options.ruleTimeLimit), sceneFacts(scene),
+                    atomTerm(scene.objects[target].name)});
+    PlTerm_var result;
+    if (!PlCall("kpmp_bridge", "kpmp_reason", PlTermv(request, result)))
+      throw Error("knowledge: the Prolog bridge failed on " + config.rules);
+    if (isFunctor(result, "kpmp_failed", 3)) throwFailure(result, sceneLabel(scene), config, scene);
+
+    ManipulationKnowledge km;
+    km.targetRegion = regionBox(arg(result, 1), &km.targetRegionRule);
+    std::vector<std::string> inRegion;
+    for (const PlTerm& n : items(arg(result, 2))) inRegion.push_back(text(n));
+    // Scene order, not the rules' order: the planner's and the user's view of the objects.
+    for (const ObjectDescription& o : scene.objects)
+      if (std::find(inRegion.begin(), inRegion.end(), o.name) != inRegion.end())
+        km.objectsInTargetRegion.push_back(o.name);
+    for (const PlTerm& obj : items(arg(result, 3))) {
+      ObjectKnowledge ok;
+      ok.name = text(arg(obj, 1));
+      ok.objectClass = text(arg(obj, 2));
+      for (const PlTerm& r : items(arg(obj, 3))) {
+        ManipulationRegion region;
+        region.box = regionBox(r, &region.rule);
+        ok.regions.push_back(std::move(region));
+      }
+      km.objects.push_back(std::move(ok));
+    }
+    return km;
+  } catch (const PlException& e) {
+    Diagnostic d;
+    d.file = config.rules;
+    d.key = "knowledge.rules";
+    d.message = "Prolog error: " + e.as_string();
+    throw Error(d);
+  }
+}
+
+ManipulationKnowledge reason(const RunConfig& run, const ReasonerOptions& options) {
+  if (!run.scene) throw Error("knowledge: run '" + run.sourcePath + "' has no scene");
+  return reason(*run.scene, run.knowledge, options);
+}
+
+}  // namespace kpmp

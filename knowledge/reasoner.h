@@ -1,0 +1,62 @@
+// The reasoning process of the paper (Sec. 4.1, Alg. 1): from the semantic knowledge K_s (an OWL
+// ontology plus the scene's robot and objects as its individuals) to the manipulation knowledge
+// K_m the planner uses, computed by Prolog rules a user can edit without recompiling.
+//
+// Each call
+//   1. loads the ontology (RDF/XML) into a fresh RDF store, and the individuals: asserted from
+//      the scene (robot from its URDF model, table, objects with role, shape, pose, mass,
+//      friction and optional class), or loaded from the OWL file KnowledgeConfig::individuals;
+//   2. consults the rules file afresh, so an edited file takes effect on the next call;
+//   3. calls compute_target_region/2, objects_in_target_region/2 and, per object,
+//      object_class/2 and compute_manipulation_regions/2 (see configs/knowledge/reasoning.pl
+//      for their contract and knowledge/README.md for how to change them).
+//
+// Frames: the target region is in the world frame; manipulation regions are in each object's
+// frame (see knowledge/manipulation_knowledge.h).
+//
+// Threading: SWI-Prolog is embedded once per process and its RDF store is process-global, so
+// calls are serialised by an internal mutex. Reason once, before planning, and share the
+// resulting ManipulationKnowledge (plain, immutable data) with planner threads.
+#pragma once
+
+#include <string>
+
+#include "core/run_config.h"
+#include "core/scene.h"
+#include "knowledge/manipulation_knowledge.h"
+
+namespace kpmp {
+
+struct ReasonerOptions {
+  /// s, wall-clock limit on each rule call; a rule still running then is an error (a rule that
+  /// loops forever must not hang the planner).
+  double ruleTimeLimit = 10.0;
+};
+
+/// Runs the reasoning process for `scene` with the files of `config`.
+///
+/// Throws Error, each Diagnostic naming the file at fault (and Prolog's line and message where
+/// Prolog gives one), when: a file is missing; the ontology or individuals file is not
+/// well-formed RDF/XML or lacks a class the scene needs; an object's class is not a class of the
+/// ontology (or, from the scene file, not a shape class); the rules file has a syntax error or
+/// lacks one of the four predicates; a rule fails, throws, exceeds the time limit or returns a
+/// malformed answer; the individuals file lacks an object of the scene. The scene must have a
+/// robot model (for the gripper's aperture and finger size) and a target.
+ManipulationKnowledge reason(const SceneDescription& scene, const KnowledgeConfig& config,
+                             const ReasonerOptions& options = {});
+
+/// The same for a loaded run file (run.scene with run.knowledge).
+ManipulationKnowledge reason(const RunConfig& run, const ReasonerOptions& options = {});
+
+/// Finger geometry the reasoner reads from a robot model: the gripper's finger links are the
+/// child links of its prismatic finger joints, and their first collision box gives the sizes.
+/// Zero where the model has no such finger.
+struct GripperGeometry {
+  double maxAperture = 0.0;     ///< m, opening with the finger joints at their upper limits
+  double fingerLength = 0.0;    ///< m, largest extent of a finger's collision shape
+  double fingerWidth = 0.0;     ///< m, middle extent
+  double fingerThickness = 0.0; ///< m, smallest extent
+};
+GripperGeometry gripperGeometry(const RobotModel& robot);
+
+}  // namespace kpmp

@@ -1,0 +1,27 @@
+# kpmp::planner: OMPL glue, the knowledge-based validity checker, R_goal, pose uncertainty, the
+# confidence index, KRRT, the OMPL baselines, plan files and plan execution. OMPL stays private:
+# the public facade (plan_run.h) includes no OMPL header.
+find_package(ompl REQUIRED)
+find_package(nlohmann_json REQUIRED)
+kpmp_add_library(kpmp_planner kpmp::planner
+  SOURCES
+    validity.cpp
+    uncertainty.cpp
+    goal_region.cpp
+    pose_sampler.cpp
+    worker_pool.cpp
+    context.cpp
+    ompl_glue.cpp
+    krrt.cpp
+    plan_run.cpp
+    plan_io.cpp
+    execute.cpp
+  PUBLIC_LIBS
+    kpmp::core
+    Threads::Threads
+  PRIVATE_LIBS
+    ${OMPL_LIBRARIES}
+    nlohmann_json::nlohmann_json
+)
+# OMPL's headers are needed by the internal headers (ompl_glue.h, krrt.h) that tests include.
+target_include_directories(kpmp_planner SYSTEM PUBLIC ${OMPL_INCLUDE_DIR})

@@ -1,0 +1,112 @@
+// Internal (no OMPL): everything one planning or execution run shares — the scene, K_m, the
+// validity checker, R_goal, the uncertainty model, the worker pool with its worlds — and the
+// per-control propagation loop every planner and the executor use. Not part of the public API
+// (see plan_run.h); tests use it directly.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <memory>
+#include <vector>
+
+#include "core/run_config.h"
+#include "planner/goal_region.h"
+#include "planner/plan_run.h"
+#include "planner/pose_sampler.h"
+#include "planner/uncertainty.h"
+#include "planner/validity.h"
+#include "planner/worker_pool.h"
+
+namespace kpmp {
+
+/// Counters of one worker (summed into PlanStatistics). Plain data: each worker owns one.
+struct ProfileCounters {
+  std::uint64_t propagations = 0;
+  std::uint64_t steps = 0;
+  std::uint64_t validityChecks = 0;
+  double stepSeconds = 0.0;
+  double restoreSeconds = 0.0;
+  double validitySeconds = 0.0;
+  double busySeconds = 0.0;
+  std::array<std::uint64_t, static_cast<std::size_t>(Validity::Count)> rejections{};
+
+  void add(const ProfileCounters& o);
+};
+
+/// Stop a propagation early when the TCP enters R_goal (for the given target uncertainty).
+struct GoalStop {
+  const GoalRegion* region = nullptr;
+  Vec3 targetSigma = Vec3::Zero();  ///< (sigma_x, sigma_y, sigma_yaw) of the target
+};
+
+struct ControlOutcome {
+  Validity validity = Validity::Valid;  ///< of the first invalid step, or Valid
+  int steps = 0;                        ///< steps taken (the last one is the invalid one)
+  bool reachedGoal = false;             ///< stopped early in R_goal
+};
+
+/// Propagate (Alg. 2 line 4 / direct control sampling): restores `from` (a full setState, which
+/// also resets the engine's caches), holds `u` for up to `steps` physics steps and checks every
+/// resulting state; stops at the first invalid state or, with `goal`, at the first state in
+/// R_goal. `out` receives the last state reached. `targetReference` is the pose the target must
+/// not move away from.
+ControlOutcome propagateControl(IPhysicsWorld& world, const ValidityChecker& checker,
+                                const WorldState& from, const std::vector<double>& u, int steps,
+                                const Pose& targetReference, const GoalStop* goal, WorldState& out,
+                                ProfileCounters& counters);
+
+class PlanningContext {
+ public:
+  /// Builds worlds from the registry (run.engine unless `engine` is given), the checker and
+  /// R_goal. Throws Error for bad input.
+  PlanningContext(const RunConfig& run, const ManipulationKnowledge& km,
+                  const EngineRegistry& engines, const std::string& engine, int threads);
+
+  const RunConfig& run() const { return run_; }
+  const SceneDescription& scene() const { return *run_.scene; }
+  SceneHandle sceneHandle() const { return run_.scene; }
+  const ManipulationKnowledge& knowledge() const { return km_; }
+  const BodyTable& bodies() const { return checker_.bodies(); }
+  const ValidityChecker& checker() const { return checker_; }
+  const GoalRegion& goal() const { return goal_; }
+  const UncertaintyModel& uncertainty() const { return uncertainty_; }
+  WorkerPool& pool() { return *pool_; }
+  const std::string& engine() const { return engine_; }
+  /// E_init: the world's state after construction (the scene at rest).
+  const WorldState& startState() const { return start_; }
+  const Pose& startTargetPose() const;
+  /// Index into uncertainty().bodies() of the target, or -1 if the target is not uncertain.
+  int targetUncertainIndex() const { return targetUncertain_; }
+  /// Target (sigma_x, sigma_y, sigma_yaw) in a region.
+  Vec3 targetSigma(const UncertaintyRegion& region) const;
+  /// Max |u_i| (rad/s): URDF velocity limit * planner.velocity_scale.
+  const std::vector<double>& controlLimits() const { return controlLimits_; }
+  /// TCP pose of a state (forward kinematics, no world needed).
+  Pose endEffector(const WorldState& s) const;
+  /// Estimates of every scene object for the plan file (sigma 0 for certain objects).
+  std::vector<ObjectPoseEstimate> estimates(const WorldState& s, const UncertaintyRegion& region) const;
+
+  std::vector<ProfileCounters>& counters() { return counters_; }
+  ProfileCounters totalCounters() const;
+
+ private:
+  RunConfig run_;
+  ManipulationKnowledge km_;
+  std::string engine_;
+  ValidityChecker checker_;
+  GoalRegion goal_;
+  UncertaintyModel uncertainty_;
+  std::unique_ptr<WorkerPool> pool_;
+  WorldState start_;
+  int targetUncertain_ = -1;
+  int tcpLink_ = -1;
+  std::vector<double> controlLimits_;
+  std::vector<ProfileCounters> counters_;
+};
+
+/// Monotonic seconds, for the profile.
+inline double nowSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace kpmp

@@ -1,0 +1,97 @@
+// executePlan: open-loop replay of a plan from perturbed initial states, in any engine.
+#include <algorithm>
+
+#include "planner/context.h"
+#include "planner/plan_run.h"
+
+namespace kpmp {
+namespace {
+constexpr std::uint64_t kTagExecution = 0x45584543ULL;
+}
+
+ExecutionReport executePlan(const Plan& plan, const RunConfig& runIn, const ManipulationKnowledge& km,
+                            const ExecutionOptions& options) {
+  if (!runIn.scene || !runIn.scene->robotModel) throw Error("executePlan: the run has no loaded scene");
+  if (options.trials < 1) throw Error("execute: --trials must be >= 1");
+  if (options.sigma && !(*options.sigma >= 0.0)) throw Error("execute: --sigma must be >= 0");
+  const std::string scenePath = runIn.scene->sourcePath;
+  if (!plan.sceneHash.empty() && !scenePath.empty()) {
+    const std::string now = fileHash(scenePath);
+    if (now != plan.sceneHash)
+      throw Error(Diagnostic{scenePath, 0, 0, "",
+                             "scene file changed since the plan was made (hash " + now + ", plan has " +
+                                 plan.sceneHash + "); re-plan"});
+  }
+  // The plan's resolved parameters (time step, tolerances) with the run's scene.
+  RunConfig run = plan.config;
+  run.scene = runIn.scene;
+  run.sourcePath = runIn.sourcePath;
+  run.scenePath = runIn.scenePath;
+  const std::string engine = options.engine ? *options.engine : plan.engine;
+  run.engine = engine;
+  PlanningContext context(run, km, options.engines, engine, std::max(1, options.threads));
+
+  const SceneDescription& scene = *run.scene;
+  const double positionSigma = options.sigma ? *options.sigma : scene.uncertainty.positionSigma;
+  const double yawSigma = options.sigma ? *options.sigma : scene.uncertainty.yawSigma;
+  const UncertaintyRegion region =
+      context.uncertainty().initialRegion(context.startState(), positionSigma, yawSigma);
+  const BodyId target = context.checker().target();
+  for (const auto& e : plan.edges)
+    if (e.control.size() != context.controlLimits().size())
+      throw Error("plan edge control has " + std::to_string(e.control.size()) + " joints, the robot " +
+                  std::to_string(context.controlLimits().size()));
+
+  ExecutionReport report;
+  report.engine = engine;
+  report.trials = options.trials;
+  report.results.resize(static_cast<std::size_t>(options.trials));
+  std::vector<WorldState> buffers(static_cast<std::size_t>(context.pool().size() * 2));
+
+  context.pool().parallelFor(static_cast<std::size_t>(options.trials), [&](std::size_t t, int worker) {
+    TrialResult& r = report.results[t];
+    WorldState& a = buffers[static_cast<std::size_t>(worker * 2)];
+    WorldState& b = buffers[static_cast<std::size_t>(worker * 2 + 1)];
+    if (options.includeNominal && t == 0) {
+      a = context.startState();
+    } else {
+      Rng rng(streamSeed(options.seed, t, 0, kTagExecution));
+      context.uncertainty().sampleState(context.startState(), region, rng, a);
+    }
+    const Pose reference = a.bodies[static_cast<std::size_t>(target)].pose;
+    ProfileCounters& counters = context.counters()[static_cast<std::size_t>(worker)];
+    IPhysicsWorld& world = context.pool().world(worker);
+    for (std::size_t e = 0; e < plan.edges.size() && r.outcome == Validity::Valid; ++e) {
+      // Each control starts with a restore of the current state, exactly as during planning
+      // (it resets engine caches; it is not feedback: the state is the one the replay reached).
+      const ControlOutcome o = propagateControl(world, context.checker(), a, plan.edges[e].control,
+                                                plan.edges[e].steps, reference, nullptr, b, counters);
+      std::swap(a, b);
+      if (o.validity != Validity::Valid) {
+        r.outcome = o.validity;
+        r.failedEdge = static_cast<int>(e);
+        r.failedStep = o.steps - 1;
+      }
+    }
+    r.finalEndEffector = context.endEffector(a);
+    r.finalStateHash = a.hash();
+    if (r.outcome == Validity::Valid) {
+      // The true target pose is known in simulation: no uncertainty margin.
+      const bool reached = context.goal().contains(r.finalEndEffector, a.bodies[static_cast<std::size_t>(target)].pose,
+                                                   Vec3::Zero(), a.fingers);
+      if (!reached) r.outcome = Validity::GoalNotReached;
+    }
+  });
+
+  for (const auto& r : report.results) {
+    if (r.outcome == Validity::Valid) ++report.successes;
+    else ++report.failures[toString(r.outcome)];
+  }
+  report.successRate = static_cast<double>(report.successes) / report.trials;
+  const auto ci = wilsonInterval(report.successes, report.trials);
+  report.ciLow = ci.first;
+  report.ciHigh = ci.second;
+  return report;
+}
+
+}  // namespace kpmp

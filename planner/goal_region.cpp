@@ -1,0 +1,86 @@
+#include "planner/goal_region.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace kpmp {
+namespace {
+// Fingers within this distance (m) of their held value count as open at the configured opening.
+constexpr double kFingerTolerance = 0.005;
+}  // namespace
+
+double rotationAngle(const Quat& a, const Quat& b) {
+  const double d = std::min(1.0, std::abs(a.normalized().dot(b.normalized())));
+  return 2.0 * std::acos(d);
+}
+
+double poseDistance(const Pose& a, const Pose& b, double rotationWeight) {
+  return (a.position - b.position).norm() + rotationWeight * rotationAngle(a.orientation, b.orientation);
+}
+
+GoalRegion::GoalRegion(SceneHandle scene, const GoalConfig& config, double rotationWeight)
+    : scene_(std::move(scene)), config_(config), rotationWeight_(rotationWeight) {
+  const auto& target = scene_->objects[static_cast<std::size_t>(scene_->targetIndex())];
+  targetShape_ = target.shape;
+  opening_ = scene_->robot.gripperOpening;
+  heldFinger_ = scene_->robotModel->fingerPositionForOpening(opening_);
+}
+
+double GoalRegion::targetHalfWidth(const Pose& target, const Vec3& axis) const {
+  const Vec3 a = target.orientation.conjugate() * axis;  // axis in the target's frame
+  switch (targetShape_.type) {
+    case ShapeType::Box: {
+      const Vec3 h = 0.5 * targetShape_.size;
+      return std::abs(a.x()) * h.x() + std::abs(a.y()) * h.y() + std::abs(a.z()) * h.z();
+    }
+    case ShapeType::Sphere: return targetShape_.radius;
+    case ShapeType::Cylinder:
+    case ShapeType::Capsule: {
+      const double along = std::abs(a.z());
+      const double across = std::sqrt(std::max(0.0, 1.0 - along * along));
+      const double cap = targetShape_.type == ShapeType::Capsule ? targetShape_.radius : 0.0;
+      return targetShape_.radius * across + (0.5 * targetShape_.length) * along + cap * along;
+    }
+  }
+  return targetShape_.localHalfExtents().maxCoeff();
+}
+
+GoalRegion::Evaluation GoalRegion::evaluate(const Pose& tcp, const Pose& target, const Vec3& targetSigma,
+                                            const std::vector<double>& fingers) const {
+  Evaluation e;
+  const Mat3 r = tcp.rotation();
+  const Vec3 closing = r.col(1);
+  const Vec3 approach = r.col(0).cross(closing);  // == r.col(2), kept explicit for clarity
+  // Angle of each axis from the horizontal plane.
+  const double closingTilt = std::asin(std::min(1.0, std::abs(closing.z())));
+  const double approachTilt = std::asin(std::min(1.0, std::abs(approach.z())));
+  const double tiltExcess = std::max(0.0, closingTilt - config_.orientationTolerance) +
+                            std::max(0.0, approachTilt - config_.orientationTolerance);
+
+  const Vec3 offset = tcp.position - target.position;
+  const double posExcess = std::max(0.0, offset.norm() - config_.positionTolerance);
+
+  // Aperture: the k-sigma target along the closing axis between the pads.
+  const double k = config_.uncertaintySigmas;
+  const double sigmaXY = std::max(targetSigma.x(), targetSigma.y());
+  double halfWidth = targetHalfWidth(target, closing);
+  if (targetSigma.z() > 0.0) {
+    for (double s : {-1.0, 1.0}) {
+      Pose turned = target;
+      turned.orientation = Quat(Eigen::AngleAxisd(s * k * targetSigma.z(), Vec3::UnitZ())) * target.orientation;
+      halfWidth = std::max(halfWidth, targetHalfWidth(turned, closing));
+    }
+  }
+  const double lateral = std::abs(offset.dot(closing));
+  const double apertureExcess = std::max(0.0, lateral + halfWidth + k * sigmaXY - 0.5 * opening_);
+
+  double fingerExcess = 0.0;
+  for (double f : fingers) fingerExcess = std::max(fingerExcess, std::abs(f - heldFinger_) - kFingerTolerance);
+  fingerExcess = std::max(0.0, fingerExcess);
+
+  e.distance = posExcess + apertureExcess + fingerExcess + rotationWeight_ * tiltExcess;
+  e.satisfied = tiltExcess == 0.0 && posExcess == 0.0 && apertureExcess == 0.0 && fingerExcess == 0.0;
+  return e;
+}
+
+}  // namespace kpmp

@@ -1,0 +1,61 @@
+// R_goal (paper Alg. 4 line 2): pre-grasp TCP poses around the target. A TCP pose is in R_goal
+// when (all tolerances from the run file's goal block):
+//  - the gripper is open: the fingers are held at the scene's gripper_opening (within 5 mm);
+//  - the closing axis (TCP y) is horizontal and the approach axis (TCP z) is horizontal, i.e. a
+//    side grasp, each within orientation_tolerance (rad) of the horizontal plane;
+//  - the TCP is within position_tolerance (m) of the target's grasp centre (its pose origin,
+//    the centre of the shape, which for an upright cylinder lies on its axis at mid height);
+//  - the target's k-sigma uncertainty (k = uncertainty_sigmas) fits the aperture: along the
+//    closing axis, |offset| + half width of the target + k * sigma_xy (+ the half-width change
+//    of a non-round target over +-k * sigma_yaw) <= opening / 2, where the opening is the gap
+//    between the finger pads (the URDF's convention: gripper_opening = 2 * finger joint value).
+// Thread-safe: const after construction.
+#pragma once
+
+#include "core/run_config.h"
+#include "core/scene.h"
+#include "core/world_state.h"
+#include "planner/uncertainty.h"
+
+namespace kpmp {
+
+/// The paper's weighted end-effector pose distance: |p_a - p_b| + w * angle(q_a, q_b), a metric
+/// on SE(3) (m + w * rad).
+double poseDistance(const Pose& a, const Pose& b, double rotationWeight);
+/// Rotation angle (rad, [0, pi]) between two orientations.
+double rotationAngle(const Quat& a, const Quat& b);
+
+class GoalRegion {
+ public:
+  GoalRegion(SceneHandle scene, const GoalConfig& config, double rotationWeight);
+
+  struct Evaluation {
+    bool satisfied = false;
+    double distance = 0.0;  ///< m + w * rad of violation: 0 inside the region
+  };
+
+  /// `tcp`: TCP pose; `target`: the target pose; `targetSigma`: the target's (sigma_xy, sigma_yaw)
+  /// (the larger of sigma_x and sigma_y is used); `fingers`: finger joint values of the state.
+  Evaluation evaluate(const Pose& tcp, const Pose& target, const Vec3& targetSigma,
+                      const std::vector<double>& fingers) const;
+  bool contains(const Pose& tcp, const Pose& target, const Vec3& targetSigma,
+                const std::vector<double>& fingers) const {
+    return evaluate(tcp, target, targetSigma, fingers).satisfied;
+  }
+
+  /// Half width (m) of the target along a world direction `axis` (unit) at the target's pose.
+  double targetHalfWidth(const Pose& target, const Vec3& axis) const;
+  double opening() const { return opening_; }
+  double heldFingerPosition() const { return heldFinger_; }
+  const GoalConfig& config() const { return config_; }
+
+ private:
+  SceneHandle scene_;
+  GoalConfig config_;
+  double rotationWeight_;
+  Shape targetShape_;
+  double opening_ = 0.0;
+  double heldFinger_ = 0.0;
+};
+
+}  // namespace kpmp

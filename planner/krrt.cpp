@@ -1,0 +1,284 @@
+#include "planner/krrt.h"
+
+#include <ompl/base/PlannerData.h>
+#include <ompl/control/PathControl.h>
+#include <ompl/control/PlannerData.h>
+#include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
+
+#include <cmath>
+
+namespace kpmp {
+namespace ob = ompl::base;
+namespace oc = ompl::control;
+using StateType = omplglue::WorldStateSpace::StateType;
+
+namespace {
+constexpr std::uint64_t kTagIteration = 0x49544552ULL;
+constexpr std::uint64_t kTagCandidate = 0x43414e44ULL;
+constexpr std::uint64_t kTagTrial = 0x545249414cULL;
+
+bool hasSpread(const UncertaintyRegion& region) {
+  for (const auto& g : region.objects)
+    if (g.sigma.x() > 0.0 || g.sigma.y() > 0.0 || g.sigma.z() > 0.0) return true;
+  return false;
+}
+}  // namespace
+
+KRRT::KRRT(const oc::SpaceInformationPtr& si, PlanningContext& context, KrrtSettings settings)
+    : ob::Planner(si, "KRRT"),
+      siC_(si.get()),
+      context_(context),
+      settings_(settings),
+      sampler_(context.scene(), context.knowledge().targetRegion, settings.bias) {
+  specs_.approximateSolutions = false;
+  specs_.directed = true;
+}
+
+KRRT::~KRRT() { freeMemory(); }
+
+void KRRT::setup() {
+  ob::Planner::setup();
+  if (!nn_) {
+    nn_ = std::make_shared<ompl::NearestNeighborsGNATNoThreadSafety<Node*>>();
+    const double w = context_.run().planner.rotationWeight;
+    nn_->setDistanceFunction([w](const Node* a, const Node* b) {
+      return poseDistance(a->state->ee, b->state->ee, w);
+    });
+  }
+}
+
+void KRRT::freeMemory() {
+  for (Node* n : nodes_) {
+    if (n->state) si_->freeState(n->state);
+    if (n->control) siC_->freeControl(n->control);
+    delete n;
+  }
+  nodes_.clear();
+  if (query_) {
+    si_->freeState(query_);
+    query_ = nullptr;
+  }
+  solution_ = nullptr;
+}
+
+void KRRT::clear() {
+  ob::Planner::clear();
+  freeMemory();
+  if (nn_) nn_->clear();
+  iterations_ = rejectedByConfidence_ = noValidControl_ = 0;
+}
+
+KRRT::Node* KRRT::addNode(Node* parent, const WorldState& state, std::vector<double> u, int steps,
+                          double confidence, UncertaintyRegion region) {
+  auto* node = new Node();
+  node->state = static_cast<StateType*>(si_->allocState());
+  const auto* space = static_cast<const omplglue::WorldStateSpace*>(si_->getStateSpace().get());
+  space->setWorld(node->state, state);
+  node->parent = parent;
+  node->u = std::move(u);
+  node->steps = steps;
+  node->confidence = confidence;
+  node->region = std::move(region);
+  if (parent) {
+    node->control = siC_->allocControl();
+    auto* values = node->control->as<oc::RealVectorControlSpace::ControlType>()->values;
+    for (std::size_t i = 0; i < node->u.size(); ++i) values[i] = node->u[i];
+  }
+  const BodyId target = context_.checker().target();
+  node->goalDistance = context_.goal()
+                           .evaluate(node->state->ee, state.bodies[static_cast<std::size_t>(target)].pose,
+                                     context_.targetSigma(node->region), state.fingers)
+                           .distance;
+  if (nodes_.empty() || node->goalDistance < bestGoalDistance_) bestGoalDistance_ = node->goalDistance;
+  nodes_.push_back(node);
+  nn_->add(node);
+  return node;
+}
+
+const KRRT::Node* KRRT::nearest(const Pose& p) const {
+  if (!query_) query_ = static_cast<StateType*>(si_->allocState());
+  query_->ee = p;
+  Node q;
+  q.state = query_;
+  Node* found = nn_->nearest(&q);
+  q.state = nullptr;
+  return found;
+}
+
+int KRRT::searchControls(const Node& near, const Pose& pRand, std::uint64_t iteration) {
+  const int k = std::max(1, settings_.controlSamples);
+  const auto& limits = context_.controlLimits();
+  candidates_.resize(static_cast<std::size_t>(k));
+  candidateStates_.resize(static_cast<std::size_t>(k));
+  // Draw every candidate's control up front from its own stream: independent of thread count.
+  for (int j = 0; j < k; ++j) {
+    Rng rng(streamSeed(settings_.seed, iteration, static_cast<std::uint64_t>(j), kTagCandidate));
+    Candidate& c = candidates_[static_cast<std::size_t>(j)];
+    c.u.resize(limits.size());
+    for (std::size_t i = 0; i < limits.size(); ++i) c.u[i] = rng.uniform(-limits[i], limits[i]);
+    c.steps = rng.uniformInt(settings_.minSteps, settings_.maxSteps);
+  }
+  GoalStop stop{&context_.goal(), context_.targetSigma(near.region)};
+  const Pose reference = context_.startTargetPose();
+  const double w = context_.run().planner.rotationWeight;
+  context_.pool().parallelFor(static_cast<std::size_t>(k), [&](std::size_t j, int worker) {
+    const double t0 = nowSeconds();
+    Candidate& c = candidates_[j];
+    ProfileCounters& counters = context_.counters()[static_cast<std::size_t>(worker)];
+    c.outcome = propagateControl(context_.pool().world(worker), context_.checker(), near.state->world, c.u,
+                                 c.steps, reference, &stop, candidateStates_[j], counters);
+    c.distance = poseDistance(context_.endEffector(candidateStates_[j]), pRand, w);
+    counters.busySeconds += nowSeconds() - t0;
+  });
+  int best = -1;
+  for (int j = 0; j < k; ++j) {
+    const Candidate& c = candidates_[static_cast<std::size_t>(j)];
+    if (c.outcome.validity != Validity::Valid) continue;
+    if (best < 0) {
+      best = j;
+      continue;
+    }
+    const Candidate& b = candidates_[static_cast<std::size_t>(best)];
+    if (c.outcome.reachedGoal != b.outcome.reachedGoal) {
+      if (c.outcome.reachedGoal) best = j;
+    } else if (c.distance < b.distance) {
+      best = j;
+    }
+  }
+  return best;
+}
+
+KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<double>& u, int steps,
+                                       std::uint64_t iteration) {
+  Confidence result;
+  const int n = std::max(1, settings_.confidenceSamples);
+  trialNear_.resize(static_cast<std::size_t>(n));
+  trialNew_.resize(static_cast<std::size_t>(n));
+  trialValid_.assign(static_cast<std::size_t>(n), 0);
+  const UncertaintyModel& model = context_.uncertainty();
+  const BodyId target = context_.checker().target();
+  context_.pool().parallelFor(static_cast<std::size_t>(n), [&](std::size_t t, int worker) {
+    const double t0 = nowSeconds();
+    ProfileCounters& counters = context_.counters()[static_cast<std::size_t>(worker)];
+    Rng rng(streamSeed(settings_.seed, iteration, t, kTagTrial));
+    model.sampleState(near.state->world, near.region, rng, trialNear_[t]);
+    // The target may not move away from where this trial placed it.
+    const Pose reference = trialNear_[t].bodies[static_cast<std::size_t>(target)].pose;
+    const ControlOutcome o = propagateControl(context_.pool().world(worker), context_.checker(), trialNear_[t], u,
+                                              steps, reference, nullptr, trialNew_[t], counters);
+    trialValid_[t] = o.validity == Validity::Valid && o.steps == steps ? 1 : 0;
+    counters.busySeconds += nowSeconds() - t0;
+  });
+  int valid = 0;
+  for (int t = 0; t < n; ++t) {
+    if (!trialValid_[static_cast<std::size_t>(t)]) continue;
+    ++valid;
+    result.nearTrials.push_back(&trialNear_[static_cast<std::size_t>(t)]);
+    result.newTrials.push_back(&trialNew_[static_cast<std::size_t>(t)]);
+  }
+  result.c = static_cast<double>(valid) / static_cast<double>(n);
+  return result;
+}
+
+std::vector<const KRRT::Node*> KRRT::solutionNodes() const {
+  std::vector<const Node*> path;
+  for (const Node* n = solution_; n; n = n->parent) path.insert(path.begin(), n);
+  return path;
+}
+
+ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
+  checkValidity();
+  if (nodes_.empty()) {
+    const ob::State* start = pis_.nextStart();
+    if (!start) return ob::PlannerStatus::INVALID_START;
+    const auto* s = static_cast<const StateType*>(start);
+    const SceneDescription& scene = context_.scene();
+    UncertaintyRegion region = context_.uncertainty().initialRegion(
+        s->world, scene.uncertainty.positionSigma, scene.uncertainty.yawSigma);
+    addNode(nullptr, s->world, {}, 0, 1.0, std::move(region));
+  }
+  const double startTime = nowSeconds();
+  double lastProgress = startTime;
+  auto report = [&] {
+    if (!progress) return;
+    Progress p;
+    p.elapsed = nowSeconds() - startTime;
+    p.iterations = iterations_;
+    p.treeSize = nodes_.size();
+    p.propagations = context_.totalCounters().propagations;
+    p.bestGoalDistance = bestGoalDistance_;
+    progress(p);
+  };
+
+  // A start already in R_goal is solved by the empty plan.
+  {
+    Node* r = nodes_.front();
+    const BodyId target = context_.checker().target();
+    if (context_.goal().contains(r->state->ee, r->state->world.bodies[static_cast<std::size_t>(target)].pose,
+                                 context_.targetSigma(r->region), r->state->world.fingers))
+      solution_ = r;
+  }
+
+  const BodyId target = context_.checker().target();
+  while (!solution_ && !ptc()) {
+    if (settings_.maxIterations && iterations_ >= settings_.maxIterations) break;
+    const std::uint64_t it = iterations_++;
+    Rng rng(streamSeed(settings_.seed, it, 0, kTagIteration));
+    const Pose pRand = sampler_.sample(rng);
+    Node* near = const_cast<Node*>(nearest(pRand));
+    const int chosen = searchControls(*near, pRand, it);
+    if (chosen < 0) {
+      ++noValidControl_;
+    } else {
+      const Candidate& cand = candidates_[static_cast<std::size_t>(chosen)];
+      const int steps = cand.outcome.steps;
+      double c = 1.0;
+      UncertaintyRegion region = near->region;
+      if (settings_.useConfidence && hasSpread(near->region)) {
+        Confidence conf = confidenceIndex(*near, cand.u, steps, it);
+        c = conf.c;
+        if (c > settings_.robustnessThreshold)
+          region = context_.uncertainty().update(conf.nearTrials, conf.newTrials, near->region);
+      }
+      if (c > settings_.robustnessThreshold || (!settings_.useConfidence)) {
+        Node* node = addNode(near, candidateStates_[static_cast<std::size_t>(chosen)], cand.u, steps, c,
+                             std::move(region));
+        const auto& w = node->state->world;
+        if (context_.goal().contains(node->state->ee, w.bodies[static_cast<std::size_t>(target)].pose,
+                                     context_.targetSigma(node->region), w.fingers))
+          solution_ = node;
+      } else {
+        ++rejectedByConfidence_;
+      }
+    }
+    if (progress && nowSeconds() - lastProgress >= progressInterval) {
+      lastProgress = nowSeconds();
+      report();
+    }
+  }
+  report();
+
+  if (!solution_) return ob::PlannerStatus::TIMEOUT;
+  auto path = std::make_shared<oc::PathControl>(si_);
+  for (const Node* n : solutionNodes()) {
+    if (n->parent) path->append(n->state, n->control, n->steps * siC_->getPropagationStepSize());
+    else path->append(n->state);
+  }
+  pdef_->addSolutionPath(path, false, 0.0, getName());
+  return ob::PlannerStatus::EXACT_SOLUTION;
+}
+
+void KRRT::getPlannerData(ob::PlannerData& data) const {
+  ob::Planner::getPlannerData(data);
+  const double dt = siC_->getPropagationStepSize();
+  for (const Node* n : nodes_) {
+    if (n->parent)
+      data.addEdge(ob::PlannerDataVertex(n->parent->state), ob::PlannerDataVertex(n->state),
+                   oc::PlannerDataEdgeControl(n->control, n->steps * dt));
+    else
+      data.addStartVertex(ob::PlannerDataVertex(n->state));
+  }
+  if (solution_) data.addGoalVertex(ob::PlannerDataVertex(solution_->state));
+}
+
+}  // namespace kpmp

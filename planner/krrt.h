@@ -1,0 +1,128 @@
+// KRRT: the paper's knowledge-oriented physics-based kinodynamic RRT (Alg. 4, with Alg. 2-3) as
+// an OMPL planner (ompl::base::Planner over a control SpaceInformation, as OMPL's control planners). Per iteration:
+//  5: p_rand <- SampleRandomPose(K_m, B)           region-biased TCP pose (pose_sampler.h)
+//  6: E_near <- nearest node by TCP pose distance  (OMPL GNAT over |dp| + w * angle)
+//  7: SearchControls: k random controls x random durations in [min, max] steps from E_near,
+//     each propagated with a validity check at every step (and stopped early on entering
+//     R_goal); keep the valid one whose end TCP pose is nearest p_rand (R_goal wins)
+//  8: ConfidenceIndex (Alg. 2): re-propagate that control from n states sampled from U_E_near;
+//     c = valid / n (c = 1 without evaluation when U_E_near has no spread)
+//  9: add E_new only if c > R_threshold (note: R = 0, the ablation, still needs c > 0, i.e. at
+//     least one valid trial; R = 1 admits nothing when n trials can fail)
+// 12: U_E_new <- UpdateUncertaintyRegion (Alg. 3, Eqs. 2-3) over the valid trials
+// 13: stop when the TCP of E_new is in R_goal for U_E_new's target uncertainty.
+// Random numbers: iteration i, candidate j and trial t each draw from their own stream seeded by
+// (seed, i, j or t), and candidates/trials run on the context's worker pool writing per-index
+// results, so the tree is identical for any thread count.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include <ompl/control/planners/PlannerIncludes.h>
+#include <ompl/datastructures/NearestNeighbors.h>
+
+#include "planner/context.h"
+#include "planner/ompl_glue.h"
+
+namespace kpmp {
+
+struct KrrtSettings {
+  double bias = 0.3;                 ///< B
+  double robustnessThreshold = 0.6;  ///< R_threshold
+  int confidenceSamples = 10;        ///< n
+  int controlSamples = 10;           ///< k
+  int minSteps = 5, maxSteps = 40;   ///< control duration range (physics steps)
+  std::uint64_t seed = 1;
+  std::uint64_t maxIterations = 0;   ///< 0 = until the termination condition
+  /// false: the baseline "KRRT without confidence index" (c is not evaluated, every valid
+  /// control is added, uncertainty is not propagated).
+  bool useConfidence = true;
+};
+
+class KRRT : public ompl::base::Planner {
+ public:
+  struct Node {
+    omplglue::WorldStateSpace::StateType* state = nullptr;
+    ompl::control::Control* control = nullptr;  ///< edge from parent (null at the root)
+    Node* parent = nullptr;
+    std::vector<double> u;      ///< rad/s
+    int steps = 0;
+    double confidence = 1.0;
+    UncertaintyRegion region;   ///< U_E of this node
+    double goalDistance = 0.0;
+  };
+
+  KRRT(const ompl::control::SpaceInformationPtr& si, PlanningContext& context, KrrtSettings settings);
+  ~KRRT() override;
+
+  ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
+  void clear() override;
+  void setup() override;
+  void getPlannerData(ompl::base::PlannerData& data) const override;
+
+  /// Called from solve() about every progressInterval seconds, and once at the end.
+  std::function<void(const Progress&)> progress;
+  double progressInterval = 1.0;
+
+  /// Root-to-goal nodes of the last solution (empty if none). Valid until clear().
+  std::vector<const Node*> solutionNodes() const;
+  std::uint64_t iterations() const { return iterations_; }
+  std::uint64_t treeSize() const { return nodes_.size(); }
+  std::uint64_t rejectedByConfidence() const { return rejectedByConfidence_; }
+  std::uint64_t noValidControl() const { return noValidControl_; }
+  double bestGoalDistance() const { return bestGoalDistance_; }
+
+  // Steps of Alg. 4, public for tests.
+  /// SearchControls: returns the chosen candidate index or -1; fills `candidateStates_`.
+  struct Candidate {
+    std::vector<double> u;
+    int steps = 0;
+    ControlOutcome outcome;
+    double distance = 0.0;  ///< TCP pose distance of the end state to p_rand
+  };
+  int searchControls(const Node& near, const Pose& pRand, std::uint64_t iteration);
+  const std::vector<Candidate>& candidates() const { return candidates_; }
+  const WorldState& candidateState(int j) const { return candidateStates_[static_cast<std::size_t>(j)]; }
+
+  struct Confidence {
+    double c = 0.0;
+    std::vector<const WorldState*> nearTrials;  ///< valid trials' start states
+    std::vector<const WorldState*> newTrials;   ///< their end states
+  };
+  /// ConfidenceIndex (Alg. 2) of holding `u` for `steps` from `near`.
+  Confidence confidenceIndex(const Node& near, const std::vector<double>& u, int steps,
+                             std::uint64_t iteration);
+  /// The node nearest `p` by TCP pose distance.
+  const Node* nearest(const Pose& p) const;
+  const Node* root() const { return nodes_.empty() ? nullptr : nodes_.front(); }
+  /// Every node of the tree, in insertion order (the root first).
+  const std::vector<Node*>& nodes() const { return nodes_; }
+
+ private:
+  Node* addNode(Node* parent, const WorldState& state, std::vector<double> u, int steps,
+                double confidence, UncertaintyRegion region);
+  void freeMemory();
+
+  const ompl::control::SpaceInformation* siC_;
+  PlanningContext& context_;
+  KrrtSettings settings_;
+  RegionBiasedPoseSampler sampler_;
+  std::shared_ptr<ompl::NearestNeighbors<Node*>> nn_;
+  std::vector<Node*> nodes_;
+  Node* solution_ = nullptr;
+  mutable omplglue::WorldStateSpace::StateType* query_ = nullptr;
+
+  std::vector<Candidate> candidates_;
+  std::vector<WorldState> candidateStates_;
+  std::vector<WorldState> trialNear_, trialNew_;
+  std::vector<char> trialValid_;
+
+  std::uint64_t iterations_ = 0;
+  std::uint64_t rejectedByConfidence_ = 0;
+  std::uint64_t noValidControl_ = 0;
+  double bestGoalDistance_ = 0.0;
+};
+
+}  // namespace kpmp

@@ -1,0 +1,250 @@
+// The plan file (JSON). Layout (format_version 1), documented in the README:
+// { "format": "kpmp-plan", "format_version": 1,
+//   "run": {"path", "hash"}, "scene": {"path", "hash"}, "engine", "seed", "planner",
+//   "config": {physics, goal, validity, planner, knowledge},
+//   "solved", "statistics": {...},
+//   "start": {time, q, qd, fingers, fingers_vel, bodies: [{pose, twist}], hash},
+//   "start_objects": [{name, pose, sigma: [x, y, yaw]}],
+//   "edges": [{control, steps, duration, confidence, end_effector, q, state_hash, objects}] }
+// Poses are {"xyz": [x, y, z], "quat": [w, x, y, z]} in the world frame (m); doubles are written
+// with 17 significant digits, so a plan reads back bit-identically.
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <unistd.h>
+
+#include "planner/plan_run.h"
+
+namespace kpmp {
+namespace {
+using nlohmann::json;
+
+json toJson(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+Vec3 vec3(const json& j) { return Vec3(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()); }
+
+json toJson(const Pose& p) {
+  return json{{"xyz", toJson(p.position)},
+              {"quat", json::array({p.orientation.w(), p.orientation.x(), p.orientation.y(), p.orientation.z()})}};
+}
+Pose pose(const json& j) {
+  const json& q = j.at("quat");
+  return Pose(vec3(j.at("xyz")), Quat(q.at(0).get<double>(), q.at(1).get<double>(), q.at(2).get<double>(),
+                                      q.at(3).get<double>()));
+}
+
+json toJson(const ObjectPoseEstimate& e) {
+  return json{{"name", e.name}, {"pose", toJson(e.mean)}, {"sigma", json::array({e.sigmaX, e.sigmaY, e.sigmaYaw})}};
+}
+ObjectPoseEstimate estimate(const json& j) {
+  ObjectPoseEstimate e;
+  e.name = j.at("name").get<std::string>();
+  e.mean = pose(j.at("pose"));
+  const json& s = j.at("sigma");
+  e.sigmaX = s.at(0).get<double>();
+  e.sigmaY = s.at(1).get<double>();
+  e.sigmaYaw = s.at(2).get<double>();
+  return e;
+}
+
+json toJson(const WorldState& s) {
+  json bodies = json::array();
+  for (const auto& b : s.bodies)
+    bodies.push_back({{"pose", toJson(b.pose)},
+                      {"twist", {{"linear", toJson(b.twist.linear)}, {"angular", toJson(b.twist.angular)}}}});
+  return json{{"time", s.time}, {"q", s.q}, {"qd", s.qd}, {"fingers", s.fingers}, {"fingers_vel", s.fingersVel},
+              {"bodies", bodies}, {"hash", hashToString(s.hash())}};
+}
+WorldState worldState(const json& j) {
+  WorldState s;
+  s.time = j.at("time").get<double>();
+  s.q = j.at("q").get<std::vector<double>>();
+  s.qd = j.at("qd").get<std::vector<double>>();
+  s.fingers = j.at("fingers").get<std::vector<double>>();
+  s.fingersVel = j.at("fingers_vel").get<std::vector<double>>();
+  for (const auto& b : j.at("bodies")) {
+    BodyState bs;
+    bs.pose = pose(b.at("pose"));
+    bs.twist.linear = vec3(b.at("twist").at("linear"));
+    bs.twist.angular = vec3(b.at("twist").at("angular"));
+    s.bodies.push_back(bs);
+  }
+  return s;
+}
+
+json configJson(const RunConfig& c) {
+  const auto& p = c.planner;
+  return json{
+      {"engine", c.engine},
+      {"physics", {{"time_step", c.physics.timeStep}, {"solver_iterations", c.physics.solverIterations},
+                   {"max_speed", c.physics.maxSpeed}, {"motor_gain", c.physics.motorGain}}},
+      {"knowledge", {{"ontology", c.knowledge.ontology}, {"rules", c.knowledge.rules},
+                     {"individuals", c.knowledge.individuals}}},
+      {"goal", {{"position_tolerance", c.goal.positionTolerance},
+                {"orientation_tolerance", c.goal.orientationTolerance},
+                {"uncertainty_sigmas", c.goal.uncertaintySigmas}}},
+      {"validity", {{"contact_velocity_threshold", c.validity.contactVelocityThreshold},
+                    {"target_move_tolerance", c.validity.targetMoveTolerance},
+                    {"fall_height", c.validity.fallHeight}}},
+      {"planner", {{"type", p.type}, {"max_time", p.maxTime}, {"max_iterations", p.maxIterations},
+                   {"bias", p.bias}, {"robustness_threshold", p.robustnessThreshold},
+                   {"confidence_samples", p.confidenceSamples}, {"control_samples", p.controlSamples},
+                   {"control_duration", {p.controlDuration[0], p.controlDuration[1]}},
+                   {"velocity_scale", p.velocityScale}, {"rotation_weight", p.rotationWeight},
+                   {"seed", p.seed}, {"threads", p.threads}}}};
+}
+void readConfig(const json& j, RunConfig& c) {
+  c.engine = j.at("engine").get<std::string>();
+  const json& ph = j.at("physics");
+  c.physics.timeStep = ph.at("time_step").get<double>();
+  c.physics.solverIterations = ph.at("solver_iterations").get<int>();
+  c.physics.maxSpeed = ph.at("max_speed").get<double>();
+  c.physics.motorGain = ph.at("motor_gain").get<double>();
+  const json& k = j.at("knowledge");
+  c.knowledge.ontology = k.at("ontology").get<std::string>();
+  c.knowledge.rules = k.at("rules").get<std::string>();
+  c.knowledge.individuals = k.at("individuals").get<std::string>();
+  const json& g = j.at("goal");
+  c.goal.positionTolerance = g.at("position_tolerance").get<double>();
+  c.goal.orientationTolerance = g.at("orientation_tolerance").get<double>();
+  c.goal.uncertaintySigmas = g.at("uncertainty_sigmas").get<double>();
+  const json& v = j.at("validity");
+  c.validity.contactVelocityThreshold = v.at("contact_velocity_threshold").get<double>();
+  c.validity.targetMoveTolerance = v.at("target_move_tolerance").get<double>();
+  c.validity.fallHeight = v.at("fall_height").get<double>();
+  const json& p = j.at("planner");
+  auto& q = c.planner;
+  q.type = p.at("type").get<std::string>();
+  q.maxTime = p.at("max_time").get<double>();
+  q.maxIterations = p.at("max_iterations").get<std::uint64_t>();
+  q.bias = p.at("bias").get<double>();
+  q.robustnessThreshold = p.at("robustness_threshold").get<double>();
+  q.confidenceSamples = p.at("confidence_samples").get<int>();
+  q.controlSamples = p.at("control_samples").get<int>();
+  q.controlDuration = {{p.at("control_duration").at(0).get<int>(), p.at("control_duration").at(1).get<int>()}};
+  q.velocityScale = p.at("velocity_scale").get<double>();
+  q.rotationWeight = p.at("rotation_weight").get<double>();
+  q.seed = p.at("seed").get<std::uint64_t>();
+  q.threads = p.at("threads").get<int>();
+}
+
+json statsJson(const PlanStatistics& s) {
+  return json{{"solved", s.solved}, {"approximate", s.approximate}, {"planning_time", s.planningTime},
+              {"iterations", s.iterations}, {"tree_size", s.treeSize}, {"propagations", s.propagations},
+              {"steps", s.steps}, {"validity_checks", s.validityChecks},
+              {"rejected_by_confidence", s.rejectedByConfidence}, {"no_valid_control", s.noValidControl},
+              {"engine_step_seconds", s.engineStepSeconds}, {"restore_seconds", s.restoreSeconds},
+              {"validity_seconds", s.validitySeconds}, {"cpu_seconds", s.cpuSeconds},
+              {"best_goal_distance", s.bestGoalDistance}, {"rejections", s.rejections}};
+}
+void readStats(const json& j, PlanStatistics& s) {
+  s.solved = j.at("solved").get<bool>();
+  s.approximate = j.at("approximate").get<bool>();
+  s.planningTime = j.at("planning_time").get<double>();
+  s.iterations = j.at("iterations").get<std::uint64_t>();
+  s.treeSize = j.at("tree_size").get<std::uint64_t>();
+  s.propagations = j.at("propagations").get<std::uint64_t>();
+  s.steps = j.at("steps").get<std::uint64_t>();
+  s.validityChecks = j.at("validity_checks").get<std::uint64_t>();
+  s.rejectedByConfidence = j.at("rejected_by_confidence").get<std::uint64_t>();
+  s.noValidControl = j.at("no_valid_control").get<std::uint64_t>();
+  s.engineStepSeconds = j.at("engine_step_seconds").get<double>();
+  s.restoreSeconds = j.at("restore_seconds").get<double>();
+  s.validitySeconds = j.at("validity_seconds").get<double>();
+  s.cpuSeconds = j.at("cpu_seconds").get<double>();
+  s.bestGoalDistance = j.at("best_goal_distance").get<double>();
+  s.rejections = j.at("rejections").get<std::map<std::string, std::uint64_t>>();
+}
+
+}  // namespace
+
+void writePlanJson(const Plan& plan, const std::string& path) {
+  json j;
+  j["format"] = "kpmp-plan";
+  j["format_version"] = plan.formatVersion;
+  j["run"] = {{"path", plan.runPath}, {"hash", plan.runHash}};
+  j["scene"] = {{"path", plan.scenePath}, {"hash", plan.sceneHash}};
+  j["engine"] = plan.engine;
+  j["seed"] = plan.seed;
+  j["planner"] = plan.plannerType;
+  j["config"] = configJson(plan.config);
+  j["solved"] = plan.stats.solved;
+  j["statistics"] = statsJson(plan.stats);
+  j["start"] = toJson(plan.start);
+  json start = json::array();
+  for (const auto& e : plan.startObjects) start.push_back(toJson(e));
+  j["start_objects"] = start;
+  json edges = json::array();
+  const double dt = plan.config.physics.timeStep;
+  for (const auto& e : plan.edges) {
+    json objects = json::array();
+    for (const auto& o : e.objects) objects.push_back(toJson(o));
+    edges.push_back({{"control", e.control}, {"steps", e.steps}, {"duration", e.steps * dt},
+                     {"confidence", e.confidence}, {"end_effector", toJson(e.endEffector)}, {"q", e.q},
+                     {"state_hash", hashToString(e.stateHash)}, {"objects", objects}});
+  }
+  j["edges"] = edges;
+
+  const std::string temp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error("cannot write plan file '" + temp + "'");
+    out << j.dump(1) << '\n';
+    out.flush();
+    if (!out) {
+      std::remove(temp.c_str());
+      throw Error("cannot write plan file '" + temp + "'");
+    }
+  }
+  if (std::rename(temp.c_str(), path.c_str()) != 0) {
+    std::remove(temp.c_str());
+    throw Error("cannot move plan file into place at '" + path + "'");
+  }
+}
+
+Plan readPlanJson(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(Diagnostic{path, 0, 0, "", "cannot open plan file"});
+  Plan plan;
+  try {
+    const json j = json::parse(in);
+    if (j.value("format", "") != "kpmp-plan")
+      throw Error(Diagnostic{path, 0, 0, "format", "not a kpmp plan file"});
+    plan.formatVersion = j.at("format_version").get<int>();
+    if (plan.formatVersion != Plan::kFormatVersion)
+      throw Error(Diagnostic{path, 0, 0, "format_version",
+                             "unsupported plan format version " + std::to_string(plan.formatVersion) +
+                                 " (this kpmp reads " + std::to_string(Plan::kFormatVersion) + ")"});
+    plan.runPath = j.at("run").at("path").get<std::string>();
+    plan.runHash = j.at("run").at("hash").get<std::string>();
+    plan.scenePath = j.at("scene").at("path").get<std::string>();
+    plan.sceneHash = j.at("scene").at("hash").get<std::string>();
+    plan.engine = j.at("engine").get<std::string>();
+    plan.seed = j.at("seed").get<std::uint64_t>();
+    plan.plannerType = j.at("planner").get<std::string>();
+    readConfig(j.at("config"), plan.config);
+    plan.config.sourcePath = plan.runPath;
+    plan.config.scenePath = plan.scenePath;
+    readStats(j.at("statistics"), plan.stats);
+    plan.start = worldState(j.at("start"));
+    for (const auto& o : j.at("start_objects")) plan.startObjects.push_back(estimate(o));
+    for (const auto& e : j.at("edges")) {
+      PlanEdge edge;
+      edge.control = e.at("control").get<std::vector<double>>();
+      edge.steps = e.at("steps").get<int>();
+      edge.confidence = e.at("confidence").get<double>();
+      edge.endEffector = pose(e.at("end_effector"));
+      edge.q = e.at("q").get<std::vector<double>>();
+      edge.stateHash = std::stoull(e.at("state_hash").get<std::string>(), nullptr, 16);
+      for (const auto& o : e.at("objects")) edge.objects.push_back(estimate(o));
+      plan.edges.push_back(std::move(edge));
+    }
+  } catch (const json::exception& e) {
+    throw Error(Diagnostic{path, 0, 0, "", std::string("malformed plan file: ") + e.what()});
+  } catch (const std::invalid_argument& e) {
+    throw Error(Diagnostic{path, 0, 0, "", std::string("malformed plan file: ") + e.what()});
+  }
+  return plan;
+}
+
+}  // namespace kpmp

@@ -1,0 +1,266 @@
+// planRun: the facade over KRRT and the OMPL baselines.
+#include "planner/plan_run.h"
+
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/control/PathControl.h>
+#include <ompl/control/SimpleDirectedControlSampler.h>
+#include <ompl/control/planners/est/EST.h>
+#include <ompl/control/planners/kpiece/KPIECE1.h>
+#include <ompl/control/planners/pdst/PDST.h>
+#include <ompl/control/planners/rrt/RRT.h>
+#include <ompl/control/planners/sst/SST.h>
+#include <ompl/util/Console.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "planner/context.h"
+#include "planner/krrt.h"
+#include "planner/ompl_glue.h"
+
+namespace kpmp {
+namespace ob = ompl::base;
+namespace oc = ompl::control;
+
+namespace {
+
+constexpr std::uint64_t kTagGoal = 0x474f414cULL;
+
+/// A stock OMPL planner whose private random stream is seeded from the run's seed (OMPL's global
+/// seed can be set only once per process, which would make a sweep's runs depend on order).
+template <class P>
+class Seeded : public P {
+ public:
+  Seeded(const oc::SpaceInformationPtr& si, std::uint64_t seed) : P(si) {
+    this->rng_.setLocalSeed(static_cast<std::uint_fast32_t>(mix64(seed) & 0xffffffffu));
+  }
+};
+
+const std::vector<std::string>& plannerTypes() {
+  static const std::vector<std::string> types{"krrt", "rrt", "kpiece", "sst", "est", "pdst"};
+  return types;
+}
+
+void fillStats(PlanStatistics& stats, const ProfileCounters& total) {
+  stats.propagations = total.propagations;
+  stats.steps = total.steps;
+  stats.validityChecks = total.validityChecks;
+  stats.engineStepSeconds = total.stepSeconds;
+  stats.restoreSeconds = total.restoreSeconds;
+  stats.validitySeconds = total.validitySeconds;
+  stats.cpuSeconds = total.busySeconds;
+  stats.rejections.clear();
+  for (std::size_t i = 1; i < total.rejections.size(); ++i)
+    if (total.rejections[i]) stats.rejections[toString(static_cast<Validity>(i))] = total.rejections[i];
+}
+
+}  // namespace
+
+Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const PlanOptions& options) {
+  if (!runIn.scene || !runIn.scene->robotModel) throw Error("planRun: the run has no loaded scene");
+  RunConfig run = runIn;
+  if (options.engine) run.engine = *options.engine;
+  if (options.seed) run.planner.seed = *options.seed;
+  if (options.maxTime) run.planner.maxTime = *options.maxTime;
+  if (options.threads) run.planner.threads = *options.threads;
+  const std::string type = run.planner.type;
+  bool known = false;
+  for (const auto& t : plannerTypes()) known = known || t == type;
+  if (!known) throw Error("unknown planner type '" + type + "' (krrt, rrt, kpiece, sst, est, pdst)");
+  if (run.planner.threads < 1) throw Error("planner.threads must be >= 1");
+  if (run.planner.controlDuration[0] < 1 || run.planner.controlDuration[1] < run.planner.controlDuration[0])
+    throw Error("planner.control_duration must be 1 <= min <= max");
+
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  // The stock planners are single-threaded: one world is enough for them.
+  const int threads = type == "krrt" ? run.planner.threads : 1;
+  PlanningContext context(run, km, options.engines, run.engine, threads);
+
+  const WorldState& start = context.startState();
+  const Validity startVerdict = context.checker().checkWithoutContacts(start, context.startTargetPose());
+  if (startVerdict != Validity::Valid)
+    throw Error(std::string("the start state is invalid: ") + toString(startVerdict));
+
+  Plan plan;
+  plan.runPath = run.sourcePath;
+  plan.runHash = run.sourcePath.empty() ? "" : fileHash(run.sourcePath);
+  plan.scenePath = run.scene->sourcePath.empty() ? run.scenePath : run.scene->sourcePath;
+  plan.sceneHash = plan.scenePath.empty() ? "" : fileHash(plan.scenePath);
+  plan.engine = run.engine;
+  plan.seed = run.planner.seed;
+  plan.plannerType = type;
+  plan.config = run;
+  plan.config.scene.reset();
+  plan.start = start;
+  const UncertaintyRegion initialRegion = context.uncertainty().initialRegion(
+      start, run.scene->uncertainty.positionSigma, run.scene->uncertainty.yawSigma);
+  plan.startObjects = context.estimates(start, initialRegion);
+
+  auto si = omplglue::makeSpaceInformation(context, run.planner.seed);
+  const int k = std::max(1, run.planner.controlSamples);
+  si->setDirectedControlSamplerAllocator([k](const oc::SpaceInformation* s) {
+    return std::make_shared<oc::SimpleDirectedControlSampler>(s, static_cast<unsigned int>(k));
+  });
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  {
+    ob::State* s = si->allocState();
+    static_cast<const omplglue::WorldStateSpace*>(si->getStateSpace().get())->setWorld(s, start);
+    pdef->addStartState(s);
+    si->freeState(s);
+  }
+  auto goal = std::make_shared<omplglue::GraspGoal>(si, context, context.targetSigma(initialRegion),
+                                                   streamSeed(run.planner.seed, kTagGoal));
+  pdef->setGoal(goal);
+
+  std::shared_ptr<KRRT> krrt;
+  ob::PlannerPtr planner;
+  if (type == "krrt") {
+    KrrtSettings s;
+    s.bias = run.planner.bias;
+    s.robustnessThreshold = run.planner.robustnessThreshold;
+    s.confidenceSamples = run.planner.confidenceSamples;
+    s.controlSamples = run.planner.controlSamples;
+    s.minSteps = run.planner.controlDuration[0];
+    s.maxSteps = run.planner.controlDuration[1];
+    s.seed = run.planner.seed;
+    s.maxIterations = run.planner.maxIterations;
+    krrt = std::make_shared<KRRT>(si, context, s);
+    krrt->progress = options.progress;
+    krrt->progressInterval = options.progressInterval;
+    planner = krrt;
+  } else if (type == "rrt") {
+    auto p = std::make_shared<Seeded<oc::RRT>>(si, run.planner.seed);
+    p->setGoalBias(0.05);
+    planner = p;
+  } else if (type == "kpiece") {
+    planner = std::make_shared<Seeded<oc::KPIECE1>>(si, run.planner.seed);
+  } else if (type == "sst") {
+    planner = std::make_shared<Seeded<oc::SST>>(si, run.planner.seed);
+  } else if (type == "est") {
+    planner = std::make_shared<Seeded<oc::EST>>(si, run.planner.seed);
+  } else {
+    planner = std::make_shared<Seeded<oc::PDST>>(si, run.planner.seed);
+  }
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+
+  // Termination: T_max, and for the stock planners the iteration budget as a count of
+  // termination checks (they check once per iteration), so budgets make them deterministic.
+  const double t0 = nowSeconds();
+  const double maxTime = run.planner.maxTime;
+  const std::uint64_t maxIterations = run.planner.maxIterations;
+  std::uint64_t checks = 0;
+  double lastProgress = t0;
+  auto progress = options.progress;
+  const double interval = options.progressInterval;
+  PlanningContext* ctx = &context;
+  ob::PlannerTerminationCondition ptc([&]() {
+    const double now = nowSeconds();
+    if (!krrt) {
+      ++checks;
+      if (progress && now - lastProgress >= interval) {
+        lastProgress = now;
+        Progress p;
+        p.elapsed = now - t0;
+        p.iterations = checks;
+        p.propagations = ctx->totalCounters().propagations;
+        progress(p);
+      }
+      if (maxIterations && checks > maxIterations) return true;
+    }
+    return maxTime > 0 && now - t0 >= maxTime;
+  });
+  const ob::PlannerStatus status = planner->solve(ptc);
+  plan.stats.planningTime = nowSeconds() - t0;
+
+  fillStats(plan.stats, context.totalCounters());
+  const double dt = run.physics.timeStep;
+  if (krrt) {
+    plan.stats.iterations = krrt->iterations();
+    plan.stats.treeSize = krrt->treeSize();
+    plan.stats.rejectedByConfidence = krrt->rejectedByConfidence();
+    plan.stats.noValidControl = krrt->noValidControl();
+    plan.stats.bestGoalDistance = krrt->bestGoalDistance();
+    plan.stats.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
+    if (plan.stats.solved) {
+      for (const KRRT::Node* n : krrt->solutionNodes()) {
+        if (!n->parent) continue;
+        PlanEdge e;
+        e.control = n->u;
+        e.steps = n->steps;
+        e.confidence = n->confidence;
+        e.endEffector = n->state->ee;
+        e.q = n->state->world.q;
+        e.stateHash = n->state->world.hash();
+        e.objects = context.estimates(n->state->world, n->region);
+        plan.edges.push_back(std::move(e));
+      }
+    }
+  } else {
+    ob::PlannerData data(si);
+    planner->getPlannerData(data);
+    plan.stats.iterations = checks;
+    plan.stats.treeSize = data.numVertices();
+    plan.stats.solved = pdef->hasExactSolution();
+    plan.stats.approximate = !plan.stats.solved && pdef->hasApproximateSolution();
+    plan.stats.bestGoalDistance = pdef->getSolutionDifference();
+    if (plan.stats.solved) {
+      auto* path = pdef->getSolutionPath()->as<oc::PathControl>();
+      const unsigned dof = static_cast<unsigned>(context.controlLimits().size());
+      for (std::size_t i = 0; i < path->getControlCount(); ++i) {
+        PlanEdge e;
+        const auto* values = path->getControl(i)->as<oc::RealVectorControlSpace::ControlType>()->values;
+        e.control.assign(values, values + dof);
+        e.steps = static_cast<int>(std::lround(path->getControlDuration(i) / dt));
+        e.confidence = 1.0;  // not evaluated by the baselines
+        const auto* s = static_cast<const omplglue::WorldStateSpace::StateType*>(path->getState(i + 1));
+        e.endEffector = s->ee;
+        e.q = s->world.q;
+        e.stateHash = s->world.hash();
+        e.objects = context.estimates(s->world, initialRegion);
+        plan.edges.push_back(std::move(e));
+      }
+    }
+  }
+  if (!krrt && options.progress) {
+    Progress p;
+    p.elapsed = plan.stats.planningTime;
+    p.iterations = plan.stats.iterations;
+    p.treeSize = plan.stats.treeSize;
+    p.propagations = plan.stats.propagations;
+    p.bestGoalDistance = plan.stats.bestGoalDistance;
+    options.progress(p);
+  }
+  return plan;
+}
+
+std::string fileHash(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("cannot read '" + path + "' to hash it");
+  std::uint64_t h = 1469598103934665603ULL;
+  char buffer[65536];
+  while (in) {
+    in.read(buffer, sizeof buffer);
+    const std::streamsize n = in.gcount();
+    for (std::streamsize i = 0; i < n; ++i) {
+      h ^= static_cast<unsigned char>(buffer[i]);
+      h *= 1099511628211ULL;
+    }
+  }
+  return hashToString(h);
+}
+
+std::pair<double, double> wilsonInterval(int successes, int trials) {
+  if (trials <= 0) return {0.0, 1.0};
+  const double z = 1.959963984540054;
+  const double n = trials;
+  const double p = successes / n;
+  const double denom = 1.0 + z * z / n;
+  const double centre = (p + z * z / (2 * n)) / denom;
+  const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom;
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+}  // namespace kpmp

@@ -1,0 +1,189 @@
+// The planner's public facade: plan a run, write/read the plan file, execute a plan under
+// perturbed initial poses. No OMPL or Boost header leaks from here (the OMPL glue lives in
+// planner/*.cpp and planner/detail/), so the CLI and bench/ compile against plain C++ data.
+//
+// Thread-safety: every function here is re-entrant; planRun/executePlan create their own worlds
+// (from the registry in the options) and their own worker threads, and touch no global state.
+// Determinism: for the same RunConfig, ManipulationKnowledge, engine and seed, planRun returns
+// the same Plan (bit-identical controls, confidences and state hashes) whatever `threads` is, and
+// executePlan returns the same report whatever `threads` is.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/engine_registry.h"
+#include "core/run_config.h"
+#include "core/types.h"
+#include "core/world_state.h"
+#include "knowledge/manipulation_knowledge.h"
+
+namespace kpmp {
+
+/// Why a state was rejected by the knowledge-based validity checker (paper Sec. 4.2), or why an
+/// execution trial failed. Stable names (toString) are used in plan files, statistics and the CLI.
+enum class Validity : int {
+  Valid = 0,
+  RobotHitFixed,              ///< robot touched a fixed object or the table
+  RobotHitTarget,             ///< robot touched the target
+  OutsideManipulationRegion,  ///< robot touched a manipulatable object outside its regions
+  ContactTooFast,             ///< robot approached a manipulatable object above the threshold
+  ObjectHitTarget,            ///< a manipulatable object touched the target
+  ObjectFell,                 ///< an object left the table top (xy outside it or below it)
+  TargetMoved,                ///< the target moved beyond validity.target_move_tolerance
+  JointLimit,                 ///< an arm joint outside its URDF limits
+  SelfCollision,              ///< two non-adjacent robot bodies touched
+  BlownUp,                    ///< the engine reported a blow-up or a non-finite state
+  GoalNotReached,             ///< execution only: every state valid but the end pose missed R_goal
+  Count
+};
+
+const char* toString(Validity v);
+/// Inverse of toString; throws Error for an unknown name.
+Validity validityFromString(const std::string& name);
+
+/// An object's pose estimate at a node: the mean pose and the standard deviations of the pose
+/// components that carry uncertainty (x, y in m and yaw in rad, world frame; objects rest on the
+/// table so z, roll and pitch are taken as certain). sigma = 0 for objects outside the target
+/// region (their poses are known exactly).
+struct ObjectPoseEstimate {
+  std::string name;
+  Pose mean;           ///< world frame
+  double sigmaX = 0.0;    ///< m
+  double sigmaY = 0.0;    ///< m
+  double sigmaYaw = 0.0;  ///< rad
+};
+
+/// One edge of the plan: a constant arm joint-velocity command held for `steps` physics steps,
+/// and what the planner expects afterwards.
+struct PlanEdge {
+  std::vector<double> control;  ///< rad/s, one per arm joint
+  int steps = 0;                ///< physics steps (duration = steps * physics.time_step)
+  double confidence = 1.0;      ///< c of Alg. 2 in [0, 1]; 1 for baselines (not evaluated)
+  Pose endEffector;             ///< nominal TCP pose at the end of the edge, world frame
+  std::vector<double> q;        ///< rad, nominal arm joints at the end of the edge
+  std::uint64_t stateHash = 0;  ///< WorldState::hash() of the nominal end state
+  std::vector<ObjectPoseEstimate> objects;  ///< every scene object, scene order
+};
+
+struct PlanStatistics {
+  bool solved = false;
+  bool approximate = false;          ///< baselines: OMPL returned an approximate solution
+  double planningTime = 0.0;         ///< s, wall clock of the solve
+  std::uint64_t iterations = 0;      ///< KRRT: Alg. 4 loop iterations; baselines: 0 (unknown)
+  std::uint64_t treeSize = 0;        ///< vertices (KRRT) or OMPL planner-data vertices
+  std::uint64_t propagations = 0;    ///< controls propagated (candidates + confidence trials)
+  std::uint64_t steps = 0;           ///< physics steps taken
+  std::uint64_t validityChecks = 0;  ///< per-step validity checks
+  std::uint64_t rejectedByConfidence = 0;  ///< KRRT: controls with c <= R_threshold
+  std::uint64_t noValidControl = 0;        ///< KRRT: iterations where all k controls failed
+  double engineStepSeconds = 0.0;    ///< s, summed over threads, spent inside IPhysicsWorld::step
+  double restoreSeconds = 0.0;       ///< s, summed over threads, spent in setState
+  double validitySeconds = 0.0;      ///< s, summed over threads, in the validity checker
+  double cpuSeconds = 0.0;           ///< s, summed busy time of all workers (for the profile)
+  double bestGoalDistance = 0.0;     ///< m + w*rad, best tree node to the goal pose
+  std::map<std::string, std::uint64_t> rejections;  ///< Validity name -> per-step rejections
+};
+
+/// A plan, as written to and read from the plan JSON file (format in the README).
+struct Plan {
+  static constexpr int kFormatVersion = 1;
+  int formatVersion = kFormatVersion;
+  std::string runPath;      ///< absolute
+  std::string runHash;      ///< FNV-1a of the run file bytes, 16 hex digits ("" if none)
+  std::string scenePath;    ///< absolute
+  std::string sceneHash;    ///< FNV-1a of the scene file bytes, 16 hex digits
+  std::string engine;
+  std::uint64_t seed = 0;
+  std::string plannerType;  ///< krrt | rrt | kpiece | sst | est | pdst
+  RunConfig config;         ///< the resolved config the plan was made with (scene not included)
+  PlanStatistics stats;
+  WorldState start;         ///< nominal initial state
+  std::vector<ObjectPoseEstimate> startObjects;  ///< initial estimates (scene sigma)
+  std::vector<PlanEdge> edges;  ///< start -> goal; empty when not solved
+};
+
+/// Periodic progress while planning (roughly every `progressInterval` seconds, from the
+/// planning thread).
+struct Progress {
+  double elapsed = 0.0;            ///< s
+  std::uint64_t iterations = 0;
+  std::uint64_t treeSize = 0;
+  std::uint64_t propagations = 0;
+  double bestGoalDistance = 0.0;   ///< m + w*rad, nearest tree node's TCP pose to the goal pose
+};
+
+struct PlanOptions {
+  /// Engines to build worlds from; run.engine (or `engine` below) must be in it.
+  EngineRegistry engines;
+  std::optional<std::string> engine;      ///< overrides run.engine
+  std::optional<std::uint64_t> seed;      ///< overrides run.planner.seed
+  std::optional<double> maxTime;          ///< s, overrides run.planner.max_time
+  std::optional<int> threads;             ///< overrides run.planner.threads
+  std::function<void(const Progress&)> progress;  ///< may be empty
+  double progressInterval = 1.0;          ///< s
+};
+
+/// Plans the run's grasp approach with run.planner.type. Throws Error for bad input (unknown
+/// engine or planner type, K_m naming objects the scene lacks, invalid start state). A plan that
+/// is not found in time is returned with stats.solved == false and no edges, not thrown.
+Plan planRun(const RunConfig& run, const ManipulationKnowledge& km, const PlanOptions& options);
+
+struct ExecutionOptions {
+  EngineRegistry engines;
+  std::optional<std::string> engine;  ///< default: the plan's engine
+  int trials = 20;
+  /// Overrides the scene's uncertainty: the std. dev. used for x, y (m) and yaw (rad) of every
+  /// uncertain object. Empty = the scene's position_sigma / yaw_sigma.
+  std::optional<double> sigma;
+  std::uint64_t seed = 1;
+  int threads = 2;
+  /// Trial 0 is the nominal start (no perturbation) when true; the others are sampled.
+  bool includeNominal = false;
+};
+
+struct TrialResult {
+  Validity outcome = Validity::Valid;  ///< Valid = success
+  int failedEdge = -1;                 ///< edge index of the first invalid state, or -1
+  int failedStep = -1;                 ///< step within that edge
+  Pose finalEndEffector;
+  std::uint64_t finalStateHash = 0;
+};
+
+struct ExecutionReport {
+  std::string engine;
+  int trials = 0;
+  int successes = 0;
+  std::map<std::string, int> failures;  ///< Validity name -> count (GoalNotReached included)
+  double successRate = 0.0;
+  double ciLow = 0.0;   ///< Wilson 95% interval of the success rate
+  double ciHigh = 0.0;
+  std::vector<TrialResult> results;  ///< one per trial, in trial order
+};
+
+/// Replays the plan open-loop `trials` times from initial states whose uncertain objects (K_m's
+/// objects in the target region) have x, y, yaw sampled around the scene poses. Success = every
+/// state along the replay valid and the final TCP pose in the goal region for the true target
+/// pose. Throws Error when the run's scene file no longer matches the plan's hash, or for an
+/// unknown engine.
+ExecutionReport executePlan(const Plan& plan, const RunConfig& run,
+                            const ManipulationKnowledge& km, const ExecutionOptions& options);
+
+/// Wilson score interval (95%, z = 1.96) for k successes in n trials; {0, 1} when n == 0.
+std::pair<double, double> wilsonInterval(int successes, int trials);
+
+/// Writes the plan as JSON atomically (a temporary file in the same directory, then rename).
+/// Throws Error when the file cannot be written.
+void writePlanJson(const Plan& plan, const std::string& path);
+/// Reads a plan file; throws Error naming the file for unreadable or malformed content and for
+/// an unsupported format version. Plan::config.scene is not loaded (paths only).
+Plan readPlanJson(const std::string& path);
+
+/// FNV-1a over a file's bytes, as 16 hex digits; throws Error if the file cannot be read.
+std::string fileHash(const std::string& path);
+
+}  // namespace kpmp

@@ -1,0 +1,108 @@
+#include "planner/uncertainty.h"
+
+#include <cmath>
+
+namespace kpmp {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+double wrapAngle(double a) {
+  a = std::fmod(a + kPi, 2.0 * kPi);
+  if (a <= 0.0) a += 2.0 * kPi;
+  return a - kPi;
+}
+
+Vec3 planarPose(const Pose& pose) {
+  const Vec3 x = pose.orientation * Vec3::UnitX();
+  return Vec3(pose.position.x(), pose.position.y(), std::atan2(x.y(), x.x()));
+}
+
+void setPlanarPose(Pose& pose, const Vec3& xyYaw) {
+  const double current = planarPose(pose).z();
+  pose.position.x() = xyYaw.x();
+  pose.position.y() = xyYaw.y();
+  const Quat dz(Eigen::AngleAxisd(wrapAngle(xyYaw.z() - current), Vec3::UnitZ()));
+  pose.orientation = (dz * pose.orientation).normalized();
+}
+
+PlanarGaussian meanAndDeviation(const std::vector<Vec3>& samples) {
+  PlanarGaussian g;
+  if (samples.empty()) return g;
+  const double n = static_cast<double>(samples.size());
+  double sx = 0, sy = 0, ss = 0, sc = 0;
+  for (const Vec3& s : samples) {
+    sx += s.x();
+    sy += s.y();
+    ss += std::sin(s.z());
+    sc += std::cos(s.z());
+  }
+  g.mean = Vec3(sx / n, sy / n, std::atan2(ss / n, sc / n));
+  double vx = 0, vy = 0, vz = 0;
+  for (const Vec3& s : samples) {
+    vx += (s.x() - g.mean.x()) * (s.x() - g.mean.x());
+    vy += (s.y() - g.mean.y()) * (s.y() - g.mean.y());
+    const double dz = wrapAngle(s.z() - g.mean.z());
+    vz += dz * dz;
+  }
+  g.sigma = Vec3(std::sqrt(vx / n), std::sqrt(vy / n), std::sqrt(vz / n));
+  return g;
+}
+
+UncertaintyRegion UncertaintyModel::initialRegion(const WorldState& state, double positionSigma,
+                                                  double yawSigma) const {
+  UncertaintyRegion region;
+  for (BodyId id : bodies_) {
+    PlanarGaussian g;
+    g.mean = planarPose(state.bodies[static_cast<std::size_t>(id)].pose);
+    g.sigma = Vec3(positionSigma, positionSigma, yawSigma);
+    region.objects.push_back(g);
+  }
+  return region;
+}
+
+void UncertaintyModel::sampleState(const WorldState& nominal, const UncertaintyRegion& region,
+                                   Rng& rng, WorldState& out) const {
+  out = nominal;
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    const PlanarGaussian& g = region.objects[i];
+    const Vec3 sample(rng.gaussian(g.mean.x(), g.sigma.x()), rng.gaussian(g.mean.y(), g.sigma.y()),
+                      rng.gaussian(g.mean.z(), g.sigma.z()));
+    setPlanarPose(out.bodies[static_cast<std::size_t>(bodies_[i])].pose, sample);
+  }
+}
+
+std::vector<bool> UncertaintyModel::displaced(const std::vector<const WorldState*>& nearTrials,
+                                              const std::vector<const WorldState*>& newTrials) const {
+  std::vector<bool> moved(bodies_.size(), false);
+  for (std::size_t j = 0; j < nearTrials.size() && j < newTrials.size(); ++j) {
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      const auto id = static_cast<std::size_t>(bodies_[i]);
+      const Vec3 a = planarPose(nearTrials[j]->bodies[id].pose);
+      const Vec3 b = planarPose(newTrials[j]->bodies[id].pose);
+      if ((a.head<2>() - b.head<2>()).norm() > positionTol_ ||
+          std::abs(wrapAngle(a.z() - b.z())) > yawTol_)
+        moved[i] = true;
+    }
+  }
+  return moved;
+}
+
+UncertaintyRegion UncertaintyModel::update(const std::vector<const WorldState*>& nearTrials,
+                                           const std::vector<const WorldState*>& newTrials,
+                                           const UncertaintyRegion& prior) const {
+  UncertaintyRegion next = prior;
+  if (newTrials.size() < 2) return next;
+  const std::vector<bool> moved = displaced(nearTrials, newTrials);
+  std::vector<Vec3> samples(newTrials.size());
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    if (!moved[i]) continue;
+    const auto id = static_cast<std::size_t>(bodies_[i]);
+    for (std::size_t j = 0; j < newTrials.size(); ++j) samples[j] = planarPose(newTrials[j]->bodies[id].pose);
+    next.objects[i] = meanAndDeviation(samples);
+  }
+  return next;
+}
+
+}  // namespace kpmp

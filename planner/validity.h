@@ -1,0 +1,58 @@
+// The knowledge-based state-validity checker (paper Sec. 4.2). Pure: it judges one world state
+// from the state itself, the contacts of the step that produced it and the reference pose of the
+// target (where the target was when the trajectory started), so the same checker serves planning
+// (OMPL's StateValidityChecker wraps it) and execution. Thread-safe: const after construction.
+#pragma once
+
+#include <vector>
+
+#include "core/physics_world.h"
+#include "core/run_config.h"
+#include "knowledge/manipulation_knowledge.h"
+#include "planner/plan_run.h"
+
+namespace kpmp {
+
+class ValidityChecker {
+ public:
+  /// Throws Error when K_m names an object the scene does not have.
+  ValidityChecker(SceneHandle scene, const ManipulationKnowledge& km, const ValidityConfig& config);
+
+  /// The first reason (in the order of the Validity enum's checks, blow-up first) that makes
+  /// `state` invalid, or Validity::Valid. `contacts` are the contacts of the step that produced
+  /// the state (empty for a state that was only restored). `targetReference` is the target pose
+  /// the displacement tolerance is measured from.
+  Validity check(const WorldState& state, const std::vector<Contact>& contacts,
+                 const Pose& targetReference, StepStatus status = StepStatus::Ok) const;
+
+  /// Only the checks that need no contacts: finiteness, joint limits, falls, target moved.
+  Validity checkWithoutContacts(const WorldState& state, const Pose& targetReference) const;
+
+  /// One contact on its own (Valid when this contact is allowed).
+  Validity checkContact(const WorldState& state, const Contact& contact) const;
+
+  bool withinJointLimits(const std::vector<double>& q) const;
+  const std::vector<double>& jointLower() const { return lower_; }
+  const std::vector<double>& jointUpper() const { return upper_; }
+  const BodyTable& bodies() const { return bodies_; }
+  BodyId target() const { return bodies_.target(); }
+
+ private:
+  bool selfCollisionAllowed(BodyId a, BodyId b) const;
+
+  SceneHandle scene_;
+  BodyTable bodies_;
+  ValidityConfig config_;
+  std::vector<double> lower_, upper_;
+  /// Per body: manipulation regions (object frame); empty = the robot may not touch it.
+  std::vector<std::vector<Box>> regions_;
+  /// Per body: rigid group of robot links (links joined by fixed joints share a group), or -1.
+  std::vector<int> robotGroup_;
+  /// allowedSelfContact_[ga * groups + gb]: adjacent groups (a movable joint between them, or
+  /// siblings under one parent, such as two fingers) whose contacts are not self-collisions.
+  std::vector<char> allowedSelfContact_;
+  int groups_ = 0;
+  std::vector<BodyId> dynamicObjects_;
+};
+
+}  // namespace kpmp

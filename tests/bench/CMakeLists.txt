@@ -1,0 +1,20 @@
+# Benchmark tests: sweep files, shards, the results CSV (resume, torn rows), OMPL logs and the
+# Planner Arena database; with the planner, the runner and an end-to-end run of smoke.yaml.
+set(_bench_test_sources sweep_test.cpp results_test.cpp ompl_log_test.cpp)
+set(_bench_test_libs kpmp::bench_io PkgConfig::SQLITE3)
+if(TARGET kpmp::bench)
+  list(APPEND _bench_test_sources runner_test.cpp)
+  list(APPEND _bench_test_libs kpmp::bench)
+endif()
+kpmp_add_test(bench_tests SOURCES ${_bench_test_sources} LIBS ${_bench_test_libs})
+
+if(TARGET kpmp::bench)
+  # The CI benchmark path: the whole smoke sweep through the CLI, outputs checked by a script.
+  add_test(NAME bench_smoke_sweep
+    COMMAND ${CMAKE_COMMAND}
+      -DKPMP_CLI=$<TARGET_FILE:kpmp>
+      -DSWEEP=${PROJECT_SOURCE_DIR}/configs/bench/smoke.yaml
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke_out
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_check.cmake)
+  set_tests_properties(bench_smoke_sweep PROPERTIES TIMEOUT 600 LABELS "bench;slow")
+endif()

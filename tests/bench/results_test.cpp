@@ -1,0 +1,175 @@
+#include <catch2/catch.hpp>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include "bench/results.h"
+#include "tests/bench/bench_test_util.h"
+
+using namespace kpmp;
+using namespace kpmp::bench;
+using kpmp::bench::test::readText;
+using kpmp::bench::test::TempDir;
+using kpmp::bench::test::writeText;
+
+namespace {
+
+RunResult sampleResult(std::size_t index, const std::string& id) {
+  RunResult r;
+  r.id = id;
+  r.index = index;
+  r.experiment = "bias";
+  r.run = "scenario1";
+  r.scene = "scenario1";
+  r.engine = "ode";
+  r.planner = "krrt";
+  r.seed = 3 + index;
+  r.timeLimit = 60;
+  r.parameters = {{"bias", 0.25}, {"robustness_threshold", 0.6}, {"threads", 1}};
+  r.status = "exact";
+  r.solved = true;
+  r.planningTime = 1.5 + static_cast<double>(index);
+  r.iterations = 120;
+  r.treeSize = 80;
+  r.propagations = 1234;
+  r.engineSteps = 45678;
+  r.validityChecks = 45000;
+  r.rejectedByConfidence = 7;
+  r.engineStepTime = 1.25;
+  r.restoreTime = 0.01;
+  r.validityTime = 0.05;
+  r.cpuTime = 1.4;
+  r.goalDistance = 0.0;
+  r.planControls = 9;
+  r.planDuration = 2.125;
+  r.execution = {{"ode", {20, 17}}, {"bullet", {20, 11}}};
+  r.wallTime = 2.0;
+  r.error = "";
+  return r;
+}
+
+const std::vector<std::string> kEngines = {"bullet", "ode"};
+
+}  // namespace
+
+TEST_CASE("a CSV row reads back to the same result", "[bench][csv]") {
+  TempDir dir;
+  const auto path = dir.file("results.csv");
+  auto r = sampleResult(0, "bias/scenario1/ode/krrt/bias=0.25/seed=3");
+  r.error = "needs \"quotes\", commas,\nand a newline";
+  {
+    CsvAppender csv(path, csvHeader(kEngines));
+    csv.append(r);
+  }
+  const auto back = readResultsCsv({path});
+  CHECK_FALSE(back.tornTail);
+  REQUIRE(back.rows.size() == 1);
+  const auto& b = back.rows[0];
+  CHECK(b.id == r.id);
+  CHECK(b.seed == r.seed);
+  CHECK(b.parameters.at("bias") == 0.25);
+  CHECK(b.parameters.count("confidence_samples") == 0);
+  CHECK(b.status == "exact");
+  CHECK(b.solved);
+  CHECK(b.planningTime == r.planningTime);
+  CHECK(b.engineSteps == r.engineSteps);
+  CHECK(b.rejectedByConfidence == 7);
+  CHECK(b.planDuration == 2.125);
+  CHECK(b.execution.at("ode").successes == 17);
+  CHECK(b.execution.at("bullet").trials == 20);
+  CHECK(b.error == "needs \"quotes\", commas, and a newline");
+  CHECK(b.executionSuccessRate() == Approx(28.0 / 40.0));
+}
+
+TEST_CASE("resume reads finished ids and survives a torn last line", "[bench][csv]") {
+  TempDir dir;
+  const auto path = dir.file("results.csv");
+  const auto header = csvHeader(kEngines);
+  {
+    CsvAppender csv(path, header);
+    csv.append(sampleResult(0, "a"));
+    csv.append(sampleResult(1, "b"));
+  }
+  // A crash in the middle of writing the third row leaves half a line.
+  const std::string torn = formatCsvRow(sampleResult(2, "c"), header);
+  {
+    std::ofstream out(path, std::ios::app | std::ios::binary);
+    out << torn.substr(0, torn.size() / 2);
+  }
+  auto contents = readResultsCsv({path});
+  CHECK(contents.tornTail);
+  CHECK(finishedIds(contents.rows) == std::set<std::string>{"a", "b"});
+
+  // Reopening cuts the torn row so the next one starts on its own line.
+  {
+    CsvAppender csv(path, header);
+    csv.append(sampleResult(2, "c"));
+  }
+  contents = readResultsCsv({path});
+  CHECK_FALSE(contents.tornTail);
+  REQUIRE(contents.rows.size() == 3);
+  CHECK(contents.rows[2].id == "c");
+  CHECK(contents.rows[2].planningTime == sampleResult(2, "c").planningTime);
+}
+
+TEST_CASE("shard CSVs merge by concatenation", "[bench][csv]") {
+  TempDir dir;
+  const auto header = csvHeader(kEngines);
+  {
+    CsvAppender a(dir.file("a.csv"), header);
+    a.append(sampleResult(0, "x"));
+    CsvAppender b(dir.file("b.csv"), header);
+    b.append(sampleResult(1, "y"));
+  }
+  writeText(dir.file("merged.csv"), readText(dir.file("a.csv")) + readText(dir.file("b.csv")));
+  const auto merged = readResultsCsv({dir.file("merged.csv")});
+  REQUIRE(merged.rows.size() == 2);
+  CHECK(merged.rows[1].id == "y");
+  const auto both = readResultsCsv({dir.file("a.csv"), dir.file("b.csv")});
+  CHECK(both.rows.size() == 2);
+}
+
+TEST_CASE("a CSV of another sweep is refused", "[bench][csv]") {
+  TempDir dir;
+  const auto path = dir.file("results.csv");
+  {
+    CsvAppender csv(path, csvHeader({"ode"}));
+    csv.append(sampleResult(0, "a"));
+  }
+  CHECK_THROWS_AS(CsvAppender(path, csvHeader({"bullet", "ode"})), Error);
+}
+
+TEST_CASE("a corrupt complete row is an error naming the line", "[bench][csv]") {
+  TempDir dir;
+  const auto path = dir.file("results.csv");
+  const auto header = csvHeader(kEngines);
+  {
+    CsvAppender csv(path, header);
+    csv.append(sampleResult(0, "a"));
+  }
+  {
+    std::ofstream out(path, std::ios::app);
+    out << "b,1,bias\n";
+  }
+  try {
+    readResultsCsv({path});
+    FAIL("corrupt row accepted");
+  } catch (const Error& e) {
+    CHECK(e.diagnostics().front().line == 3);
+  }
+}
+
+TEST_CASE("whole files are replaced atomically", "[bench][csv]") {
+  TempDir dir;
+  const auto path = dir.file("summary.md");
+  writeFileAtomically(path, "first");
+  writeFileAtomically(path, "second");
+  CHECK(readText(path) == "second");
+  // No temporary file is left behind.
+  std::size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
+    (void)e;
+    ++files;
+  }
+  CHECK(files == 1);
+}

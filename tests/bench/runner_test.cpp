@@ -1,0 +1,150 @@
+#include <catch2/catch.hpp>
+#include <sqlite3.h>
+
+#include <cstdlib>
+#include <set>
+
+#include "bench/runner.h"
+#include "engines/builtin.h"
+#include "tests/bench/bench_test_util.h"
+
+using namespace kpmp;
+using namespace kpmp::bench;
+using kpmp::bench::test::readText;
+using kpmp::bench::test::TempDir;
+using kpmp::bench::test::writeText;
+
+namespace {
+
+// A sweep over a run file that does not load: every run ends at once with status "error", which
+// exercises the whole sweep machinery (CSV, resume, workers, shards, reports) without planning.
+struct BrokenSweep {
+  TempDir dir;
+  SweepSpec sweep;
+  BrokenSweep() {
+    writeText(dir.file("runs/broken.yaml"), "scene: missing_scene.yaml\nengine: ode\n");
+    writeText(dir.file("sweep.yaml"),
+              "name: t\nruns: [runs/broken.yaml]\nengines: [ode]\nplanners: [krrt, rrt]\nseeds: 3\n"
+              "execution: {trials: 2}\n");
+    sweep = loadSweep(dir.file("sweep.yaml"));
+  }
+  SweepOptions options(const std::string& out) const {
+    SweepOptions o;
+    o.outDir = dir.file(out);
+    return o;
+  }
+};
+
+std::set<std::string> ids(const std::vector<RunResult>& rows) { return finishedIds(rows); }
+
+}  // namespace
+
+TEST_CASE("sweep overrides reach the run config", "[bench][runner]") {
+  RunConfig run = loadRun(std::string(KPMP_SOURCE_DIR) + "/configs/runs/scenario1.yaml");
+  RunSpec spec;
+  spec.engine = "bullet";
+  spec.planner = "sst";
+  spec.seed = 42;
+  spec.timeLimit = 7;
+  spec.parameters = {{"bias", 0.75}, {"robustness_threshold", 0.9}, {"threads", 1}, {"time_step", 0.002}};
+  applyRunSpec(spec, run);
+  CHECK(run.engine == "bullet");
+  CHECK(run.planner.type == "sst");
+  CHECK(run.planner.seed == 42);
+  CHECK(run.planner.maxTime == 7);
+  CHECK(run.planner.bias == 0.75);
+  CHECK(run.planner.robustnessThreshold == 0.9);
+  CHECK(run.planner.threads == 1);
+  CHECK(run.physics.timeStep == 0.002);
+  const auto eff = effectiveParameters(run);
+  CHECK(eff.size() == sweepParameters().size());
+  CHECK(eff.at("bias") == 0.75);
+}
+
+TEST_CASE("a failing run is recorded, not thrown, and resume skips finished runs", "[bench][runner]") {
+  BrokenSweep s;
+  RunContext context(builtinEngines());
+  auto options = s.options("out");
+  const auto first = runSweep(s.sweep, options, context);
+  CHECK(first.ran == 6);
+  CHECK(first.failed == 6);
+  auto rows = readResultsCsv({first.csvPath}).rows;
+  REQUIRE(rows.size() == 6);
+  for (const auto& r : rows) {
+    CHECK(r.status == "error");
+    CHECK(r.error.find("missing_scene.yaml") != std::string::npos);
+  }
+
+  // Without --resume an existing CSV is refused.
+  CHECK_THROWS_AS(runSweep(s.sweep, options, context), Error);
+
+  // Keep the header and two rows, then tear the next one, as a crash would.
+  const std::string text = readText(first.csvPath);
+  std::size_t cut = 0;
+  for (int line = 0; line < 3; ++line) cut = text.find('\n', cut) + 1;
+  writeText(first.csvPath, text.substr(0, cut) + text.substr(cut, 25));
+  options.resume = true;
+  const auto second = runSweep(s.sweep, options, context);
+  CHECK(second.skipped == 2);
+  CHECK(second.ran == 4);
+  rows = readResultsCsv({first.csvPath}).rows;
+  CHECK(rows.size() == 6);
+  CHECK(ids(rows).size() == 6);
+}
+
+TEST_CASE("worker processes give the same rows as in-process runs", "[bench][runner]") {
+  const char* cli = std::getenv("KPMP_CLI");
+  if (!cli) {
+    WARN("KPMP_CLI not set (run through ctest); skipping the worker-process check");
+    return;
+  }
+  BrokenSweep s;
+  RunContext context(builtinEngines());
+  const auto serial = runSweep(s.sweep, s.options("serial"), context);
+  auto options = s.options("parallel");
+  options.jobs = 2;
+  options.workerArgv = {cli, "bench", s.dir.file("sweep.yaml")};
+  const auto parallel = runSweep(s.sweep, options, context);
+  CHECK(parallel.ran == 6);
+  auto a = readResultsCsv({serial.csvPath}).rows;
+  auto b = readResultsCsv({parallel.csvPath}).rows;
+  REQUIRE(a.size() == b.size());
+  auto byIndex = [](const RunResult& x, const RunResult& y) { return x.index < y.index; };
+  std::sort(a.begin(), a.end(), byIndex);
+  std::sort(b.begin(), b.end(), byIndex);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    CHECK(a[i].id == b[i].id);
+    CHECK(a[i].status == b[i].status);
+    CHECK(a[i].error == b[i].error);
+  }
+}
+
+TEST_CASE("shards write separate CSVs that the reports merge", "[bench][runner]") {
+  BrokenSweep s;
+  RunContext context(builtinEngines());
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < 2; ++i) {
+    auto options = s.options("sharded");
+    options.shard = Shard{i, 2};
+    const auto out = runSweep(s.sweep, options, context);
+    CHECK(out.csvPath == csvPathFor(s.dir.file("sharded"), options.shard));
+    total += out.ran;
+  }
+  CHECK(total == 6);
+  ReportOptions report;  // no plots script: logs and database only
+  const auto r = writeReports(s.sweep, s.dir.file("sharded"), report);
+  CHECK(r.rows == 6);
+  // One experiment (no varied values) per plan engine: one log holding both planners.
+  REQUIRE(r.logs.size() == 1);
+  const auto log = readText(r.logs[0]);
+  CHECK(log.find("\n2 planners\n") != std::string::npos);
+  CHECK(log.find("\ncontrol_KRRT\n") != std::string::npos);
+  sqlite3* db = nullptr;
+  REQUIRE(sqlite3_open_v2(r.database.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  REQUIRE(sqlite3_prepare_v2(db, "SELECT count(*) FROM runs WHERE status = 8", -1, &st, nullptr) == SQLITE_OK);
+  REQUIRE(sqlite3_step(st) == SQLITE_ROW);
+  CHECK(sqlite3_column_int(st, 0) == 6);  // every run aborted with an error: OMPL's "Abort"
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+}

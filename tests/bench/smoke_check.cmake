@@ -1,0 +1,38 @@
+# Runs `kpmp bench smoke.yaml` into a fresh directory and checks every output it promises.
+# cmake -DKPMP_CLI=... -DSWEEP=... -DOUT=... -P smoke_check.cmake
+file(REMOVE_RECURSE ${OUT})
+execute_process(COMMAND ${KPMP_CLI} bench ${SWEEP} --out ${OUT} --jobs 2
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message("${out}${err}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "kpmp bench exited with ${rc}")
+endif()
+file(STRINGS ${OUT}/results.csv lines)
+list(LENGTH lines n)
+# smoke.yaml: bias 2 values + robustness 2 values + 1 baseline, x 2 engines, 1 seed = 10 runs.
+if(NOT n EQUAL 11)
+  message(FATAL_ERROR "results.csv has ${n} lines, expected a header and 10 rows")
+endif()
+foreach(line ${lines})
+  if(line MATCHES ",(error|crash),")
+    message(FATAL_ERROR "a smoke run failed: ${line}")
+  endif()
+endforeach()
+foreach(f benchmark.db summary.md fig6a_planning_success_vs_bias.png fig6b_execution_success_vs_R.png
+          engine_comparison.png transfer_matrix.png baselines.png)
+  if(NOT EXISTS ${OUT}/${f})
+    message(FATAL_ERROR "missing output ${OUT}/${f}")
+  endif()
+endforeach()
+file(GLOB logs ${OUT}/logs/*.log)
+list(LENGTH logs nlogs)
+# One log per (experiment, engine, varied values): bias 2x2 + robustness 2x2 + baselines 2.
+if(NOT nlogs EQUAL 10)
+  message(FATAL_ERROR "expected 10 OMPL logs, found ${nlogs}")
+endif()
+# A second invocation with --resume has nothing left to run and leaves the CSV unchanged.
+execute_process(COMMAND ${KPMP_CLI} bench ${SWEEP} --out ${OUT} --resume --no-plots
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out2)
+if(NOT rc EQUAL 0 OR NOT out2 MATCHES "0 run\\(s\\) done, 10 already done")
+  message(FATAL_ERROR "resume did not skip the finished runs: ${out2}")
+endif()

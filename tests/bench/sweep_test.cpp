@@ -1,0 +1,215 @@
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include "bench/sweep.h"
+#include "tests/bench/bench_test_util.h"
+
+using namespace kpmp;
+using namespace kpmp::bench;
+using kpmp::bench::test::TempDir;
+using kpmp::bench::test::writeText;
+
+namespace {
+
+// Two run files the sweep can name (the loader checks they exist; it does not load them).
+struct Fixture {
+  TempDir dir;
+  Fixture() {
+    writeText(dir.file("runs/alpha.yaml"), "scene: x\n");
+    writeText(dir.file("runs/beta.yaml"), "scene: y\n");
+  }
+  SweepSpec parse(const std::string& yaml) const { return parseSweep(yaml, dir.file("sweep.yaml")); }
+  // The diagnostics of a sweep that must be rejected.
+  std::vector<Diagnostic> errors(const std::string& yaml) const {
+    try {
+      parse(yaml);
+    } catch (const Error& e) {
+      return e.diagnostics();
+    }
+    FAIL("sweep was accepted:\n" << yaml);
+    return {};
+  }
+};
+
+const char* kPaperLike = R"(name: demo
+runs: [runs/alpha.yaml, runs/beta.yaml]
+engines: [ode, bullet]
+planners: [krrt]
+seeds: 3
+time_limit: 5
+set: {threads: 1}
+execution: {trials: 4, engines: [ode, bullet]}
+experiments:
+  - name: bias
+    vary: {bias: [0, 0.25, 1]}
+    execution: {trials: 0}
+  - name: robustness
+    vary: {robustness_threshold: [0.3, 0.9], bias: [0.3]}
+  - name: baselines
+    planners: [rrt, sst]
+    seeds: [7, 9]
+)";
+
+bool hasDiagnostic(const std::vector<Diagnostic>& ds, const std::string& key, int line) {
+  return std::any_of(ds.begin(), ds.end(), [&](const Diagnostic& d) { return d.key == key && d.line == line; });
+}
+
+}  // namespace
+
+TEST_CASE("sweep expansion is the product of runs, engines, planners, values and seeds", "[bench][sweep]") {
+  Fixture f;
+  const auto sweep = f.parse(kPaperLike);
+  REQUIRE(sweep.experiments.size() == 3);
+  const auto runs = sweep.expand();
+  // bias: 2 runs x 2 engines x 1 planner x 3 values x 3 seeds; robustness: 2x2x1x2x3;
+  // baselines: 2x2x2x1x2.
+  CHECK(runs.size() == 36 + 24 + 16);
+
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    CHECK(runs[i].index == i);
+    ids.insert(runs[i].id);
+  }
+  CHECK(ids.size() == runs.size());
+
+  const auto& first = runs.front();
+  CHECK(first.id == "bias/alpha/ode/krrt/bias=0/seed=1");
+  CHECK(first.timeLimit == 5.0);
+  CHECK(first.parameter("threads", 0) == 1.0);
+  CHECK(first.execution.trials == 0);
+  CHECK(first.varied == std::vector<std::string>{"bias"});
+
+  // Both varied parameters appear in the id, in file order, and in the overrides.
+  auto rob = std::find_if(runs.begin(), runs.end(), [](const RunSpec& r) { return r.experiment == "robustness"; });
+  REQUIRE(rob != runs.end());
+  CHECK(rob->id == "robustness/alpha/ode/krrt/robustness_threshold=0.3,bias=0.3/seed=1");
+  CHECK(rob->parameter("bias", -1) == 0.3);
+  CHECK(rob->execution.trials == 4);
+  CHECK(rob->execution.engines == std::vector<std::string>{"ode", "bullet"});
+
+  auto base = std::find_if(runs.begin(), runs.end(), [](const RunSpec& r) { return r.experiment == "baselines"; });
+  REQUIRE(base != runs.end());
+  CHECK(base->seed == 7);
+  CHECK(base->id == "baselines/alpha/ode/rrt/seed=7");
+
+  CHECK(sweep.executionEngines() == std::vector<std::string>{"bullet", "ode"});
+}
+
+TEST_CASE("sweep expansion is seed-major and stable", "[bench][sweep]") {
+  Fixture f;
+  const auto a = f.parse(kPaperLike).expand();
+  const auto b = f.parse(kPaperLike).expand();
+  REQUIRE(a.size() == b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) CHECK(a[i].id == b[i].id);
+  // Every configuration's first seed comes before any configuration's second seed, so a sweep cut
+  // short still covers every configuration.
+  std::size_t lastFirstSeed = 0, firstLaterSeed = a.size();
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const bool isFirst = a[i].seed == 1 || a[i].seed == 7;
+    if (isFirst) lastFirstSeed = i;
+    else firstLaterSeed = std::min(firstLaterSeed, i);
+  }
+  CHECK(lastFirstSeed < firstLaterSeed);
+}
+
+TEST_CASE("shards partition the runs: each run in exactly one shard", "[bench][sweep]") {
+  Fixture f;
+  const auto runs = f.parse(kPaperLike).expand();
+  for (std::size_t n : {1u, 2u, 3u, 7u, 100u}) {
+    std::map<std::string, int> seen;
+    std::size_t total = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto part = Shard{i, n}.select(runs);
+      total += part.size();
+      for (const auto& r : part) ++seen[r.id];
+      // Round-robin keeps shards within one run of each other.
+      CHECK(part.size() >= runs.size() / n);
+      CHECK(part.size() <= runs.size() / n + 1);
+    }
+    CHECK(total == runs.size());
+    CHECK(seen.size() == runs.size());
+    for (const auto& [id, count] : seen) CHECK(count == 1);
+  }
+}
+
+TEST_CASE("shard option parses i/N and rejects everything else", "[bench][sweep]") {
+  const auto s = Shard::parse("2/5");
+  CHECK(s.index == 2);
+  CHECK(s.count == 5);
+  CHECK(Shard::parse("0/1").isWhole());
+  for (const char* bad : {"5/5", "1/0", "x/2", "1/", "/2", "1-2", "", "-1/3", "1/2/3"})
+    CHECK_THROWS_AS(Shard::parse(bad), Error);
+}
+
+TEST_CASE("bad sweep files are rejected with line and key", "[bench][sweep]") {
+  Fixture f;
+  SECTION("unknown top-level key") {
+    const auto ds = f.errors("name: x\nruns: [runs/alpha.yaml]\nengines: [ode]\nplanners: [krrt]\nseeds: 1\nbogus: 3\n");
+    CHECK(hasDiagnostic(ds, "bogus", 6));
+  }
+  SECTION("out-of-range varied value") {
+    const auto ds = f.errors(
+        "name: x\nruns: [runs/alpha.yaml]\nengines: [ode]\nplanners: [krrt]\nseeds: 1\n"
+        "experiments:\n  - name: b\n    vary: {bias: [0.5, 1.5]}\n");
+    CHECK(hasDiagnostic(ds, "experiments[0].vary.bias[1]", 8));
+  }
+  SECTION("unknown parameter") {
+    const auto ds = f.errors(
+        "name: x\nruns: [runs/alpha.yaml]\nengines: [ode]\nplanners: [krrt]\nseeds: 1\nset:\n  biass: 0.2\n");
+    CHECK(hasDiagnostic(ds, "set.biass", 7));
+  }
+  SECTION("missing run file") {
+    const auto ds = f.errors("name: x\nruns:\n  - runs/nope.yaml\nengines: [ode]\nplanners: [krrt]\nseeds: 1\n");
+    CHECK(hasDiagnostic(ds, "runs[0]", 3));
+  }
+  SECTION("unknown planner, wrong types, missing keys, all reported at once") {
+    const auto ds = f.errors(
+        "name: x\nruns: [runs/alpha.yaml]\nengines: [ode]\nplanners: [krrt, astar]\nseeds: many\n"
+        "time_limit: -1\nexperiments:\n  - vary: {threads: [1.5]}\n");
+    CHECK(hasDiagnostic(ds, "planners[1]", 4));
+    CHECK(hasDiagnostic(ds, "seeds", 5));
+    CHECK(hasDiagnostic(ds, "time_limit", 6));
+    CHECK(hasDiagnostic(ds, "experiments[0].name", 8));
+    CHECK(hasDiagnostic(ds, "experiments[0].vary.threads[0]", 8));
+  }
+  SECTION("duplicate experiment names") {
+    const auto ds = f.errors(
+        "name: x\nruns: [runs/alpha.yaml]\nengines: [ode]\nplanners: [krrt]\nseeds: 1\n"
+        "experiments:\n  - name: a\n  - name: a\n");
+    CHECK(hasDiagnostic(ds, "experiments[1].name", 8));
+  }
+  SECTION("unknown engine when the build's engines are given") {
+    try {
+      parseSweep("name: x\nruns: [runs/alpha.yaml]\nengines: [ode, mujoco]\nplanners: [krrt]\nseeds: 1\n",
+                 f.dir.file("sweep.yaml"), {"ode", "bullet"});
+      FAIL("accepted an unknown engine");
+    } catch (const Error& e) {
+      CHECK(hasDiagnostic(e.diagnostics(), "engines[1]", 3));
+      CHECK(e.diagnostics().front().file == f.dir.file("sweep.yaml"));
+    }
+  }
+  SECTION("YAML syntax error has a line") {
+    const auto ds = f.errors("name: x\nruns: [runs/alpha.yaml\n");
+    REQUIRE(!ds.empty());
+    CHECK(ds.front().line > 0);
+  }
+}
+
+TEST_CASE("numbers in ids use the shortest round-trip form", "[bench][sweep]") {
+  CHECK(formatNumber(0.25) == "0.25");
+  CHECK(formatNumber(1.0) == "1");
+  CHECK(formatNumber(0.1) == "0.1");
+  CHECK(formatNumber(1e-5) == "1e-05");
+}
+
+TEST_CASE("shipped sweep files load", "[bench][sweep]") {
+  for (const char* name : {"paper.yaml", "smoke.yaml"}) {
+    INFO(name);
+    const auto path = std::string(KPMP_SOURCE_DIR) + "/configs/bench/" + name;
+    const auto sweep = loadSweep(path);
+    CHECK_FALSE(sweep.expand().empty());
+  }
+}

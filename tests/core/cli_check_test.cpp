@@ -1,0 +1,153 @@
+// `kpmp check` end to end: runs the real binary (KPMP_CLI, set by kpmp_add_test) on the shipped
+// configs and on every file of the bad corpus, and checks exit codes and what is printed.
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string sourceDir() { return KPMP_SOURCE_DIR; }
+
+std::string cliPath() {
+  if (const char* env = std::getenv("KPMP_CLI")) return env;
+  return std::string(KPMP_BINARY_DIR) + "/apps/kpmp/kpmp";
+}
+
+struct Result {
+  int exitCode = -1;
+  std::string output;  // stdout and stderr together
+};
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+Result runCheck(const std::vector<std::string>& files) {
+  std::string command = quote(cliPath()) + " check";
+  for (const auto& f : files) command += " " + quote(f);
+  command += " 2>&1";
+  Result r;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  REQUIRE(pipe);
+  std::array<char, 4096> buffer{};
+  std::size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::vector<std::string> yamlFiles(const std::string& dir) {
+  std::vector<std::string> files;
+  for (const auto& entry : fs::directory_iterator(dir))
+    if (entry.path().extension() == ".yaml") files.push_back(entry.path().string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+struct Expected {
+  std::string file;
+  int line = 0;
+  std::string key;
+};
+
+std::vector<Expected> readManifest() {
+  std::ifstream in(sourceDir() + "/tests/data/bad/EXPECTED.tsv");
+  REQUIRE(in);
+  std::vector<Expected> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    Expected e;
+    std::string number;
+    std::getline(fields, e.file, '\t');
+    std::getline(fields, number, '\t');
+    std::getline(fields, e.key);
+    e.line = std::stoi(number);
+    out.push_back(e);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("kpmp check exits 2 on every bad file and names file, line and key", "[cli]") {
+  REQUIRE(fs::exists(cliPath()));
+  for (const auto& e : readManifest()) {
+    const std::string path = sourceDir() + "/tests/data/bad/" + e.file;
+    const Result r = runCheck({path});
+    INFO(e.file << "\n" << r.output);
+    CHECK(r.exitCode == 2);
+    // "file:line:column: key: message", one diagnostic per line.
+    bool found = false;
+    std::istringstream lines(r.output);
+    std::string line;
+    const std::string prefix = path + ":" + std::to_string(e.line) + ":";
+    while (std::getline(lines, line))
+      if (line.rfind(prefix, 0) == 0 && line.find(e.key) != std::string::npos) found = true;
+    CHECK(found);
+  }
+}
+
+TEST_CASE("kpmp check reports every bad file in one run, not just the first", "[cli]") {
+  const auto manifest = readManifest();
+  std::vector<std::string> files;
+  for (const auto& e : manifest) files.push_back(sourceDir() + "/tests/data/bad/" + e.file);
+  files.push_back(sourceDir() + "/configs/scenes/scenario1.yaml");
+  const Result r = runCheck(files);
+  INFO(r.output);
+  CHECK(r.exitCode == 2);
+  for (const auto& e : manifest) {
+    INFO(e.file);
+    CHECK(r.output.find(e.file + ":" + std::to_string(e.line) + ":") != std::string::npos);
+  }
+  CHECK(r.output.find("scenario1.yaml: scene OK") != std::string::npos);
+  CHECK(r.output.find(std::to_string(manifest.size()) + " bad") != std::string::npos);
+}
+
+TEST_CASE("kpmp check exits 0 on the shipped scenes and prints their summary", "[cli]") {
+  const auto files = yamlFiles(sourceDir() + "/configs/scenes");
+  REQUIRE_FALSE(files.empty());
+  const Result r = runCheck(files);
+  INFO(r.output);
+  CHECK(r.exitCode == 0);
+  for (const char* part : {"scene 'scenario1'", "scene 'scenario2'", "scene 'scenario3'",
+                           "scene 'real_robot'", "target", "manipulatable", "fixed",
+                           "lwr_joint_7", "[-170, 170]", "[-120, 120]", "gripper_tcp",
+                           "end-effector frame 'gripper_tcp', initial pose xyz",
+                           "class TallThinObject", "cylinder r 0.025 h 0.150 m"})
+    CHECK(r.output.find(part) != std::string::npos);
+}
+
+TEST_CASE("kpmp check exits 0 on the shipped run files and prints the run parameters", "[cli]") {
+  const auto files = yamlFiles(sourceDir() + "/configs/runs");
+  REQUIRE_FALSE(files.empty());
+  const Result r = runCheck(files);
+  INFO(r.output);
+  CHECK(r.exitCode == 0);
+  for (const char* part : {"run OK", "engine ode", "planner krrt", "bias B 0.3",
+                           "R_threshold 0.6", "duration [5, 40] steps", "time step 0.005 s"})
+    CHECK(r.output.find(part) != std::string::npos);
+}
+
+TEST_CASE("kpmp check on a missing file is bad input", "[cli]") {
+  const Result r = runCheck({sourceDir() + "/no/such/scene.yaml"});
+  INFO(r.output);
+  CHECK(r.exitCode == 2);
+  CHECK(r.output.find("does not exist") != std::string::npos);
+}

@@ -1,0 +1,1 @@
+set(KPMP_CORE_CONFIG_TESTS scene_loader_test.cpp cli_check_test.cpp body_table_test.cpp)

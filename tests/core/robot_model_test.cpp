@@ -1,0 +1,434 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <Eigen/Eigenvalues>
+
+#include "core/error.h"
+#include "core/robot_model.h"
+
+using namespace kpmp;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+
+// Hand-derived offsets of kuka_lwr_gripper.urdf (see the comment at the top of the URDF).
+constexpr double kShoulder = 0.11 + 0.2005;         // A2 axis above the base
+constexpr double kUpperArm = 0.2 + 0.2;             // A2 -> A4
+constexpr double kForearm = 0.2 + 0.19;             // A4 -> A6
+constexpr double kFlange = 0.078;                   // A6 -> flange
+constexpr double kTcp = 0.073 + 0.001 + 0.075 / 2;  // flange -> TCP: body, clearance, half finger
+constexpr double kWristToTcp = kFlange + kTcp;
+
+std::string urdfPath() {
+  return std::string(KPMP_SOURCE_DIR) + "/configs/robots/kuka_lwr_gripper.urdf";
+}
+
+const RobotModel& lwr() {
+  static const std::shared_ptr<const RobotModel> model = RobotModel::loadUrdf(urdfPath());
+  return *model;
+}
+
+std::vector<double> qDeg(std::initializer_list<double> degrees) {
+  std::vector<double> q;
+  for (double d : degrees) q.push_back(d * kDeg);
+  return q;
+}
+
+Vec3 tcp(const std::vector<double>& q, const Pose& base = Pose()) {
+  const RobotModel& m = lwr();
+  return m.linkPose(m.findLink("gripper_tcp"), base, q).position;
+}
+
+Mat3 tcpRotation(const std::vector<double>& q) {
+  const RobotModel& m = lwr();
+  return m.linkPose(m.findLink("gripper_tcp"), Pose(), q).rotation();
+}
+
+bool near(const Vec3& a, const Vec3& b, double tol = 1e-12) { return (a - b).norm() <= tol; }
+
+std::string writeTemp(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / ("kpmp_robot_test_" + name);
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+// Runs `load` and returns the single diagnostic it must throw.
+template <class F>
+Diagnostic expectError(F load) {
+  try {
+    load();
+  } catch (const Error& e) {
+    REQUIRE(e.diagnostics().size() == 1);
+    return e.diagnostics().front();
+  }
+  FAIL("no kpmp::Error thrown");
+  return {};
+}
+
+const char* kMinimalHead = R"(<?xml version="1.0"?>
+<robot name="mini">
+  <link name="base"><collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
+  <joint name="j" type="revolute"><parent link="base"/><child link="arm"/>
+    <origin xyz="0 0 0.1"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+)";
+
+}  // namespace
+
+TEST_CASE("LWR URDF has 7 arm joints in order and 2 prismatic fingers", "[robot]") {
+  const RobotModel& m = lwr();
+  CHECK(m.name() == "kuka_lwr_gripper");
+  CHECK(m.sourcePath() == urdfPath());
+  REQUIRE(m.dof() == 7);
+  for (int i = 0; i < 7; ++i) {
+    const Joint& j = m.joints()[m.armJoints()[i]];
+    CHECK(j.name == "lwr_joint_" + std::to_string(i + 1));
+    CHECK(j.type == JointType::Revolute);
+  }
+  REQUIRE(m.fingerJoints().size() == 2);
+  for (int f : m.fingerJoints()) CHECK(m.joints()[f].type == JointType::Prismatic);
+  CHECK(m.findLink("gripper_tcp") >= 0);
+  CHECK(m.links()[m.findLink("gripper_tcp")].isFrame());
+  CHECK(m.findLink("no_such_link") == -1);
+  CHECK(m.findJoint("lwr_joint_4") == m.armJoints()[3]);
+  CHECK(m.rootLink() == 0);
+  CHECK(m.links()[0].name == "lwr_base_link");
+}
+
+TEST_CASE("Links are stored parents first and joints index their child link", "[robot]") {
+  const RobotModel& m = lwr();
+  CHECK(m.links()[0].parentJoint == -1);
+  for (std::size_t k = 1; k < m.links().size(); ++k) {
+    const int j = m.links()[k].parentJoint;
+    REQUIRE(j >= 0);
+    CHECK(m.joints()[j].childLink == static_cast<int>(k));
+    CHECK(m.joints()[j].parentLink < static_cast<int>(k));
+  }
+}
+
+TEST_CASE("LWR URDF limits are read in SI units", "[robot]") {
+  const RobotModel& m = lwr();
+  const double limitDeg[7] = {170, 120, 170, 120, 170, 120, 170};
+  const double velocityDeg[7] = {110, 110, 128, 128, 204, 184, 184};
+  const double effort[7] = {176, 176, 100, 100, 100, 38, 38};
+  const Vec3 axes[7] = {Vec3::UnitZ(), -Vec3::UnitY(), Vec3::UnitZ(), Vec3::UnitY(),
+                        Vec3::UnitZ(), -Vec3::UnitY(), Vec3::UnitZ()};
+  const double originZ[7] = {0.11, 0.2005, 0.2, 0.2, 0.2, 0.19, 0.078};
+  for (int i = 0; i < 7; ++i) {
+    INFO("joint " << i + 1);
+    const Joint& j = m.joints()[m.armJoints()[i]];
+    CHECK(j.limits.lower == Approx(-limitDeg[i] * kDeg).epsilon(1e-10));
+    CHECK(j.limits.upper == Approx(limitDeg[i] * kDeg).epsilon(1e-10));
+    CHECK(j.limits.velocity == Approx(velocityDeg[i] * kDeg).epsilon(1e-10));
+    CHECK(j.limits.effort == effort[i]);
+    CHECK(near(j.axis, axes[i]));
+    CHECK(near(j.origin.position, Vec3(0, 0, originZ[i])));
+  }
+  for (int f : m.fingerJoints()) {
+    const Joint& j = m.joints()[f];
+    CHECK(j.limits.lower == 0.0);
+    CHECK(j.limits.upper == 0.055);
+    CHECK(j.limits.effort == 80.0);
+  }
+}
+
+TEST_CASE("LWR masses and gripper geometry match the data sheet figures", "[robot]") {
+  const RobotModel& m = lwr();
+  const auto mass = [&](const char* link) {
+    const Link& l = m.links()[m.findLink(link)];
+    REQUIRE(l.inertial);
+    return l.inertial->mass;
+  };
+  CHECK(mass("lwr_base_link") == 1.2);
+  for (const char* l : {"lwr_link_1", "lwr_link_2", "lwr_link_3", "lwr_link_4"})
+    CHECK(mass(l) == 2.3);
+  CHECK(mass("lwr_link_5") == 1.6);
+  CHECK(mass("lwr_link_6") == 1.5);
+  CHECK(mass("lwr_link_7") == 0.1);
+  CHECK(mass("gripper_body") == 1.0);
+  CHECK(mass("gripper_finger_left") == 0.05);
+  CHECK(mass("gripper_finger_right") == 0.05);
+
+  const Link& body = m.links()[m.findLink("gripper_body")];
+  REQUIRE(body.collisions.size() == 1);
+  CHECK(body.collisions[0].shape.type == ShapeType::Box);
+  CHECK(near(body.collisions[0].shape.size, Vec3(0.050, 0.146, 0.073)));
+  const Link& finger = m.links()[m.findLink("gripper_finger_left")];
+  REQUIRE(finger.collisions.size() == 1);
+  CHECK(near(finger.collisions[0].shape.size, Vec3(0.020, 0.016, 0.075)));
+  for (int k = 1; k <= 7; ++k) {
+    const Link& l = m.links()[m.findLink("lwr_link_" + std::to_string(k))];
+    REQUIRE(l.collisions.size() == 1);
+    CHECK(l.collisions[0].shape.type == ShapeType::Cylinder);
+    CHECK(l.collisions[0].shape.radius <= 0.07);
+  }
+}
+
+TEST_CASE("Every inertia is positive definite and that of the link's solid collision shape",
+          "[robot]") {
+  const RobotModel& m = lwr();
+  int withMass = 0;
+  for (const Link& l : m.links()) {
+    if (!l.inertial) continue;
+    ++withMass;
+    INFO(l.name);
+    const Mat3& I = l.inertial->inertia;
+    CHECK((I - I.transpose()).norm() == 0.0);
+    const Vec3 eig = Eigen::SelfAdjointEigenSolver<Mat3>(I).eigenvalues();
+    CHECK(eig.minCoeff() > 0.0);
+    // Principal moments of a rigid body obey the triangle inequality.
+    CHECK(eig[0] + eig[1] >= eig[2] * (1 - 1e-12));
+    REQUIRE(l.collisions.size() == 1);
+    const CollisionShape& c = l.collisions[0];
+    const Mat3 expected = c.shape.inertia(l.inertial->mass);
+    // The URDF stores 12 significant digits.
+    CHECK((I - expected).norm() <= 1e-10 * expected.norm());
+    CHECK(near(l.inertial->origin.position, c.origin.position));
+  }
+  CHECK(withMass == 11);  // base, 7 links, body, 2 fingers
+
+  // The gripper body box, by the formula m/12 (b^2 + c^2).
+  const Mat3& body = m.links()[m.findLink("gripper_body")].inertial->inertia;
+  CHECK(body(0, 0) == Approx(1.0 / 12 * (0.146 * 0.146 + 0.073 * 0.073)));
+  CHECK(body(1, 1) == Approx(1.0 / 12 * (0.050 * 0.050 + 0.073 * 0.073)));
+  CHECK(body(2, 2) == Approx(1.0 / 12 * (0.050 * 0.050 + 0.146 * 0.146)));
+}
+
+TEST_CASE("FK zero pose: every link frame stacked straight up", "[robot][fk]") {
+  const RobotModel& m = lwr();
+  const std::vector<double> q(7, 0.0);
+  const std::vector<Pose> poses = m.linkPoses(Pose(), q, 0.02);
+  REQUIRE(poses.size() == m.links().size());
+  const std::pair<const char*, Vec3> expected[] = {
+      {"lwr_base_link", Vec3(0, 0, 0)},
+      {"lwr_link_1", Vec3(0, 0, 0.11)},
+      {"lwr_link_2", Vec3(0, 0, 0.3105)},
+      {"lwr_link_3", Vec3(0, 0, 0.5105)},
+      {"lwr_link_4", Vec3(0, 0, 0.7105)},
+      {"lwr_link_5", Vec3(0, 0, 0.9105)},
+      {"lwr_link_6", Vec3(0, 0, 1.1005)},
+      {"lwr_link_7", Vec3(0, 0, 1.1785)},
+      {"gripper_body", Vec3(0, 0, 1.1785)},
+      {"gripper_finger_left", Vec3(0, 0.02, 1.2525)},
+      {"gripper_finger_right", Vec3(0, -0.02, 1.2525)},
+      {"gripper_tcp", Vec3(0, 0, 1.29)},
+  };
+  REQUIRE(m.links().size() == std::size(expected));
+  for (const auto& [name, position] : expected) {
+    INFO(name);
+    const int l = m.findLink(name);
+    REQUIRE(l >= 0);
+    CHECK(near(poses[l].position, position, 1e-12));
+    CHECK(poses[l].orientation.angularDistance(Quat::Identity()) < 1e-12);
+  }
+  CHECK(tcp(q).z() == Approx(kShoulder + kUpperArm + kForearm + kWristToTcp));
+}
+
+TEST_CASE("FK single joints bend the arm in the hand-derived directions", "[robot][fk]") {
+  // A2 turns about -y: +90 deg swings the arm from +z to -x around the shoulder.
+  CHECK(near(tcp(qDeg({0, 90, 0, 0, 0, 0, 0})),
+             Vec3(-(kUpperArm + kForearm + kWristToTcp), 0, kShoulder)));
+  // The TCP approach axis (z) then points along -x, its x axis up.
+  const Mat3 r = tcpRotation(qDeg({0, 90, 0, 0, 0, 0, 0}));
+  CHECK(near(r.col(2), -Vec3::UnitX()));
+  CHECK(near(r.col(0), Vec3::UnitZ()));
+  // A4 turns about +y: +90 deg swings the forearm to +x around the elbow.
+  CHECK(near(tcp(qDeg({0, 0, 0, 90, 0, 0, 0})),
+             Vec3(kForearm + kWristToTcp, 0, kShoulder + kUpperArm)));
+  // A6 turns about -y: +90 deg swings the hand to -x around the wrist.
+  CHECK(near(tcp(qDeg({0, 0, 0, 0, 0, 90, 0})),
+             Vec3(-kWristToTcp, 0, kShoulder + kUpperArm + kForearm)));
+  // A1, A3, A5, A7 turn about the vertical arm axis: only the TCP's yaw changes.
+  for (int axis : {0, 2, 4, 6}) {
+    std::vector<double> q(7, 0.0);
+    q[axis] = 30 * kDeg;
+    INFO("joint " << axis + 1);
+    CHECK(near(tcp(q), tcp(std::vector<double>(7, 0.0))));
+    CHECK(near(tcpRotation(q).col(0), Vec3(std::cos(30 * kDeg), std::sin(30 * kDeg), 0)));
+  }
+}
+
+TEST_CASE("FK joint combinations against hand-computed poses", "[robot][fk]") {
+  // A2 and A4 both +90: the upper arm points -x, the forearm back up.
+  CHECK(near(tcp(qDeg({0, 90, 0, 90, 0, 0, 0})),
+             Vec3(-kUpperArm, 0, kShoulder + kForearm + kWristToTcp)));
+  // A1 = 90 turns the A2 = 90 reach from -x to -y.
+  CHECK(near(tcp(qDeg({90, 90, 0, 0, 0, 0, 0})),
+             Vec3(0, -(kUpperArm + kForearm + kWristToTcp), kShoulder)));
+  // A1 = 90 turns the A4 = 90 reach from +x to +y.
+  CHECK(near(tcp(qDeg({90, 0, 0, 90, 0, 0, 0})),
+             Vec3(0, kForearm + kWristToTcp, kShoulder + kUpperArm)));
+  // A2 = 30, A4 = -60: upper arm at (-sin 30, cos 30), forearm turned by A4 - A2 = -90 relative
+  // to vertical about +y, i.e. along -x; A1 = 45 then turns the whole plane.
+  {
+    const double planar = -kUpperArm * std::sin(30 * kDeg) - (kForearm + kWristToTcp);
+    const double z = kShoulder + kUpperArm * std::cos(30 * kDeg);
+    const double c = std::cos(45 * kDeg);
+    CHECK(near(tcp(qDeg({45, 30, 0, -60, 0, 0, 0})), Vec3(planar * c, planar * c, z), 1e-12));
+  }
+  // A3 = 90 turns the A4 bend plane: A4 = +90 then reaches along +y instead of +x.
+  CHECK(near(tcp(qDeg({0, 0, 90, 90, 0, 0, 0})),
+             Vec3(0, kForearm + kWristToTcp, kShoulder + kUpperArm)));
+  // A base pose moves and turns everything with it.
+  const Pose base = Pose::fromXyzRpy(Vec3(1, 2, 0.5), Vec3(0, 0, kPi / 2));
+  CHECK(near(tcp(qDeg({0, 90, 0, 0, 0, 0, 0}), base),
+             Vec3(1, 2 - (kUpperArm + kForearm + kWristToTcp), 0.5 + kShoulder)));
+}
+
+TEST_CASE("FK fingers open along the TCP y axis, 2v apart", "[robot][fk]") {
+  const RobotModel& m = lwr();
+  const int left = m.findLink("gripper_finger_left");
+  const int right = m.findLink("gripper_finger_right");
+  const int tcpLink = m.findLink("gripper_tcp");
+  // With A7 = 90 the TCP y axis points along world -x.
+  const std::vector<double> q = qDeg({0, 0, 0, 0, 0, 0, 90});
+  const std::vector<Pose> poses = m.linkPoses(Pose(), q, 0.03);
+  CHECK(near(poses[tcpLink].rotation().col(1), -Vec3::UnitX()));
+  CHECK(near(poses[left].position, Vec3(-0.03, 0, 1.2525)));
+  CHECK(near(poses[right].position, Vec3(0.03, 0, 1.2525)));
+  // The inner faces (finger frame y = 0 planes, boxes extend outwards) are 2v apart.
+  for (int f : {left, right}) {
+    const Link& link = m.links()[f];
+    const double inner = link.collisions[0].origin.position.y();
+    CHECK(std::abs(inner) == Approx(link.collisions[0].shape.size.y() / 2));
+  }
+  CHECK(m.fingerPositionForOpening(0.08) == Approx(0.04));
+  CHECK(m.fingerPositionForOpening(0.0) == 0.0);
+  CHECK(m.fingerPositionForOpening(0.5) == 0.055);
+  CHECK(m.fingerPositionForOpening(-0.1) == 0.0);
+}
+
+TEST_CASE("linkPose agrees bit for bit with linkPoses", "[robot][fk]") {
+  const RobotModel& m = lwr();
+  const std::vector<double> q = {0.3, -1.1, 2.0, 1.7, -2.5, 0.9, -0.4};
+  const Pose base = Pose::fromXyzRpy(Vec3(0.2, -0.1, 0.75), Vec3(0.01, -0.02, 1.3));
+  const std::vector<Pose> all = m.linkPoses(base, q, 0.017);
+  for (std::size_t l = 0; l < all.size(); ++l) {
+    const Pose one = m.linkPose(static_cast<int>(l), base, q, 0.017);
+    CHECK(one.position == all[l].position);
+    CHECK(one.orientation.coeffs() == all[l].orientation.coeffs());
+  }
+  // Link lengths do not depend on the joint values.
+  const int wrist = m.findLink("lwr_link_6");
+  const int t = m.findLink("gripper_tcp");
+  CHECK((all[t].position - all[wrist].position).norm() == Approx(kWristToTcp));
+}
+
+TEST_CASE("FK rejects a joint vector of the wrong length and a bad link index", "[robot][fk]") {
+  const RobotModel& m = lwr();
+  CHECK_THROWS_AS(m.linkPoses(Pose(), std::vector<double>(6, 0.0)), Error);
+  CHECK_THROWS_AS(m.linkPose(0, Pose(), std::vector<double>(8, 0.0)), Error);
+  CHECK_THROWS_AS(m.linkPose(99, Pose(), std::vector<double>(7, 0.0)), Error);
+}
+
+TEST_CASE("No two LWR links touch in the zero pose with the gripper open", "[robot]") {
+  const RobotModel& m = lwr();
+  const std::vector<Pose> poses = m.linkPoses(Pose(), std::vector<double>(7, 0.0), 0.01);
+  std::vector<std::pair<int, Box>> boxes;
+  for (std::size_t l = 0; l < m.links().size(); ++l)
+    for (const CollisionShape& c : m.links()[l].collisions) {
+      Box b;
+      b.pose = poses[l] * c.origin;
+      b.halfExtents = c.shape.localHalfExtents();
+      boxes.push_back({static_cast<int>(l), b});
+    }
+  // Bounding boxes are conservative: if they are apart, the shapes are too.
+  for (std::size_t a = 0; a < boxes.size(); ++a)
+    for (std::size_t b = a + 1; b < boxes.size(); ++b) {
+      INFO(m.links()[boxes[a].first].name << " vs " << m.links()[boxes[b].first].name);
+      CHECK_FALSE(boxes[a].second.overlaps(boxes[b].second));
+    }
+}
+
+TEST_CASE("A missing URDF file is an Error naming the file", "[robot][errors]") {
+  const std::string path = "/nonexistent/dir/robot.urdf";
+  const Diagnostic d = expectError([&] { RobotModel::loadUrdf(path); });
+  CHECK(d.file == path);
+  CHECK(d.key == "urdf");
+  CHECK_THAT(d.message, Catch::Contains("cannot open"));
+}
+
+TEST_CASE("Malformed XML is an Error naming the file", "[robot][errors]") {
+  const std::string path =
+      writeTemp("malformed.urdf", "<robot name=\"x\"><link name=\"a\"></robot");
+  const Diagnostic d = expectError([&] { RobotModel::loadUrdf(path); });
+  CHECK(d.file == path);
+  CHECK(d.key == "urdf");
+  CHECK_THAT(d.message, Catch::Contains("not a valid URDF"));
+  std::remove(path.c_str());
+}
+
+TEST_CASE("A URDF that is XML but not a robot is an Error naming the file", "[robot][errors]") {
+  const Diagnostic d =
+      expectError([&] { RobotModel::fromUrdfString("<notarobot/>", "inline.urdf"); });
+  CHECK(d.file == "inline.urdf");
+  CHECK_THAT(d.message, Catch::Contains("not a valid URDF"));
+}
+
+TEST_CASE("A mesh collision is an Error naming the file, the link and the mesh",
+          "[robot][errors]") {
+  const std::string xml =
+      std::string(kMinimalHead) +
+      R"(  <link name="arm"><collision><geometry><mesh filename="package://arm.stl"/>
+  </geometry></collision></link>
+</robot>)";
+  const std::string path = writeTemp("mesh.urdf", xml);
+  const Diagnostic d = expectError([&] { RobotModel::loadUrdf(path); });
+  CHECK(d.file == path);
+  CHECK(d.key == "urdf");
+  CHECK_THAT(d.message, Catch::Contains("'arm'") && Catch::Contains("arm.stl"));
+  std::remove(path.c_str());
+}
+
+TEST_CASE("Floating joints and negative masses are rejected", "[robot][errors]") {
+  const std::string floating = R"(<robot name="f">
+  <link name="a"/><link name="b"/>
+  <joint name="free" type="floating"><parent link="a"/><child link="b"/></joint>
+</robot>)";
+  CHECK_THAT(expectError([&] { RobotModel::fromUrdfString(floating, "f.urdf"); }).message,
+             Catch::Contains("'free'"));
+  const std::string negative = std::string(kMinimalHead) +
+                               R"(  <link name="arm"><inertial><mass value="-1"/>
+  <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+</robot>)";
+  const Diagnostic d = expectError([&] { RobotModel::fromUrdfString(negative, "n.urdf"); });
+  CHECK(d.file == "n.urdf");
+  CHECK_THAT(d.message, Catch::Contains("'arm'") && Catch::Contains("mass"));
+}
+
+TEST_CASE("A small URDF parses: primitives, inertial frame, sphere", "[robot]") {
+  const std::string xml = std::string(kMinimalHead) +
+                          R"(  <link name="arm">
+    <inertial><origin xyz="0 0 0.2" rpy="0 0 1.5707963267948966"/><mass value="2"/>
+      <inertia ixx="0.1" ixy="0.01" ixz="0.02" iyy="0.2" iyz="0.03" izz="0.3"/></inertial>
+    <collision><origin xyz="0 0 0.3"/><geometry><sphere radius="0.05"/></geometry></collision>
+  </link>
+</robot>)";
+  const auto m = RobotModel::fromUrdfString(xml, "mini.urdf");
+  REQUIRE(m->links().size() == 2);
+  REQUIRE(m->dof() == 1);
+  CHECK(m->fingerJoints().empty());
+  CHECK_THROWS_AS(m->fingerPositionForOpening(0.05), Error);
+  const Link& arm = m->links()[1];
+  REQUIRE(arm.inertial);
+  CHECK(arm.inertial->mass == 2.0);
+  CHECK(near(arm.inertial->origin.position, Vec3(0, 0, 0.2)));
+  CHECK(near(arm.inertial->origin.rpy(), Vec3(0, 0, kPi / 2), 1e-12));
+  Mat3 expected;
+  expected << 0.1, 0.01, 0.02, 0.01, 0.2, 0.03, 0.02, 0.03, 0.3;
+  CHECK(arm.inertial->inertia == expected);
+  REQUIRE(arm.collisions.size() == 1);
+  CHECK(arm.collisions[0].shape.type == ShapeType::Sphere);
+  CHECK(arm.collisions[0].shape.radius == 0.05);
+  // The sphere is 0.3 above the arm frame, which is 0.1 above the base: at q = 1 it still sits
+  // on the (vertical) joint axis.
+  const Pose p = m->linkPose(1, Pose(), {1.0});
+  CHECK(near(p * arm.collisions[0].origin.position, Vec3(0, 0, 0.4)));
+}

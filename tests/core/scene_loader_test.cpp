@@ -1,0 +1,577 @@
+// Scene and run loading: every shipped config loads, every file of the bad corpus is rejected
+// with the expected line and key, all errors of a file are reported, and the semantic checks of
+// validateScene work on scenes built in memory.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "core/error.h"
+#include "core/run_config.h"
+#include "core/scene.h"
+
+using namespace kpmp;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::vector<std::string> kEngines{"ode", "bullet"};
+
+std::string sourceDir() { return KPMP_SOURCE_DIR; }
+std::string urdfPath() { return sourceDir() + "/configs/robots/kuka_lwr_gripper.urdf"; }
+
+std::vector<std::string> yamlFiles(const std::string& dir) {
+  std::vector<std::string> files;
+  for (const auto& entry : fs::directory_iterator(dir))
+    if (entry.path().extension() == ".yaml") files.push_back(entry.path().string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+struct Expected {
+  std::string file;
+  int line = 0;
+  std::string key;
+};
+
+std::vector<Expected> readManifest() {
+  std::ifstream in(sourceDir() + "/tests/data/bad/EXPECTED.tsv");
+  REQUIRE(in);
+  std::vector<Expected> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    Expected e;
+    std::string number;
+    std::getline(fields, e.file, '\t');
+    std::getline(fields, number, '\t');
+    std::getline(fields, e.key);
+    e.line = std::stoi(number);
+    out.push_back(e);
+  }
+  return out;
+}
+
+std::vector<Diagnostic> diagnosticsOf(const std::string& path) {
+  try {
+    if (isRunFile(path)) loadRun(path, kEngines);
+    else loadScene(path);
+  } catch (const Error& e) {
+    return e.diagnostics();
+  }
+  return {};
+}
+
+std::string describe(const std::vector<Diagnostic>& ds) {
+  std::string text;
+  for (const auto& d : ds) text += d.format() + "\n";
+  return text;
+}
+
+bool hasDiagnostic(const std::vector<Diagnostic>& ds, const std::string& key,
+                   const std::string& messagePart = "") {
+  return std::any_of(ds.begin(), ds.end(), [&](const Diagnostic& d) {
+    return d.key == key && d.message.find(messagePart) != std::string::npos;
+  });
+}
+
+// A scratch folder for YAML written by the tests themselves.
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    path = fs::temp_directory_path() / ("kpmp_loader_test_" + std::to_string(::getpid()));
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  std::string write(const std::string& name, const std::string& text) const {
+    const auto file = path / name;
+    std::ofstream(file) << text;
+    return file.string();
+  }
+};
+
+std::string sceneYaml(const std::string& objects) {
+  return "name: inline\n"
+         "robot:\n"
+         "  urdf: " + urdfPath() + "\n"
+         "  base_pose: {xyz: [0, 0, 0.4]}\n"
+         "  initial_joints: [0.0, 0.1, 0.0, 1.9, 0.0, -0.6, 0.0]\n"
+         "table: {size: [1.0, 1.2, 0.04], pose: {xyz: [0.65, 0, 0.38]}}\n"
+         "objects:\n" + objects;
+}
+
+const char* kTargetLine =
+    "  - {name: target, role: target, shape: {type: cylinder, radius: 0.025, length: 0.15},"
+    " pose: {xyz: [0.72, 0, 0.475]}, mass: 0.2}\n";
+
+// An inline scene on the shipped robot: table top at 0.40, a target cylinder and a box.
+SceneDescription inlineScene() {
+  SceneDescription s;
+  s.name = "inline";
+  s.robotModel = RobotModel::loadUrdf(urdfPath());
+  s.robot.urdfPath = urdfPath();
+  s.robot.basePose = Pose::fromXyzRpy(Vec3(0, 0, 0.4), Vec3::Zero());
+  s.robot.initialJoints = {0.0, 0.1, 0.0, 1.9, 0.0, -0.6, 0.0};
+  s.table.size = Vec3(1.0, 1.2, 0.04);
+  s.table.pose = Pose::fromXyzRpy(Vec3(0.65, 0, 0.38), Vec3::Zero());
+  ObjectDescription target;
+  target.name = "target";
+  target.role = BodyRole::Target;
+  target.shape = Shape::cylinder(0.025, 0.15);
+  target.pose = Pose::fromXyzRpy(Vec3(0.72, 0, 0.475), Vec3::Zero());
+  target.mass = 0.2;
+  ObjectDescription box;
+  box.name = "box";
+  box.role = BodyRole::Manipulatable;
+  box.shape = Shape::box(Vec3(0.06, 0.12, 0.10));
+  box.pose = Pose::fromXyzRpy(Vec3(0.57, 0, 0.45), Vec3::Zero());
+  box.mass = 0.3;
+  s.objects = {target, box};
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("loadScene accepts every shipped scene", "[config]") {
+  const auto files = yamlFiles(sourceDir() + "/configs/scenes");
+  REQUIRE(files.size() >= 4);
+  for (const auto& file : files) {
+    INFO(file);
+    SceneHandle scene;
+    try {
+      scene = loadScene(file);
+    } catch (const Error& e) {
+      FAIL(describe(e.diagnostics()));
+    }
+    REQUIRE(scene);
+    CHECK(scene->robotModel);
+    CHECK(fs::path(scene->robot.urdfPath).is_absolute());
+    CHECK(fs::exists(scene->robot.urdfPath));
+    CHECK(scene->objects[static_cast<std::size_t>(scene->targetIndex())].role == BodyRole::Target);
+    CHECK(validateScene(*scene).empty());
+  }
+}
+
+TEST_CASE("loadRun accepts every shipped run file and loads its scene", "[config]") {
+  const auto files = yamlFiles(sourceDir() + "/configs/runs");
+  REQUIRE(files.size() >= 4);
+  for (const auto& file : files) {
+    INFO(file);
+    CHECK(isRunFile(file));
+    RunConfig run;
+    try {
+      run = loadRun(file, kEngines);
+    } catch (const Error& e) {
+      FAIL(describe(e.diagnostics()));
+    }
+    REQUIRE(run.scene);
+    CHECK(fs::exists(run.scenePath));
+    CHECK(fs::exists(run.knowledge.ontology));
+    CHECK(fs::exists(run.knowledge.rules));
+    CHECK(validateRunParameters(run).empty());
+  }
+}
+
+TEST_CASE("shipped scenes follow the table and reach conventions", "[config]") {
+  for (const auto& file : yamlFiles(sourceDir() + "/configs/scenes")) {
+    INFO(file);
+    const auto scene = loadScene(file);
+    CHECK(scene->table.topHeight() == Approx(0.40).margin(1e-12));
+    CHECK(scene->uncertainty.positionSigma > 0.0);
+    const auto& target = scene->objects[static_cast<std::size_t>(scene->targetIndex())];
+    const Vec3 shoulder = scene->robot.basePose * Vec3(0, 0, 0.3105);
+    const double reach = (target.pose.position - shoulder).norm();
+    CHECK(reach > 0.5);
+    CHECK(reach < 0.85);
+    for (const auto& o : scene->objects) {
+      INFO(o.name);
+      CHECK(std::abs(o.pose.position.y()) <= 0.3);
+      if (o.role != BodyRole::Fixed) {
+        CHECK(o.mass >= 0.1);
+        CHECK(o.mass <= 0.5);
+        // Widths must fit the gripper's 0.11 m aperture.
+        const Vec3 h = o.shape.localHalfExtents();
+        CHECK(2 * std::min(h.x(), h.y()) <= 0.11);
+      }
+      CHECK(o.friction >= 0.3);
+      CHECK(o.friction <= 0.8);
+    }
+    // The start configuration keeps every moving link well above the table top.
+    const auto& robot = *scene->robotModel;
+    const auto poses = robot.linkPoses(scene->robot.basePose, scene->robot.initialJoints,
+                                       robot.fingerPositionForOpening(scene->robot.gripperOpening));
+    for (std::size_t l = 1; l < poses.size(); ++l) {
+      for (const auto& c : robot.links()[l].collisions) {
+        Box b;
+        b.pose = poses[l] * c.origin;
+        b.halfExtents = c.shape.localHalfExtents();
+        INFO(robot.links()[l].name);
+        CHECK(b.pose.position.z() - b.aabbHalfExtents().z() >= scene->table.topHeight() + 0.05);
+      }
+    }
+  }
+}
+
+TEST_CASE("the bad corpus lists every file and has enough of them", "[config]") {
+  const auto manifest = readManifest();
+  const auto files = yamlFiles(sourceDir() + "/tests/data/bad");
+  CHECK(files.size() >= 24);
+  CHECK(manifest.size() == files.size());
+  for (const auto& file : files) {
+    const std::string name = fs::path(file).filename().string();
+    INFO(name);
+    CHECK(std::any_of(manifest.begin(), manifest.end(),
+                      [&](const Expected& e) { return e.file == name; }));
+  }
+}
+
+TEST_CASE("every bad file is rejected with the expected line and key", "[config]") {
+  for (const auto& expected : readManifest()) {
+    const std::string path = sourceDir() + "/tests/data/bad/" + expected.file;
+    const auto ds = diagnosticsOf(path);
+    INFO(expected.file << " expected line " << expected.line << " key " << expected.key << "\n"
+                       << describe(ds));
+    REQUIRE_FALSE(ds.empty());
+    const bool found = std::any_of(ds.begin(), ds.end(), [&](const Diagnostic& d) {
+      const bool keyMatches = d.key.empty() ? d.message.find(expected.key) != std::string::npos
+                                            : d.key.find(expected.key) != std::string::npos;
+      return d.line == expected.line && keyMatches &&
+             d.file.find(expected.file) != std::string::npos;
+    });
+    CHECK(found);
+  }
+}
+
+TEST_CASE("a scene file reports every error, not just the first", "[config]") {
+  TempDir dir;
+  const auto path = dir.write(
+      "many.yaml",
+      sceneYaml(std::string(kTargetLine) +
+                "  - {name: a, role: manipulatable, shape: {type: box, size: [0.05, 0.05, 0.05]},"
+                " pose: {xyz: [0.5, 0.2, 0.425]}, mass: -1}\n"
+                "  - {name: b, role: manipulatable, shape: {type: box, size: [0.05, 0.05, 0.05]},"
+                " pose: {xyz: [0.5, -0.2, 0.425]}, mass: 0.2, frictoin: 0.3}\n"
+                "  - {name: c, role: fixed, shape: {type: sphere, radius: 0.03},"
+                " pose: {xyz: [0.4, 0.0, 0.6]}}\n"));
+  const auto ds = diagnosticsOf(path);
+  INFO(describe(ds));
+  CHECK(ds.size() == 3);
+  CHECK(hasDiagnostic(ds, "objects[1].mass", "must be positive"));
+  CHECK(hasDiagnostic(ds, "objects[2].frictoin", "did you mean 'friction'?"));
+  CHECK(hasDiagnostic(ds, "objects[3].pose", "floats"));
+  for (const auto& d : ds) {
+    CHECK(d.file == path);
+    CHECK(d.line >= 8);
+  }
+}
+
+TEST_CASE("a value that fails to parse gives one error, not follow-on errors", "[config]") {
+  TempDir dir;
+  // The bad z leaves the pose unread; the loader must not also call the object floating or
+  // overlapping at its default pose.
+  const auto path = dir.write(
+      "one.yaml",
+      sceneYaml(std::string(kTargetLine) +
+                "  - {name: a, role: manipulatable, shape: {type: box, size: [0.05, 0.05, 0.05]},"
+                " pose: {xyz: [0.5, 0.2, high]}, mass: 0.2}\n"));
+  const auto ds = diagnosticsOf(path);
+  INFO(describe(ds));
+  REQUIRE(ds.size() == 1);
+  CHECK(ds[0].key == "objects[1].pose.xyz[2]");
+  CHECK(ds[0].message.find("'high'") != std::string::npos);
+}
+
+TEST_CASE("loadScene reads every field of the schema", "[config]") {
+  const auto scene = loadScene(sourceDir() + "/configs/scenes/scenario3.yaml");
+  CHECK(scene->name == "scenario3");
+  CHECK(scene->sourcePath == sourceDir() + "/configs/scenes/scenario3.yaml");
+  CHECK(scene->robot.endEffector == "gripper_tcp");
+  CHECK(scene->robot.initialJoints.size() == 7);
+  CHECK(scene->robot.gripperOpening == Approx(0.08));
+  CHECK(scene->robot.friction == Approx(0.8));
+  CHECK(scene->robot.basePose.position.isApprox(Vec3(0, 0, 0.4)));
+  CHECK(scene->table.size.isApprox(Vec3(1.0, 1.2, 0.04)));
+  CHECK(scene->table.friction == Approx(0.5));
+  const int tall = scene->findObject("tall_cylinder");
+  REQUIRE(tall >= 0);
+  const auto& o = scene->objects[static_cast<std::size_t>(tall)];
+  CHECK(o.role == BodyRole::Manipulatable);
+  CHECK(o.objectClass == "TallThinObject");
+  CHECK(o.shape.type == ShapeType::Cylinder);
+  CHECK(o.shape.radius == Approx(0.02));
+  CHECK(o.shape.length == Approx(0.20));
+  CHECK(o.mass == Approx(0.15));
+  CHECK(o.restitution == 0.0);
+  CHECK(o.sourceLine > 0);
+  CHECK(scene->findObject("nothing") == -1);
+  CHECK(scene->uncertainty.yawSigma == Approx(0.05));
+  CHECK(scene->gravity.isApprox(Vec3(0, 0, -9.81)));
+}
+
+TEST_CASE("a missing relative path says how it was resolved", "[config]") {
+  TempDir dir;
+  const auto path = dir.write("run.yaml",
+                              "scene: ../elsewhere/scene.yaml\n"
+                              "knowledge: {ontology: a.owl, rules: b.pl}\n"
+                              "planner: {type: krrt}\n");
+  const auto ds = diagnosticsOf(path);
+  INFO(describe(ds));
+  const std::string resolved = (dir.path.parent_path() / "elsewhere/scene.yaml").string();
+  CHECK(hasDiagnostic(ds, "scene", "'../elsewhere/scene.yaml' resolved to '" + resolved +
+                                       "' does not exist"));
+  CHECK(hasDiagnostic(ds, "knowledge.ontology", "does not exist"));
+  CHECK(hasDiagnostic(ds, "knowledge.rules", "does not exist"));
+}
+
+TEST_CASE("run files are told apart from scene files by their scene key", "[config]") {
+  CHECK(isRunFile(sourceDir() + "/configs/runs/scenario1.yaml"));
+  CHECK_FALSE(isRunFile(sourceDir() + "/configs/scenes/scenario1.yaml"));
+  CHECK_FALSE(isRunFile(sourceDir() + "/tests/data/bad/syntax_error.yaml"));
+  CHECK_FALSE(isRunFile(sourceDir() + "/no/such/file.yaml"));
+}
+
+TEST_CASE("loadRun reads the planner, physics, goal and validity blocks", "[config]") {
+  TempDir dir;
+  const auto path = dir.write(
+      "run.yaml",
+      "scene: " + sourceDir() + "/configs/scenes/scenario1.yaml\n"
+      "engine: bullet\n"
+      "physics: {time_step: 0.002, solver_iterations: 20, max_speed: 10, motor_gain: 2}\n"
+      "knowledge: {ontology: " + sourceDir() + "/configs/knowledge/kpmp.owl, rules: " +
+          sourceDir() + "/configs/knowledge/reasoning.pl}\n"
+      "goal: {position_tolerance: 0.03, orientation_tolerance: 0.2, uncertainty_sigmas: 3}\n"
+      "validity: {contact_velocity_threshold: 0.2, target_move_tolerance: 0.005, fall_height: 0.05}\n"
+      "planner: {type: sst, max_time: 5, max_iterations: 300, bias: 0.4, robustness_threshold: 0.9,"
+      " confidence_samples: 4, control_samples: 6, control_duration: [2, 9], velocity_scale: 0.25,"
+      " rotation_weight: 0.1, seed: 18446744073709551615, threads: 3}\n");
+  const RunConfig run = loadRun(path, kEngines);
+  CHECK(run.engine == "bullet");
+  CHECK(run.physics.timeStep == Approx(0.002));
+  CHECK(run.physics.solverIterations == 20);
+  CHECK(run.physics.maxSpeed == Approx(10));
+  CHECK(run.physics.motorGain == Approx(2));
+  CHECK(run.goal.positionTolerance == Approx(0.03));
+  CHECK(run.goal.orientationTolerance == Approx(0.2));
+  CHECK(run.goal.uncertaintySigmas == Approx(3));
+  CHECK(run.validity.contactVelocityThreshold == Approx(0.2));
+  CHECK(run.validity.targetMoveTolerance == Approx(0.005));
+  CHECK(run.validity.fallHeight == Approx(0.05));
+  CHECK(run.planner.type == "sst");
+  CHECK(run.planner.maxTime == Approx(5));
+  CHECK(run.planner.maxIterations == 300);
+  CHECK(run.planner.bias == Approx(0.4));
+  CHECK(run.planner.robustnessThreshold == Approx(0.9));
+  CHECK(run.planner.confidenceSamples == 4);
+  CHECK(run.planner.controlSamples == 6);
+  CHECK(run.planner.controlDuration[0] == 2);
+  CHECK(run.planner.controlDuration[1] == 9);
+  CHECK(run.planner.velocityScale == Approx(0.25));
+  CHECK(run.planner.rotationWeight == Approx(0.1));
+  CHECK(run.planner.seed == 18446744073709551615ull);
+  CHECK(run.planner.threads == 3);
+  // Without an engine list the loader cannot judge the engine name; the CLI passes one.
+  CHECK_NOTHROW(loadRun(path));
+}
+
+TEST_CASE("validateRunParameters checks every range", "[config]") {
+  RunConfig run;
+  run.knowledge.ontology = "k.owl";
+  run.knowledge.rules = "k.pl";
+  CHECK(validateRunParameters(run).empty());
+
+  auto keysOf = [](const std::vector<Diagnostic>& ds) {
+    std::vector<std::string> keys;
+    for (const auto& d : ds) keys.push_back(d.key);
+    return keys;
+  };
+  RunConfig bad = run;
+  bad.planner.bias = -0.1;
+  bad.planner.robustnessThreshold = 1.01;
+  bad.planner.confidenceSamples = 0;
+  bad.planner.controlSamples = -3;
+  bad.planner.controlDuration = {{0, 10}};
+  bad.planner.threads = 0;
+  bad.planner.maxTime = 0;
+  bad.planner.type = "prm";
+  bad.physics.timeStep = -0.01;
+  bad.physics.solverIterations = 0;
+  bad.goal.uncertaintySigmas = std::nan("");
+  bad.validity.fallHeight = 0;
+  const auto keys = keysOf(validateRunParameters(bad));
+  for (const char* key : {"planner.bias", "planner.robustness_threshold",
+                          "planner.confidence_samples", "planner.control_samples",
+                          "planner.control_duration", "planner.threads", "planner.max_time",
+                          "planner.type", "physics.time_step", "physics.solver_iterations",
+                          "goal.uncertainty_sigmas", "validity.fall_height"}) {
+    INFO(key);
+    CHECK(std::count(keys.begin(), keys.end(), key) == 1);
+  }
+  CHECK(keys.size() == 12);
+
+  RunConfig reversed = run;
+  reversed.planner.controlDuration = {{9, 3}};
+  const auto ds = validateRunParameters(reversed);
+  REQUIRE(ds.size() == 1);
+  CHECK(ds[0].message.find("reversed") != std::string::npos);
+}
+
+TEST_CASE("validateScene accepts a clean inline scene", "[config]") {
+  const auto scene = inlineScene();
+  const auto ds = validateScene(scene);
+  INFO(describe(ds));
+  CHECK(ds.empty());
+}
+
+TEST_CASE("validateScene catches interpenetrating objects built inline", "[config]") {
+  auto scene = inlineScene();
+  scene.objects[1].pose.position.x() = 0.69;  // box x in [0.66, 0.72] cuts into the target
+  const auto ds = validateScene(scene);
+  INFO(describe(ds));
+  REQUIRE(ds.size() == 1);
+  CHECK(ds[0].key == "objects[1].pose");
+  CHECK(ds[0].message.find("interpenetrates 'target'") != std::string::npos);
+
+  // Touching (within the 1 mm tolerance) is allowed: the box face at the cylinder's side.
+  scene.objects[1].pose.position.x() = 0.72 - 0.025 - 0.03 - 0.0005;
+  CHECK(validateScene(scene).empty());
+}
+
+TEST_CASE("validateScene tests cylinders against boxes exactly, not by bounding box", "[config]") {
+  auto scene = inlineScene();
+  // The box's corner lies inside the cylinder's bounding square but outside the cylinder.
+  const double offset = 0.025 / std::sqrt(2.0) + 0.003;
+  scene.objects[1].pose.position = Vec3(0.72 - 0.03 - offset, -0.06 - offset, 0.45);
+  CHECK(validateScene(scene).empty());
+  // Pushed 6 mm further diagonally, the corner is inside the cylinder.
+  scene.objects[1].pose.position += Vec3(0.006, 0.006, 0.0);
+  const auto ds = validateScene(scene);
+  REQUIRE(ds.size() == 1);
+  CHECK(ds[0].message.find("interpenetrates") != std::string::npos);
+}
+
+TEST_CASE("validateScene catches floating, sunk, tilted and off-table objects", "[config]") {
+  auto scene = inlineScene();
+  scene.objects[1].pose.position.z() = 0.46;
+  auto ds = validateScene(scene);
+  REQUIRE(ds.size() == 1);
+  CHECK(ds[0].key == "objects[1].pose");
+  CHECK(ds[0].message.find("floats 0.0100 m") != std::string::npos);
+  CHECK(ds[0].message.find("z = 0.4500") != std::string::npos);
+
+  scene.objects[1].pose.position.z() = 0.44;
+  ds = validateScene(scene);
+  REQUIRE(ds.size() == 1);
+  CHECK(ds[0].message.find("sunk 0.0100 m") != std::string::npos);
+
+  // Within the 2 mm rest tolerance.
+  scene.objects[1].pose.position.z() = 0.4515;
+  CHECK(validateScene(scene).empty());
+
+  scene.objects[1].pose = Pose::fromXyzRpy(Vec3(0.57, 0, 0.45), Vec3(0.2, 0, 0));
+  ds = validateScene(scene);
+  REQUIRE(ds.size() == 1);
+  CHECK(ds[0].message.find("tilted") != std::string::npos);
+
+  // A box turned onto another face and a cylinder lying on its side both rest.
+  scene.objects[1].pose = Pose::fromXyzRpy(Vec3(0.57, 0, 0.40 + 0.06), Vec3(M_PI / 2, 0, 0.4));
+  CHECK(validateScene(scene).empty());
+  scene.objects[0].pose = Pose::fromXyzRpy(Vec3(0.72, 0.1, 0.425), Vec3(M_PI / 2, 0, 0));
+  CHECK(validateScene(scene).empty());
+
+  scene = inlineScene();
+  scene.objects[1].pose.position.y() = 0.7;
+  ds = validateScene(scene);
+  REQUIRE(ds.size() == 1);
+  CHECK(ds[0].message.find("not above the table") != std::string::npos);
+}
+
+TEST_CASE("validateScene checks roles, names and physical values inline", "[config]") {
+  auto scene = inlineScene();
+  scene.objects[1].role = BodyRole::Target;
+  auto ds = validateScene(scene);
+  REQUIRE(ds.size() == 1);
+  CHECK(ds[0].key == "objects[1].role");
+
+  scene = inlineScene();
+  scene.objects[0].role = BodyRole::Manipulatable;
+  ds = validateScene(scene);
+  REQUIRE(ds.size() == 1);
+  CHECK(ds[0].key == "objects");
+  CHECK_THROWS_AS(scene.targetIndex(), Error);
+
+  scene = inlineScene();
+  scene.objects[1].name = "target";
+  scene.objects[1].sourceLine = 12;
+  ds = validateScene(scene);
+  REQUIRE(ds.size() == 1);
+  CHECK(ds[0].key == "objects[1].name");
+  CHECK(ds[0].line == 12);
+
+  scene = inlineScene();
+  scene.objects[1].mass = 0.0;
+  scene.objects[1].friction = -0.1;
+  scene.objects[1].restitution = 1.5;
+  scene.objects[1].shape.size.y() = std::nan("");
+  scene.table.friction = -1;
+  scene.uncertainty.yawSigma = -0.01;
+  ds = validateScene(scene);
+  INFO(describe(ds));
+  for (const char* key : {"objects[1].mass", "objects[1].friction", "objects[1].restitution",
+                          "objects[1].shape.size[1]", "table.friction", "uncertainty.yaw_sigma"})
+    CHECK(hasDiagnostic(ds, key));
+  CHECK(ds.size() == 6);
+}
+
+TEST_CASE("validateScene checks the robot: joints, limits, end effector, clearance", "[config]") {
+  auto scene = inlineScene();
+  scene.robot.initialJoints.pop_back();
+  auto ds = validateScene(scene);
+  REQUIRE(ds.size() == 1);
+  CHECK(ds[0].key == "robot.initial_joints");
+
+  scene = inlineScene();
+  scene.robot.initialJoints[1] = -2.2;  // A2 is limited to +-120 deg
+  ds = validateScene(scene);
+  REQUIRE(ds.size() == 1);
+  CHECK(ds[0].key == "robot.initial_joints[1]");
+  CHECK(ds[0].message.find("-126.1 deg") != std::string::npos);
+
+  scene = inlineScene();
+  scene.robot.endEffector = "tcp";
+  ds = validateScene(scene);
+  REQUIRE(ds.size() == 1);
+  CHECK(ds[0].key == "robot.end_effector");
+
+  // Arm stretched forward and down: the forearm goes through the objects.
+  scene = inlineScene();
+  scene.robot.initialJoints = {0.0, -1.5, 0.0, 0.8, 0.0, 0.0, 0.0};
+  ds = validateScene(scene);
+  INFO(describe(ds));
+  REQUIRE(ds.size() == 1);
+  CHECK(ds[0].key == "robot.initial_joints");
+  CHECK(ds[0].message.find("intersects 'target'") != std::string::npos);
+  // With the objects out of the way it still reaches below the table top.
+  scene.objects.resize(1);
+  scene.objects[0].pose.position.y() = 0.45;
+  ds = validateScene(scene);
+  INFO(describe(ds));
+  REQUIRE(ds.size() == 1);
+  CHECK(ds[0].message.find("intersects the table") != std::string::npos);
+
+  scene = inlineScene();
+  scene.robotModel = nullptr;
+  ds = validateScene(scene);
+  REQUIRE(ds.size() == 1);
+  CHECK(ds[0].key == "robot.urdf");
+}

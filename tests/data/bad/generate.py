@@ -1,0 +1,190 @@
+import os, re
+# Regenerates the bad-input corpus and EXPECTED.tsv (python3 generate.py, from any folder).
+OUT = os.path.dirname(os.path.abspath(__file__))
+os.makedirs(OUT, exist_ok=True)
+SCENE = """name: bad_example
+robot:
+  urdf: ../../../configs/robots/kuka_lwr_gripper.urdf
+  base_pose: {xyz: [0, 0, 0.4]}
+  end_effector: gripper_tcp
+  initial_joints: [0.0, 0.1, 0.0, 1.9, 0.0, -0.6, 0.0]
+  gripper_opening: 0.08
+  friction: 0.8
+table:
+  size: [1.0, 1.2, 0.04]
+  pose: {xyz: [0.65, 0, 0.38]}
+  friction: 0.5
+objects:
+  - name: target
+    role: target
+    shape: {type: cylinder, radius: 0.025, length: 0.15}
+    pose: {xyz: [0.72, 0.0, 0.475]}
+    mass: 0.2
+    friction: 0.6
+  - name: blocker
+    role: manipulatable
+    shape: {type: box, size: [0.06, 0.12, 0.10]}
+    pose: {xyz: [0.57, 0.0, 0.45]}
+    mass: 0.3
+    friction: 0.5
+  - name: wall
+    role: fixed
+    shape: {type: box, size: [0.12, 0.04, 0.20]}
+    pose: {xyz: [0.72, 0.11, 0.50]}
+uncertainty: {position_sigma: 0.01, yaw_sigma: 0.05}
+""".splitlines()
+RUN = """scene: ../../../configs/scenes/scenario1.yaml
+engine: ode
+physics: {time_step: 0.005}
+knowledge: {ontology: ../../../configs/knowledge/kpmp.owl, rules: ../../../configs/knowledge/reasoning.pl}
+planner:
+  type: krrt
+  max_time: 60
+  bias: 0.3
+  robustness_threshold: 0.6
+  confidence_samples: 10
+  control_samples: 10
+  control_duration: [5, 40]
+  seed: 1
+  threads: 2
+""".splitlines()
+
+def idx(lines, prefix, nth=0):
+    hits = [i for i, l in enumerate(lines) if l.strip().startswith(prefix)]
+    return hits[nth]
+
+cases = []  # (file, description, lines, expected 0-based index into lines, key substring)
+def case(name, desc, base, edits, key, expect_at=None):
+    lines = list(base)
+    marked = None
+    for (prefix, nth, new) in edits:
+        i = idx(lines, prefix, nth)
+        if new is None:
+            del lines[i]
+            marked = i
+        elif isinstance(new, list):
+            lines[i:i+1] = new
+            marked = i
+        else:
+            lines[i] = new
+            marked = i
+    if expect_at is not None:
+        marked = expect_at(lines) if callable(expect_at) else expect_at
+    cases.append((name, desc, lines, marked, key))
+
+S, R = SCENE, RUN
+case('unknown_key_typo.yaml', "a typo in a key: 'frction' (did you mean 'friction'?)", S,
+     [('friction: 0.5', 1, '    frction: 0.5')], 'objects[1].frction')
+case('unknown_top_level_key.yaml', "an unknown top-level key 'objets' next to 'objects'", S,
+     [('uncertainty:', 0, ['uncertainty: {position_sigma: 0.01, yaw_sigma: 0.05}', 'objets: []'])],
+     'objets', expect_at=lambda L: idx(L, 'objets:'))
+case('negative_friction.yaml', 'a negative friction coefficient', S,
+     [('friction: 0.5', 1, '    friction: -0.2')], 'objects[1].friction')
+case('two_targets.yaml', 'two objects with role target', S,
+     [('role: manipulatable', 0, '    role: target')], 'objects[1].role')
+case('no_target.yaml', 'no object with role target', S,
+     [('role: target', 0, '    role: manipulatable')], 'objects', expect_at=lambda L: idx(L, 'objects:'))
+case('duplicate_names.yaml', 'two objects named target', S,
+     [('- name: blocker', 0, '  - name: target')], 'objects[1].name')
+case('zero_mass.yaml', 'a manipulatable object with zero mass', S,
+     [('mass: 0.3', 0, '    mass: 0')], 'objects[1].mass')
+case('negative_size.yaml', 'a box with a negative side length', S,
+     [('shape: {type: box, size: [0.06', 0, '    shape: {type: box, size: [0.06, -0.12, 0.10]}')],
+     'objects[1].shape.size[1]')
+case('zero_radius.yaml', 'a cylinder of radius 0', S,
+     [('shape: {type: cylinder', 0, '    shape: {type: cylinder, radius: 0, length: 0.15}')],
+     'objects[0].shape.radius')
+case('wrong_type_mass.yaml', 'a mass that is a word, not a number', S,
+     [('mass: 0.3', 0, '    mass: heavy')], 'objects[1].mass')
+case('quoted_number.yaml', 'a mass given as a quoted string', S,
+     [('mass: 0.3', 0, '    mass: "0.3"')], 'objects[1].mass')
+case('wrong_type_table.yaml', 'the table given as a list instead of a mapping', S,
+     [('table:', 0, 'table: [1.0, 1.2, 0.04]'), ('size: [1.0, 1.2', 0, None), ('pose: {xyz: [0.65', 0, None),
+      ('friction: 0.5', 0, None)], 'table', expect_at=lambda L: idx(L, 'table:'))
+case('nan_value.yaml', 'a NaN coordinate', S,
+     [('pose: {xyz: [0.57', 0, '    pose: {xyz: [0.57, .nan, 0.45]}')], 'objects[1].pose.xyz[1]')
+case('infinite_value.yaml', 'an infinite friction coefficient', S,
+     [('friction: 0.6', 0, '    friction: .inf')], 'objects[0].friction')
+case('joint_out_of_limits.yaml', 'initial joint 4 at 2.5 rad, beyond its 120 deg limit', S,
+     [('initial_joints:', 0, '  initial_joints: [0.0, 0.1, 0.0, 2.5, 0.0, -0.6, 0.0]')],
+     'robot.initial_joints[3]')
+case('wrong_joint_count.yaml', 'six initial joint values for a 7-joint arm', S,
+     [('initial_joints:', 0, '  initial_joints: [0.0, 0.1, 0.0, 1.9, 0.0, -0.6]')], 'robot.initial_joints')
+case('unknown_end_effector.yaml', "end-effector frame 'gripper_tpc' is not in the URDF", S,
+     [('end_effector:', 0, '  end_effector: gripper_tpc')], 'robot.end_effector')
+case('missing_urdf.yaml', 'the URDF file does not exist', S,
+     [('urdf:', 0, '  urdf: ../robots/no_such_robot.urdf')], 'robot.urdf')
+case('unparsable_urdf.yaml', 'the URDF file is not valid URDF (broken_robot.urdf beside it)', S,
+     [('urdf:', 0, '  urdf: broken_robot.urdf')], 'robot.urdf')
+case('gripper_too_wide.yaml', 'a gripper opening beyond the finger stroke', S,
+     [('gripper_opening:', 0, '  gripper_opening: 0.2')], 'robot.gripper_opening')
+case('floating_object.yaml', 'the blocker floats 5 cm above the table', S,
+     [('pose: {xyz: [0.57', 0, '    pose: {xyz: [0.57, 0.0, 0.50]}')], 'objects[1].pose')
+case('sunk_object.yaml', 'the blocker is sunk 3 cm into the table', S,
+     [('pose: {xyz: [0.57', 0, '    pose: {xyz: [0.57, 0.0, 0.42]}')], 'objects[1].pose')
+case('off_table.yaml', 'the blocker stands beyond the table edge', S,
+     [('pose: {xyz: [0.57', 0, '    pose: {xyz: [1.30, 0.0, 0.45]}')], 'objects[1].pose')
+case('tilted_object.yaml', 'a box balanced on an edge', S,
+     [('pose: {xyz: [0.57', 0, '    pose: {xyz: [0.57, 0.0, 0.45], rpy: [0.3, 0, 0]}')], 'objects[1].pose')
+case('interpenetrating.yaml', 'the blocker overlaps the target', S,
+     [('pose: {xyz: [0.57', 0, '    pose: {xyz: [0.69, 0.0, 0.45]}')], 'objects[1].pose')
+case('robot_in_object.yaml', 'a fixed pillar through the gripper at the initial joints', S,
+     [('uncertainty:', 0, ['  - name: pillar', '    role: fixed', '    shape: {type: box, size: [0.08, 0.08, 0.56]}',
+                           '    pose: {xyz: [0.44, 0.0, 0.68]}', 'uncertainty: {position_sigma: 0.01, yaw_sigma: 0.05}'])],
+     'robot.initial_joints', expect_at=lambda L: idx(L, 'initial_joints:'))
+case('syntax_error.yaml', 'an unclosed flow sequence', S,
+     [('size: [1.0, 1.2', 0, '  size: [1.0, 1.2, 0.04')], 'syntax error',
+     # yaml-cpp notices the unclosed sequence where it gives up: the next line.
+     expect_at=lambda L: idx(L, 'size: [1.0, 1.2') + 1)
+case('missing_required_key.yaml', 'the blocker has no shape', S,
+     [('shape: {type: box, size: [0.06', 0, None)], 'objects[1].shape',
+     expect_at=lambda L: idx(L, '- name: blocker'))
+case('duplicate_key.yaml', 'mass given twice in one object', S,
+     [('friction: 0.5', 1, '    mass: 0.4')], 'objects[1].mass')
+case('unknown_role.yaml', "role 'manipulable' (did you mean 'manipulatable'?)", S,
+     [('role: manipulatable', 0, '    role: manipulable')], 'objects[1].role')
+case('unknown_shape_type.yaml', "shape type 'cylindr'", S,
+     [('shape: {type: cylinder', 0, '    shape: {type: cylindr, radius: 0.025, length: 0.15}')],
+     'objects[0].shape.type')
+case('negative_sigma.yaml', 'a negative position standard deviation', S,
+     [('uncertainty:', 0, 'uncertainty: {position_sigma: -0.01, yaw_sigma: 0.05}')], 'uncertainty.position_sigma')
+# run files
+case('relative_path_missing.yaml', 'a run whose relative scene path does not exist', R,
+     [('scene:', 0, 'scene: ../scenes/scenario1.yaml')], 'scene')
+case('missing_knowledge_file.yaml', 'a run whose rules file does not exist', R,
+     [('knowledge:', 0, ['knowledge:', '  ontology: ../../../configs/knowledge/kpmp.owl', '  rules: ../knowledge/no_rules.pl'])],
+     'knowledge.rules', expect_at=lambda L: idx(L, 'rules:'))
+case('bias_out_of_range.yaml', 'bias B = 1.5, outside [0, 1]', R, [('bias:', 0, '  bias: 1.5')], 'planner.bias')
+case('threshold_out_of_range.yaml', 'R_threshold = -0.1, outside [0, 1]', R,
+     [('robustness_threshold:', 0, '  robustness_threshold: -0.1')], 'planner.robustness_threshold')
+case('reversed_duration.yaml', 'control duration [40, 5]', R,
+     [('control_duration:', 0, '  control_duration: [40, 5]')], 'planner.control_duration')
+case('empty_duration.yaml', 'an empty control duration range', R,
+     [('control_duration:', 0, '  control_duration: []')], 'planner.control_duration')
+case('zero_samples.yaml', 'zero confidence samples', R,
+     [('confidence_samples:', 0, '  confidence_samples: 0')], 'planner.confidence_samples')
+case('zero_control_samples.yaml', 'zero control samples', R,
+     [('control_samples:', 0, '  control_samples: 0')], 'planner.control_samples')
+case('zero_threads.yaml', 'zero worker threads', R, [('threads:', 0, '  threads: 0')], 'planner.threads')
+case('nonpositive_time_step.yaml', 'a physics time step of 0', R,
+     [('physics:', 0, 'physics: {time_step: 0}')], 'physics.time_step')
+case('nonpositive_max_time.yaml', 'a negative planning time budget', R,
+     [('max_time:', 0, '  max_time: -5')], 'planner.max_time')
+case('unknown_planner_type.yaml', "planner type 'krtt' (did you mean 'krrt'?)", R,
+     [('type: krrt', 0, '  type: krtt')], 'planner.type')
+case('unknown_engine.yaml', "engine 'odee' is not compiled in (did you mean 'ode'?)", R,
+     [('engine:', 0, 'engine: odee')], 'engine')
+case('run_unknown_key.yaml', "a typo in a planner key: 'thread'", R,
+     [('threads:', 0, '  thread: 2')], 'planner.thread')
+
+with open(os.path.join(OUT, 'EXPECTED.tsv'), 'w') as tsv:
+    tsv.write('# file\tline\tkey substring (the diagnostic at that line must have a key containing it; '
+              'for syntax errors the message)\n')
+    for name, desc, lines, marked, key in cases:
+        header = ['# Bad input for kpmp check: ' + desc + '.',
+                  '# Expected: an error at line %d, key %s.' % (marked + 3, key)]
+        text = '\n'.join(header + lines) + '\n'
+        with open(os.path.join(OUT, name), 'w') as f:
+            f.write(text)
+        tsv.write('%s\t%d\t%s\n' % (name, marked + 3, key))
+print(len(cases), 'cases')

@@ -1,0 +1,18 @@
+# Bad input for kpmp check: a run whose rules file does not exist.
+# Expected: an error at line 8, key knowledge.rules.
+scene: ../../../configs/scenes/scenario1.yaml
+engine: ode
+physics: {time_step: 0.005}
+knowledge:
+  ontology: ../../../configs/knowledge/kpmp.owl
+  rules: ../knowledge/no_rules.pl
+planner:
+  type: krrt
+  max_time: 60
+  bias: 0.3
+  robustness_threshold: 0.6
+  confidence_samples: 10
+  control_samples: 10
+  control_duration: [5, 40]
+  seed: 1
+  threads: 2

@@ -1,0 +1,465 @@
+// The IPhysicsWorld contract (core/physics_world.h), checked for every engine compiled into this
+// build. Scenes are built inline (test_scenes.h); per-engine tolerances live in tolerances.h.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/body_table.h"
+#include "core/physics_world.h"
+#include "engines/builtin.h"
+#include "tests/engines/test_scenes.h"
+#include "tests/engines/tolerances.h"
+
+using namespace kpmp;
+using kpmp::test::EngineTolerances;
+
+namespace {
+
+std::vector<std::string> engineNames() {
+  auto names = builtinEngines().names();
+  if (names.empty()) FAIL("no physics engine compiled into this build");
+  return names;
+}
+
+int stepsFor(const IPhysicsWorld& world, double seconds) {
+  return static_cast<int>(std::lround(seconds / world.options().timeStep));
+}
+
+void run(IPhysicsWorld& world, int steps) {
+  for (int i = 0; i < steps; ++i) REQUIRE(world.step() == StepStatus::Ok);
+}
+
+BodyId idOf(const IPhysicsWorld& world, const std::string& name) {
+  const BodyId id = world.bodies().find(name);
+  REQUIRE(id >= 0);
+  return id;
+}
+
+/// Drives the TCP with velocity v (m/s) for `steps` steps, re-planning the joint command from the
+/// world's measured joints each step; returns the state hash after every step.
+std::vector<std::uint64_t> pushTcp(IPhysicsWorld& world, const Vec3& v, int steps) {
+  std::vector<std::uint64_t> hashes;
+  const auto& robot = *world.scene().robotModel;
+  for (int i = 0; i < steps; ++i) {
+    world.setJointVelocityCommand(test::tcpVelocityCommand(robot, world.state().q, v, test::gripperDown()));
+    REQUIRE(world.step() == StepStatus::Ok);
+    hashes.push_back(world.state().hash());
+  }
+  return hashes;
+}
+
+/// A fixed sequence of varying commands (the "propagation" the determinism tests replay).
+std::vector<std::uint64_t> propagate(IPhysicsWorld& world, int steps, double phase = 0.0) {
+  std::vector<std::uint64_t> hashes;
+  const std::size_t dof = world.scene().robotModel->dof();
+  for (int i = 0; i < steps; ++i) {
+    if (i % 5 == 0) {
+      std::vector<double> u(dof);
+      for (std::size_t j = 0; j < dof; ++j) u[j] = 0.4 * std::sin(phase + 0.7 * static_cast<double>(i + j));
+      world.setJointVelocityCommand(u);
+    }
+    world.step();
+    hashes.push_back(world.state().hash());
+  }
+  return hashes;
+}
+
+/// The push scene advanced until the fingers press on the box: a state with robot-object and
+/// object-table contacts, the hardest case for determinism.
+WorldState pressingState(IPhysicsWorld& world) {
+  pushTcp(world, Vec3(0.1, 0, 0), stepsFor(world, 0.4));
+  return world.state();
+}
+
+}  // namespace
+
+TEST_CASE("a dropped box falls as the analytic parabola until it lands", "[engines][freefall]") {
+  const std::string engine = GENERATE(from_range(engineNames()));
+  INFO("engine " << engine);
+  const EngineTolerances tol = test::tolerancesFor(engine);
+  auto box = test::boxOnTable("box", BodyRole::Manipulatable, Vec3(0.05, 0.05, 0.05), 0.7, 0.3);
+  box.pose.position.z() += 0.3;
+  auto world = makeWorld(engine, test::makeTestScene({box}));
+  const BodyId id = idOf(*world, "box");
+  const double z0 = world->bodyPose(id).position.z();
+  const int n = stepsFor(*world, 0.2);
+  run(*world, n);
+  const double t = n * world->options().timeStep;
+  const double g = 9.81;
+  const auto s = world->state();
+  CHECK(std::abs(s.bodies[id].pose.position.z() - (z0 - 0.5 * g * t * t)) < tol.freeFallPosition);
+  CHECK(std::abs(s.bodies[id].twist.linear.z() + g * t) < tol.freeFallVelocity);
+  CHECK(std::abs(s.bodies[id].pose.position.x() - 0.7) < 1e-9);
+  CHECK(s.time == Approx(t).margin(1e-12));
+}
+
+TEST_CASE("objects resting on the table drift less than the tolerance in 2 s", "[engines][rest]") {
+  const std::string engine = GENERATE(from_range(engineNames()));
+  INFO("engine " << engine);
+  const EngineTolerances tol = test::tolerancesFor(engine);
+  auto world = makeWorld(
+      engine, test::makeTestScene({test::boxOnTable("box", BodyRole::Manipulatable, Vec3(0.06, 0.12, 0.10), 0.65, 0.3),
+                                   test::cylinderOnTable("tall", BodyRole::Manipulatable, 0.02, 0.16, 0.8, 0.35),
+                                   test::cylinderOnTable("wide", BodyRole::Manipulatable, 0.05, 0.08, 0.6, -0.3)}));
+  const auto s0 = world->state();
+  run(*world, stepsFor(*world, 2.0));
+  const auto s1 = world->state();
+  for (const auto& info : world->bodies().all()) {
+    if (info.objectIndex < 0) continue;
+    const BodyId id = world->bodies().find(info.name);
+    INFO("object " << info.name);
+    CHECK((s1.bodies[id].pose.position - s0.bodies[id].pose.position).norm() < tol.restingDrift);
+  }
+}
+
+TEST_CASE("static bodies never move, even when hit", "[engines][fixed]") {
+  const std::string engine = GENERATE(from_range(engineNames()));
+  INFO("engine " << engine);
+  auto wall = test::boxOnTable("wall", BodyRole::Fixed, Vec3(0.05, 0.30, 0.20), 0.75, 0.3);
+  auto falling = test::boxOnTable("falling", BodyRole::Manipulatable, Vec3(0.05, 0.05, 0.05), 0.75, 0.3, 2.0);
+  falling.pose.position.z() += 0.3;
+  auto world = makeWorld(engine, test::makeTestScene({wall, falling}));
+  const auto s0 = world->state();
+  run(*world, stepsFor(*world, 0.5));
+  const auto s1 = world->state();
+  const BodyId fallingId = idOf(*world, "falling");
+  CHECK(s1.bodies[fallingId].pose.position.z() < s0.bodies[fallingId].pose.position.z() - 0.05);
+  for (const auto& info : world->bodies().all()) {
+    if (!info.isStatic) continue;
+    const BodyId id = world->bodies().find(info.name);
+    INFO("static body " << info.name);
+    CHECK(s1.bodies[id].pose.position == s0.bodies[id].pose.position);
+    CHECK(s1.bodies[id].pose.orientation.coeffs() == s0.bodies[id].pose.orientation.coeffs());
+    CHECK(s1.bodies[id].twist.linear.norm() == 0.0);
+    CHECK(s1.bodies[id].twist.angular.norm() == 0.0);
+  }
+}
+
+TEST_CASE("joint velocities track the command within 2% after 0.1 s in free space", "[engines][control]") {
+  const std::string engine = GENERATE(from_range(engineNames()));
+  INFO("engine " << engine);
+  const EngineTolerances tol = test::tolerancesFor(engine);
+  auto world = makeWorld(engine, test::makeTestScene({}));
+  const std::vector<double> u = {0.2, -0.25, 0.3, 0.2, -0.3, 0.25, 0.4};
+  world->setJointVelocityCommand(u);
+  run(*world, stepsFor(*world, 0.1));
+  const auto s = world->state();
+  for (std::size_t j = 0; j < u.size(); ++j) {
+    INFO("joint " << j << " qd " << s.qd[j] << " command " << u[j]);
+    CHECK(std::abs(s.qd[j] - u[j]) <= tol.trackingRelative * std::abs(u[j]));
+  }
+  for (const Contact& c : world->contacts()) {
+    INFO("contact " << world->bodies()[c.a].name << " - " << world->bodies()[c.b].name);
+    CHECK(world->bodies()[c.a].role != BodyRole::Robot);
+    CHECK(world->bodies()[c.b].role != BodyRole::Robot);
+  }
+}
+
+TEST_CASE("the arm holds its pose against gravity with zero command", "[engines][control]") {
+  const std::string engine = GENERATE(from_range(engineNames()));
+  INFO("engine " << engine);
+  const EngineTolerances tol = test::tolerancesFor(engine);
+  auto world = makeWorld(engine, test::makeTestScene({}));
+  const auto s0 = world->state();
+  const Pose tcp0 = world->endEffectorPose();
+  run(*world, stepsFor(*world, 1.0));
+  const auto s1 = world->state();
+  double worst = 0.0;
+  for (std::size_t j = 0; j < s0.q.size(); ++j) worst = std::max(worst, std::abs(s1.q[j] - s0.q[j]));
+  INFO("largest joint deviation " << worst << " rad");
+  CHECK(worst < tol.sag);
+  for (std::size_t f = 0; f < s0.fingers.size(); ++f)
+    CHECK(std::abs(s1.fingers[f] - s0.fingers[f]) < 1e-3);
+  // The end effector reported by the world agrees with forward kinematics of its own joints.
+  const Pose fk = test::tcpPose(*world->scene().robotModel, s1.q);
+  CHECK((world->endEffectorPose().position - fk.position).norm() < 1e-3);
+  // A sag of tol.sag rad moves the TCP by at most reach * tol.sag (reach < 1.5 m).
+  CHECK((tcp0.position - world->endEffectorPose().position).norm() < 1.5 * tol.sag);
+}
+
+TEST_CASE("the gripper pushes a box in the push direction and leaves the target behind it alone",
+          "[engines][push]") {
+  const std::string engine = GENERATE(from_range(engineNames()));
+  INFO("engine " << engine);
+  const EngineTolerances tol = test::tolerancesFor(engine);
+  auto world = makeWorld(engine, test::PushScene::make());
+  const BodyId box = idOf(*world, "box"), target = idOf(*world, "target");
+  const auto s0 = world->state();
+  pushTcp(*world, Vec3(0.1, 0, 0), stepsFor(*world, 0.6));
+  world->setJointVelocityCommand(std::vector<double>(7, 0.0));
+  run(*world, stepsFor(*world, 0.3));
+  const auto s1 = world->state();
+  const Vec3 d = s1.bodies[box].pose.position - s0.bodies[box].pose.position;
+  INFO("box moved " << d.transpose());
+  CHECK(d.x() > tol.pushMinAdvance);
+  CHECK(std::abs(d.y()) < tol.pushMaxLateral);
+  CHECK(std::abs(d.z()) < 0.002);
+  CHECK((s1.bodies[target].pose.position - s0.bodies[target].pose.position).norm() < tol.targetDisturbance);
+}
+
+TEST_CASE("a box with higher friction slides less after the same push", "[engines][friction]") {
+  const std::string engine = GENERATE(from_range(engineNames()));
+  INFO("engine " << engine);
+  auto slide = [&](double friction) {
+    auto world = makeWorld(engine, test::makeTestScene({test::boxOnTable(
+                                       "box", BodyRole::Manipulatable, Vec3(0.06, 0.06, 0.06), 0.6, 0.3, 0.3, friction)}));
+    const BodyId id = idOf(*world, "box");
+    auto s = world->state();
+    s.bodies[id].twist.linear = Vec3(0.5, 0, 0);  // the push: 0.5 m/s along +x
+    world->setState(s);
+    run(*world, stepsFor(*world, 0.5));
+    const auto s1 = world->state();
+    CHECK(s1.bodies[id].twist.linear.norm() < 1e-3);  // it has come to rest
+    return s1.bodies[id].pose.position.x() - s.bodies[id].pose.position.x();
+  };
+  const double tableFriction = 0.5;
+  const double low = slide(0.2), high = slide(0.8);
+  INFO("slide with friction 0.2: " << low << " m, with 0.8: " << high << " m");
+  CHECK(high < low);
+  // Coulomb sliding with the pair's coefficient mu = sqrt(mu_box * mu_table): d = v^2 / (2 mu g).
+  auto analytic = [&](double mu) { return 0.25 / (2 * std::sqrt(mu * tableFriction) * 9.81); };
+  CHECK(low == Approx(analytic(0.2)).epsilon(0.25));
+  CHECK(high == Approx(analytic(0.8)).epsilon(0.25));
+}
+
+TEST_CASE("restoring a snapshot replays bit-identically, whatever ran in between", "[engines][determinism]") {
+  const std::string engine = GENERATE(from_range(engineNames()));
+  INFO("engine " << engine);
+  auto world = makeWorld(engine, test::PushScene::make());
+  const WorldState s0 = pressingState(*world);
+  REQUIRE_FALSE(world->contacts().empty());
+
+  world->setState(s0);
+  CHECK(world->contacts().empty());
+  CHECK(world->state().bitwiseEqual(world->state()));
+  const auto first = propagate(*world, 40);
+  const WorldState end = world->state();
+
+  // Different propagations in between.
+  world->setState(s0);
+  propagate(*world, 25, 1.3);
+  pushTcp(*world, Vec3(0, 0.1, 0), 10);
+  world->setState(s0);
+  CHECK(propagate(*world, 40) == first);
+  CHECK(world->state().bitwiseEqual(end));
+
+  // A restored state reads back as what was set (up to the rounding of an engine's internal
+  // representation, e.g. centre-of-mass vs link frame), and restoring what was read back is exact.
+  world->setState(s0);
+  const WorldState back = world->state();
+  REQUIRE(back.bodies.size() == s0.bodies.size());
+  for (std::size_t i = 0; i < s0.bodies.size(); ++i) {
+    INFO("body " << world->bodies()[static_cast<BodyId>(i)].name);
+    CHECK((back.bodies[i].pose.position - s0.bodies[i].pose.position).norm() < 1e-9);
+    CHECK(back.bodies[i].pose.orientation.angularDistance(s0.bodies[i].pose.orientation) < 1e-9);
+    CHECK((back.bodies[i].twist.linear - s0.bodies[i].twist.linear).norm() < 1e-9);
+    CHECK((back.bodies[i].twist.angular - s0.bodies[i].twist.angular).norm() < 1e-9);
+  }
+  for (std::size_t j = 0; j < s0.q.size(); ++j) CHECK(std::abs(back.q[j] - s0.q[j]) < 1e-9);
+  CHECK(back.time == s0.time);
+  world->setState(back);
+  const auto fromBack = propagate(*world, 20);
+  world->setState(back);
+  CHECK(propagate(*world, 20) == fromBack);
+
+  // In clones, made after other propagations.
+  propagate(*world, 17, 2.1);
+  auto copy = world->clone();
+  auto copy2 = world->clone();
+  CHECK(copy->state().bitwiseEqual(world->state()));
+  CHECK(propagate(*copy, 20, 0.5) == propagate(*copy2, 20, 0.5));
+  copy->setState(s0);
+  CHECK(propagate(*copy, 40) == first);
+  // Stepping a clone leaves the original untouched.
+  const WorldState before = world->state();
+  propagate(*copy, 10, 0.9);
+  CHECK(world->state().bitwiseEqual(before));
+}
+
+TEST_CASE("the same propagation on two threads in two clones gives the one-thread bits",
+          "[engines][determinism][threads]") {
+  const std::string engine = GENERATE(from_range(engineNames()));
+  INFO("engine " << engine);
+  auto world = makeWorld(engine, test::PushScene::make());
+  const WorldState s0 = pressingState(*world);
+  world->setState(s0);
+  const auto reference = propagate(*world, 60);
+
+  auto a = world->clone();
+  auto b = world->clone();
+  std::vector<std::uint64_t> ha, hb;
+  std::thread ta([&] {
+    for (int k = 0; k < 3; ++k) {
+      a->setState(s0);
+      ha = propagate(*a, 60);
+    }
+  });
+  std::thread tb([&] {
+    b->setState(s0);
+    hb = propagate(*b, 60);
+  });
+  ta.join();
+  tb.join();
+  CHECK(ha == reference);
+  CHECK(hb == reference);
+  // A world created on another thread works here too.
+  std::unique_ptr<IPhysicsWorld> made;
+  std::thread tc([&] { made = makeWorld(engine, test::PushScene::make()); });
+  tc.join();
+  made->setState(s0);
+  CHECK(propagate(*made, 60) == reference);
+}
+
+TEST_CASE("contacts name the touching bodies with the normal from a to b", "[engines][contacts]") {
+  const std::string engine = GENERATE(from_range(engineNames()));
+  INFO("engine " << engine);
+  auto world = makeWorld(engine, test::PushScene::make());
+  const BodyId box = idOf(*world, "box"), target = idOf(*world, "target"), table = world->bodies().table();
+
+  SECTION("resting objects touch the table, pushing up on them") {
+    run(*world, 5);
+    bool boxOnTable = false, targetOnTable = false;
+    for (const Contact& c : world->contacts()) {
+      REQUIRE(c.a >= 0);
+      REQUIRE(c.b >= 0);
+      REQUIRE(c.a != c.b);
+      REQUIRE(static_cast<std::size_t>(std::max(c.a, c.b)) < world->bodies().size());
+      CHECK(c.depth >= 0.0);
+      CHECK(c.normal.norm() == Approx(1.0).margin(1e-6));
+      if (c.a != table && c.b != table) continue;
+      const BodyId other = c.a == table ? c.b : c.a;
+      const double up = c.a == table ? c.normal.z() : -c.normal.z();
+      CHECK(up > 0.99);
+      CHECK(std::abs(c.position.z() - test::kTableTop) < 0.005);
+      CHECK(std::abs(c.normalVelocity) < 0.05);
+      boxOnTable = boxOnTable || other == box;
+      targetOnTable = targetOnTable || other == target;
+      CHECK(world->bodies()[other].role != BodyRole::Robot);
+    }
+    CHECK(boxOnTable);
+    CHECK(targetOnTable);
+  }
+
+  SECTION("the pushing gripper touches the box and approaches it") {
+    pushTcp(*world, Vec3(0.1, 0, 0), stepsFor(*world, 0.25));
+    bool robotOnBox = false;
+    for (int i = 0; i < stepsFor(*world, 0.2) && !robotOnBox; ++i) {
+      pushTcp(*world, Vec3(0.1, 0, 0), 1);
+      for (const Contact& c : world->contacts()) {
+        const BodyId other = c.a == box ? c.b : (c.b == box ? c.a : -1);
+        if (other < 0 || world->bodies()[other].role != BodyRole::Robot) continue;
+        robotOnBox = true;
+        // The gripper moves in +x into the box: the normal from robot to box points along +x.
+        const Vec3 robotToBox = c.a == other ? c.normal : Vec3(-c.normal);
+        CHECK(robotToBox.x() > 0.7);
+        CHECK(c.normalVelocity <= 0.01);
+      }
+    }
+    CHECK(robotOnBox);
+    for (const Contact& c : world->contacts())
+      if (c.a == target || c.b == target) CHECK((c.a == table || c.b == table));
+  }
+
+  SECTION("a falling box reports a negative normal velocity when it hits") {
+    auto drop = test::boxOnTable("drop", BodyRole::Manipulatable, Vec3(0.05, 0.05, 0.05), 0.7, 0.35);
+    drop.pose.position.z() += 0.05;
+    auto w2 = makeWorld(engine, test::makeTestScene({drop}));
+    const BodyId id = idOf(*w2, "drop");
+    double slowest = 0.0;
+    for (int i = 0; i < stepsFor(*w2, 0.2); ++i) {
+      w2->step();
+      for (const Contact& c : w2->contacts())
+        if (c.a == id || c.b == id) slowest = std::min(slowest, c.normalVelocity);
+    }
+    CHECK(slowest < -0.5);  // lands at about sqrt(2 g 0.05) = 0.99 m/s
+  }
+}
+
+TEST_CASE("bad commands and states are rejected with an Error", "[engines][errors]") {
+  const std::string engine = GENERATE(from_range(engineNames()));
+  INFO("engine " << engine);
+  auto world = makeWorld(engine, test::makeTestScene({}));
+  const std::size_t dof = world->scene().robotModel->dof();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> u(dof, 0.1);
+  u[2] = nan;
+  CHECK_THROWS_AS(world->setJointVelocityCommand(u), Error);
+  u[2] = inf;
+  CHECK_THROWS_AS(world->setJointVelocityCommand(u), Error);
+  CHECK_THROWS_AS(world->setJointVelocityCommand(std::vector<double>(dof + 1, 0.0)), Error);
+  CHECK_THROWS_AS(world->setJointVelocityCommand({}), Error);
+
+  const WorldState good = world->state();
+  auto bad = good;
+  bad.bodies.pop_back();
+  CHECK_THROWS_AS(world->setState(bad), Error);
+  bad = good;
+  bad.q.push_back(0.0);
+  CHECK_THROWS_AS(world->setState(bad), Error);
+  bad = good;
+  bad.qd.clear();
+  CHECK_THROWS_AS(world->setState(bad), Error);
+  bad = good;
+  bad.fingers.clear();
+  CHECK_THROWS_AS(world->setState(bad), Error);
+  bad = good;
+  bad.bodies[1].pose.position.x() = nan;
+  CHECK_THROWS_AS(world->setState(bad), Error);
+  bad = good;
+  bad.bodies.back().twist.angular.z() = inf;
+  CHECK_THROWS_AS(world->setState(bad), Error);
+  bad = good;
+  bad.time = nan;
+  CHECK_THROWS_AS(world->setState(bad), Error);
+
+  CHECK_THROWS_AS(world->bodyPose(-1), Error);
+  CHECK_THROWS_AS(world->bodyPose(static_cast<BodyId>(world->bodies().size())), Error);
+  // A rejected input leaves the world usable and unchanged.
+  CHECK(world->state().bitwiseEqual(good));
+  CHECK(world->step() == StepStatus::Ok);
+}
+
+TEST_CASE("a runaway simulation is reported as BlownUp and a restore recovers", "[engines][errors]") {
+  const std::string engine = GENERATE(from_range(engineNames()));
+  INFO("engine " << engine);
+  auto box = test::boxOnTable("box", BodyRole::Manipulatable, Vec3(0.05, 0.05, 0.05), 0.7, 0.3);
+  auto world = makeWorld(engine, test::makeTestScene({box}));
+  const WorldState good = world->state();
+  auto wild = good;
+  wild.bodies[static_cast<std::size_t>(idOf(*world, "box"))].twist.linear = Vec3(0, 0, 10.0 * world->options().maxSpeed);
+  world->setState(wild);
+  CHECK(world->step() == StepStatus::BlownUp);
+  CHECK(world->step() == StepStatus::BlownUp);
+  world->setState(good);
+  CHECK(world->step() == StepStatus::Ok);
+}
+
+TEST_CASE("every shipped scene rests: objects move less than the tolerance in 2 s", "[engines][rest][scenes]") {
+  namespace fs = std::filesystem;
+  std::vector<std::string> files;
+  for (const auto& entry : fs::directory_iterator(test::sourcePath("configs/scenes")))
+    if (entry.path().extension() == ".yaml") files.push_back(entry.path().string());
+  std::sort(files.begin(), files.end());
+  REQUIRE_FALSE(files.empty());
+  const std::string engine = GENERATE(from_range(engineNames()));
+  const EngineTolerances tol = test::tolerancesFor(engine);
+  for (const auto& file : files) {
+    INFO("engine " << engine << ", scene " << file);
+    SceneHandle scene = loadScene(file);
+    auto world = makeWorld(engine, scene);
+    const auto s0 = world->state();
+    run(*world, stepsFor(*world, 2.0));
+    const auto s1 = world->state();
+    for (std::size_t i = 0; i < scene->objects.size(); ++i) {
+      const BodyId id = world->bodies().ofObject(static_cast<int>(i));
+      INFO("object " << scene->objects[i].name);
+      CHECK((s1.bodies[id].pose.position - s0.bodies[id].pose.position).norm() < tol.restingDrift);
+    }
+  }
+}

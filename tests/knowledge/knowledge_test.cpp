@@ -1,0 +1,491 @@
+// The C++/Prolog bridge: K_m computed by the shipped rules over the shipped ontology, for inline
+// scenes and for the shipped run files; rules and individuals read from files at run time; and
+// every error a user can cause naming the file at fault.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "core/run_config.h"
+#include "knowledge/reasoner.h"
+#include "tests/support/scenes.h"
+
+namespace fs = std::filesystem;
+using namespace kpmp;
+
+namespace {
+
+const std::string kSource = KPMP_SOURCE_DIR;
+const std::string kOntology = kSource + "/configs/knowledge/kpmp.owl";
+const std::string kRules = kSource + "/configs/knowledge/reasoning.pl";
+
+KnowledgeConfig shippedConfig() { return KnowledgeConfig{kOntology, kRules, ""}; }
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A per-test scratch directory under the build tree.
+std::string scratchDir(const std::string& name) {
+  const fs::path dir = fs::path(KPMP_BINARY_DIR) / "tests" / "knowledge_scratch" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir.string();
+}
+
+std::string writeFile(const std::string& dir, const std::string& name, const std::string& text) {
+  const std::string path = (fs::path(dir) / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+// The shipped rules with one piece of text replaced (the replaced text must exist).
+std::string editedRules(const std::string& dir, const std::string& from, const std::string& to,
+                        const std::string& name = "rules.pl") {
+  std::string rules = readFile(kRules);
+  const auto at = rules.find(from);
+  REQUIRE(at != std::string::npos);
+  rules.replace(at, from.size(), to);
+  return writeFile(dir, name, rules);
+}
+
+ObjectDescription makeObject(const std::string& name, BodyRole role, const Shape& shape,
+                             const Vec3& xy, double tableTop, double mass = 0.3) {
+  ObjectDescription o;
+  o.name = name;
+  o.role = role;
+  o.shape = shape;
+  o.pose = Pose(Vec3(xy.x(), xy.y(), tableTop + shape.localHalfExtents().z()), Quat::Identity());
+  o.mass = mass;
+  return o;
+}
+
+// The blocked scene plus a tall bottle near the target and a box far from it.
+std::shared_ptr<SceneDescription> clutteredScene() {
+  auto scene = test::makeBlockedScene();
+  const double top = scene->table.topHeight();
+  scene->objects.push_back(makeObject("bottle", BodyRole::Manipulatable,
+                                      Shape::cylinder(0.03, 0.20), Vec3(0.70, -0.12, 0), top));
+  scene->objects.push_back(makeObject("far_box", BodyRole::Manipulatable,
+                                      Shape::box(Vec3(0.08, 0.08, 0.06)), Vec3(0.35, -0.45, 0), top));
+  return scene;
+}
+
+Box worldAabb(const ObjectDescription& o) {
+  Box b;
+  b.pose = Pose(o.pose.position, Quat::Identity());
+  Box local;
+  local.pose = o.pose;
+  local.halfExtents = o.shape.localHalfExtents();
+  b.halfExtents = local.aabbHalfExtents();
+  return b;
+}
+
+// Highest point (object frame z) of a region box.
+double regionTop(const ManipulationRegion& r) {
+  return r.box.pose.position.z() + r.box.halfExtents.z();
+}
+
+// Runs reason() expecting an Error; returns its first diagnostic.
+Diagnostic expectError(const SceneDescription& scene, const KnowledgeConfig& config,
+                       const ReasonerOptions& options = {}) {
+  try {
+    reason(scene, config, options);
+  } catch (const Error& e) {
+    REQUIRE_FALSE(e.diagnostics().empty());
+    INFO(e.diagnostics().front().format());
+    return e.diagnostics().front();
+  }
+  FAIL("reason() did not throw");
+  return {};
+}
+
+}  // namespace
+
+TEST_CASE("gripper geometry is read from the shipped URDF's finger links", "[knowledge]") {
+  auto robot = RobotModel::loadUrdf(test::robotUrdfPath());
+  const GripperGeometry g = gripperGeometry(*robot);
+  CHECK(g.fingerLength == Approx(0.075));
+  CHECK(g.fingerWidth == Approx(0.020));
+  CHECK(g.fingerThickness == Approx(0.016));
+  CHECK(g.maxAperture == Approx(0.11).margin(1e-6));
+}
+
+TEST_CASE("the target region is centred on the target and contains it", "[knowledge]") {
+  auto scene = clutteredScene();
+  const ManipulationKnowledge km = reason(*scene, shippedConfig());
+  const ObjectDescription& target = scene->objects[scene->targetIndex()];
+
+  CHECK(km.targetRegionRule == "target_box_gripper_reach");
+  CHECK((km.targetRegion.pose.position - target.pose.position).norm() < 1e-9);
+  // Every corner of the target's bounding box lies inside the region.
+  const Box aabb = worldAabb(target);
+  for (int i = 0; i < 8; ++i) {
+    const Vec3 corner = aabb.pose.position +
+                        Vec3((i & 1 ? 1 : -1) * aabb.halfExtents.x(),
+                             (i & 2 ? 1 : -1) * aabb.halfExtents.y(),
+                             (i & 4 ? 1 : -1) * aabb.halfExtents.z());
+    CHECK(km.targetRegion.contains(corner));
+  }
+  // Sides from the gripper: its opening plus the finger length (0.075 m) beyond the target's
+  // radius (0.025 m) horizontally, one finger length beyond its half height vertically.
+  const double opening = scene->robot.gripperOpening;
+  CHECK(km.targetRegion.halfExtents.x() == Approx(0.025 + opening + 0.075));
+  CHECK(km.targetRegion.halfExtents.y() == Approx(0.025 + opening + 0.075));
+  CHECK(km.targetRegion.halfExtents.z() == Approx(0.075 + 0.075));
+
+  // A wider opening gives a wider region.
+  scene->robot.gripperOpening = opening + 0.02;
+  const ManipulationKnowledge wider = reason(*scene, shippedConfig());
+  CHECK(wider.targetRegion.halfExtents.x() == Approx(km.targetRegion.halfExtents.x() + 0.02));
+  CHECK(km.inTargetRegion("target"));
+}
+
+TEST_CASE("objects in the target region: near manipulatable ones, never far or fixed ones",
+          "[knowledge]") {
+  auto scene = clutteredScene();
+  const ManipulationKnowledge km = reason(*scene, shippedConfig());
+  CHECK(km.inTargetRegion("blocker"));
+  CHECK(km.inTargetRegion("bottle"));
+  CHECK_FALSE(km.inTargetRegion("far_box"));
+  CHECK_FALSE(km.inTargetRegion("wall"));  // overlaps the region but is fixed
+  // Reported in scene order.
+  CHECK(km.objectsInTargetRegion ==
+        std::vector<std::string>{"target", "blocker", "bottle"});
+  // The answer agrees with a geometric overlap test on the C++ side.
+  for (const auto& o : scene->objects) {
+    if (o.role == BodyRole::Fixed) continue;
+    CHECK(km.inTargetRegion(o.name) == km.targetRegion.overlaps(worldAabb(o)));
+  }
+}
+
+TEST_CASE("every scene object is classified and gets regions by its class", "[knowledge]") {
+  auto scene = clutteredScene();
+  const ManipulationKnowledge km = reason(*scene, shippedConfig());
+  REQUIRE(km.objects.size() == scene->objects.size());
+  for (std::size_t i = 0; i < km.objects.size(); ++i)
+    CHECK(km.objects[i].name == scene->objects[i].name);
+
+  SECTION("fixed objects and the target have no regions") {
+    CHECK(km.find("wall")->regions.empty());
+    CHECK(km.find("target")->regions.empty());
+    CHECK(km.find("target")->objectClass == "TallThinObject");
+  }
+  SECTION("a tall thin object's regions lie below its centre of mass, on its sides") {
+    const ObjectKnowledge* bottle = km.find("bottle");
+    REQUIRE(bottle);
+    CHECK(bottle->objectClass == "TallThinObject");
+    REQUIRE_FALSE(bottle->regions.empty());
+    const ObjectDescription& o = scene->objects[scene->findObject("bottle")];
+    for (const auto& r : bottle->regions) {
+      CHECK(r.rule == "tall_thin_below_com");
+      CHECK(regionTop(r) <= 1e-12);
+      // In the world: below the COM height.
+      CHECK((o.pose * r.box.pose).position.z() + r.box.halfExtents.z() <= o.pose.position.z() + 1e-12);
+      // A point on the side surface just below the COM is inside; the top centre is not.
+      CHECK(r.box.contains(Vec3(0.03, 0.0, -0.02)));
+      CHECK_FALSE(r.box.contains(Vec3(0.0, 0.0, 0.10)));
+    }
+  }
+  SECTION("a low wide box gets one region per side face, never on top") {
+    const ObjectKnowledge* blocker = km.find("blocker");
+    REQUIRE(blocker);
+    CHECK(blocker->objectClass == "LowWideBox");
+    REQUIRE(blocker->regions.size() == 4);
+    const Vec3 h(0.03, 0.06, 0.05);
+    const Vec3 faceCentres[] = {Vec3(h.x(), 0, 0), Vec3(-h.x(), 0, 0), Vec3(0, h.y(), 0),
+                                Vec3(0, -h.y(), 0)};
+    for (const Vec3& c : faceCentres) {
+      const auto hits = std::count_if(blocker->regions.begin(), blocker->regions.end(),
+                                      [&](const ManipulationRegion& r) { return r.box.contains(c); });
+      CHECK(hits == 1);
+    }
+    for (const auto& r : blocker->regions) {
+      CHECK(r.rule == "low_wide_box_side_faces");
+      CHECK(regionTop(r) < h.z());                  // never on top
+      CHECK_FALSE(r.box.contains(Vec3(0, 0, h.z())));
+    }
+  }
+}
+
+TEST_CASE("a class asserted in the scene wins over the inferred one", "[knowledge]") {
+  auto scene = clutteredScene();
+  // A low box declared tall-thin (e.g. a fragile stack): handled as tall-thin.
+  scene->objects[scene->findObject("blocker")].objectClass = "TallThinObject";
+  const ManipulationKnowledge km = reason(*scene, shippedConfig());
+  const ObjectKnowledge* blocker = km.find("blocker");
+  CHECK(blocker->objectClass == "TallThinObject");
+  for (const auto& r : blocker->regions) {
+    CHECK(r.rule == "tall_thin_below_com");
+    CHECK(regionTop(r) <= 1e-12);
+  }
+}
+
+TEST_CASE("a user subclass added to the ontology is handled like its superclass", "[knowledge]") {
+  const std::string dir = scratchDir("subclass");
+  std::string owl = readFile(kOntology);
+  const std::string anchor = "<!-- regions -->";
+  const auto at = owl.find(anchor);
+  REQUIRE(at != std::string::npos);
+  owl.insert(at, "<owl:Class rdf:about=\"#Bottle\"><rdfs:subClassOf rdf:resource=\"#TallThinObject\"/>"
+                 "</owl:Class>\n");
+  const std::string ontology = writeFile(dir, "kpmp_bottle.owl", owl);
+  auto scene = clutteredScene();
+  scene->objects[scene->findObject("bottle")].objectClass = "Bottle";
+  const ManipulationKnowledge km = reason(*scene, KnowledgeConfig{ontology, kRules, ""});
+  const ObjectKnowledge* bottle = km.find("bottle");
+  CHECK(bottle->objectClass == "Bottle");
+  REQUIRE_FALSE(bottle->regions.empty());
+  CHECK(bottle->regions.front().rule == "tall_thin_below_com");
+}
+
+TEST_CASE("a changed rules file changes the result without recompiling", "[knowledge]") {
+  const std::string dir = scratchDir("changed_rules");
+  auto scene = clutteredScene();
+  const ManipulationKnowledge before = reason(*scene, shippedConfig());
+  REQUIRE(before.find("bottle")->objectClass == "TallThinObject");
+
+  // A stricter tall-thin threshold: the bottle (h/w = 3.3) becomes a compact object, and a
+  // renamed target-region rule shows up in the answer.
+  std::string rules = readFile(kRules);
+  for (auto [from, to] : {std::pair<std::string, std::string>{"tall_thin_ratio(1.5).",
+                                                              "tall_thin_ratio(5.0)."},
+                          {"region(target_box_gripper_reach,", "region(my_target_rule,"}}) {
+    const auto at = rules.find(from);
+    REQUIRE(at != std::string::npos);
+    rules.replace(at, from.size(), to);
+  }
+  const std::string edited = writeFile(dir, "rules.pl", rules);
+  const ManipulationKnowledge after = reason(*scene, KnowledgeConfig{kOntology, edited, ""});
+  CHECK(after.targetRegionRule == "my_target_rule");
+  CHECK(after.find("bottle")->objectClass == "CompactObject");
+  CHECK(after.find("bottle")->regions.front().rule == "compact_sides_below_top");
+
+  // Editing the same file again in place is seen too (no caching by path).
+  std::ofstream(edited) << readFile(kRules);
+  const ManipulationKnowledge again = reason(*scene, KnowledgeConfig{kOntology, edited, ""});
+  CHECK(again.targetRegionRule == "target_box_gripper_reach");
+  CHECK(again.find("bottle")->objectClass == "TallThinObject");
+}
+
+TEST_CASE("individuals can come from a user's OWL file", "[knowledge]") {
+  const std::string dir = scratchDir("individuals");
+  auto scene = clutteredScene();
+  // What another tool might export: the objects only (the robot comes from the scene), named by
+  // kpmp:hasName, with the bottle's class asserted and a manipulation constraint on the blocker.
+  std::ostringstream owl;
+  owl.precision(17);
+  owl << "<?xml version=\"1.0\"?>\n"
+         "<rdf:RDF xmlns:rdf=\"http://www.w3.org/1999/02/22-rdf-syntax-ns#\"\n"
+         "         xmlns:kpmp=\"http://kpmp.org/ontology/kpmp.owl#\">\n";
+  for (const auto& o : scene->objects) {
+    const char* role = o.role == BodyRole::Target ? "TargetObject"
+                       : o.role == BodyRole::Fixed ? "FixedObject"
+                                                   : "ManipulatableObject";
+    owl << "<kpmp:" << role << " rdf:about=\"http://example.org/lab#obj_" << o.name << "\">\n"
+        << "  <kpmp:hasName>" << o.name << "</kpmp:hasName>\n"
+        << "  <kpmp:hasPositionX>" << o.pose.position.x() << "</kpmp:hasPositionX>\n"
+        << "  <kpmp:hasPositionY>" << o.pose.position.y() << "</kpmp:hasPositionY>\n"
+        << "  <kpmp:hasPositionZ>" << o.pose.position.z() << "</kpmp:hasPositionZ>\n";
+    if (o.shape.type == ShapeType::Box)
+      owl << "  <kpmp:hasShapeType>box</kpmp:hasShapeType>\n"
+          << "  <kpmp:hasSizeX>" << o.shape.size.x() << "</kpmp:hasSizeX>\n"
+          << "  <kpmp:hasSizeY>" << o.shape.size.y() << "</kpmp:hasSizeY>\n"
+          << "  <kpmp:hasSizeZ>" << o.shape.size.z() << "</kpmp:hasSizeZ>\n";
+    else
+      owl << "  <kpmp:hasShapeType>cylinder</kpmp:hasShapeType>\n"
+          << "  <kpmp:hasRadius>" << o.shape.radius << "</kpmp:hasRadius>\n"
+          << "  <kpmp:hasLength>" << o.shape.length << "</kpmp:hasLength>\n";
+    if (o.name == "blocker")
+      owl << "  <kpmp:hasManipulationRegion><kpmp:ManipulationRegion>"
+             "<kpmp:hasCentreX>-0.03</kpmp:hasCentreX><kpmp:hasCentreY>0</kpmp:hasCentreY>"
+             "<kpmp:hasCentreZ>-0.02</kpmp:hasCentreZ><kpmp:hasHalfExtentX>0.01</kpmp:hasHalfExtentX>"
+             "<kpmp:hasHalfExtentY>0.05</kpmp:hasHalfExtentY><kpmp:hasHalfExtentZ>0.02</kpmp:hasHalfExtentZ>"
+             "</kpmp:ManipulationRegion></kpmp:hasManipulationRegion>\n";
+    owl << "</kpmp:" << role << ">\n";
+  }
+  const std::string body = owl.str();
+  const std::string full = body + "</rdf:RDF>\n";
+  const std::string individuals = writeFile(dir, "lab.owl", full);
+
+  SECTION("the file's knowledge is used as it is") {
+    const ManipulationKnowledge fromFile =
+        reason(*scene, KnowledgeConfig{kOntology, kRules, individuals});
+    const ManipulationKnowledge fromScene = reason(*scene, shippedConfig());
+    CHECK(fromFile.objectsInTargetRegion == fromScene.objectsInTargetRegion);
+    CHECK(fromFile.targetRegion.halfExtents.isApprox(fromScene.targetRegion.halfExtents));
+    CHECK(fromFile.find("bottle")->objectClass == "TallThinObject");
+    // The asserted manipulation constraint replaces the computed side-face regions.
+    const ObjectKnowledge* blocker = fromFile.find("blocker");
+    REQUIRE(blocker->regions.size() == 1);
+    CHECK(blocker->regions.front().rule == "asserted_manipulation_constraint");
+    CHECK(blocker->regions.front().box.pose.position.isApprox(Vec3(-0.03, 0.0, -0.02)));
+  }
+  SECTION("a scene object missing from the file is an error naming the file") {
+    auto more = clutteredScene();
+    more->objects.push_back(makeObject("stranger", BodyRole::Manipulatable,
+                                       Shape::box(Vec3(0.05, 0.05, 0.05)), Vec3(0.5, 0.4, 0),
+                                       more->table.topHeight()));
+    const Diagnostic d = expectError(*more, KnowledgeConfig{kOntology, kRules, individuals});
+    CHECK(d.file == individuals);
+    CHECK_THAT(d.message, Catch::Contains("stranger"));
+  }
+  SECTION("an individual of a class unknown to the ontology is an error naming the file") {
+    std::string bad = full;
+    const std::string from = "<kpmp:ManipulatableObject rdf:about=\"http://example.org/lab#obj_bottle\">";
+    const auto at = bad.find(from);
+    REQUIRE(at != std::string::npos);
+    bad.insert(at + from.size(), "<rdf:type rdf:resource=\"http://kpmp.org/ontology/kpmp.owl#Vase\"/>");
+    const std::string path = writeFile(dir, "lab_vase.owl", bad);
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, kRules, path});
+    CHECK(d.file == path);
+    CHECK_THAT(d.message, Catch::Contains("Vase"));
+  }
+}
+
+TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
+  const std::string dir = scratchDir("errors");
+  auto scene = clutteredScene();
+
+  SECTION("malformed OWL: file and the XML parser's line") {
+    const std::string owl = readFile(kOntology);
+    const std::string path = writeFile(dir, "truncated.owl", owl.substr(0, owl.size() / 2));
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{path, kRules, ""});
+    CHECK(d.file == path);
+    CHECK(d.key == "knowledge.ontology");
+    CHECK(d.line > 0);
+  }
+  SECTION("a file that is not RDF at all") {
+    const std::string path = writeFile(dir, "plain.owl", "this is not an ontology\n");
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{path, kRules, ""});
+    CHECK(d.file == path);
+  }
+  SECTION("missing ontology file") {
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{dir + "/nope.owl", kRules, ""});
+    CHECK(d.file == dir + "/nope.owl");
+    CHECK_THAT(d.message, Catch::Contains("not found"));
+  }
+  SECTION("syntax error in the rules: file, Prolog's line and message") {
+    const std::string path = editedRules(dir, "tall_thin_ratio(1.5).", "tall_thin_ratio(1.5.");
+    const std::string text = readFile(path);
+    const auto line = 1 + std::count(text.begin(), text.begin() + text.find("tall_thin_ratio(1.5."), '\n');
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
+    CHECK(d.file == path);
+    CHECK(d.key == "knowledge.rules");
+    CHECK(d.line == line);
+    CHECK_THAT(d.message, Catch::Contains("Syntax error"));
+  }
+  SECTION("a predicate missing from the rules file is named") {
+    std::string text = readFile(kRules);
+    const std::string head = "\ncompute_manipulation_regions(";
+    for (std::size_t at; (at = text.find(head)) != std::string::npos;)
+      text.replace(at, head.size(), "\nrenamed_regions(");
+    const std::string path = writeFile(dir, "rules.pl", text);
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
+    CHECK(d.file == path);
+    CHECK_THAT(d.message, Catch::Contains("compute_manipulation_regions/2"));
+  }
+  SECTION("a rule that fails") {
+    const std::string path = editedRules(dir, "    gripper(G),\n", "    gripper(G), fail,\n");
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
+    CHECK(d.file == path);
+    CHECK_THAT(d.message, Catch::Contains("compute_target_region") && Catch::Contains("failed"));
+  }
+  SECTION("a rule that throws") {
+    const std::string path =
+        editedRules(dir, "    gripper(G),\n", "    gripper(G), _ is 1 / 0,\n");
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
+    CHECK(d.file == path);
+    CHECK_THAT(d.message, Catch::Contains("raised") && Catch::Contains("zero_divisor"));
+  }
+  SECTION("a rule that never ends is stopped by the time limit") {
+    const std::string path =
+        editedRules(dir, "    gripper(G),\n", "    gripper(G), repeat, fail,\n");
+    ReasonerOptions options;
+    options.ruleTimeLimit = 0.3;
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""}, options);
+    CHECK(d.file == path);
+    CHECK_THAT(d.message, Catch::Contains("did not finish"));
+  }
+  SECTION("a rule that reads from the terminal gets end of file, not a hang") {
+    const std::string path =
+        editedRules(dir, "    gripper(G),\n", "    gripper(G), read(T), T == end_of_file,\n");
+    CHECK_NOTHROW(reason(*scene, KnowledgeConfig{kOntology, path, ""}));
+  }
+  SECTION("a rule returning a malformed region") {
+    const std::string path = editedRules(dir, "compute_target_region(Target, region(target_box_gripper_reach, box(X, Y, Z, HX, HY, HZ))) :-",
+                                         "compute_target_region(_, nonsense) :- !.\ncompute_target_region(Target, region(target_box_gripper_reach, box(X, Y, Z, HX, HY, HZ))) :-");
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
+    CHECK(d.file == path);
+    CHECK_THAT(d.message, Catch::Contains("nonsense"));
+  }
+  SECTION("an object class unknown to the ontology names the scene and the class") {
+    scene->sourcePath = "/somewhere/scene.yaml";
+    scene->objects[scene->findObject("bottle")].objectClass = "Vase";
+    scene->objects[scene->findObject("bottle")].sourceLine = 17;
+    const Diagnostic d = expectError(*scene, shippedConfig());
+    CHECK(d.file == "/somewhere/scene.yaml");
+    CHECK(d.line == 17);
+    CHECK(d.key == "objects[" + std::to_string(scene->findObject("bottle")) + "].class");
+    CHECK_THAT(d.message, Catch::Contains("Vase") && Catch::Contains("bottle"));
+  }
+  SECTION("a class of the ontology that is not a shape class") {
+    scene->objects[scene->findObject("bottle")].objectClass = "Robot";
+    const Diagnostic d = expectError(*scene, shippedConfig());
+    CHECK_THAT(d.message, Catch::Contains("ShapedObject"));
+  }
+  // Whatever failed before, the engine still answers the next call.
+  const ManipulationKnowledge km = reason(*clutteredScene(), shippedConfig());
+  CHECK(km.inTargetRegion("target"));
+}
+
+TEST_CASE("the reasoner may be called from another thread than the first", "[knowledge]") {
+  auto scene = clutteredScene();
+  const ManipulationKnowledge here = reason(*scene, shippedConfig());
+  ManipulationKnowledge there;
+  std::thread worker([&] { there = reason(*scene, shippedConfig()); });
+  worker.join();
+  CHECK(there.objectsInTargetRegion == here.objectsInTargetRegion);
+  CHECK(there.targetRegion.halfExtents.isApprox(here.targetRegion.halfExtents));
+}
+
+TEST_CASE("shipped runs give sensible K_m", "[knowledge][shipped]") {
+  std::vector<std::string> runs;
+  for (const auto& entry : fs::directory_iterator(kSource + "/configs/runs"))
+    if (entry.path().extension() == ".yaml") runs.push_back(entry.path().string());
+  std::sort(runs.begin(), runs.end());
+  REQUIRE_FALSE(runs.empty());
+  for (const std::string& path : runs) {
+    INFO(path);
+    const RunConfig run = loadRun(path);
+    const ManipulationKnowledge km = reason(run);
+    const SceneDescription& scene = *run.scene;
+    const ObjectDescription& target = scene.objects[scene.targetIndex()];
+    CHECK(km.targetRegion.contains(target.pose.position));
+    CHECK(km.inTargetRegion(target.name));
+    REQUIRE(km.objects.size() == scene.objects.size());
+    for (const ObjectDescription& o : scene.objects) {
+      INFO(o.name);
+      const ObjectKnowledge* ok = km.find(o.name);
+      REQUIRE(ok);
+      if (o.role == BodyRole::Fixed) {
+        CHECK(ok->regions.empty());
+        CHECK_FALSE(km.inTargetRegion(o.name));
+      } else {
+        CHECK(km.inTargetRegion(o.name) == km.targetRegion.overlaps(worldAabb(o)));
+      }
+      if (o.role == BodyRole::Manipulatable) CHECK_FALSE(ok->regions.empty());
+      if (ok->objectClass == "TallThinObject")
+        for (const auto& r : ok->regions) CHECK(regionTop(r) <= 1e-12);
+      for (const auto& r : ok->regions) CHECK_FALSE(r.rule.empty());
+    }
+  }
+}

@@ -1,0 +1,88 @@
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <fstream>
+
+#include "planner/plan_run.h"
+#include "tests/support/mock_world.h"
+#include "tests/support/scenes.h"
+
+using namespace kpmp;
+using namespace kpmp::test;
+
+namespace {
+Plan solvedFreePlan(SceneHandle scene) {
+  RunConfig run = makeRun(scene);
+  run.planner.maxIterations = 3000;
+  PlanOptions options;
+  options.engines = mockRegistry();
+  options.threads = 2;
+  Plan plan = planRun(run, makeKnowledge(*scene), options);
+  REQUIRE(plan.stats.solved);
+  return plan;
+}
+}  // namespace
+
+TEST_CASE("the nominal replay reproduces the planned states and reaches the goal", "[execute]") {
+  auto scene = makeFreeScene();
+  const Plan plan = solvedFreePlan(scene);
+  ExecutionOptions options;
+  options.engines = mockRegistry();
+  options.trials = 1;
+  options.includeNominal = true;
+  const ExecutionReport report = executePlan(plan, makeRun(scene), makeKnowledge(*scene), options);
+  REQUIRE(report.results.size() == 1);
+  CHECK(report.results[0].outcome == Validity::Valid);
+  CHECK(report.results[0].finalStateHash == plan.edges.back().stateHash);
+  CHECK(report.successes == 1);
+}
+
+TEST_CASE("execution under perturbation counts failures and gives a Wilson interval", "[execute]") {
+  auto scene = makeFreeScene();
+  const Plan plan = solvedFreePlan(scene);
+  ExecutionOptions options;
+  options.engines = mockRegistry();
+  options.trials = 40;
+  options.threads = 2;
+  // A 5 cm sigma moves the target far beyond the aperture in most trials.
+  options.sigma = 0.05;
+  const ExecutionReport wide = executePlan(plan, makeRun(scene), makeKnowledge(*scene), options);
+  CHECK(wide.trials == 40);
+  int counted = wide.successes;
+  for (const auto& [reason, n] : wide.failures) counted += n;
+  CHECK(counted == 40);
+  CHECK(wide.successes < 40);
+  CHECK(wide.ciLow <= wide.successRate);
+  CHECK(wide.ciHigh >= wide.successRate);
+  // Same seed, other thread count: same report.
+  options.threads = 1;
+  const ExecutionReport again = executePlan(plan, makeRun(scene), makeKnowledge(*scene), options);
+  CHECK(again.successes == wide.successes);
+  CHECK(again.failures == wide.failures);
+  // Zero sigma: every trial is the nominal one.
+  options.sigma = 0.0;
+  const ExecutionReport exact = executePlan(plan, makeRun(scene), makeKnowledge(*scene), options);
+  CHECK(exact.successes == 40);
+}
+
+TEST_CASE("execute refuses a plan whose scene file changed", "[execute]") {
+  const std::string path = std::string(KPMP_BINARY_DIR) + "/planner_test_scene.yaml";
+  {
+    std::ofstream out(path);
+    out << "# stands in for the scene file\n";
+  }
+  auto scene = makeFreeScene();
+  scene->sourcePath = path;
+  const Plan plan = solvedFreePlan(scene);
+  CHECK_FALSE(plan.sceneHash.empty());
+  ExecutionOptions options;
+  options.engines = mockRegistry();
+  options.trials = 2;
+  CHECK_NOTHROW(executePlan(plan, makeRun(scene), makeKnowledge(*scene), options));
+  {
+    std::ofstream out(path, std::ios::app);
+    out << "# edited\n";
+  }
+  CHECK_THROWS_AS(executePlan(plan, makeRun(scene), makeKnowledge(*scene), options), Error);
+  std::remove(path.c_str());
+}

@@ -1,0 +1,70 @@
+#include <catch2/catch.hpp>
+
+#include "planner/goal_region.h"
+#include "planner/pose_sampler.h"
+#include "tests/support/scenes.h"
+
+using namespace kpmp;
+using namespace kpmp::test;
+
+namespace {
+struct Fixture {
+  std::shared_ptr<SceneDescription> scene = makeFreeScene();  // opening 0.10, target r 0.025
+  GoalConfig config;                                          // 2 cm, 0.35 rad, 2 sigma
+  GoalRegion goal{scene, config, 0.2};
+  Pose target = scene->objects[0].pose;
+  std::vector<double> open = std::vector<double>(2, scene->robotModel->fingerPositionForOpening(0.10));
+  Vec3 sigma = Vec3(0.01, 0.01, 0.05);
+  Pose tcp(const Vec3& offset, double heading = 0.0) const {
+    return Pose(target.position + offset, RegionBiasedPoseSampler::preGraspOrientation(heading, false));
+  }
+};
+}  // namespace
+
+TEST_CASE("a side pre-grasp centred on the target is in R_goal", "[goal]") {
+  Fixture f;
+  CHECK(f.goal.contains(f.tcp(Vec3::Zero()), f.target, f.sigma, f.open));
+  CHECK(f.goal.contains(f.tcp(Vec3::Zero(), 1.2), f.target, f.sigma, f.open));
+  CHECK(f.goal.evaluate(f.tcp(Vec3::Zero()), f.target, f.sigma, f.open).distance == 0.0);
+}
+
+TEST_CASE("R_goal: position tolerance along the approach, aperture across it", "[goal]") {
+  Fixture f;
+  // Approach axis is +x at heading 0: 15 mm along it is within the 2 cm tolerance.
+  CHECK(f.goal.contains(f.tcp(Vec3(0.015, 0, 0)), f.target, f.sigma, f.open));
+  CHECK_FALSE(f.goal.contains(f.tcp(Vec3(0.025, 0, 0)), f.target, f.sigma, f.open));
+  // Across (closing axis y): 0.025 + 2 * 0.01 + |dy| <= 0.05 holds for dy = 4 mm, not 6 mm.
+  CHECK(f.goal.contains(f.tcp(Vec3(0, 0.004, 0)), f.target, f.sigma, f.open));
+  CHECK_FALSE(f.goal.contains(f.tcp(Vec3(0, 0.006, 0)), f.target, f.sigma, f.open));
+  // A larger target uncertainty no longer fits the aperture.
+  CHECK_FALSE(f.goal.contains(f.tcp(Vec3::Zero()), f.target, Vec3(0.015, 0.015, 0.05), f.open));
+  // With the true pose known (sigma 0) a 2 cm lateral offset still fits.
+  CHECK(f.goal.contains(f.tcp(Vec3(0, 0.019, 0)), f.target, Vec3::Zero(), f.open));
+}
+
+TEST_CASE("R_goal: closing and approach axes must be horizontal, fingers open", "[goal]") {
+  Fixture f;
+  Pose tilted = f.tcp(Vec3::Zero());
+  tilted.orientation = Quat(Eigen::AngleAxisd(0.5, Vec3::UnitY())) * tilted.orientation;  // approach tilts 0.5 rad
+  CHECK_FALSE(f.goal.contains(tilted, f.target, f.sigma, f.open));
+  Pose slightly = f.tcp(Vec3::Zero());
+  slightly.orientation = Quat(Eigen::AngleAxisd(0.3, Vec3::UnitY())) * slightly.orientation;
+  CHECK(f.goal.contains(slightly, f.target, f.sigma, f.open));
+  Pose rolled = f.tcp(Vec3::Zero());
+  rolled.orientation = rolled.orientation * Quat(Eigen::AngleAxisd(0.6, Vec3::UnitZ()));  // closing axis tilts
+  CHECK_FALSE(f.goal.contains(rolled, f.target, f.sigma, f.open));
+  // From above (approach pointing down) is not a side grasp.
+  Pose above(f.target.position, Quat(Eigen::AngleAxisd(M_PI, Vec3::UnitX())));
+  CHECK_FALSE(f.goal.contains(above, f.target, f.sigma, f.open));
+  CHECK_FALSE(f.goal.contains(f.tcp(Vec3::Zero()), f.target, f.sigma, {0.0, 0.0}));
+}
+
+TEST_CASE("pose distance is translation plus weighted rotation angle", "[goal]") {
+  const Pose a(Vec3(0, 0, 0), Quat::Identity());
+  const Pose b(Vec3(0.3, 0.4, 0), Quat(Eigen::AngleAxisd(0.5, Vec3::UnitZ())));
+  CHECK(poseDistance(a, b, 0.2) == Approx(0.5 + 0.2 * 0.5));
+  CHECK(poseDistance(a, b, 0.2) == Approx(poseDistance(b, a, 0.2)));
+  // q and -q are the same rotation.
+  const Pose c(Vec3::Zero(), Quat(-1, 0, 0, 0));
+  CHECK(poseDistance(a, c, 1.0) == Approx(0.0).margin(1e-7));
+}

@@ -1,0 +1,222 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "planner/plan_run.h"
+#include "tests/planner/harness.h"
+
+using namespace kpmp;
+using namespace kpmp::test;
+
+namespace {
+
+/// A mock engine whose step hook shoves the target 5 cm whenever the blocker's y exceeds
+/// `threshold`: a control fails exactly for the sampled poses with y_blocker > threshold.
+EngineRegistry shovingRegistry(double threshold) {
+  EngineRegistry registry;
+  registry.add("mock", [threshold](SceneHandle scene, const PhysicsOptions& options) {
+    auto world = std::make_unique<MockWorld>(scene, options);
+    const BodyTable bodies(*scene);
+    const BodyId blocker = bodies.find("blocker"), target = bodies.target();
+    world->setStepHook([=](WorldState& s, int) {
+      if (s.bodies[static_cast<std::size_t>(blocker)].pose.position.y() > threshold)
+        s.bodies[static_cast<std::size_t>(target)].pose.position.x() += 0.05;
+    });
+    return std::unique_ptr<IPhysicsWorld>(std::move(world));
+  });
+  return registry;
+}
+
+double normalCdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
+
+}  // namespace
+
+TEST_CASE("confidence index equals the fraction of sampled poses for which the control is valid",
+          "[krrt][confidence]") {
+  auto scene = makeBlockedScene();
+  RunConfig run = makeRun(scene);
+  const auto km = makeKnowledge(*scene);
+  REQUIRE(km.inTargetRegion("blocker"));
+  for (double threshold : {0.0, 0.01, -0.01}) {
+    KrrtSettings settings;
+    settings.confidenceSamples = 2000;
+    KrrtHarness h(run, km, shovingRegistry(threshold), 2, settings);
+    const auto* root = h.krrt->root();
+    REQUIRE(root);
+    const std::vector<double> still(7, 0.0);
+    const auto conf = h.krrt->confidenceIndex(*root, still, 5, 0);
+    // Exact: the valid trials are exactly those that sampled y <= threshold.
+    const BodyId blocker = h.context->bodies().find("blocker");
+    for (const WorldState* s : conf.nearTrials)
+      REQUIRE(s->bodies[static_cast<std::size_t>(blocker)].pose.position.y() <= threshold);
+    CHECK(conf.c == Approx(static_cast<double>(conf.nearTrials.size()) / 2000.0));
+    // Statistical: y ~ N(0, 0.01), so c ~ Phi(threshold / 0.01) (3-sigma band for n = 2000).
+    const double expected = normalCdf(threshold / 0.01);
+    INFO("threshold " << threshold);
+    CHECK(conf.c == Approx(expected).margin(3 * std::sqrt(expected * (1 - expected) / 2000) + 1e-9));
+  }
+}
+
+TEST_CASE("confidence index is 1 for a harmless control and 0 for one that always fails", "[krrt][confidence]") {
+  auto scene = makeBlockedScene();
+  RunConfig run = makeRun(scene);
+  const auto km = makeKnowledge(*scene);
+  KrrtSettings settings;
+  settings.confidenceSamples = 20;
+  {
+    KrrtHarness h(run, km, shovingRegistry(1.0), 1, settings);  // never shoves
+    CHECK(h.krrt->confidenceIndex(*h.krrt->root(), std::vector<double>(7, 0.0), 5, 0).c == 1.0);
+    // Joint 4 (start 1.9 rad, limit 2.094) at 1.1 rad/s for 0.4 s leaves its range in every trial.
+    std::vector<double> u(7, 0.0);
+    u[3] = 1.1;
+    CHECK(h.krrt->confidenceIndex(*h.krrt->root(), u, 40, 0).c == 0.0);
+  }
+  {
+    KrrtHarness h(run, km, shovingRegistry(-1.0), 1, settings);  // always shoves
+    CHECK(h.krrt->confidenceIndex(*h.krrt->root(), std::vector<double>(7, 0.0), 5, 0).c == 0.0);
+  }
+}
+
+TEST_CASE("the expanded node is the one with the nearest end-effector pose", "[krrt]") {
+  auto scene = makeFreeScene();
+  RunConfig run = makeRun(scene);
+  KrrtSettings settings;
+  settings.maxIterations = 40;
+  settings.controlSamples = 4;
+  settings.confidenceSamples = 4;
+  settings.robustnessThreshold = 0.0;
+  KrrtHarness h(run, makeKnowledge(*scene), mockRegistry(), 1, settings);
+  h.krrt->solve(ompl::base::plannerNonTerminatingCondition());
+  const auto& nodes = h.krrt->nodes();
+  REQUIRE(nodes.size() > 5);
+  RegionBiasedPoseSampler sampler(*scene, h.km.targetRegion, 0.5);
+  Rng rng(3);
+  for (int i = 0; i < 200; ++i) {
+    const Pose p = sampler.sample(rng);
+    const KRRT::Node* best = nullptr;
+    double bestD = 1e300;
+    for (const auto* n : nodes) {
+      const double d = poseDistance(n->state->ee, p, run.planner.rotationWeight);
+      if (d < bestD) {
+        bestD = d;
+        best = n;
+      }
+    }
+    REQUIRE(poseDistance(h.krrt->nearest(p)->state->ee, p, run.planner.rotationWeight) == Approx(bestD));
+    (void)best;
+  }
+}
+
+TEST_CASE("direct control sampling keeps the valid candidate ending nearest p_rand", "[krrt]") {
+  auto scene = makeBlockedScene();
+  RunConfig run = makeRun(scene);
+  KrrtSettings settings;
+  settings.controlSamples = 12;
+  KrrtHarness h(run, makeKnowledge(*scene), mockRegistry(), 2, settings);
+  const Pose pRand(Vec3(0.6, -0.2, 0.7), Quat::Identity());
+  for (std::uint64_t it = 0; it < 5; ++it) {
+    const int chosen = h.krrt->searchControls(*h.krrt->root(), pRand, it);
+    const auto& c = h.krrt->candidates();
+    REQUIRE(c.size() == 12);
+    if (chosen < 0) {
+      for (const auto& x : c) CHECK(x.outcome.validity != Validity::Valid);
+      continue;
+    }
+    for (const auto& x : c)
+      if (x.outcome.validity == Validity::Valid && !x.outcome.reachedGoal)
+        CHECK(c[static_cast<std::size_t>(chosen)].distance <= x.distance);
+  }
+}
+
+namespace {
+Plan planMock(RunConfig run, int threads, std::uint64_t seed) {
+  PlanOptions options;
+  options.engines = mockRegistry();
+  options.threads = threads;
+  options.seed = seed;
+  return planRun(run, makeKnowledge(*run.scene), options);
+}
+
+void requireSamePlan(const Plan& a, const Plan& b) {
+  REQUIRE(a.stats.solved == b.stats.solved);
+  REQUIRE(a.stats.iterations == b.stats.iterations);
+  REQUIRE(a.stats.treeSize == b.stats.treeSize);
+  REQUIRE(a.stats.propagations == b.stats.propagations);
+  REQUIRE(a.stats.steps == b.stats.steps);
+  REQUIRE(a.stats.rejectedByConfidence == b.stats.rejectedByConfidence);
+  REQUIRE(a.stats.rejections == b.stats.rejections);
+  REQUIRE(a.stats.bestGoalDistance == b.stats.bestGoalDistance);
+  REQUIRE(a.edges.size() == b.edges.size());
+  for (std::size_t i = 0; i < a.edges.size(); ++i) {
+    REQUIRE(a.edges[i].control == b.edges[i].control);
+    REQUIRE(a.edges[i].steps == b.edges[i].steps);
+    REQUIRE(a.edges[i].confidence == b.edges[i].confidence);
+    REQUIRE(a.edges[i].stateHash == b.edges[i].stateHash);
+  }
+}
+}  // namespace
+
+TEST_CASE("KRRT plans do not depend on the thread count", "[krrt][determinism]") {
+  auto scene = makeBlockedScene();
+  RunConfig run = makeRun(scene);
+  run.planner.maxIterations = 60;
+  const Plan one = planMock(run, 1, 11);
+  const Plan two = planMock(run, 2, 11);
+  const Plan three = planMock(run, 3, 11);
+  requireSamePlan(one, two);
+  requireSamePlan(one, three);
+  CHECK(one.stats.treeSize > 1);
+}
+
+TEST_CASE("same seed gives the same plan, another seed another tree", "[krrt][determinism]") {
+  auto scene = makeBlockedScene();
+  RunConfig run = makeRun(scene);
+  run.planner.maxIterations = 60;
+  const Plan a = planMock(run, 2, 5);
+  const Plan b = planMock(run, 2, 5);
+  requireSamePlan(a, b);
+  const Plan c = planMock(run, 2, 6);
+  CHECK((c.stats.bestGoalDistance != a.stats.bestGoalDistance || c.stats.treeSize != a.stats.treeSize));
+}
+
+TEST_CASE("KRRT reaches R_goal in the mock world on the free scene", "[krrt]") {
+  auto scene = makeFreeScene();
+  RunConfig run = makeRun(scene);
+  run.planner.maxIterations = 3000;
+  const Plan plan = planMock(run, 2, 1);
+  INFO("tree " << plan.stats.treeSize << " best distance " << plan.stats.bestGoalDistance);
+  REQUIRE(plan.stats.solved);
+  REQUIRE_FALSE(plan.edges.empty());
+  for (const auto& e : plan.edges) {
+    CHECK(e.confidence > run.planner.robustnessThreshold);
+    CHECK(e.steps >= 1);
+    CHECK(e.steps <= run.planner.controlDuration[1]);
+  }
+}
+
+TEST_CASE("planRun rejects bad input", "[krrt]") {
+  auto scene = makeFreeScene();
+  RunConfig run = makeRun(scene);
+  PlanOptions options;
+  options.engines = mockRegistry();
+  run.planner.type = "bogus";
+  CHECK_THROWS_AS(planRun(run, makeKnowledge(*scene), options), Error);
+  run.planner.type = "krrt";
+  options.engine = "nonexistent";
+  CHECK_THROWS_AS(planRun(run, makeKnowledge(*scene), options), Error);
+}
+
+TEST_CASE("OMPL baselines run on the same propagator", "[baselines]") {
+  auto scene = makeBlockedScene();
+  RunConfig run = makeRun(scene);
+  run.planner.maxIterations = 50;
+  for (const char* type : {"rrt", "kpiece", "sst", "est", "pdst"}) {
+    run.planner.type = type;
+    INFO(type);
+    const Plan plan = planMock(run, 1, 3);
+    CHECK(plan.stats.propagations > 0);
+    CHECK(plan.plannerType == type);
+    const Plan again = planMock(run, 1, 3);
+    CHECK(again.stats.propagations == plan.stats.propagations);
+  }
+}

@@ -1,0 +1,106 @@
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <fstream>
+
+#include "planner/plan_run.h"
+#include "tests/support/mock_world.h"
+#include "tests/support/scenes.h"
+
+using namespace kpmp;
+using namespace kpmp::test;
+
+namespace {
+std::string tempPath(const std::string& name) {
+  return std::string(KPMP_BINARY_DIR) + "/planner_test_" + name;
+}
+
+bool samePose(const Pose& a, const Pose& b) {
+  return a.position == b.position && a.orientation.coeffs() == b.orientation.coeffs();
+}
+}  // namespace
+
+TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
+  auto scene = makeFreeScene();
+  RunConfig run = makeRun(scene);
+  run.planner.maxIterations = 3000;
+  PlanOptions options;
+  options.engines = mockRegistry();
+  options.threads = 2;
+  const Plan plan = planRun(run, makeKnowledge(*scene), options);
+  REQUIRE(plan.stats.solved);
+  const std::string path = tempPath("roundtrip.json");
+  writePlanJson(plan, path);
+  const Plan back = readPlanJson(path);
+
+  CHECK(back.formatVersion == Plan::kFormatVersion);
+  CHECK(back.engine == plan.engine);
+  CHECK(back.seed == plan.seed);
+  CHECK(back.plannerType == plan.plannerType);
+  CHECK(back.sceneHash == plan.sceneHash);
+  CHECK(back.config.physics.timeStep == plan.config.physics.timeStep);
+  CHECK(back.config.planner.controlDuration == plan.config.planner.controlDuration);
+  CHECK(back.config.goal.uncertaintySigmas == plan.config.goal.uncertaintySigmas);
+  CHECK(back.stats.treeSize == plan.stats.treeSize);
+  CHECK(back.stats.planningTime == plan.stats.planningTime);
+  CHECK(back.stats.rejections == plan.stats.rejections);
+  CHECK(back.start.bitwiseEqual(plan.start));
+  REQUIRE(back.edges.size() == plan.edges.size());
+  for (std::size_t i = 0; i < plan.edges.size(); ++i) {
+    const auto& a = plan.edges[i];
+    const auto& b = back.edges[i];
+    CHECK(a.control == b.control);
+    CHECK(a.steps == b.steps);
+    CHECK(a.confidence == b.confidence);
+    CHECK(a.q == b.q);
+    CHECK(a.stateHash == b.stateHash);
+    CHECK(samePose(a.endEffector, b.endEffector));
+    REQUIRE(a.objects.size() == b.objects.size());
+    for (std::size_t j = 0; j < a.objects.size(); ++j) {
+      CHECK(a.objects[j].name == b.objects[j].name);
+      CHECK(samePose(a.objects[j].mean, b.objects[j].mean));
+      CHECK(a.objects[j].sigmaX == b.objects[j].sigmaX);
+      CHECK(a.objects[j].sigmaYaw == b.objects[j].sigmaYaw);
+    }
+  }
+  // Written atomically: no temporary file is left next to it.
+  std::ifstream leftover(path + ".tmp." + std::to_string(::getpid()));
+  CHECK_FALSE(leftover.good());
+  std::remove(path.c_str());
+}
+
+TEST_CASE("malformed plan files are rejected with the file named", "[planio]") {
+  const std::string path = tempPath("bad.json");
+  {
+    std::ofstream out(path);
+    out << "{\"format\": \"kpmp-plan\", \"format_version\": 1, \"run\": 3}";
+  }
+  try {
+    readPlanJson(path);
+    FAIL("expected an Error");
+  } catch (const Error& e) {
+    REQUIRE_FALSE(e.diagnostics().empty());
+    CHECK(e.diagnostics()[0].file == path);
+  }
+  {
+    std::ofstream out(path);
+    out << "{\"format\": \"kpmp-plan\", \"format_version\": 99}";
+  }
+  CHECK_THROWS_AS(readPlanJson(path), Error);
+  {
+    std::ofstream out(path);
+    out << "not json";
+  }
+  CHECK_THROWS_AS(readPlanJson(path), Error);
+  CHECK_THROWS_AS(readPlanJson(tempPath("does_not_exist.json")), Error);
+  std::remove(path.c_str());
+}
+
+TEST_CASE("Wilson interval matches known values", "[planio]") {
+  const auto [lo, hi] = wilsonInterval(18, 20);
+  CHECK(lo == Approx(0.6990).margin(5e-4));
+  CHECK(hi == Approx(0.9721).margin(5e-4));
+  const auto [lo0, hi0] = wilsonInterval(0, 20);
+  CHECK(lo0 == 0.0);
+  CHECK(hi0 == Approx(0.1611).margin(5e-4));
+}

@@ -1,0 +1,131 @@
+#include <catch2/catch.hpp>
+
+#include "planner/validity.h"
+#include "tests/support/mock_world.h"
+#include "tests/support/scenes.h"
+
+using namespace kpmp;
+using namespace kpmp::test;
+
+namespace {
+
+struct Fixture {
+  std::shared_ptr<SceneDescription> scene = makeBlockedScene();
+  ManipulationKnowledge km = makeKnowledge(*scene);
+  ValidityConfig config;
+  ValidityChecker checker{scene, km, config};
+  BodyTable bodies{*scene};
+  WorldState state = initialState(*scene, bodies);
+  Pose targetRef = state.bodies[static_cast<std::size_t>(bodies.target())].pose;
+
+  BodyId id(const std::string& name) const { return bodies.find(name); }
+  Contact contact(const std::string& a, const std::string& b, const Vec3& p, double vn = 0.0) const {
+    Contact c;
+    c.a = id(a);
+    c.b = id(b);
+    c.position = p;
+    c.normalVelocity = vn;
+    return c;
+  }
+  Vec3 objectPoint(const std::string& name, const Vec3& local) const {
+    return state.bodies[static_cast<std::size_t>(id(name))].pose * local;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("the start state of a valid scene is valid", "[validity]") {
+  Fixture f;
+  CHECK(f.checker.check(f.state, {}, f.targetRef) == Validity::Valid);
+}
+
+TEST_CASE("robot contact with fixed objects, the table or the target is invalid", "[validity]") {
+  Fixture f;
+  CHECK(f.checker.check(f.state, {f.contact("gripper_body", "wall", f.objectPoint("wall", Vec3::Zero()))},
+                        f.targetRef) == Validity::RobotHitFixed);
+  CHECK(f.checker.check(f.state, {f.contact("table", "lwr_link_5", Vec3(0.5, 0, 0.4))}, f.targetRef) ==
+        Validity::RobotHitFixed);
+  CHECK(f.checker.check(f.state, {f.contact("gripper_finger_left", "target", f.objectPoint("target", Vec3::Zero()))},
+                        f.targetRef) == Validity::RobotHitTarget);
+}
+
+TEST_CASE("robot contact with a manipulatable object is valid only in its region and slow", "[validity]") {
+  Fixture f;
+  // The blocker's side face, low: inside the test region (side faces, lower 80 %).
+  const Vec3 side = f.objectPoint("blocker", Vec3(-0.03, 0.0, -0.02));
+  CHECK(f.checker.check(f.state, {f.contact("gripper_body", "blocker", side, -0.1)}, f.targetRef) == Validity::Valid);
+  // Its top face is outside every region.
+  const Vec3 top = f.objectPoint("blocker", Vec3(0.0, 0.0, 0.05));
+  CHECK(f.checker.check(f.state, {f.contact("gripper_body", "blocker", top, 0.0)}, f.targetRef) ==
+        Validity::OutsideManipulationRegion);
+  // Approaching faster than the threshold (0.3 m/s by default).
+  CHECK(f.checker.check(f.state, {f.contact("gripper_body", "blocker", side, -0.5)}, f.targetRef) ==
+        Validity::ContactTooFast);
+  // Separating fast is not an impact.
+  CHECK(f.checker.check(f.state, {f.contact("gripper_body", "blocker", side, 0.5)}, f.targetRef) == Validity::Valid);
+}
+
+TEST_CASE("a manipulatable object touching the target is invalid", "[validity]") {
+  Fixture f;
+  CHECK(f.checker.check(f.state, {f.contact("blocker", "target", Vec3(0.65, 0, 0.45))}, f.targetRef) ==
+        Validity::ObjectHitTarget);
+  CHECK(f.checker.check(f.state, {f.contact("blocker", "table", Vec3(0.57, 0, 0.4))}, f.targetRef) == Validity::Valid);
+}
+
+TEST_CASE("falls, target displacement, joint limits and blow-ups are invalid", "[validity]") {
+  Fixture f;
+  WorldState s = f.state;
+  s.bodies[static_cast<std::size_t>(f.id("blocker"))].pose.position.x() = 1.3;  // beyond the table edge
+  CHECK(f.checker.check(s, {}, f.targetRef) == Validity::ObjectFell);
+  s = f.state;
+  s.bodies[static_cast<std::size_t>(f.id("blocker"))].pose.position.z() = 0.3;  // below the top
+  CHECK(f.checker.check(s, {}, f.targetRef) == Validity::ObjectFell);
+  s = f.state;
+  s.bodies[static_cast<std::size_t>(f.id("target"))].pose.position.x() += 0.011;
+  CHECK(f.checker.check(s, {}, f.targetRef) == Validity::TargetMoved);
+  s.bodies[static_cast<std::size_t>(f.id("target"))].pose.position.x() -= 0.002;  // 9 mm: tolerated
+  CHECK(f.checker.check(s, {}, f.targetRef) == Validity::Valid);
+  s = f.state;
+  s.q[1] = 2.2;  // A2 limit is 2.094 rad
+  CHECK(f.checker.check(s, {}, f.targetRef) == Validity::JointLimit);
+  s = f.state;
+  s.bodies[3].twist.linear.x() = std::nan("");
+  CHECK(f.checker.check(s, {}, f.targetRef) == Validity::BlownUp);
+  CHECK(f.checker.check(f.state, {}, f.targetRef, StepStatus::BlownUp) == Validity::BlownUp);
+}
+
+TEST_CASE("self-collision counts only between non-adjacent links", "[validity]") {
+  Fixture f;
+  CHECK(f.checker.check(f.state, {f.contact("lwr_link_1", "lwr_link_2", Vec3(0, 0, 0.7))}, f.targetRef) ==
+        Validity::Valid);
+  CHECK(f.checker.check(f.state, {f.contact("gripper_finger_left", "gripper_finger_right", Vec3(0, 0, 0.7))},
+                        f.targetRef) == Validity::Valid);
+  CHECK(f.checker.check(f.state, {f.contact("lwr_link_1", "lwr_link_5", Vec3(0, 0, 0.7))}, f.targetRef) ==
+        Validity::SelfCollision);
+  // The gripper body is fixed to link 7: it and link 6 are adjacent through joint 7.
+  CHECK(f.checker.check(f.state, {f.contact("gripper_body", "lwr_link_6", Vec3(0, 0, 0.7))}, f.targetRef) ==
+        Validity::Valid);
+  CHECK(f.checker.check(f.state, {f.contact("gripper_body", "lwr_link_4", Vec3(0, 0, 0.7))}, f.targetRef) ==
+        Validity::SelfCollision);
+}
+
+TEST_CASE("the first reason in enum order is reported whatever the contact order", "[validity]") {
+  Fixture f;
+  const Contact fixed = f.contact("gripper_body", "wall", Vec3(0.72, 0.11, 0.5));
+  const Contact hit = f.contact("blocker", "target", Vec3(0.65, 0, 0.45));
+  CHECK(f.checker.check(f.state, {fixed, hit}, f.targetRef) == Validity::RobotHitFixed);
+  CHECK(f.checker.check(f.state, {hit, fixed}, f.targetRef) == Validity::RobotHitFixed);
+}
+
+TEST_CASE("knowledge naming an unknown object is rejected", "[validity]") {
+  Fixture f;
+  ManipulationKnowledge km = f.km;
+  km.objects.push_back(ObjectKnowledge{"ghost", "Box", {}});
+  CHECK_THROWS_AS(ValidityChecker(f.scene, km, f.config), Error);
+}
+
+TEST_CASE("validity names round-trip", "[validity]") {
+  for (int i = 0; i < static_cast<int>(Validity::Count); ++i)
+    CHECK(validityFromString(toString(static_cast<Validity>(i))) == static_cast<Validity>(i));
+  CHECK_THROWS_AS(validityFromString("nonsense"), Error);
+}
