@@ -12,3 +12,7 @@ if(benchmark_FOUND)
   target_link_libraries(engine_bench PRIVATE kpmp::options kpmp::core kpmp::engines benchmark::benchmark)
 endif()
 # ---- end of engine micro-benchmarks ------------------------------------------------------------
+
+# ---- Sweeps: kpmp bench BENCH.yaml (kpmp::bench_io, kpmp::bench; see bench/README.md) ----------
+include(${CMAKE_CURRENT_SOURCE_DIR}/sweeps.cmake)
+# ---- end of sweeps -----------------------------------------------------------------------------

@@ -226,8 +226,7 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
   positive("goal.position_tolerance", g.positionTolerance, "m");
   positive("goal.orientation_tolerance", g.orientationTolerance, "rad");
   if (std::isfinite(g.orientationTolerance) && g.orientationTolerance > M_PI)
-    add("goal.orientation_tolerance",
-        "must be at most pi rad, got " + fmt(g.orientationTolerance));
+    add("goal.orientation_tolerance", "must be at most pi rad, got " + fmt(g.orientationTolerance));
   positive("goal.uncertainty_sigmas", g.uncertaintySigmas, "standard deviations");
 
   const auto& v = run.validity;
@@ -250,9 +249,8 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
     add("planner.confidence_samples",
         "the confidence index needs at least 1 sample, got " + std::to_string(p.confidenceSamples));
   if (p.controlSamples < 1)
-    add("planner.control_samples",
-        "direct control sampling needs at least 1 control, got " +
-            std::to_string(p.controlSamples));
+    add("planner.control_samples", "direct control sampling needs at least 1 control, got " +
+                                       std::to_string(p.controlSamples));
   const auto [dmin, dmax] = p.controlDuration;
   if (dmin < 1)
     add("planner.control_duration",
@@ -263,9 +261,10 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
   if (!(std::isfinite(p.velocityScale) && p.velocityScale > 0.0 && p.velocityScale <= 1.0))
     add("planner.velocity_scale", "must lie in (0, 1], got " + fmt(p.velocityScale));
   if (!(std::isfinite(p.rotationWeight) && p.rotationWeight >= 0.0))
-    add("planner.rotation_weight", "must be a finite number >= 0 (m/rad), got " +
-                                       fmt(p.rotationWeight));
-  if (p.threads < 1) add("planner.threads", "needs at least 1 thread, got " + std::to_string(p.threads));
+    add("planner.rotation_weight",
+        "must be a finite number >= 0 (m/rad), got " + fmt(p.rotationWeight));
+  if (p.threads < 1)
+    add("planner.threads", "needs at least 1 thread, got " + std::to_string(p.threads));
   return out;
 }
 

@@ -112,9 +112,8 @@ class Checker {
     const auto& t = scene_.table;
     if (!broken("table.size")) {
       if (!finite(t.size) || (t.size.array() <= 0.0).any())
-        add("table.size", "table size must be three positive lengths (m), got [" +
-                              fmt(t.size.x()) + ", " + fmt(t.size.y()) + ", " + fmt(t.size.z()) +
-                              "]");
+        add("table.size", "table size must be three positive lengths (m), got [" + fmt(t.size.x()) +
+                              ", " + fmt(t.size.y()) + ", " + fmt(t.size.z()) + "]");
     }
     if (!broken("table.pose")) {
       if (!finite(t.pose))
@@ -177,7 +176,8 @@ class Checker {
       if (o.role != BodyRole::Fixed && o.role != BodyRole::Manipulatable &&
           o.role != BodyRole::Target && !broken(key + ".role"))
         add(key + ".role", std::string("an object's role must be target, manipulatable or fixed, "
-                                       "got ") + toString(o.role));
+                                       "got ") +
+                               toString(o.role));
       if (!broken(key + ".shape")) checkShape(key + ".shape", o.shape);
       if (!broken(key + ".pose") && !finite(o.pose)) add(key + ".pose", "pose must be finite");
       if (o.role != BodyRole::Fixed && !broken(key + ".mass") &&
@@ -188,8 +188,8 @@ class Checker {
             "friction of '" + o.name + "' must be a finite number >= 0, got " + fmt(o.friction));
       if (!broken(key + ".restitution") &&
           !(std::isfinite(o.restitution) && o.restitution >= 0.0 && o.restitution <= 1.0))
-        add(key + ".restitution", "restitution of '" + o.name + "' must lie in [0, 1], got " +
-                                      fmt(o.restitution));
+        add(key + ".restitution",
+            "restitution of '" + o.name + "' must lie in [0, 1], got " + fmt(o.restitution));
     }
   }
 
@@ -205,7 +205,8 @@ class Checker {
         add("objects", "no object has role target; exactly one must");
     } else if (targets.size() > 1) {
       std::string names;
-      for (std::size_t i : targets) names += (names.empty() ? "'" : ", '") + scene_.objects[i].name + "'";
+      for (std::size_t i : targets)
+        names += (names.empty() ? "'" : ", '") + scene_.objects[i].name + "'";
       for (std::size_t k = 1; k < targets.size(); ++k)
         add(objectKey(targets[k]) + ".role",
             "several objects have role target (" + names + "); exactly one must");
@@ -245,8 +246,8 @@ class Checker {
     const auto& u = scene_.uncertainty;
     if (!broken("uncertainty.position_sigma") &&
         !(std::isfinite(u.positionSigma) && u.positionSigma >= 0.0))
-      add("uncertainty.position_sigma", "must be a finite standard deviation >= 0 (m), got " +
-                                            fmt(u.positionSigma));
+      add("uncertainty.position_sigma",
+          "must be a finite standard deviation >= 0 (m), got " + fmt(u.positionSigma));
     if (!broken("uncertainty.yaw_sigma") && !(std::isfinite(u.yawSigma) && u.yawSigma >= 0.0))
       add("uncertainty.yaw_sigma",
           "must be a finite standard deviation >= 0 (rad), got " + fmt(u.yawSigma));
@@ -289,8 +290,8 @@ class Checker {
       std::vector<std::string> names;
       for (const auto& l : model->links()) names.push_back(l.name);
       const std::string best = detail::closestMatch(r.endEffector, names);
-      std::string message = "end-effector frame '" + r.endEffector + "' is not a link of " +
-                            model->sourcePath();
+      std::string message =
+          "end-effector frame '" + r.endEffector + "' is not a link of " + model->sourcePath();
       if (!best.empty())
         message += "; did you mean '" + best + "'?";
       else if (!names.empty())
@@ -314,12 +315,13 @@ class Checker {
                      (q[i] < j.limits.lower || q[i] > j.limits.upper)) {
             add(key, fmt(q[i]) + " rad (" + deg(q[i]) + " deg) is outside the limits of joint '" +
                          j.name + "': [" + fmt(j.limits.lower) + ", " + fmt(j.limits.upper) +
-                         "] rad ([" + deg(j.limits.lower) + ", " + deg(j.limits.upper) +
-                         "] deg)");
+                         "] rad ([" + deg(j.limits.lower) + ", " + deg(j.limits.upper) + "] deg)");
           }
         }
       }
     }
+
+    checkTargetFitsGripper(*model);
 
     if (!broken("robot.gripper_opening") && !model->fingerJoints().empty() &&
         std::isfinite(r.gripperOpening) && r.gripperOpening >= 0.0) {
@@ -327,6 +329,24 @@ class Checker {
       if (r.gripperOpening > maxOpening + 1e-9)
         add("robot.gripper_opening", "gripper opening " + fmt(r.gripperOpening) +
                                          " m is beyond the gripper's maximum of " +
+                                         fmt(maxOpening) + " m");
+    }
+  }
+
+  // The target must fit between the open fingers along at least one of its axes, otherwise
+  // no pre-grasp pose exists whatever the planner does.
+  void checkTargetFitsGripper(const RobotModel& model) {
+    if (model.fingerJoints().empty()) return;
+    const double maxOpening = maxGripperOpening(model);
+    for (std::size_t i = 0; i < scene_.objects.size(); ++i) {
+      const auto& o = scene_.objects[i];
+      if (o.role != BodyRole::Target || broken(objectKey(i) + ".shape") || !shapeValid(o.shape))
+        continue;
+      const double width =
+          o.shape.type == ShapeType::Box ? o.shape.size.minCoeff() : 2.0 * o.shape.radius;
+      if (width >= maxOpening)
+        add(objectKey(i) + ".shape", "target '" + o.name + "' is " + fmt(width) +
+                                         " m across at its narrowest; the gripper opens at most " +
                                          fmt(maxOpening) + " m");
     }
   }
@@ -340,8 +360,10 @@ class Checker {
     double hi = huge;
     for (int k = 0; k < 80; ++k) {
       const double mid = 0.5 * (lo + hi);
-      if (model.fingerPositionForOpening(mid) < top) lo = mid;
-      else hi = mid;
+      if (model.fingerPositionForOpening(mid) < top)
+        lo = mid;
+      else
+        hi = mid;
     }
     return hi;
   }
@@ -366,8 +388,8 @@ class Checker {
         const double c = std::abs(r(2, 2));
         const double s = std::sqrt(std::max(0.0, 1.0 - c * c));
         const double half = 0.5 * o.shape.length;
-        return c * half + (o.shape.type == ShapeType::Capsule ? o.shape.radius
-                                                               : s * o.shape.radius);
+        return c * half +
+               (o.shape.type == ShapeType::Capsule ? o.shape.radius : s * o.shape.radius);
       }
       case ShapeType::Box:
         break;
@@ -414,22 +436,21 @@ class Checker {
       if (std::abs(local.x()) > tableHalf.x() || std::abs(local.y()) > tableHalf.y()) {
         add(key, "'" + o.name + "' at (" + fmt(o.pose.position.x(), 3) + ", " +
                      fmt(o.pose.position.y(), 3) + ") is not above the table top (table spans " +
-                     fmt(tableHalf.x() * 2, 3) + " x " + fmt(tableHalf.y() * 2, 3) +
-                     " m around (" + fmt(t.pose.position.x(), 3) + ", " +
-                     fmt(t.pose.position.y(), 3) + "))");
+                     fmt(tableHalf.x() * 2, 3) + " x " + fmt(tableHalf.y() * 2, 3) + " m around (" +
+                     fmt(t.pose.position.x(), 3) + ", " + fmt(t.pose.position.y(), 3) + "))");
         continue;
       }
       const double halfHeight = worldHalfHeight(o);
       const double bottom = o.pose.position.z() - halfHeight;
       const double gap = bottom - top;
-      const std::string fix = "; to rest on the table its centre must be at z = " +
-                              fmt(top + halfHeight) + " (table top " + fmt(top, 3) +
-                              " + half height " + fmt(halfHeight) + ")";
+      const std::string fix =
+          "; to rest on the table its centre must be at z = " + fmt(top + halfHeight) +
+          " (table top " + fmt(top, 3) + " + half height " + fmt(halfHeight) + ")";
       if (gap > kRestTolerance)
         add(key, "'" + o.name + "' floats " + fmt(gap) + " m above the table" + fix);
       else if (gap < -kRestTolerance)
-        add(key, "'" + o.name + "' is sunk " + fmt(-gap) + " m into the table (interpenetrates it)" +
-                     fix);
+        add(key, "'" + o.name + "' is sunk " + fmt(-gap) +
+                     " m into the table (interpenetrates it)" + fix);
     }
   }
 
@@ -461,8 +482,8 @@ class Checker {
         if (std::abs(r(2, 2)) < kVerticalCos) return std::nullopt;
         p.circle = true;
         p.radius = o.shape.radius;
-        halfHeight = 0.5 * o.shape.length +
-                     (o.shape.type == ShapeType::Capsule ? o.shape.radius : 0.0);
+        halfHeight =
+            0.5 * o.shape.length + (o.shape.type == ShapeType::Capsule ? o.shape.radius : 0.0);
         break;
       case ShapeType::Box: {
         int up = -1;
@@ -507,8 +528,10 @@ class Checker {
     for (const Prism* p : {&a, &b}) {
       for (int k = 0; k < 2; ++k) {
         const Vec2& n = p->axis[k];
-        const double ra = a.half[0] * std::abs(a.axis[0].dot(n)) + a.half[1] * std::abs(a.axis[1].dot(n));
-        const double rb = b.half[0] * std::abs(b.axis[0].dot(n)) + b.half[1] * std::abs(b.axis[1].dot(n));
+        const double ra =
+            a.half[0] * std::abs(a.axis[0].dot(n)) + a.half[1] * std::abs(a.axis[1].dot(n));
+        const double rb =
+            b.half[0] * std::abs(b.axis[0].dot(n)) + b.half[1] * std::abs(b.axis[1].dot(n));
         if (std::abs(d.dot(n)) > ra + rb - tol) return false;
       }
     }
@@ -574,8 +597,8 @@ class Checker {
         const Box box = shrunkBox(poses[l] * c.origin, c.shape, 0.5 * kOverlapTolerance);
         // The base and links rigidly attached to it stand on the mounting plane by design.
         if (table && !mounted && box.overlaps(tableBox)) {
-          add("robot.initial_joints", "robot link '" + link.name +
-                                          "' intersects the table at the initial joints");
+          add("robot.initial_joints",
+              "robot link '" + link.name + "' intersects the table at the initial joints");
           return;
         }
         for (std::size_t i = 0; i < scene_.objects.size(); ++i) {

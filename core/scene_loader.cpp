@@ -17,9 +17,12 @@ using detail::Reader;
 bool parseRole(MapReader& map, BodyRole& role) {
   std::string text;
   if (!map.string("role", text, Need::Required)) return false;
-  if (text == "target") role = BodyRole::Target;
-  else if (text == "manipulatable") role = BodyRole::Manipulatable;
-  else if (text == "fixed") role = BodyRole::Fixed;
+  if (text == "target")
+    role = BodyRole::Target;
+  else if (text == "manipulatable")
+    role = BodyRole::Manipulatable;
+  else if (text == "fixed")
+    role = BodyRole::Fixed;
   else {
     const std::vector<std::string> roles{"target", "manipulatable", "fixed"};
     std::string message = "unknown role '" + text + "'";
@@ -41,10 +44,14 @@ bool parseShape(MapReader& parent, Shape& shape) {
   if (node->IsMap() && (*node)["type"] && (*node)["type"].IsScalar())
     type = (*node)["type"].Scalar();
   std::vector<std::string> known{"type"};
-  if (type == "box") known.push_back("size");
-  else if (type == "sphere") known.push_back("radius");
-  else if (type == "cylinder" || type == "capsule") known.insert(known.end(), {"radius", "length"});
-  else known.insert(known.end(), {"size", "radius", "length"});
+  if (type == "box")
+    known.push_back("size");
+  else if (type == "sphere")
+    known.push_back("radius");
+  else if (type == "cylinder" || type == "capsule")
+    known.insert(known.end(), {"radius", "length"});
+  else
+    known.insert(known.end(), {"size", "radius", "length"});
 
   MapReader map(parent.reader(), *node, key, known);
   if (!map.ok()) return false;
@@ -95,9 +102,9 @@ void parseObject(Reader& reader, const YAML::Node& node, std::size_t index,
 bool parseRobot(Reader& reader, MapReader& top, SceneDescription& scene) {
   const YAML::Node* node = top.get("robot", Need::Required);
   if (!node) return false;
-  MapReader map(reader, *node, "robot",
-                {"urdf", "base_pose", "end_effector", "initial_joints", "gripper_opening",
-                 "friction"});
+  MapReader map(
+      reader, *node, "robot",
+      {"urdf", "base_pose", "end_effector", "initial_joints", "gripper_opening", "friction"});
   if (!map.ok()) return false;
   auto& robot = scene.robot;
   bool modelReported = false;

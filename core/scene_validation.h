@@ -10,9 +10,10 @@
 
 namespace kpmp::detail {
 
-/// Geometric tolerances of the start-state checks (m). Documented in configs/scenes/README-like
-/// comments of the shipped scenes: objects must rest on the table top within kRestTolerance and
-/// may touch each other, but not overlap by more than kOverlapTolerance.
+/// Geometric tolerances of the start-state checks (m): every object must rest on the table top
+/// (the bottom of its bounding box within kRestTolerance of it; fixed objects too, so a scene is
+/// a physically possible start) and objects may touch each other but not overlap by more than
+/// kOverlapTolerance.
 inline constexpr double kRestTolerance = 0.002;
 inline constexpr double kOverlapTolerance = 0.001;
 

@@ -122,8 +122,7 @@ std::string describeNode(const YAML::Node& node) {
     case YAML::NodeType::Null:
       return "nothing (null)";
     case YAML::NodeType::Scalar:
-      return node.Tag() == "!" ? "the string \"" + node.Scalar() + "\""
-                               : "'" + node.Scalar() + "'";
+      return node.Tag() == "!" ? "the string \"" + node.Scalar() + "\"" : "'" + node.Scalar() + "'";
     case YAML::NodeType::Sequence:
       return "a list of " + std::to_string(node.size());
     case YAML::NodeType::Map:
@@ -222,7 +221,8 @@ MapReader::MapReader(Reader& reader, const YAML::Node& node, std::string path,
     if (std::find(knownKeys.begin(), knownKeys.end(), name) == knownKeys.end()) {
       std::string message = "unknown key '" + name + "'";
       const std::string suggestion = closestMatch(name, knownKeys);
-      if (!suggestion.empty()) message += "; did you mean '" + suggestion + "'?";
+      if (!suggestion.empty())
+        message += "; did you mean '" + suggestion + "'?";
       else {
         std::string list;
         for (const auto& known : knownKeys) list += (list.empty() ? "" : ", ") + known;
@@ -294,8 +294,8 @@ bool MapReader::unsignedInteger(const std::string& key, std::uint64_t& out, Need
   errno = 0;
   char* end = nullptr;
   const unsigned long long value = std::strtoull(text.c_str(), &end, 10);
-  if (!node->IsScalar() || node->Tag() == "!" || text.empty() || text[0] == '-' ||
-      text[0] == '+' || end != text.c_str() + text.size() || errno == ERANGE) {
+  if (!node->IsScalar() || node->Tag() == "!" || text.empty() || text[0] == '-' || text[0] == '+' ||
+      end != text.c_str() + text.size() || errno == ERANGE) {
     reader_.error(keyLocation(key), keyPath(key),
                   "expected a non-negative integer below 2^64, got " + describeNode(*node));
     return false;
@@ -417,9 +417,9 @@ YAML::Node loadDocument(Reader& reader, const std::string& path) {
     std::error_code ec;
     const std::string why = fs::exists(path, ec) ? "cannot be read" : "does not exist";
     const std::string absolute = fs::absolute(path, ec).lexically_normal().string();
-    reader.error(Location{}, "",
-                 "file '" + path + "'" + (absolute != path ? " (" + absolute + ")" : "") + " " +
-                     why);
+    reader.error(
+        Location{}, "",
+        "file '" + path + "'" + (absolute != path ? " (" + absolute + ")" : "") + " " + why);
     return YAML::Node();
   }
   std::stringstream text;

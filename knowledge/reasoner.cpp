@@ -220,16 +220,31 @@ std::string prologHome() {
   return KPMP_SWIPL_HOME;
 }
 
+// A Prolog engine for a calling thread other than the one that initialised Prolog, for the
+// duration of one call (so a worker thread that exits leaves no engine behind).
+class ThreadEngine {
+ public:
+  ThreadEngine() {
+    if (PL_thread_self() >= 0) return;
+    if (PL_thread_attach_engine(nullptr) < 0)
+      throw Error("knowledge: cannot attach a Prolog engine to this thread");
+    attached_ = true;
+  }
+  ~ThreadEngine() {
+    if (attached_) PL_thread_destroy_engine();
+  }
+  ThreadEngine(const ThreadEngine&) = delete;
+  ThreadEngine& operator=(const ThreadEngine&) = delete;
+
+ private:
+  bool attached_ = false;
+};
+
 // Called with engineMutex held. Initialises SWI-Prolog on first use, without signal handlers
 // (the host owns them), terminal control, init files or packs, and loads the bridge.
 void ensureEngine() {
   static bool ready = false;
-  if (ready) {
-    // A later call may come from another thread; give it a Prolog engine of its own.
-    if (PL_thread_self() < 0 && PL_thread_attach_engine(nullptr) < 0)
-      throw Error("knowledge: cannot attach a Prolog engine to this thread");
-    return;
-  }
+  if (ready) return;
   if (!PL_is_initialised(nullptr, nullptr)) {
     static std::string home = "--home=" + prologHome();
     static const char* argv[] = {"kpmp",    home.c_str(), "-q", "--no-signals", "--no-tty",
@@ -303,6 +318,7 @@ ManipulationKnowledge reason(const SceneDescription& scene, const KnowledgeConfi
 
   std::lock_guard<std::mutex> lock(engineMutex());
   ensureEngine();
+  ThreadEngine threadEngine;
   PlFrame frame;  // every term ref of this call is released on return
   try {
     PlTerm request = compound(

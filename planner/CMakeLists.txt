@@ -2,6 +2,9 @@
 # confidence index, KRRT, the OMPL baselines, plan files and plan execution. OMPL stays private:
 # the public facade (plan_run.h) includes no OMPL header.
 find_package(ompl REQUIRED)
+# Debian's omplConfig.cmake lists Boost .so dev links that are not installed; libompl itself
+# carries its Boost dependencies, so link it alone.
+find_library(KPMP_OMPL_LIBRARY NAMES ompl HINTS ${OMPL_LIBRARY_DIRS} REQUIRED)
 find_package(nlohmann_json REQUIRED)
 kpmp_add_library(kpmp_planner kpmp::planner
   SOURCES
@@ -20,7 +23,7 @@ kpmp_add_library(kpmp_planner kpmp::planner
     kpmp::core
     Threads::Threads
   PRIVATE_LIBS
-    ${OMPL_LIBRARIES}
+    ${KPMP_OMPL_LIBRARY}
     nlohmann_json::nlohmann_json
 )
 # OMPL's headers are needed by the internal headers (ompl_glue.h, krrt.h) that tests include.

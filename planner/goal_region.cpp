@@ -45,6 +45,22 @@ double GoalRegion::targetHalfWidth(const Pose& target, const Vec3& axis) const {
   return targetShape_.localHalfExtents().maxCoeff();
 }
 
+bool GoalRegion::feasible(const Pose& target, const Vec3& targetSigma) const {
+  // Side grasps centred on the target at a few headings (a box target may fit one way only).
+  const std::vector<double> fingers(scene_->robotModel->fingerJoints().size(), heldFinger_);
+  for (int i = 0; i < 16; ++i) {
+    const double heading = i * 3.14159265358979323846 / 16;
+    const Vec3 z(std::cos(heading), std::sin(heading), 0.0);
+    const Vec3 y(-std::sin(heading), std::cos(heading), 0.0);
+    Mat3 r;
+    r.col(0) = y.cross(z);
+    r.col(1) = y;
+    r.col(2) = z;
+    if (contains(Pose(target.position, Quat(r)), target, targetSigma, fingers)) return true;
+  }
+  return false;
+}
+
 GoalRegion::Evaluation GoalRegion::evaluate(const Pose& tcp, const Pose& target, const Vec3& targetSigma,
                                             const std::vector<double>& fingers) const {
   Evaluation e;

@@ -43,6 +43,10 @@ class GoalRegion {
     return evaluate(tcp, target, targetSigma, fingers).satisfied;
   }
 
+  /// Whether R_goal can contain any pose for this target pose and uncertainty: a side grasp
+  /// centred on the target satisfies it. False means the k-sigma target cannot fit the opening.
+  bool feasible(const Pose& target, const Vec3& targetSigma) const;
+
   /// Half width (m) of the target along a world direction `axis` (unit) at the target's pose.
   double targetHalfWidth(const Pose& target, const Vec3& axis) const;
   double opening() const { return opening_; }

@@ -13,6 +13,7 @@
 #include <ompl/util/Console.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -97,6 +98,18 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
   const UncertaintyRegion initialRegion = context.uncertainty().initialRegion(
       start, run.scene->uncertainty.positionSigma, run.scene->uncertainty.yawSigma);
   plan.startObjects = context.estimates(start, initialRegion);
+  const Vec3 sigma0 = context.targetSigma(initialRegion);
+  if (!context.goal().feasible(context.startTargetPose(), sigma0)) {
+    const double half = context.goal().targetHalfWidth(context.startTargetPose(), Vec3::UnitY());
+    char buffer[512];
+    std::snprintf(buffer, sizeof buffer,
+                  "R_goal is empty: the target's half width %.4f m + %.1f sigma (%.4f m) exceeds half the "
+                  "gripper opening (%.4f m); widen robot.gripper_opening in the scene or lower "
+                  "goal.uncertainty_sigmas in the run",
+                  half, run.goal.uncertaintySigmas, run.goal.uncertaintySigmas * std::max(sigma0.x(), sigma0.y()),
+                  0.5 * context.goal().opening());
+    throw Error(Diagnostic{run.sourcePath, 0, 0, "goal.uncertainty_sigmas", buffer});
+  }
 
   auto si = omplglue::makeSpaceInformation(context, run.planner.seed);
   const int k = std::max(1, run.planner.controlSamples);

@@ -140,7 +140,7 @@ def main():
   a 13 mm flange disc (radius 0.045 m) ending 1 mm below the flange, and the fingers start 1 mm
   above the gripper body, so no two links touch at q = 0 with the gripper open. Inertials are
   those of uniform solids of the collision shape and the link mass (14.7 kg in total).
-  Reach: the TCP is 0.9795 m from the shoulder (A2 axis) when the arm is stretched.
+  Reach: the TCP is 1.017 m from the shoulder (A2 axis) when the arm is stretched.
 
   Gripper (gripper_body is fixed to the flange lwr_link_7; its frame is the flange frame):
   z = approach axis, y = closing axis (fingers move along +-y). Body 0.050 (x) x 0.146 (y) x
@@ -149,9 +149,10 @@ def main():
   Finger joint convention: value 0 = fingers closed, inner faces touching at y = 0; value v puts
   the left finger's inner face at y = +v and the right finger's at y = -v, so the opening between
   the fingers is 2 v (0..0.11 m). RobotModel::fingerPositionForOpening(o) = clamp(o / 2).
-  gripper_tcp: a massless, collision-free frame on the closing axis midway between the finger
-  pads (half the finger length back from the fingertips), axes parallel to the flange frame:
-  z = approach, y = closing axis. In the zero pose it is 1.2900 m above lwr_base_link.
+  gripper_tcp: a massless, collision-free frame midway between the fingertips (on the closing
+  axis, in the plane of the finger ends, 0.149 m along z from the flange), axes parallel to the
+  flange frame: z = approach, y = closing axis. In the zero pose it is 1.3275 m above
+  lwr_base_link. An object centred on the TCP sits between the front halves of the fingers.
 -->
 """)
     out.append('<robot name="kuka_lwr_gripper">\n')
@@ -187,7 +188,7 @@ def main():
         out.append(box_link(f"gripper_finger_{side}", FINGER_MASS, FINGER,
                             (0.0, sign * FINGER[1] / 2.0, FINGER[2] / 2.0), "grey"))
     out.append(joint("gripper_tcp_joint", "fixed", "gripper_body", "gripper_tcp",
-                     finger_z + FINGER[2] / 2.0))
+                     finger_z + FINGER[2]))
     out.append('  <link name="gripper_tcp"/>\n')
     out.append("</robot>\n")
     print("".join(out), end="")

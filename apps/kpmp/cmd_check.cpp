@@ -79,9 +79,8 @@ void printScene(const SceneDescription& scene, std::ostream& out) {
       << " m at " << vec(t.pose.position) << ", top at z = " << num(t.topHeight())
       << " m, friction " << num(t.friction, 2) << "\n";
   out << "  gravity " << vec(scene.gravity, 2) << " m/s^2; uncertainty: position sigma "
-      << num(scene.uncertainty.positionSigma) << " m, yaw sigma "
-      << num(scene.uncertainty.yawSigma) << " rad (" << deg(scene.uncertainty.yawSigma)
-      << " deg)\n";
+      << num(scene.uncertainty.positionSigma) << " m, yaw sigma " << num(scene.uncertainty.yawSigma)
+      << " rad (" << deg(scene.uncertainty.yawSigma) << " deg)\n";
 
   const BodyTable bodies(scene);
   out << "  bodies (" << bodies.size() << ", engine order):\n";
@@ -105,16 +104,15 @@ void printScene(const SceneDescription& scene, std::ostream& out) {
       if (!o.objectClass.empty()) objectClass = ", class " + o.objectClass;
     } else if (b.linkIndex >= 0 && scene.robotModel) {
       const auto& link = scene.robotModel->links()[static_cast<std::size_t>(b.linkIndex)];
-      shapeText = link.collisions.empty() ? "no collision"
-                                          : shape(link.collisions.front().shape);
+      shapeText = link.collisions.empty() ? "no collision" : shape(link.collisions.front().shape);
       if (link.collisions.size() > 1)
         shapeText += " +" + std::to_string(link.collisions.size() - 1);
       if (link.inertial) mass = num(link.inertial->mass);
       friction = num(scene.robot.friction, 2);
     }
     out << "    " << pad(std::to_string(id), 4) << pad(b.name, 22) << pad(toString(b.role), 15)
-        << pad(shapeText, 34) << pad(mass, 9) << pad(friction, 6)
-        << pose(state.bodies[id].pose) << (b.isStatic ? " (static)" : "") << objectClass << "\n";
+        << pad(shapeText, 34) << pad(mass, 9) << pad(friction, 6) << pose(state.bodies[id].pose)
+        << (b.isStatic ? " (static)" : "") << objectClass << "\n";
   }
 
   if (!scene.robotModel) return;
@@ -123,9 +121,9 @@ void printScene(const SceneDescription& scene, std::ostream& out) {
   out << "    base pose " << pose(scene.robot.basePose) << ", link friction "
       << num(scene.robot.friction, 2) << "\n";
   out << "    arm joints (" << robot.dof() << "):\n";
-  out << "      " << pad("joint", 18) << pad("type", 11) << pad("axis", 22)
-      << pad("limits rad", 20) << pad("limits deg", 18) << pad("vel rad/s (deg/s)", 20)
-      << pad("effort Nm", 11) << "initial rad (deg)\n";
+  out << "      " << pad("joint", 18) << pad("type", 11) << pad("axis", 22) << pad("limits rad", 20)
+      << pad("limits deg", 18) << pad("vel rad/s (deg/s)", 20) << pad("effort Nm", 11)
+      << "initial rad (deg)\n";
   for (std::size_t i = 0; i < robot.dof(); ++i) {
     const auto& j = robot.joints()[static_cast<std::size_t>(robot.armJoints()[i])];
     const double q = i < scene.robot.initialJoints.size() ? scene.robot.initialJoints[i] : 0.0;
@@ -159,8 +157,7 @@ void printRun(const RunConfig& run, std::ostream& out) {
   out << "  engine " << run.engine << "\n";
   const auto& ph = run.physics;
   out << "  physics: time step " << ph.timeStep << " s, " << ph.solverIterations
-      << " solver iterations, max speed " << ph.maxSpeed << ", motor gain " << ph.motorGain
-      << "\n";
+      << " solver iterations, max speed " << ph.maxSpeed << ", motor gain " << ph.motorGain << "\n";
   out << "  knowledge: ontology " << run.knowledge.ontology << "\n             rules "
       << run.knowledge.rules << "\n";
   if (!run.knowledge.individuals.empty())
@@ -170,15 +167,15 @@ void printRun(const RunConfig& run, std::ostream& out) {
       << g.orientationTolerance << " rad, " << g.uncertaintySigmas << " sigma in the aperture\n";
   const auto& v = run.validity;
   out << "  validity: contact velocity <= " << v.contactVelocityThreshold
-      << " m/s, target moves <= " << v.targetMoveTolerance << " m, fall height "
-      << v.fallHeight << " m\n";
+      << " m/s, target moves <= " << v.targetMoveTolerance << " m, fall height " << v.fallHeight
+      << " m\n";
   const auto& p = run.planner;
   out << "  planner " << p.type << ": max time " << p.maxTime << " s, max iterations "
       << (p.maxIterations == 0 ? std::string("unlimited") : std::to_string(p.maxIterations))
       << ", bias B " << p.bias << ", R_threshold " << p.robustnessThreshold << "\n"
       << "    confidence samples n " << p.confidenceSamples << ", control samples k "
-      << p.controlSamples << ", duration [" << p.controlDuration[0] << ", "
-      << p.controlDuration[1] << "] steps (" << p.controlDuration[0] * ph.timeStep << "-"
+      << p.controlSamples << ", duration [" << p.controlDuration[0] << ", " << p.controlDuration[1]
+      << "] steps (" << p.controlDuration[0] * ph.timeStep << "-"
       << p.controlDuration[1] * ph.timeStep << " s)\n"
       << "    velocity scale " << p.velocityScale << ", rotation weight " << p.rotationWeight
       << " m/rad, seed " << p.seed << ", threads " << p.threads << "\n";
@@ -221,9 +218,8 @@ CommandRunner addCheckCommand(CLI::App& app) {
       }
     }
     if (files->size() > 1 || bad > 0)
-      std::cout << "checked " << files->size() << " file" << (files->size() == 1 ? "" : "s")
-                << ": " << files->size() - static_cast<std::size_t>(bad) << " good, " << bad
-                << " bad\n";
+      std::cout << "checked " << files->size() << " file" << (files->size() == 1 ? "" : "s") << ": "
+                << files->size() - static_cast<std::size_t>(bad) << " good, " << bad << " bad\n";
     return bad > 0 ? kExitBadInput : kExitOk;
   };
 }

@@ -14,7 +14,7 @@
   a 13 mm flange disc (radius 0.045 m) ending 1 mm below the flange, and the fingers start 1 mm
   above the gripper body, so no two links touch at q = 0 with the gripper open. Inertials are
   those of uniform solids of the collision shape and the link mass (14.7 kg in total).
-  Reach: the TCP is 0.9795 m from the shoulder (A2 axis) when the arm is stretched.
+  Reach: the TCP is 1.017 m from the shoulder (A2 axis) when the arm is stretched.
 
   Gripper (gripper_body is fixed to the flange lwr_link_7; its frame is the flange frame):
   z = approach axis, y = closing axis (fingers move along +-y). Body 0.050 (x) x 0.146 (y) x
@@ -23,9 +23,10 @@
   Finger joint convention: value 0 = fingers closed, inner faces touching at y = 0; value v puts
   the left finger's inner face at y = +v and the right finger's at y = -v, so the opening between
   the fingers is 2 v (0..0.11 m). RobotModel::fingerPositionForOpening(o) = clamp(o / 2).
-  gripper_tcp: a massless, collision-free frame on the closing axis midway between the finger
-  pads (half the finger length back from the fingertips), axes parallel to the flange frame:
-  z = approach, y = closing axis. In the zero pose it is 1.2900 m above lwr_base_link.
+  gripper_tcp: a massless, collision-free frame midway between the fingertips (on the closing
+  axis, in the plane of the finger ends, 0.149 m along z from the flange), axes parallel to the
+  flange frame: z = approach, y = closing axis. In the zero pose it is 1.3275 m above
+  lwr_base_link. An object centred on the TCP sits between the front halves of the fingers.
 -->
 <robot name="kuka_lwr_gripper">
   <material name="kuka_orange"><color rgba="1.0 0.45 0.0 1.0"/></material>
@@ -288,7 +289,7 @@
   <joint name="gripper_tcp_joint" type="fixed">
     <parent link="gripper_body"/>
     <child link="gripper_tcp"/>
-    <origin xyz="0 0 0.1115" rpy="0 0 0"/>
+    <origin xyz="0 0 0.149" rpy="0 0 0"/>
   </joint>
   <link name="gripper_tcp"/>
 </robot>

@@ -12,12 +12,12 @@ robot:
   base_pose: {xyz: [0, 0, 0.4], rpy: [0, 0, 0]}
   end_effector: gripper_tcp
   initial_joints: [0.0, 0.1, 0.0, 1.9, 0.0, -0.6, 0.0]
-  gripper_opening: 0.09
+  gripper_opening: 0.10
   friction: 0.8
 table: {size: [1.0, 1.2, 0.04], pose: {xyz: [0.65, 0, 0.38]}, friction: 0.45}
 objects:
-  - {name: yellow_cylinder, role: target, shape: {type: cylinder, radius: 0.03, length: 0.12},
+  - {name: yellow_cylinder, role: target, shape: {type: cylinder, radius: 0.025, length: 0.12},
      pose: {xyz: [0.70, -0.02, 0.46]}, mass: 0.15, friction: 0.6}
   - {name: white_box, role: manipulatable, shape: {type: box, size: [0.08, 0.16, 0.12]},
      pose: {xyz: [0.57, -0.01, 0.46], rpy: [0, 0, 0.1]}, mass: 0.25, friction: 0.4}
-uncertainty: {position_sigma: 0.015, yaw_sigma: 0.08}
+uncertainty: {position_sigma: 0.012, yaw_sigma: 0.08}

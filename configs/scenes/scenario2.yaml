@@ -13,7 +13,7 @@ robot:
   base_pose: {xyz: [0, 0, 0.4], rpy: [0, 0, 0]}
   end_effector: gripper_tcp
   initial_joints: [0.0, 0.1, 0.0, 1.9, 0.0, -0.6, 0.0]
-  gripper_opening: 0.08
+  gripper_opening: 0.10
   friction: 0.8
 table: {size: [1.0, 1.2, 0.04], pose: {xyz: [0.65, 0, 0.38]}, friction: 0.5}
 objects:
@@ -26,5 +26,5 @@ objects:
   - {name: can, role: manipulatable, shape: {type: cylinder, radius: 0.03, length: 0.12},
      pose: {xyz: [0.62, 0.16, 0.46]}, mass: 0.15, friction: 0.4}
   - {name: block, role: fixed, shape: {type: box, size: [0.10, 0.06, 0.20]},
-     pose: {xyz: [0.72, -0.065, 0.50]}, friction: 0.5}
+     pose: {xyz: [0.72, -0.075, 0.50]}, friction: 0.5}
 uncertainty: {position_sigma: 0.01, yaw_sigma: 0.05}

@@ -12,7 +12,7 @@ robot:
   base_pose: {xyz: [0, 0, 0.4], rpy: [0, 0, 0]}
   end_effector: gripper_tcp
   initial_joints: [0.0, 0.1, 0.0, 1.9, 0.0, -0.6, 0.0]
-  gripper_opening: 0.08
+  gripper_opening: 0.10
   friction: 0.8
 table: {size: [1.0, 1.2, 0.04], pose: {xyz: [0.65, 0, 0.38]}, friction: 0.5}
 objects:

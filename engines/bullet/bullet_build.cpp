@@ -61,7 +61,12 @@ btCollisionShape* BulletWorld::makeShape(const Shape& shape, const Pose& shapeIn
 }
 
 void BulletWorld::buildWorld() {
-  collisionConfig_ = std::make_unique<btDefaultCollisionConfiguration>();
+  // Bullet preallocates pools for 4096 manifolds and algorithms (megabytes, most of a clone's
+  // cost); a tabletop scene has tens of pairs, and a full pool falls back to the heap.
+  btDefaultCollisionConstructionInfo poolSizes;
+  poolSizes.m_defaultMaxPersistentManifoldPoolSize = 256;
+  poolSizes.m_defaultMaxCollisionAlgorithmPoolSize = 256;
+  collisionConfig_ = std::make_unique<btDefaultCollisionConfiguration>(poolSizes);
   // GJK gives one point per step; perturbing it gives a full support polygon in the first step
   // after a restore (manifolds start empty), so a cylinder standing on the table does not rock.
   collisionConfig_->setConvexConvexMultipointIterations(3, 3);
@@ -77,9 +82,8 @@ void BulletWorld::buildWorld() {
   world_->getDispatchInfo().m_deterministicOverlappingPairs = true;
   btContactSolverInfo& solverInfo = world_->getSolverInfo();
   solverInfo.m_numIterations = options_.solverIterations;
-  // Two friction rows per contact point: with Bullet's default single row (along the slip, or an
-  // arbitrary tangent when there is none) a box pushed at its upper edge gets no friction along
-  // the pusher's face and tips where Coulomb friction would make it slide.
+  // Two friction rows per contact point: by default Bullet solves one, along the current slip (or
+  // an arbitrary tangent), which leaves motion across it unresisted for that step.
   solverInfo.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
 }
 
@@ -268,6 +272,7 @@ void BulletWorld::buildArm() {
     btLinkOut = armLinks_[static_cast<std::size_t>(armIndex)].btLink;
     auto motor = std::make_unique<btMultiBodyJointMotor>(arm_.get(), btLinkOut, 0.0,
                                                          joint.limits.effort * dt);
+    motor->finalizeMultiDof();  // allocates its row now (setState clears its impulse)
     btMultiBodyJointMotor* raw = motor.get();
     world_->addMultiBodyConstraint(raw);
     constraints_.push_back(std::move(motor));
@@ -275,6 +280,7 @@ void BulletWorld::buildArm() {
         std::isfinite(joint.limits.upper) && joint.limits.lower < joint.limits.upper) {
       auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(
           arm_.get(), btLinkOut, joint.limits.lower, joint.limits.upper);
+      limit->finalizeMultiDof();  // allocates its rows now (setState clears their impulses)
       world_->addMultiBodyConstraint(limit.get());
       constraints_.push_back(std::move(limit));
     }

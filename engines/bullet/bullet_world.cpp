@@ -170,6 +170,10 @@ void BulletWorld::clearContactCaches() {
   // the manifold objects stay owned by their collision algorithms.
   for (int i = 0; i < dispatcher_->getNumManifolds(); ++i)
     dispatcher_->getManifoldByIndexInternal(i)->clearManifold();
+  // Motor and limit rows remember their last impulse (read back only with articulated warm
+  // starting, which is off; cleared anyway so no impulse of a previous run survives a restore).
+  for (const auto& constraint : constraints_)
+    for (int row = 0; row < constraint->getNumRows(); ++row) constraint->internalSetAppliedImpulse(row, 0.0);
   contacts_.clear();
 }
 
@@ -210,6 +214,10 @@ void BulletWorld::applyCommand() {
 StepStatus BulletWorld::step() {
   // A blown-up world stays blown up until setState: Bullet is not fed non-finite transforms.
   if (blownUp_) return StepStatus::BlownUp;
+  // Contact normal velocities are the approach speeds the step had to resolve, so keep the
+  // velocities the bodies entered the step with (after the solve they are ~0 for every contact).
+  preStepTwist_ = comTwist_;
+  preStepComPosition_ = comPosition_;
   world_->stepSimulation(options_.timeStep, /*maxSubSteps=*/0, options_.timeStep);
   time_ += options_.timeStep;
   refreshCache();
@@ -289,8 +297,8 @@ bool BulletWorld::blownUp() const {
 void BulletWorld::refreshContacts() {
   contacts_.clear();
   auto velocityAt = [&](BodyId id, const Vec3& p) -> Vec3 {
-    const Twist& t = comTwist_[static_cast<std::size_t>(id)];
-    return t.linear + t.angular.cross(p - comPosition_[static_cast<std::size_t>(id)]);
+    const Twist& t = preStepTwist_[static_cast<std::size_t>(id)];
+    return t.linear + t.angular.cross(p - preStepComPosition_[static_cast<std::size_t>(id)]);
   };
   for (int m = 0; m < dispatcher_->getNumManifolds(); ++m) {
     const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);

@@ -21,6 +21,12 @@
 // therefore not bit-identical to an uninterrupted one (Bullet's persistent manifolds are not part
 // of the engine-neutral WorldState); see bullet_world.cpp for why this was chosen.
 //
+// Contacts: the points of Bullet's manifolds after the step, re-evaluated at the new poses and
+// reported when the surfaces are within 0.5 mm (Bullet also keeps speculative points up to ~1 cm
+// apart). a < b always. normalVelocity is the approach speed the step resolved: the relative
+// velocity along the normal with which the bodies entered the step (after the solve it is ~0 for
+// every contact, which would hide impacts from the validity checker).
+//
 // Thread-safety: a world is not thread-safe; worlds (and clones) share only the immutable scene
 // and may run concurrently on different threads.
 #pragma once

@@ -129,6 +129,8 @@ class BulletWorld final : public IPhysicsWorld {
   std::vector<btVector3> linkVel_;
   std::vector<Twist> comTwist_;          ///< per BodyId: world twist of the centre of mass
   std::vector<Vec3> comPosition_;        ///< per BodyId: world centre of mass
+  std::vector<Twist> preStepTwist_;      ///< comTwist_ as the last step() began
+  std::vector<Vec3> preStepComPosition_; ///< comPosition_ as the last step() began
 };
 
 }  // namespace kpmp::bullet

@@ -146,6 +146,10 @@ class OdeWorld final : public IPhysicsWorld {
   std::vector<Contact> contacts_;
   double time_ = 0.0;
   bool blownUp_ = false;
+  // The state last set, reported by state() until the next step(): ODE holds the centre of mass,
+  // so converting back to link frames would differ from what was set in the last bits.
+  WorldState restored_;
+  bool hasRestored_ = false;
 };
 
 void OdeWorld::build() {
@@ -294,6 +298,7 @@ BodyState OdeWorld::bodyState(BodyId id) const {
 }
 
 WorldState OdeWorld::state() const {
+  if (hasRestored_) return restored_;
   WorldState s;
   s.time = time_;
   s.q.reserve(arm_.size());
@@ -376,6 +381,8 @@ void OdeWorld::setState(const WorldState& s) {
   std::fill(command_.begin(), command_.end(), 0.0);
   time_ = s.time;
   blownUp_ = false;
+  restored_ = s;
+  hasRestored_ = true;
 }
 
 // The state's link poses are what setState() applies to the robot; its joint values must describe
@@ -491,6 +498,7 @@ StepStatus OdeWorld::step() {
   // Once values are non-finite, ODE's colliders must not see them again: stay blown up until the
   // next setState().
   if (blownUp_) return StepStatus::BlownUp;
+  hasRestored_ = false;
   for (std::size_t i = 0; i < arm_.size(); ++i) dJointSetHingeParam(arm_[i], dParamVel, command_[i]);
   const double gain = kFingerGain * plan_->options.motorGain;
   for (std::size_t i = 0; i < fingers_.size(); ++i) {
@@ -510,6 +518,7 @@ StepStatus OdeWorld::step() {
 Pose OdeWorld::bodyPose(BodyId id) const {
   if (id < 0 || static_cast<std::size_t>(id) >= plan_->bodies.size())
     throw Error("ode: unknown body id " + std::to_string(id));
+  if (hasRestored_) return restored_.bodies[static_cast<std::size_t>(id)].pose;
   return bodyState(id).pose;
 }
 

@@ -21,8 +21,9 @@
 // Determinism: setState() writes back the raw quaternion and the rotation matrix ODE derives from
 // it, zeroes forces, removes and re-adds every geom in a fixed order (moving a geom reorders the
 // collision space), and the world has auto-disable off and its own single-threaded threading
-// implementation. The state's body poses are authoritative for the robot; its q and fingers are
-// checked against them (Error if they disagree by more than 1e-5). Restored runs are bit-identical
+// implementation. The state's body poses are authoritative for the robot; its q and fingers must
+// describe the same configuration (forward kinematics within 1e-4 m / 1e-4 rad, else Error). Until
+// the next step(), state() returns exactly the state that was set. Restored runs are bit-identical
 // to each other; a restored run equals the uninterrupted run only up to rounding of the link-frame
 // <-> centre-of-mass conversion (the ODE body origin is the COM, WorldState holds link frames).
 //

@@ -45,7 +45,8 @@ Result runCheck(const std::vector<std::string>& files) {
   REQUIRE(pipe);
   std::array<char, 4096> buffer{};
   std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    r.output.append(buffer.data(), n);
   const int status = ::pclose(pipe);
   r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
@@ -126,11 +127,11 @@ TEST_CASE("kpmp check exits 0 on the shipped scenes and prints their summary", "
   const Result r = runCheck(files);
   INFO(r.output);
   CHECK(r.exitCode == 0);
-  for (const char* part : {"scene 'scenario1'", "scene 'scenario2'", "scene 'scenario3'",
-                           "scene 'real_robot'", "target", "manipulatable", "fixed",
-                           "lwr_joint_7", "[-170, 170]", "[-120, 120]", "gripper_tcp",
-                           "end-effector frame 'gripper_tcp', initial pose xyz",
-                           "class TallThinObject", "cylinder r 0.025 h 0.150 m"})
+  for (const char* part :
+       {"scene 'scenario1'", "scene 'scenario2'", "scene 'scenario3'", "scene 'real_robot'",
+        "target", "manipulatable", "fixed", "lwr_joint_7", "[-170, 170]", "[-120, 120]",
+        "gripper_tcp", "end-effector frame 'gripper_tcp', initial pose xyz", "class TallThinObject",
+        "cylinder r 0.025 h 0.150 m"})
     CHECK(r.output.find(part) != std::string::npos);
 }
 
@@ -140,8 +141,8 @@ TEST_CASE("kpmp check exits 0 on the shipped run files and prints the run parame
   const Result r = runCheck(files);
   INFO(r.output);
   CHECK(r.exitCode == 0);
-  for (const char* part : {"run OK", "engine ode", "planner krrt", "bias B 0.3",
-                           "R_threshold 0.6", "duration [5, 40] steps", "time step 0.005 s"})
+  for (const char* part : {"run OK", "engine ode", "planner krrt", "bias B 0.3", "R_threshold 0.6",
+                           "duration [5, 40] steps", "time step 0.005 s"})
     CHECK(r.output.find(part) != std::string::npos);
 }
 

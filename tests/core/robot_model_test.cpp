@@ -23,7 +23,7 @@ constexpr double kShoulder = 0.11 + 0.2005;         // A2 axis above the base
 constexpr double kUpperArm = 0.2 + 0.2;             // A2 -> A4
 constexpr double kForearm = 0.2 + 0.19;             // A4 -> A6
 constexpr double kFlange = 0.078;                   // A6 -> flange
-constexpr double kTcp = 0.073 + 0.001 + 0.075 / 2;  // flange -> TCP: body, clearance, half finger
+constexpr double kTcp = 0.073 + 0.001 + 0.075;  // flange -> TCP: body, clearance, finger length
 constexpr double kWristToTcp = kFlange + kTcp;
 
 std::string urdfPath() {
@@ -218,7 +218,7 @@ TEST_CASE("FK zero pose: every link frame stacked straight up", "[robot][fk]") {
       {"gripper_body", Vec3(0, 0, 1.1785)},
       {"gripper_finger_left", Vec3(0, 0.02, 1.2525)},
       {"gripper_finger_right", Vec3(0, -0.02, 1.2525)},
-      {"gripper_tcp", Vec3(0, 0, 1.29)},
+      {"gripper_tcp", Vec3(0, 0, 1.3275)},
   };
   REQUIRE(m.links().size() == std::size(expected));
   for (const auto& [name, position] : expected) {

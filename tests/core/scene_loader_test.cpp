@@ -62,8 +62,10 @@ std::vector<Expected> readManifest() {
 
 std::vector<Diagnostic> diagnosticsOf(const std::string& path) {
   try {
-    if (isRunFile(path)) loadRun(path, kEngines);
-    else loadScene(path);
+    if (isRunFile(path))
+      loadRun(path, kEngines);
+    else
+      loadScene(path);
   } catch (const Error& e) {
     return e.diagnostics();
   }
@@ -104,11 +106,14 @@ struct TempDir {
 std::string sceneYaml(const std::string& objects) {
   return "name: inline\n"
          "robot:\n"
-         "  urdf: " + urdfPath() + "\n"
+         "  urdf: " +
+         urdfPath() +
+         "\n"
          "  base_pose: {xyz: [0, 0, 0.4]}\n"
          "  initial_joints: [0.0, 0.1, 0.0, 1.9, 0.0, -0.6, 0.0]\n"
          "table: {size: [1.0, 1.2, 0.04], pose: {xyz: [0.65, 0, 0.38]}}\n"
-         "objects:\n" + objects;
+         "objects:\n" +
+         objects;
 }
 
 const char* kTargetLine =
@@ -298,7 +303,7 @@ TEST_CASE("loadScene reads every field of the schema", "[config]") {
   CHECK(scene->sourcePath == sourceDir() + "/configs/scenes/scenario3.yaml");
   CHECK(scene->robot.endEffector == "gripper_tcp");
   CHECK(scene->robot.initialJoints.size() == 7);
-  CHECK(scene->robot.gripperOpening == Approx(0.08));
+  CHECK(scene->robot.gripperOpening == Approx(0.10));
   CHECK(scene->robot.friction == Approx(0.8));
   CHECK(scene->robot.basePose.position.isApprox(Vec3(0, 0, 0.4)));
   CHECK(scene->table.size.isApprox(Vec3(1.0, 1.2, 0.04)));
@@ -328,8 +333,8 @@ TEST_CASE("a missing relative path says how it was resolved", "[config]") {
   const auto ds = diagnosticsOf(path);
   INFO(describe(ds));
   const std::string resolved = (dir.path.parent_path() / "elsewhere/scene.yaml").string();
-  CHECK(hasDiagnostic(ds, "scene", "'../elsewhere/scene.yaml' resolved to '" + resolved +
-                                       "' does not exist"));
+  CHECK(hasDiagnostic(ds, "scene",
+                      "'../elsewhere/scene.yaml' resolved to '" + resolved + "' does not exist"));
   CHECK(hasDiagnostic(ds, "knowledge.ontology", "does not exist"));
   CHECK(hasDiagnostic(ds, "knowledge.rules", "does not exist"));
 }
@@ -345,16 +350,21 @@ TEST_CASE("loadRun reads the planner, physics, goal and validity blocks", "[conf
   TempDir dir;
   const auto path = dir.write(
       "run.yaml",
-      "scene: " + sourceDir() + "/configs/scenes/scenario1.yaml\n"
-      "engine: bullet\n"
-      "physics: {time_step: 0.002, solver_iterations: 20, max_speed: 10, motor_gain: 2}\n"
-      "knowledge: {ontology: " + sourceDir() + "/configs/knowledge/kpmp.owl, rules: " +
-          sourceDir() + "/configs/knowledge/reasoning.pl}\n"
-      "goal: {position_tolerance: 0.03, orientation_tolerance: 0.2, uncertainty_sigmas: 3}\n"
-      "validity: {contact_velocity_threshold: 0.2, target_move_tolerance: 0.005, fall_height: 0.05}\n"
-      "planner: {type: sst, max_time: 5, max_iterations: 300, bias: 0.4, robustness_threshold: 0.9,"
-      " confidence_samples: 4, control_samples: 6, control_duration: [2, 9], velocity_scale: 0.25,"
-      " rotation_weight: 0.1, seed: 18446744073709551615, threads: 3}\n");
+      "scene: " + sourceDir() +
+          "/configs/scenes/scenario1.yaml\n"
+          "engine: bullet\n"
+          "physics: {time_step: 0.002, solver_iterations: 20, max_speed: 10, motor_gain: 2}\n"
+          "knowledge: {ontology: " +
+          sourceDir() + "/configs/knowledge/kpmp.owl, rules: " + sourceDir() +
+          "/configs/knowledge/reasoning.pl}\n"
+          "goal: {position_tolerance: 0.03, orientation_tolerance: 0.2, uncertainty_sigmas: 3}\n"
+          "validity: {contact_velocity_threshold: 0.2, target_move_tolerance: 0.005, fall_height: "
+          "0.05}\n"
+          "planner: {type: sst, max_time: 5, max_iterations: 300, bias: 0.4, robustness_threshold: "
+          "0.9,"
+          " confidence_samples: 4, control_samples: 6, control_duration: [2, 9], velocity_scale: "
+          "0.25,"
+          " rotation_weight: 0.1, seed: 18446744073709551615, threads: 3}\n");
   const RunConfig run = loadRun(path, kEngines);
   CHECK(run.engine == "bullet");
   CHECK(run.physics.timeStep == Approx(0.002));
@@ -409,11 +419,11 @@ TEST_CASE("validateRunParameters checks every range", "[config]") {
   bad.goal.uncertaintySigmas = std::nan("");
   bad.validity.fallHeight = 0;
   const auto keys = keysOf(validateRunParameters(bad));
-  for (const char* key : {"planner.bias", "planner.robustness_threshold",
-                          "planner.confidence_samples", "planner.control_samples",
-                          "planner.control_duration", "planner.threads", "planner.max_time",
-                          "planner.type", "physics.time_step", "physics.solver_iterations",
-                          "goal.uncertainty_sigmas", "validity.fall_height"}) {
+  for (const char* key :
+       {"planner.bias", "planner.robustness_threshold", "planner.confidence_samples",
+        "planner.control_samples", "planner.control_duration", "planner.threads",
+        "planner.max_time", "planner.type", "physics.time_step", "physics.solver_iterations",
+        "goal.uncertainty_sigmas", "validity.fall_height"}) {
     INFO(key);
     CHECK(std::count(keys.begin(), keys.end(), key) == 1);
   }
@@ -574,4 +584,57 @@ TEST_CASE("validateScene checks the robot: joints, limits, end effector, clearan
   ds = validateScene(scene);
   REQUIRE(ds.size() == 1);
   CHECK(ds[0].key == "robot.urdf");
+}
+
+TEST_CASE("in every shipped scene the direct pre-grasp pose is blocked by a manipulatable object",
+          "[config]") {
+  for (const auto& file : yamlFiles(sourceDir() + "/configs/scenes")) {
+    INFO(file);
+    const auto scene = loadScene(file);
+    const auto& robot = *scene->robotModel;
+    const auto& target = scene->objects[static_cast<std::size_t>(scene->targetIndex())];
+    // The gripper's collision boxes relative to the TCP, from FK at the start configuration.
+    const double finger = robot.fingerPositionForOpening(scene->robot.gripperOpening);
+    const auto poses = robot.linkPoses(scene->robot.basePose, scene->robot.initialJoints, finger);
+    const int tcp = robot.findLink(scene->robot.endEffector);
+    REQUIRE(tcp >= 0);
+    const Pose tcpInverse = poses[static_cast<std::size_t>(tcp)].inverse();
+
+    // Horizontal approach from the robot base towards the target, fingers closing sideways,
+    // TCP at the target's centre: the pose a straight reach would end in.
+    Vec3 approach = target.pose.position - scene->robot.basePose.position;
+    approach.z() = 0.0;
+    approach.normalize();
+    const Vec3 closing = Vec3::UnitZ().cross(approach);
+    Mat3 r;
+    r.col(0) = closing.cross(approach);
+    r.col(1) = closing;
+    r.col(2) = approach;
+    const Pose preGrasp(target.pose.position, Quat(r));
+
+    bool blockedByManipulatable = false;
+    bool hitsFixed = false;
+    for (const char* linkName : {"gripper_body", "gripper_finger_left", "gripper_finger_right"}) {
+      const int link = robot.findLink(linkName);
+      REQUIRE(link >= 0);
+      for (const auto& c : robot.links()[static_cast<std::size_t>(link)].collisions) {
+        Box g;
+        g.pose = preGrasp * (tcpInverse * poses[static_cast<std::size_t>(link)]) * c.origin;
+        g.halfExtents = c.shape.localHalfExtents();
+        for (const auto& o : scene->objects) {
+          if (o.role == BodyRole::Target) continue;
+          Box b;
+          b.pose = o.pose;
+          b.halfExtents = o.shape.localHalfExtents();
+          if (!g.overlaps(b)) continue;
+          if (o.role == BodyRole::Manipulatable) blockedByManipulatable = true;
+          if (o.role == BodyRole::Fixed) hitsFixed = true;
+        }
+      }
+    }
+    CHECK(blockedByManipulatable);
+    // Pushing the blockers away must be enough: the pre-grasp pose itself is clear of fixed
+    // obstacles.
+    CHECK_FALSE(hitsFixed);
+  }
 }

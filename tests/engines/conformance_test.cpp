@@ -117,6 +117,23 @@ TEST_CASE("objects resting on the table drift less than the tolerance in 2 s", "
   }
 }
 
+TEST_CASE("an object pushed over the table's edge falls off it", "[engines][rest]") {
+  const std::string engine = GENERATE(from_range(engineNames()));
+  INFO("engine " << engine);
+  // Table x range [0.15, 1.15]; the box starts 5 cm from the far edge and would slide
+  // v^2 / (2 mu g) = 16 cm on an endless table.
+  auto world = makeWorld(engine, test::makeTestScene({test::boxOnTable(
+                                     "box", BodyRole::Manipulatable, Vec3(0.06, 0.06, 0.06), 1.10, 0.3, 0.3, 0.2)}));
+  const BodyId id = idOf(*world, "box");
+  auto s = world->state();
+  s.bodies[id].twist.linear = Vec3(1.0, 0, 0);
+  world->setState(s);
+  run(*world, stepsFor(*world, 0.6));
+  const Pose p = world->bodyPose(id);
+  CHECK(p.position.x() > 1.15);
+  CHECK(p.position.z() < test::kTableTop - 0.3);
+}
+
 TEST_CASE("static bodies never move, even when hit", "[engines][fixed]") {
   const std::string engine = GENERATE(from_range(engineNames()));
   INFO("engine " << engine);
@@ -365,6 +382,9 @@ TEST_CASE("contacts name the touching bodies with the normal from a to b", "[eng
       if (c.a == target || c.b == target) CHECK((c.a == table || c.b == table));
   }
 
+  // The normal velocity is the approach speed when the step found the contact, before the solver
+  // resolved it: the validity checker compares it with its contact-velocity threshold, so a value
+  // read after the solver (always about 0) would hide every impact.
   SECTION("a falling box reports a negative normal velocity when it hits") {
     auto drop = test::boxOnTable("drop", BodyRole::Manipulatable, Vec3(0.05, 0.05, 0.05), 0.7, 0.35);
     drop.pose.position.z() += 0.05;

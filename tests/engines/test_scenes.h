@@ -153,14 +153,16 @@ inline SceneHandle makeTestScene(std::vector<ObjectDescription> objects,
 }
 
 /// The push scene: a box 3 cm in front of the fingers (in +x), the target 15 cm behind the box,
-/// the TCP 4.5 cm above the table (fingertips 7.5 mm above it), gripper down.
+/// the TCP 4.5 cm above the table (fingertips 7.5 mm above it), gripper down. The box (6 cm tall)
+/// stays below the gripper body (8.35 cm above the table, and 1.5 cm wider in x than the fingers),
+/// so only the fingers push it, low enough not to tip it (push height < w / (2 mu) = 6 cm).
 struct PushScene {
   static constexpr double kBoxX = 0.60;
   static constexpr double kTargetX = 0.80;
   static constexpr double kStartTcpX = kBoxX - 0.03 - 0.03 - 0.01;  // box face - gap - finger half
   static SceneHandle make(double boxFriction = 0.5) {
     std::vector<ObjectDescription> objects;
-    objects.push_back(boxOnTable("box", BodyRole::Manipulatable, Vec3(0.06, 0.12, 0.10), kBoxX, 0.0,
+    objects.push_back(boxOnTable("box", BodyRole::Manipulatable, Vec3(0.06, 0.12, 0.06), kBoxX, 0.0,
                                  0.3, boxFriction));
     objects.push_back(cylinderOnTable("target", BodyRole::Target, 0.025, 0.15, kTargetX, 0.0));
     return makeTestScene(std::move(objects),

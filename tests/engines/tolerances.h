@@ -31,11 +31,16 @@ inline EngineTolerances tolerancesFor(const std::string& engine) {
   EngineTolerances t;
   if (engine == "ode") {
     // Measured (dt 0.005, RelWithDebInfo): free-fall z error 4.9 mm, v error < 1e-12; resting drift
-    // < 0.01 mm in 2 s; tracking error < 0.1 %; sag < 1e-5 rad in 1 s (dWorldStep solves the motor
-    // rows exactly; only the 1e-9 joint CFM lets the arm give).
-    t.sag = 1e-4;
+    // < 0.01 mm in 2 s; tracking error < 0.1 %; sag 2.6e-8 rad in 1 s (dWorldStep solves the motor
+    // rows exactly; only the 1e-9 joint CFM lets the arm give): measured 2.6e-8 rad.
+    t.sag = 1e-5;
   } else if (engine == "bullet") {
-    // Bullet's owner tunes this row.
+    // Measured (dt 0.005, 50 solver iterations, RelWithDebInfo): free-fall z error 4.9 mm (the
+    // semi-implicit Euler lag), v error < 1e-15; resting drift 1.2e-6 m in 2 s (3.7e-6 m in 10 s);
+    // tracking error < 0.09 % after 0.1 s; sag 1e-8 rad in 1 s at the waiting pose (1e-7 in 10 s;
+    // 3e-5 rad in 2 s with the DESIGN.md start joints, the worst pose tried): the velocity motors'
+    // rows are solved iteratively with the contacts, so a small residual remains.
+    t.sag = 1e-4;
   }
   return t;
 }

@@ -3,8 +3,11 @@ if(NOT TARGET kpmp::knowledge)
   return()
 endif()
 
+find_package(nlohmann_json 3 REQUIRED)
 kpmp_add_test(knowledge_tests SOURCES knowledge_test.cpp
-  LIBS kpmp::core kpmp::knowledge kpmp_test_support)
+  LIBS kpmp::core kpmp::knowledge kpmp_test_support nlohmann_json::nlohmann_json)
+# The CLI test runs the kpmp binary.
+add_dependencies(knowledge_tests kpmp)
 
 find_program(SWIPL_EXECUTABLE swipl REQUIRED)
 add_test(NAME knowledge_rules_plunit

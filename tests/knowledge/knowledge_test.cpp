@@ -8,8 +8,12 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <cstdlib>
 #include <string>
 #include <thread>
+
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
 
 #include "core/run_config.h"
 #include "knowledge/reasoner.h"
@@ -445,6 +449,64 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
   // Whatever failed before, the engine still answers the next call.
   const ManipulationKnowledge km = reason(*clutteredScene(), shippedConfig());
   CHECK(km.inTargetRegion("target"));
+}
+
+TEST_CASE("the shipped example individuals file carries a manipulation constraint",
+          "[knowledge][shipped]") {
+  RunConfig run = loadRun(kSource + "/configs/runs/scenario1.yaml");
+  run.knowledge.individuals = kSource + "/configs/knowledge/scenario1_individuals.owl";
+  const ManipulationKnowledge km = reason(run);
+  const ManipulationKnowledge fromScene = reason(loadRun(kSource + "/configs/runs/scenario1.yaml"));
+  CHECK(km.objectsInTargetRegion == fromScene.objectsInTargetRegion);
+  const ObjectKnowledge* blocker = km.find("blocker");
+  REQUIRE(blocker);
+  REQUIRE(blocker->regions.size() == 1);
+  CHECK(blocker->regions.front().rule == "asserted_manipulation_constraint");
+  CHECK(km.find("wall")->regions.empty());
+}
+
+TEST_CASE("kpmp knowledge prints K_m as JSON and exits 2 on bad knowledge", "[knowledge][cli]") {
+  const char* env = std::getenv("KPMP_CLI");
+  const std::string cli = env && *env ? env : std::string(KPMP_BINARY_DIR) + "/apps/kpmp/kpmp";
+  REQUIRE(fs::exists(cli));
+  const std::string dir = scratchDir("cli");
+  const std::string out = dir + "/out.json";
+  const std::string err = dir + "/err.txt";
+
+  const int ok = std::system((cli + " knowledge " + kSource + "/configs/runs/scenario3.yaml --json > " +
+                              out + " 2> " + err).c_str());
+  REQUIRE(WEXITSTATUS(ok) == 0);
+  const auto j = nlohmann::json::parse(readFile(out));
+  CHECK(j["target_region"]["rule"] == "target_box_gripper_reach");
+  CHECK(j["target_region"]["frame"] == "world");
+  bool sawTallThin = false;
+  for (const auto& o : j["objects"]) {
+    if (o["role"] == "fixed") CHECK(o["regions"].empty());
+    for (const auto& r : o["regions"]) {
+      CHECK(r["frame"] == "object");
+      if (o["class"] == "TallThinObject") {
+        sawTallThin = true;
+        const double top = r["centre"][2].get<double>() + r["half_extents"][2].get<double>();
+        CHECK(top <= 1e-12);
+      }
+    }
+  }
+  CHECK(sawTallThin);
+
+  // The same run with a broken rules file: exit 2, the file named on stderr.
+  const std::string rules = editedRules(dir, "tall_thin_ratio(1.5).", "tall_thin_ratio(1.5.");
+  std::string runText = readFile(kSource + "/configs/runs/scenario3.yaml");
+  const std::string from = "knowledge: {ontology: ../knowledge/kpmp.owl, rules: ../knowledge/reasoning.pl}";
+  const auto at = runText.find(from);
+  REQUIRE(at != std::string::npos);
+  runText.replace(at, from.size(), "knowledge: {ontology: " + kOntology + ", rules: " + rules + "}");
+  const auto sceneAt = runText.find("../scenes/");
+  REQUIRE(sceneAt != std::string::npos);
+  runText.replace(sceneAt, 10, kSource + "/configs/scenes/");
+  const std::string badRun = writeFile(dir, "bad_run.yaml", runText);
+  const int bad = std::system((cli + " knowledge " + badRun + " > " + out + " 2> " + err).c_str());
+  CHECK(WEXITSTATUS(bad) == 2);
+  CHECK_THAT(readFile(err), Catch::Contains(rules) && Catch::Contains("Syntax error"));
 }
 
 TEST_CASE("the reasoner may be called from another thread than the first", "[knowledge]") {

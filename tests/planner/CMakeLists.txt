@@ -11,10 +11,9 @@ kpmp_add_test(planner_tests
     plan_io_test.cpp
     execute_test.cpp
   LIBS kpmp::planner kpmp_test_support)
-target_compile_definitions(planner_tests PRIVATE KPMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-if(TARGET kpmp::engines AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/engine_planning_test.cpp)
+if(TARGET kpmp::engines AND TARGET kpmp::knowledge)
   kpmp_add_test(planner_engine_tests
     SOURCES engine_planning_test.cpp
-    LIBS kpmp::planner kpmp::engines kpmp_test_support)
+    LIBS kpmp::planner kpmp::engines kpmp::knowledge)
 endif()

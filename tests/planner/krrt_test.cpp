@@ -204,6 +204,15 @@ TEST_CASE("planRun rejects bad input", "[krrt]") {
   run.planner.type = "krrt";
   options.engine = "nonexistent";
   CHECK_THROWS_AS(planRun(run, makeKnowledge(*scene), options), Error);
+  options.engine.reset();
+  // An empty R_goal: r 0.025 + 2 * 0.01 does not fit half of a 0.08 m opening.
+  auto narrow = std::make_shared<SceneDescription>(*scene);
+  narrow->robot.gripperOpening = 0.08;
+  RunConfig narrowRun = makeRun(narrow);
+  CHECK_THROWS_AS(planRun(narrowRun, makeKnowledge(*narrow), options), Error);
+  narrowRun.goal.uncertaintySigmas = 1.0;  // 0.025 + 0.01 <= 0.04: feasible again
+  narrowRun.planner.maxIterations = 1;
+  CHECK_NOTHROW(planRun(narrowRun, makeKnowledge(*narrow), options));
 }
 
 TEST_CASE("OMPL baselines run on the same propagator", "[baselines]") {

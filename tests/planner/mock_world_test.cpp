@@ -42,8 +42,8 @@ TEST_CASE("mock world pushes an object the gripper overlaps and reports the cont
   MockWorld world(scene, PhysicsOptions{0.01});
   WorldState s = world.state();
   const BodyId target = world.bodies().target();
-  // Put the target right at the TCP: the gripper overlaps it.
-  s.bodies[static_cast<std::size_t>(target)].pose.position = world.endEffectorPose().position;
+  // Put the target 6 cm behind the TCP, inside the gripper body: the gripper overlaps it.
+  s.bodies[static_cast<std::size_t>(target)].pose.position = world.endEffectorPose() * Vec3(0, 0, -0.06);
   world.setState(s);
   std::vector<double> u(7, 0.0);
   u[0] = 0.5;  // turn about the base: the TCP moves sideways

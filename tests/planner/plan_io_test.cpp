@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <unistd.h>
 
 #include "planner/plan_run.h"
 #include "tests/support/mock_world.h"
