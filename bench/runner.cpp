@@ -300,7 +300,8 @@ SweepOutcome runSweep(const SweepSpec& sweep, const SweepOptions& options, RunCo
   const fs::path work = fs::path(options.outDir) / "work";
   fs::create_directories(work);
   std::vector<std::string> base = options.workerArgv;
-  base[0] = selfExe(base[0]);
+  // "/proc/self/exe" names this binary; resolve it here, before the exec replaces "self".
+  if (base[0] == "/proc/self/exe") base[0] = selfExe(base[0]);
   std::vector<Child> running;
   while (!todo.empty() || !running.empty()) {
     while (!todo.empty() && static_cast<int>(running.size()) < options.jobs) {

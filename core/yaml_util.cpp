@@ -200,8 +200,11 @@ MapReader::MapReader(Reader& reader, const YAML::Node& node, std::string path,
                      std::vector<std::string> knownKeys)
     : reader_(reader), path_(std::move(path)), location_(toLocation(node.Mark())) {
   const std::string where = path_.empty() ? "the file" : "'" + path_ + "'";
+  // An empty value has no useful mark of its own (yaml-cpp puts it at the next token); the
+  // line of its key, recorded by the parent mapping, is where the user looks.
+  if (node.IsNull() && reader_.locate(path_).line > 0) location_ = reader_.locate(path_);
   if (!node.IsMap()) {
-    reader_.error(node, path_,
+    reader_.error(location_, path_,
                   where + " must be a mapping of keys to values, got " + describeNode(node));
     return;
   }

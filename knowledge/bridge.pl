@@ -137,9 +137,11 @@ fail_with(File, Line, Fmt, Args) :-
 %!  kpmp_init is det.
 %   Called once after this module is loaded: standard input becomes an empty stream, so a rule
 %   that reads (or a debugger prompt) gets end-of-file instead of waiting for the terminal.
+%   The debugger is never started on an error either (it would prompt on the terminal).
 kpmp_init :-
     open_string("", In),
-    set_stream(In, alias(user_input)).
+    set_stream(In, alias(user_input)),
+    set_prolog_flag(debug_on_error, false).
 
 %!  kpmp_reason(+Request, -Result) is det.
 %

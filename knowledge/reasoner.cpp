@@ -46,9 +46,9 @@ PlTerm listTerm(const std::vector<PlTerm>& items) {
 
 PlTerm poseTerm(const Pose& p) {
   const Quat q = p.orientation.normalized();
-  return compound("pose", {floatTerm(p.position.x()), floatTerm(p.position.y()),
-                           floatTerm(p.position.z()), floatTerm(q.x()), floatTerm(q.y()),
-                           floatTerm(q.z()), floatTerm(q.w())});
+  return compound("pose",
+                  {floatTerm(p.position.x()), floatTerm(p.position.y()), floatTerm(p.position.z()),
+                   floatTerm(q.x()), floatTerm(q.y()), floatTerm(q.z()), floatTerm(q.w())});
 }
 
 PlTerm shapeTerm(const Shape& s) {
@@ -70,10 +70,14 @@ PlTerm optionalFloat(double v) { return v > 0.0 ? floatTerm(v) : atomTerm("none"
 
 const char* roleClass(BodyRole role, const std::string& object) {
   switch (role) {
-    case BodyRole::Fixed: return "FixedObject";
-    case BodyRole::Manipulatable: return "ManipulatableObject";
-    case BodyRole::Target: return "TargetObject";
-    default: break;
+    case BodyRole::Fixed:
+      return "FixedObject";
+    case BodyRole::Manipulatable:
+      return "ManipulatableObject";
+    case BodyRole::Target:
+      return "TargetObject";
+    default:
+      break;
   }
   throw Error("knowledge: object '" + object + "' has role " + toString(role) +
               ", expected fixed, manipulatable or target");
@@ -82,19 +86,18 @@ const char* roleClass(BodyRole role, const std::string& object) {
 PlTerm robotFact(const SceneDescription& scene) {
   const RobotModel& robot = *scene.robotModel;
   const GripperGeometry g = gripperGeometry(robot);
-  PlTerm gripper = compound("gripper", {floatTerm(scene.robot.gripperOpening),
-                                        optionalFloat(g.maxAperture), optionalFloat(g.fingerLength),
-                                        optionalFloat(g.fingerWidth),
-                                        optionalFloat(g.fingerThickness)});
+  PlTerm gripper =
+      compound("gripper", {floatTerm(scene.robot.gripperOpening), optionalFloat(g.maxAperture),
+                           optionalFloat(g.fingerLength), optionalFloat(g.fingerWidth),
+                           optionalFloat(g.fingerThickness)});
   std::vector<PlTerm> joints;
   auto addJoints = [&](const std::vector<int>& indices, const char* cls) {
     for (std::size_t i = 0; i < indices.size(); ++i) {
       const Joint& j = robot.joints()[indices[i]];
-      joints.push_back(compound("joint", {atomTerm(j.name), atomTerm(cls),
-                                          PlTerm_integer(static_cast<long>(i)),
-                                          floatTerm(j.limits.lower), floatTerm(j.limits.upper),
-                                          floatTerm(j.limits.velocity),
-                                          floatTerm(j.limits.effort)}));
+      joints.push_back(
+          compound("joint", {atomTerm(j.name), atomTerm(cls), PlTerm_integer(static_cast<long>(i)),
+                             floatTerm(j.limits.lower), floatTerm(j.limits.upper),
+                             floatTerm(j.limits.velocity), floatTerm(j.limits.effort)}));
     }
   };
   addJoints(robot.armJoints(), "ArmJoint");
@@ -105,9 +108,9 @@ PlTerm robotFact(const SceneDescription& scene) {
     std::vector<PlTerm> prims;
     for (const CollisionShape& c : l.collisions)
       prims.push_back(compound("prim", {shapeTerm(c.shape), poseTerm(c.origin)}));
-    links.push_back(compound("link", {atomTerm(l.name),
-                                      l.inertial ? floatTerm(l.inertial->mass) : atomTerm("none"),
-                                      listTerm(prims)}));
+    links.push_back(compound(
+        "link", {atomTerm(l.name), l.inertial ? floatTerm(l.inertial->mass) : atomTerm("none"),
+                 listTerm(prims)}));
   }
   const std::string name = robot.name().empty() ? std::string("robot") : robot.name();
   return compound("robot", {atomTerm(name), poseTerm(scene.robot.basePose), gripper,
@@ -117,14 +120,14 @@ PlTerm robotFact(const SceneDescription& scene) {
 PlTerm sceneFacts(const SceneDescription& scene) {
   std::vector<PlTerm> facts;
   facts.push_back(robotFact(scene));
-  facts.push_back(compound("table", {shapeTerm(Shape::box(scene.table.size)),
-                                     poseTerm(scene.table.pose), floatTerm(scene.table.friction),
-                                     PlTerm_integer(0)}));
+  facts.push_back(
+      compound("table", {shapeTerm(Shape::box(scene.table.size)), poseTerm(scene.table.pose),
+                         floatTerm(scene.table.friction), PlTerm_integer(0)}));
   for (const ObjectDescription& o : scene.objects)
-    facts.push_back(compound("object", {atomTerm(o.name), atomTerm(roleClass(o.role, o.name)),
-                                        atomTerm(o.objectClass), shapeTerm(o.shape),
-                                        poseTerm(o.pose), floatTerm(o.mass), floatTerm(o.friction),
-                                        PlTerm_integer(static_cast<long>(o.sourceLine))}));
+    facts.push_back(compound(
+        "object", {atomTerm(o.name), atomTerm(roleClass(o.role, o.name)), atomTerm(o.objectClass),
+                   shapeTerm(o.shape), poseTerm(o.pose), floatTerm(o.mass), floatTerm(o.friction),
+                   PlTerm_integer(static_cast<long>(o.sourceLine))}));
   return listTerm(facts);
 }
 
@@ -247,9 +250,9 @@ void ensureEngine() {
   if (ready) return;
   if (!PL_is_initialised(nullptr, nullptr)) {
     static std::string home = "--home=" + prologHome();
-    static const char* argv[] = {"kpmp",    home.c_str(), "-q", "--no-signals", "--no-tty",
-                                 "--no-packs", "-f",      "none", "-F",         "none",
-                                 nullptr};
+    static const char* argv[] = {"kpmp",     home.c_str(), "-q",   "--no-signals",
+                                 "--no-tty", "--no-packs", "-f",   "none",
+                                 "-F",       "none",       nullptr};
     if (!PL_initialise(static_cast<int>(sizeof(argv) / sizeof(argv[0]) - 1),
                        const_cast<char**>(argv)))
       throw Error("knowledge: cannot initialise SWI-Prolog (home " + prologHome() +
@@ -307,13 +310,14 @@ GripperGeometry gripperGeometry(const RobotModel& robot) {
 ManipulationKnowledge reason(const SceneDescription& scene, const KnowledgeConfig& config,
                              const ReasonerOptions& options) {
   if (!scene.robotModel)
-    throw Error("knowledge: scene '" + scene.name + "' has no robot model (the rules need the "
+    throw Error("knowledge: scene '" + scene.name +
+                "' has no robot model (the rules need the "
                 "gripper's aperture and finger size)");
   if (config.ontology.empty() || config.rules.empty())
-    throw Error("knowledge: the run names no ontology or no rules file (knowledge.ontology, "
-                "knowledge.rules)");
-  if (!(options.ruleTimeLimit > 0.0))
-    throw Error("knowledge: ruleTimeLimit must be > 0 s");
+    throw Error(
+        "knowledge: the run names no ontology or no rules file (knowledge.ontology, "
+        "knowledge.rules)");
+  if (!(options.ruleTimeLimit > 0.0)) throw Error("knowledge: ruleTimeLimit must be > 0 s");
   const int target = scene.targetIndex();
 
   std::lock_guard<std::mutex> lock(engineMutex());

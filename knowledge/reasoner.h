@@ -52,10 +52,10 @@ ManipulationKnowledge reason(const RunConfig& run, const ReasonerOptions& option
 /// child links of its prismatic finger joints, and their first collision box gives the sizes.
 /// Zero where the model has no such finger.
 struct GripperGeometry {
-  double maxAperture = 0.0;     ///< m, opening with the finger joints at their upper limits
-  double fingerLength = 0.0;    ///< m, largest extent of a finger's collision shape
-  double fingerWidth = 0.0;     ///< m, middle extent
-  double fingerThickness = 0.0; ///< m, smallest extent
+  double maxAperture = 0.0;      ///< m, opening with the finger joints at their upper limits
+  double fingerLength = 0.0;     ///< m, largest extent of a finger's collision shape
+  double fingerWidth = 0.0;      ///< m, middle extent
+  double fingerThickness = 0.0;  ///< m, smallest extent
 };
 GripperGeometry gripperGeometry(const RobotModel& robot);
 

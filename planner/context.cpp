@@ -22,8 +22,18 @@ ControlOutcome propagateControl(IPhysicsWorld& world, const ValidityChecker& che
   ControlOutcome outcome;
   ++counters.propagations;
   double t0 = nowSeconds();
-  world.setState(from);
-  world.setJointVelocityCommand(u);
+  try {
+    world.setState(from);
+    world.setJointVelocityCommand(u);
+  } catch (const Error&) {
+    // The engine rejected a state it produced itself (an engine bug, e.g. a consistency check
+    // stricter than its own integration). Counted and treated as an invalid outcome so one bad
+    // node does not abort a whole planning run; the profile shows the count.
+    ++counters.rejections[static_cast<std::size_t>(Validity::EngineError)];
+    out = from;
+    outcome.validity = Validity::EngineError;
+    return outcome;
+  }
   double t1 = nowSeconds();
   counters.restoreSeconds += t1 - t0;
   const BodyId target = checker.target();

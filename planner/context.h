@@ -49,7 +49,8 @@ struct ControlOutcome {
 /// also resets the engine's caches), holds `u` for up to `steps` physics steps and checks every
 /// resulting state; stops at the first invalid state or, with `goal`, at the first state in
 /// R_goal. `out` receives the last state reached. `targetReference` is the pose the target must
-/// not move away from.
+/// not move away from. A setState that throws Error (an engine refusing its own state) gives
+/// Validity::EngineError instead of an exception.
 ControlOutcome propagateControl(IPhysicsWorld& world, const ValidityChecker& checker,
                                 const WorldState& from, const std::vector<double>& u, int steps,
                                 const Pose& targetReference, const GoalStop* goal, WorldState& out,

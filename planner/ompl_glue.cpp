@@ -157,8 +157,19 @@ void PhysicsStatePropagator::propagate(const ob::State* state, const oc::Control
   // start of every control).
   if (in->stamp == 0 || in->stamp != worldStamp_ || !sameCommand) {
     const double t0 = nowSeconds();
-    world_->setState(in->world);
-    world_->setJointVelocityCommand(command_);
+    try {
+      world_->setState(in->world);
+      world_->setJointVelocityCommand(command_);
+    } catch (const Error&) {
+      // An engine refusing its own state: an invalid outcome, counted (see propagateControl).
+      ++counters.rejections[static_cast<std::size_t>(Validity::EngineError)];
+      out->world = in->world;
+      out->ee = in->ee;
+      out->validity = Validity::EngineError;
+      out->stamp = 0;
+      worldStamp_ = 0;
+      return;
+    }
     counters.restoreSeconds += nowSeconds() - t0;
   }
   Validity verdict = in->validity;

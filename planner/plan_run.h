@@ -38,6 +38,7 @@ enum class Validity : int {
   JointLimit,                 ///< an arm joint outside its URDF limits
   SelfCollision,              ///< two non-adjacent robot bodies touched
   BlownUp,                    ///< the engine reported a blow-up or a non-finite state
+  EngineError,                ///< the engine refused to restore a state it produced (setState threw)
   GoalNotReached,             ///< execution only: every state valid but the end pose missed R_goal
   Count
 };

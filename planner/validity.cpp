@@ -27,6 +27,7 @@ const char* toString(Validity v) {
     case Validity::JointLimit: return "joint_limit";
     case Validity::SelfCollision: return "self_collision";
     case Validity::BlownUp: return "blown_up";
+    case Validity::EngineError: return "engine_error";
     case Validity::GoalNotReached: return "goal_not_reached";
     case Validity::Count: break;
   }

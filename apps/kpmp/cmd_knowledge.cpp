@@ -34,10 +34,14 @@ nlohmann::ordered_json jvec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
 const char* roleName(BodyRole role) {
   switch (role) {
-    case BodyRole::Fixed: return "fixed";
-    case BodyRole::Manipulatable: return "manipulatable";
-    case BodyRole::Target: return "target";
-    default: return toString(role);
+    case BodyRole::Fixed:
+      return "fixed";
+    case BodyRole::Manipulatable:
+      return "manipulatable";
+    case BodyRole::Target:
+      return "target";
+    default:
+      return toString(role);
   }
 }
 
@@ -51,9 +55,12 @@ Box toWorld(const Box& local, const Pose& objectPose) {
 
 const char* noRegionReason(BodyRole role) {
   switch (role) {
-    case BodyRole::Fixed: return "fixed: never touched";
-    case BodyRole::Target: return "target: never pushed";
-    default: return "the rules gave none";
+    case BodyRole::Fixed:
+      return "fixed: never touched";
+    case BodyRole::Target:
+      return "target: never pushed";
+    default:
+      return "the rules gave none";
   }
 }
 
@@ -113,8 +120,7 @@ void printText(const RunConfig& run, const ManipulationKnowledge& km) {
   std::cout << "\n\nobjects (manipulation regions: centre and half extents in m; object frame, "
                "then world)\n";
   for (const ObjectKnowledge& ok : km.objects) {
-    const ObjectDescription& o =
-        scene.objects[static_cast<std::size_t>(scene.findObject(ok.name))];
+    const ObjectDescription& o = scene.objects[static_cast<std::size_t>(scene.findObject(ok.name))];
     std::cout << "  " << ok.name << ": " << roleName(o.role) << ", class " << ok.objectClass
               << (km.inTargetRegion(ok.name) ? ", in the target region" : "") << "\n";
     if (ok.regions.empty()) {

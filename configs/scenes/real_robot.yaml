@@ -1,11 +1,13 @@
 # The real robot's scene (paper Fig. 7): grasp a yellow cylinder standing behind a white box.
 #
-# What makes it hard: the white box (16 cm wide, 12 cm high) hides the yellow cylinder from the
-# front; the hand cannot reach around it (the cylinder is too close behind the box for the
-# gripper body, and going over the box leaves the fingers too high to straddle the cylinder), so
-# the box must be pushed aside first. The box is light and smooth; a careless push slides it far
-# or rotates it into the cylinder. There are no fixed obstacles, as on the real table, but the
-# measured poses are the least certain of all scenes (a camera-based estimate).
+# What makes it hard: the white box (16 cm wide, 12 cm high, slightly turned) stands right in
+# front of the yellow cylinder, so close that at any pre-grasp pose reached straight from the
+# robot the gripper body would be inside the box: the box must be pushed aside first. The box is
+# light and smooth; a careless push slides it far or turns it into the cylinder. There are no
+# fixed obstacles, as on the real table, but the measured poses are the least certain of all
+# scenes (sigma 12 mm / 0.08 rad, a camera-based estimate).
+#
+# Conventions as in scenario1.yaml.
 name: real_robot
 robot:
   urdf: ../robots/kuka_lwr_gripper.urdf

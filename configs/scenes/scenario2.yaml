@@ -1,12 +1,14 @@
 # Scenario 2 (paper Fig. 4c): several blockers, a fixed obstacle beside the target.
 #
-# What makes it hard: the target is screened by three blue objects (two boxes and a cylinder)
-# standing close together in front of and beside it, and a red fixed block stands right next to
-# it on the -y side. No collision-free path to a pre-grasp pose exists; the robot must push at
-# least two objects, in an order and direction that neither drives one object into another and
-# then into the target, nor into the fixed block, nor off the table. The blockers are inside the
-# target region, so their pose uncertainty grows as they are pushed and the confidence index
-# prunes pushes whose outcome is sensitive to it.
+# What makes it hard: the front box stands where the gripper body must be at the pre-grasp pose,
+# and the clutter around it leaves it nowhere easy to go: pushed to -y it meets the turned side
+# box, pushed to +y it scrapes past the can (5 mm of clearance), pushed forward it hits the
+# target; a red fixed block stands right beside the target on the -y side, so the gripper must
+# come in straight and between them. A push that moves two objects at once multiplies the pose
+# uncertainty of both (they are all in the target region), so the confidence index prunes pushes
+# whose outcome is sensitive to it.
+#
+# Conventions as in scenario1.yaml (table top z = 0.40, objects resting on it).
 name: scenario2
 robot:
   urdf: ../robots/kuka_lwr_gripper.urdf

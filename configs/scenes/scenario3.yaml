@@ -6,6 +6,8 @@
 # manipulation region for tall thin objects is below the centre of mass, so the planner must
 # bring the gripper low, between the walls' front edges, and push the cylinder sideways near its
 # base, slowly enough (contact-velocity threshold) that it slides instead of tipping over.
+#
+# Conventions as in scenario1.yaml (table top z = 0.40, objects resting on it).
 name: scenario3
 robot:
   urdf: ../robots/kuka_lwr_gripper.urdf

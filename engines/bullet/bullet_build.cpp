@@ -82,8 +82,9 @@ void BulletWorld::buildWorld() {
   world_->getDispatchInfo().m_deterministicOverlappingPairs = true;
   btContactSolverInfo& solverInfo = world_->getSolverInfo();
   solverInfo.m_numIterations = options_.solverIterations;
-  // Two friction rows per contact point: by default Bullet solves one, along the current slip (or
-  // an arbitrary tangent), which leaves motion across it unresisted for that step.
+  // Two friction rows per contact point (the dynamics world already defaults to it; stated so a
+  // Bullet update cannot silently fall back to one row, which leaves motion across the slip
+  // direction unresisted for a step).
   solverInfo.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
 }
 

@@ -72,8 +72,8 @@ Error stateError(const std::string& key, const std::string& message) {
 // error-reduction impulses push the cylinder tangentially. With room for 8 points the set stays
 // symmetric and the horizontal drift is below 0.1 um in 10 s at dt 0.01 and 0.005, the same as an
 // infinite plane (which was tried: the table top as a plane clipped to the table's rectangle; it
-// gave no further gain, so the simpler box stays). A 0.5 mm surface layer and a soft CFM of 1e-6
-// keep resting contacts from jittering.
+// gave no further gain, so the simpler box stays). A 0.1 mm surface layer (resting objects sink
+// by about that much, once) and a soft CFM of 1e-6 keep resting contacts from jittering.
 constexpr int kMaxContactsPerPair = 8;
 constexpr double kContactErp = 0.2;
 constexpr double kContactCfm = 1e-6;
@@ -86,11 +86,18 @@ class OdeWorld final : public IPhysicsWorld {
  public:
   explicit OdeWorld(std::shared_ptr<const Plan> plan) : plan_(std::move(plan)) {
     ensureOdeForThisThread();
-    build();
-    setState(plan_->initial);
+    try {
+      build();
+      setState(plan_->initial);
+    } catch (...) {
+      release();
+      throw;
+    }
   }
 
-  ~OdeWorld() override {
+  ~OdeWorld() override { release(); }
+
+  void release() {
     if (contactGroup_) dJointGroupDestroy(contactGroup_);
     if (space_) dSpaceDestroy(space_);  // cleanup mode destroys the geoms too
     if (world_) {
@@ -98,6 +105,10 @@ class OdeWorld final : public IPhysicsWorld {
       dWorldDestroy(world_);
     }
     if (threading_) dThreadingFreeImplementation(threading_);
+    contactGroup_ = nullptr;
+    space_ = nullptr;
+    world_ = nullptr;
+    threading_ = nullptr;
   }
 
   OdeWorld(const OdeWorld&) = delete;

@@ -5,15 +5,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <cstdlib>
 #include <string>
 #include <thread>
 
-#include <nlohmann/json.hpp>
 #include <sys/wait.h>
+#include <nlohmann/json.hpp>
 
 #include "core/run_config.h"
 #include "knowledge/reasoner.h"
@@ -79,7 +79,8 @@ std::shared_ptr<SceneDescription> clutteredScene() {
   scene->objects.push_back(makeObject("bottle", BodyRole::Manipulatable,
                                       Shape::cylinder(0.03, 0.20), Vec3(0.70, -0.12, 0), top));
   scene->objects.push_back(makeObject("far_box", BodyRole::Manipulatable,
-                                      Shape::box(Vec3(0.08, 0.08, 0.06)), Vec3(0.35, -0.45, 0), top));
+                                      Shape::box(Vec3(0.08, 0.08, 0.06)), Vec3(0.35, -0.45, 0),
+                                      top));
   return scene;
 }
 
@@ -133,10 +134,9 @@ TEST_CASE("the target region is centred on the target and contains it", "[knowle
   // Every corner of the target's bounding box lies inside the region.
   const Box aabb = worldAabb(target);
   for (int i = 0; i < 8; ++i) {
-    const Vec3 corner = aabb.pose.position +
-                        Vec3((i & 1 ? 1 : -1) * aabb.halfExtents.x(),
-                             (i & 2 ? 1 : -1) * aabb.halfExtents.y(),
-                             (i & 4 ? 1 : -1) * aabb.halfExtents.z());
+    const Vec3 corner = aabb.pose.position + Vec3((i & 1 ? 1 : -1) * aabb.halfExtents.x(),
+                                                  (i & 2 ? 1 : -1) * aabb.halfExtents.y(),
+                                                  (i & 4 ? 1 : -1) * aabb.halfExtents.z());
     CHECK(km.targetRegion.contains(corner));
   }
   // Sides from the gripper: its opening plus the finger length (0.075 m) beyond the target's
@@ -162,8 +162,7 @@ TEST_CASE("objects in the target region: near manipulatable ones, never far or f
   CHECK_FALSE(km.inTargetRegion("far_box"));
   CHECK_FALSE(km.inTargetRegion("wall"));  // overlaps the region but is fixed
   // Reported in scene order.
-  CHECK(km.objectsInTargetRegion ==
-        std::vector<std::string>{"target", "blocker", "bottle"});
+  CHECK(km.objectsInTargetRegion == std::vector<std::string>{"target", "blocker", "bottle"});
   // The answer agrees with a geometric overlap test on the C++ side.
   for (const auto& o : scene->objects) {
     if (o.role == BodyRole::Fixed) continue;
@@ -193,7 +192,8 @@ TEST_CASE("every scene object is classified and gets regions by its class", "[kn
       CHECK(r.rule == "tall_thin_below_com");
       CHECK(regionTop(r) <= 1e-12);
       // In the world: below the COM height.
-      CHECK((o.pose * r.box.pose).position.z() + r.box.halfExtents.z() <= o.pose.position.z() + 1e-12);
+      CHECK((o.pose * r.box.pose).position.z() + r.box.halfExtents.z() <=
+            o.pose.position.z() + 1e-12);
       // A point on the side surface just below the COM is inside; the top centre is not.
       CHECK(r.box.contains(Vec3(0.03, 0.0, -0.02)));
       CHECK_FALSE(r.box.contains(Vec3(0.0, 0.0, 0.10)));
@@ -208,13 +208,14 @@ TEST_CASE("every scene object is classified and gets regions by its class", "[kn
     const Vec3 faceCentres[] = {Vec3(h.x(), 0, 0), Vec3(-h.x(), 0, 0), Vec3(0, h.y(), 0),
                                 Vec3(0, -h.y(), 0)};
     for (const Vec3& c : faceCentres) {
-      const auto hits = std::count_if(blocker->regions.begin(), blocker->regions.end(),
-                                      [&](const ManipulationRegion& r) { return r.box.contains(c); });
+      const auto hits =
+          std::count_if(blocker->regions.begin(), blocker->regions.end(),
+                        [&](const ManipulationRegion& r) { return r.box.contains(c); });
       CHECK(hits == 1);
     }
     for (const auto& r : blocker->regions) {
       CHECK(r.rule == "low_wide_box_side_faces");
-      CHECK(regionTop(r) < h.z());                  // never on top
+      CHECK(regionTop(r) < h.z());  // never on top
       CHECK_FALSE(r.box.contains(Vec3(0, 0, h.z())));
     }
   }
@@ -239,8 +240,9 @@ TEST_CASE("a user subclass added to the ontology is handled like its superclass"
   const std::string anchor = "<!-- regions -->";
   const auto at = owl.find(anchor);
   REQUIRE(at != std::string::npos);
-  owl.insert(at, "<owl:Class rdf:about=\"#Bottle\"><rdfs:subClassOf rdf:resource=\"#TallThinObject\"/>"
-                 "</owl:Class>\n");
+  owl.insert(at,
+             "<owl:Class rdf:about=\"#Bottle\"><rdfs:subClassOf rdf:resource=\"#TallThinObject\"/>"
+             "</owl:Class>\n");
   const std::string ontology = writeFile(dir, "kpmp_bottle.owl", owl);
   auto scene = clutteredScene();
   scene->objects[scene->findObject("bottle")].objectClass = "Bottle";
@@ -260,9 +262,9 @@ TEST_CASE("a changed rules file changes the result without recompiling", "[knowl
   // A stricter tall-thin threshold: the bottle (h/w = 3.3) becomes a compact object, and a
   // renamed target-region rule shows up in the answer.
   std::string rules = readFile(kRules);
-  for (auto [from, to] : {std::pair<std::string, std::string>{"tall_thin_ratio(1.5).",
-                                                              "tall_thin_ratio(5.0)."},
-                          {"region(target_box_gripper_reach,", "region(my_target_rule,"}}) {
+  for (auto [from, to] :
+       {std::pair<std::string, std::string>{"tall_thin_ratio(1.5).", "tall_thin_ratio(5.0)."},
+        {"region(target_box_gripper_reach,", "region(my_target_rule,"}}) {
     const auto at = rules.find(from);
     REQUIRE(at != std::string::npos);
     rules.replace(at, from.size(), to);
@@ -291,7 +293,7 @@ TEST_CASE("individuals can come from a user's OWL file", "[knowledge]") {
          "<rdf:RDF xmlns:rdf=\"http://www.w3.org/1999/02/22-rdf-syntax-ns#\"\n"
          "         xmlns:kpmp=\"http://kpmp.org/ontology/kpmp.owl#\">\n";
   for (const auto& o : scene->objects) {
-    const char* role = o.role == BodyRole::Target ? "TargetObject"
+    const char* role = o.role == BodyRole::Target  ? "TargetObject"
                        : o.role == BodyRole::Fixed ? "FixedObject"
                                                    : "ManipulatableObject";
     owl << "<kpmp:" << role << " rdf:about=\"http://example.org/lab#obj_" << o.name << "\">\n"
@@ -311,8 +313,10 @@ TEST_CASE("individuals can come from a user's OWL file", "[knowledge]") {
     if (o.name == "blocker")
       owl << "  <kpmp:hasManipulationRegion><kpmp:ManipulationRegion>"
              "<kpmp:hasCentreX>-0.03</kpmp:hasCentreX><kpmp:hasCentreY>0</kpmp:hasCentreY>"
-             "<kpmp:hasCentreZ>-0.02</kpmp:hasCentreZ><kpmp:hasHalfExtentX>0.01</kpmp:hasHalfExtentX>"
-             "<kpmp:hasHalfExtentY>0.05</kpmp:hasHalfExtentY><kpmp:hasHalfExtentZ>0.02</kpmp:hasHalfExtentZ>"
+             "<kpmp:hasCentreZ>-0.02</kpmp:hasCentreZ><kpmp:hasHalfExtentX>0.01</"
+             "kpmp:hasHalfExtentX>"
+             "<kpmp:hasHalfExtentY>0.05</kpmp:hasHalfExtentY><kpmp:hasHalfExtentZ>0.02</"
+             "kpmp:hasHalfExtentZ>"
              "</kpmp:ManipulationRegion></kpmp:hasManipulationRegion>\n";
     owl << "</kpmp:" << role << ">\n";
   }
@@ -344,10 +348,12 @@ TEST_CASE("individuals can come from a user's OWL file", "[knowledge]") {
   }
   SECTION("an individual of a class unknown to the ontology is an error naming the file") {
     std::string bad = full;
-    const std::string from = "<kpmp:ManipulatableObject rdf:about=\"http://example.org/lab#obj_bottle\">";
+    const std::string from =
+        "<kpmp:ManipulatableObject rdf:about=\"http://example.org/lab#obj_bottle\">";
     const auto at = bad.find(from);
     REQUIRE(at != std::string::npos);
-    bad.insert(at + from.size(), "<rdf:type rdf:resource=\"http://kpmp.org/ontology/kpmp.owl#Vase\"/>");
+    bad.insert(at + from.size(),
+               "<rdf:type rdf:resource=\"http://kpmp.org/ontology/kpmp.owl#Vase\"/>");
     const std::string path = writeFile(dir, "lab_vase.owl", bad);
     const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, kRules, path});
     CHECK(d.file == path);
@@ -380,7 +386,8 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
   SECTION("syntax error in the rules: file, Prolog's line and message") {
     const std::string path = editedRules(dir, "tall_thin_ratio(1.5).", "tall_thin_ratio(1.5.");
     const std::string text = readFile(path);
-    const auto line = 1 + std::count(text.begin(), text.begin() + text.find("tall_thin_ratio(1.5."), '\n');
+    const auto line =
+        1 + std::count(text.begin(), text.begin() + text.find("tall_thin_ratio(1.5."), '\n');
     const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
     CHECK(d.file == path);
     CHECK(d.key == "knowledge.rules");
@@ -404,8 +411,7 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
     CHECK_THAT(d.message, Catch::Contains("compute_target_region") && Catch::Contains("failed"));
   }
   SECTION("a rule that throws") {
-    const std::string path =
-        editedRules(dir, "    gripper(G),\n", "    gripper(G), _ is 1 / 0,\n");
+    const std::string path = editedRules(dir, "    gripper(G),\n", "    gripper(G), _ is 1 / 0,\n");
     const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
     CHECK(d.file == path);
     CHECK_THAT(d.message, Catch::Contains("raised") && Catch::Contains("zero_divisor"));
@@ -425,8 +431,12 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
     CHECK_NOTHROW(reason(*scene, KnowledgeConfig{kOntology, path, ""}));
   }
   SECTION("a rule returning a malformed region") {
-    const std::string path = editedRules(dir, "compute_target_region(Target, region(target_box_gripper_reach, box(X, Y, Z, HX, HY, HZ))) :-",
-                                         "compute_target_region(_, nonsense) :- !.\ncompute_target_region(Target, region(target_box_gripper_reach, box(X, Y, Z, HX, HY, HZ))) :-");
+    const std::string path =
+        editedRules(dir,
+                    "compute_target_region(Target, region(target_box_gripper_reach, box(X, Y, Z, "
+                    "HX, HY, HZ))) :-",
+                    "compute_target_region(_, nonsense) :- !.\ncompute_target_region(Target, "
+                    "region(target_box_gripper_reach, box(X, Y, Z, HX, HY, HZ))) :-");
     const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
     CHECK(d.file == path);
     CHECK_THAT(d.message, Catch::Contains("nonsense"));
@@ -473,8 +483,9 @@ TEST_CASE("kpmp knowledge prints K_m as JSON and exits 2 on bad knowledge", "[kn
   const std::string out = dir + "/out.json";
   const std::string err = dir + "/err.txt";
 
-  const int ok = std::system((cli + " knowledge " + kSource + "/configs/runs/scenario3.yaml --json > " +
-                              out + " 2> " + err).c_str());
+  const int ok = std::system((cli + " knowledge " + kSource +
+                              "/configs/runs/scenario3.yaml --json > " + out + " 2> " + err)
+                                 .c_str());
   REQUIRE(WEXITSTATUS(ok) == 0);
   const auto j = nlohmann::json::parse(readFile(out));
   CHECK(j["target_region"]["rule"] == "target_box_gripper_reach");
@@ -496,10 +507,12 @@ TEST_CASE("kpmp knowledge prints K_m as JSON and exits 2 on bad knowledge", "[kn
   // The same run with a broken rules file: exit 2, the file named on stderr.
   const std::string rules = editedRules(dir, "tall_thin_ratio(1.5).", "tall_thin_ratio(1.5.");
   std::string runText = readFile(kSource + "/configs/runs/scenario3.yaml");
-  const std::string from = "knowledge: {ontology: ../knowledge/kpmp.owl, rules: ../knowledge/reasoning.pl}";
+  const std::string from =
+      "knowledge: {ontology: ../knowledge/kpmp.owl, rules: ../knowledge/reasoning.pl}";
   const auto at = runText.find(from);
   REQUIRE(at != std::string::npos);
-  runText.replace(at, from.size(), "knowledge: {ontology: " + kOntology + ", rules: " + rules + "}");
+  runText.replace(at, from.size(),
+                  "knowledge: {ontology: " + kOntology + ", rules: " + rules + "}");
   const auto sceneAt = runText.find("../scenes/");
   REQUIRE(sceneAt != std::string::npos);
   runText.replace(sceneAt, 10, kSource + "/configs/scenes/");

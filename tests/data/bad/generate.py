@@ -97,6 +97,8 @@ case('zero_radius.yaml', 'a cylinder of radius 0', S,
 case('target_too_wide.yaml', 'a target wider than the fully open gripper', S,
      [('shape: {type: cylinder', 0, '    shape: {type: cylinder, radius: 0.06, length: 0.15}')],
      'objects[0].shape')
+case('empty_value.yaml', 'robot.base_pose given with no value', S,
+     [('base_pose:', 0, '  base_pose:')], 'robot.base_pose')
 case('wrong_type_mass.yaml', 'a mass that is a word, not a number', S,
      [('mass: 0.3', 0, '    mass: heavy')], 'objects[1].mass')
 case('quoted_number.yaml', 'a mass given as a quoted string', S,
