@@ -35,4 +35,13 @@ if(TARGET kpmp::planner AND TARGET kpmp::knowledge)
   target_compile_definitions(kpmp_bench PRIVATE
     KPMP_BENCH_PYTHON="${KPMP_PYTHON3}"
     KPMP_BENCH_PLOTS="${CMAKE_CURRENT_SOURCE_DIR}/plots.py")
+
+  # Where the planner's time goes: validity check, propagation, nearest neighbour, 1 vs 2 threads.
+  if(benchmark_FOUND)
+    add_executable(planner_bench planner_bench.cpp)
+    target_include_directories(planner_bench PRIVATE ${PROJECT_SOURCE_DIR})
+    target_compile_definitions(planner_bench PRIVATE KPMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_link_libraries(planner_bench PRIVATE kpmp::options kpmp::planner kpmp::knowledge kpmp::engines
+                                                benchmark::benchmark)
+  endif()
 endif()

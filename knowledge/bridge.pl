@@ -250,10 +250,16 @@ load_rules(Rules, Module) :-
                   *  Individuals from the scene             *
                   *******************************************/
 
-individual(Name, Iri) :-
+%   individual(+Path, -Iri): the IRI of a scene individual from its path segments, e.g.
+%   [object, Name]. Each segment is percent-encoded, so an object's name can never produce the
+%   IRI of the table, the robot or another object.
+individual(Path, Iri) :-
     scene_namespace(NS),
-    uri_encoded(segment, Name, Enc),
-    atom_concat(NS, Enc, Iri).
+    maplist([Seg, Enc]>>( term_to_atom_text(Seg, A), uri_encoded(segment, A, Enc) ), Path, Encs),
+    atomic_list_concat(Encs, '/', Local),
+    atom_concat(NS, Local, Iri).
+
+term_to_atom_text(Seg, A) :- ( atom(Seg) -> A = Seg ; format(atom(A), '~w', [Seg]) ).
 
 kpmp(Local, Iri) :- rdf_global_id(kpmp:Local, Iri).
 
@@ -286,20 +292,18 @@ link(S, PLocal, O, G) :-
 %   Shape = box(SX, SY, SZ) | cylinder(R, L) | sphere(R) | capsule(R, L) (m);
 %   Pose = pose(X, Y, Z, QX, QY, QZ, QW) (world frame; link primitives: link frame).
 assert_fact(robot(Name, Pose, gripper(A, MaxA, FL, FW, FT), Joints, Links), G) :-
-    individual(Name, R),
+    individual([robot, Name], R),
     is_a(R, 'Robot', G),
     add(R, hasName, Name, G),
     add_pose(R, Pose, G),
-    atom_concat(Name, '/gripper', GName),
-    individual(GName, Gr),
+    individual([robot, Name, gripper], Gr),
     is_a(Gr, 'Gripper', G),
     link(R, hasGripper, Gr, G),
     forall(member(P-V, [hasAperture-A, hasMaxAperture-MaxA, hasFingerLength-FL,
                         hasFingerWidth-FW, hasFingerThickness-FT]),
            ( V == none -> true ; add(Gr, P, V, G) )),
     forall(member(joint(JN, Class, Index, Lo, Up, Vel, Eff), Joints),
-           (   atomic_list_concat([Name, '/joint/', JN], JName),
-               individual(JName, J),
+           (   individual([robot, Name, joint, JN], J),
                is_a(J, Class, G),
                link(R, hasJoint, J, G),
                add(J, hasName, JN, G),
@@ -310,15 +314,13 @@ assert_fact(robot(Name, Pose, gripper(A, MaxA, FL, FW, FT), Joints, Links), G) :
                add(J, hasEffortLimit, Eff, G)
            )),
     forall(member(link(LN, Mass, Prims), Links),
-           (   atomic_list_concat([Name, '/link/', LN], LName),
-               individual(LName, L),
+           (   individual([robot, Name, link, LN], L),
                is_a(L, 'Link', G),
                link(R, hasLink, L, G),
                add(L, hasName, LN, G),
                ( Mass == none -> true ; add(L, hasMass, Mass, G) ),
                forall(nth0(I, Prims, prim(Shape, PPose)),
-                      (   format(atom(PName), '~w/collision/~d', [LName, I]),
-                          individual(PName, Pr),
+                      (   individual([robot, Name, link, LN, collision, I], Pr),
                           is_a(Pr, 'CollisionPrimitive', G),
                           link(L, hasCollisionPrimitive, Pr, G),
                           add_shape(Pr, Shape, G),
@@ -326,14 +328,14 @@ assert_fact(robot(Name, Pose, gripper(A, MaxA, FL, FW, FT), Joints, Links), G) :
                       ))
            )).
 assert_fact(table(Size, Pose, Friction, _Line), G) :-
-    individual(table, T),
+    individual([table], T),
     is_a(T, 'Table', G),
     add(T, hasName, table, G),
     add_shape(T, Size, G),
     add_pose(T, Pose, G),
     add(T, hasFriction, Friction, G).
 assert_fact(object(Name, Role, Class, Shape, Pose, Mass, Friction, _Line), G) :-
-    individual(Name, O),
+    individual([object, Name], O),
     is_a(O, Role, G),
     (   Class == '' -> true ; is_a(O, Class, G) ),
     add(O, hasName, Name, G),
@@ -341,7 +343,7 @@ assert_fact(object(Name, Role, Class, Shape, Pose, Mass, Friction, _Line), G) :-
     add_pose(O, Pose, G),
     (   Role == 'FixedObject' -> true ; add(O, hasMass, Mass, G) ),
     add(O, hasFriction, Friction, G),
-    individual(table, T),
+    individual([table], T),
     link(O, supportedBy, T, G).
 
 add_pose(S, pose(X, Y, Z, QX, QY, QZ, QW), G) :-
@@ -368,7 +370,7 @@ add_shape(S, sphere(R), G) :-
 resolve_object(_, '', Fact, Name-Iri-Line) :- !,
     arg(1, Fact, Name),
     arg(8, Fact, Line),
-    individual(Name, Iri).
+    individual([object, Name], Iri).
 resolve_object(Source, _, Fact, Name-Iri-0) :-
     arg(1, Fact, Name),
     (   named_individual(Name, Iri)

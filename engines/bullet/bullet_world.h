@@ -21,6 +21,12 @@
 // therefore not bit-identical to an uninterrupted one (Bullet's persistent manifolds are not part
 // of the engine-neutral WorldState); see bullet_world.cpp for why this was chosen.
 //
+// setState(s) restores the arm from s.q, s.qd, s.fingers, s.fingersVel (its link poses and twists
+// in s are outputs of forward kinematics and are not read), every object and the table from its
+// pose (and, if dynamic, its twist), and zeroes the command. clone() builds a fresh world from the
+// scene and restores state() and the current command into it: like any restore it starts with
+// empty manifolds, so a clone continues exactly like the original after setState(state()).
+//
 // Contacts: the points of Bullet's manifolds after the step, re-evaluated at the new poses and
 // reported when the surfaces are within 0.5 mm (Bullet also keeps speculative points up to ~1 cm
 // apart). a < b always. normalVelocity is the approach speed the step resolved: the relative

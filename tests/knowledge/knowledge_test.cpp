@@ -522,6 +522,19 @@ TEST_CASE("kpmp knowledge prints K_m as JSON and exits 2 on bad knowledge", "[kn
   CHECK_THAT(readFile(err), Catch::Contains(rules) && Catch::Contains("Syntax error"));
 }
 
+TEST_CASE("object names never clash with the table's or the robot's individuals", "[knowledge]") {
+  auto scene = clutteredScene();
+  const ManipulationKnowledge reference = reason(*scene, shippedConfig());
+  scene->objects[scene->findObject("blocker")].name = "table";
+  scene->objects[scene->findObject("bottle")].name = scene->robotModel->name() + "/gripper";
+  const ManipulationKnowledge km = reason(*scene, shippedConfig());
+  CHECK(km.find("table")->objectClass == "LowWideBox");
+  CHECK(km.find("table")->regions.size() == reference.find("blocker")->regions.size());
+  CHECK(km.find(scene->robotModel->name() + "/gripper")->objectClass == "TallThinObject");
+  CHECK(km.targetRegion.halfExtents.isApprox(reference.targetRegion.halfExtents));
+  CHECK(km.objectsInTargetRegion.size() == reference.objectsInTargetRegion.size());
+}
+
 TEST_CASE("the reasoner may be called from another thread than the first", "[knowledge]") {
   auto scene = clutteredScene();
   const ManipulationKnowledge here = reason(*scene, shippedConfig());
