@@ -54,7 +54,8 @@ Fixture makeFixture(const std::string& engine) {
   const auto& robot = *f.scene->robotModel;
   int touching = 0;
   for (int i = 0; i < 400 && touching < 10; ++i) {
-    f.pushCommand = test::tcpVelocityCommand(robot, f.world->state().q, Vec3(0.1, 0, 0), test::gripperDown());
+    f.pushCommand =
+        test::tcpVelocityCommand(robot, f.world->state().q, Vec3(0.1, 0, 0), test::gripperDown());
     f.world->setJointVelocityCommand(f.pushCommand);
     f.world->step();
     bool robotOnObject = false;

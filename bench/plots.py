@@ -16,8 +16,8 @@ lines and duplicate run ids are dropped) and writes into --out:
   summary.md                          the tables behind every plot
 
 Every rate carries a 95% Wilson score interval. Uses only the standard library and matplotlib
-(Debian: python3-matplotlib). Runs with status error/crash count as failures where they are runs
-of the plotted configuration, and are listed separately in summary.md.
+(Debian: python3-matplotlib). Runs with status error/crash (a bad input or a dying process, not a
+planning outcome) are left out of every rate and listed separately in summary.md.
 """
 
 import argparse
@@ -27,6 +27,7 @@ import os
 import statistics
 import sys
 import tempfile
+import warnings
 from collections import OrderedDict, defaultdict
 
 Z = 1.959963984540054  # 95% two-sided normal quantile
@@ -357,6 +358,8 @@ def main():
     ap.add_argument("--note", default="", help="text placed under the summary title (e.g. how a sweep was reduced)")
     args = ap.parse_args()
 
+    # Empty panels (a configuration without valid runs) make numpy warn about all-NaN data.
+    warnings.simplefilter("ignore", RuntimeWarning)
     try:
         import matplotlib
         matplotlib.use("Agg")
@@ -373,6 +376,11 @@ def main():
     md.append("%d runs from %s. Rates are shown as `rate [95%% Wilson interval] (successes/trials)`.\n"
               % (len(rows), ", ".join(os.path.basename(p) for p in args.csv)))
     engines_exec = exec_engines(header)
+    failed = [r for r in rows if r["status"] in ("error", "crash")]
+    if failed:
+        md.append("**%d run(s) ended in error or crash and are left out of every rate below** (they "
+                  "measure the software, not the planner); see *Runs* at the end.\n" % len(failed))
+    all_rows, rows = rows, [r for r in rows if r["status"] not in ("error", "crash")]
     figure_sweep(plt, rows, "bias", planning_success, "bias B", "planning success rate",
                  "Fig. 6a: planning success vs B", os.path.join(args.out, "fig6a_planning_success_vs_bias.png"),
                  md, "Fig. 6a: KRRT planning success vs bias B")
@@ -382,7 +390,7 @@ def main():
                  "Fig. 6b: execution success of computed KRRT plans vs robustness threshold R")
     figure_engines(plt, rows, engines_exec, args.out, md)
     figure_baselines(plt, rows, args.out, md)
-    status_table(rows, md)
+    status_table(all_rows, md)
 
     path = os.path.join(args.out, "summary.md")
     fd, tmp = tempfile.mkstemp(prefix=".summary", suffix=".md", dir=args.out)

@@ -225,6 +225,8 @@ RunResult crashResult(const RunSpec& spec, const std::string& why, double wall) 
   r.planner = spec.planner;
   r.seed = spec.seed;
   r.timeLimit = spec.timeLimit;
+  // The overrides are known without loading the run file; the rest of the parameters are not.
+  for (const auto& [name, value] : spec.parameters) r.parameters[name] = value;
   r.status = "crash";
   r.error = why;
   r.wallTime = wall;

@@ -117,6 +117,15 @@ int KRRT::searchControls(const Node& near, const Pose& pRand, std::uint64_t iter
     c.u.resize(limits.size());
     for (std::size_t i = 0; i < limits.size(); ++i) c.u[i] = rng.uniform(-limits[i], limits[i]);
     c.steps = rng.uniformInt(settings_.minSteps, settings_.maxSteps);
+    const auto& w = near.state->world;
+    const double finger = w.fingers.empty() ? 0.0 : w.fingers.front();
+    const double duration = c.steps * context_.run().physics.timeStep;
+    if (j < settings_.steeredControls) {
+      c.u = steeredControl(w.q, finger, pRand, duration);
+    } else if (j < settings_.steeredControls + settings_.goalSteeredControls) {
+      const Pose goal = nearestGoalPose(near.state->ee, w.bodies[static_cast<std::size_t>(context_.checker().target())].pose);
+      c.u = steeredControl(w.q, finger, goal, duration);
+    }
   }
   GoalStop stop{&context_.goal(), context_.targetSigma(near.region)};
   const Pose reference = context_.startTargetPose();
@@ -146,6 +155,59 @@ int KRRT::searchControls(const Node& near, const Pose& pRand, std::uint64_t iter
     }
   }
   return best;
+}
+
+Pose KRRT::nearestGoalPose(const Pose& tcp, const Pose& target) const {
+  const Mat3 r = tcp.rotation();
+  const Vec3 approach = r.col(2);
+  const double heading = std::atan2(approach.y(), approach.x());
+  const Quat a = RegionBiasedPoseSampler::preGraspOrientation(heading, false);
+  const Quat b = RegionBiasedPoseSampler::preGraspOrientation(heading, true);
+  const bool flip = rotationAngle(tcp.orientation, b) < rotationAngle(tcp.orientation, a);
+  return Pose(target.position, flip ? b : a);
+}
+
+std::vector<double> KRRT::steeredControl(const std::vector<double>& q, double finger, const Pose& goal,
+                                        double duration) const {
+  // Per-call error caps keep the linearisation meaningful; the tree takes the rest.
+  constexpr double kMaxTranslation = 0.10;  // m
+  constexpr double kMaxRotation = 0.6;      // rad
+  constexpr double kDamping = 0.05;
+  constexpr double kDelta = 1e-6;           // rad, finite-difference step
+  const std::size_t n = q.size();
+  WorldState probe;
+  probe.q = q;
+  probe.fingers.assign(1, finger);
+  const Pose p0 = context_.endEffector(probe);
+  Eigen::Matrix<double, 6, 1> e;
+  Vec3 dp = goal.position - p0.position;
+  if (dp.norm() > kMaxTranslation) dp *= kMaxTranslation / dp.norm();
+  Eigen::AngleAxisd aa(goal.orientation * p0.orientation.conjugate());
+  Vec3 dr = aa.angle() * aa.axis();
+  if (aa.angle() > 3.14159265358979323846) dr = (aa.angle() - 2 * 3.14159265358979323846) * aa.axis();
+  if (dr.norm() > kMaxRotation) dr *= kMaxRotation / dr.norm();
+  e << dp, dr;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> jac(6, static_cast<Eigen::Index>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    probe.q = q;
+    probe.q[i] += kDelta;
+    const Pose pi = context_.endEffector(probe);
+    const Eigen::AngleAxisd d(pi.orientation * p0.orientation.conjugate());
+    jac.block<3, 1>(0, static_cast<Eigen::Index>(i)) = (pi.position - p0.position) / kDelta;
+    jac.block<3, 1>(3, static_cast<Eigen::Index>(i)) = d.angle() * d.axis() / kDelta;
+  }
+  const Eigen::Matrix<double, 6, 6> jjt =
+      jac * jac.transpose() + kDamping * kDamping * Eigen::Matrix<double, 6, 6>::Identity();
+  const Eigen::VectorXd dq = jac.transpose() * jjt.ldlt().solve(e);
+  std::vector<double> u(n);
+  const auto& limits = context_.controlLimits();
+  double scale = 1.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    u[i] = dq[static_cast<Eigen::Index>(i)] / std::max(duration, 1e-9);
+    if (std::abs(u[i]) > limits[i]) scale = std::min(scale, limits[i] / std::abs(u[i]));
+  }
+  for (auto& v : u) v *= scale;
+  return u;
 }
 
 KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<double>& u, int steps,

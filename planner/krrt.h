@@ -2,7 +2,8 @@
 // an OMPL planner (ompl::base::Planner over a control SpaceInformation, as OMPL's control planners). Per iteration:
 //  5: p_rand <- SampleRandomPose(K_m, B)           region-biased TCP pose (pose_sampler.h)
 //  6: E_near <- nearest node by TCP pose distance  (OMPL GNAT over |dp| + w * angle)
-//  7: SearchControls: k random controls x random durations in [min, max] steps from E_near,
+//  7: SearchControls: k random controls x random durations in [min, max] steps from E_near
+//     (optionally one of them steered towards p_rand, see KrrtSettings::steeredControls),
 //     each propagated with a validity check at every step (and stopped early on entering
 //     R_goal); keep the valid one whose end TCP pose is nearest p_rand (R_goal wins)
 //  8: ConfidenceIndex (Alg. 2): re-propagate that control from n states sampled from U_E_near;
@@ -39,6 +40,17 @@ struct KrrtSettings {
   /// false: the baseline "KRRT without confidence index" (c is not evaluated, every valid
   /// control is added, uncertainty is not propagated).
   bool useConfidence = true;
+  /// Of the k candidates, this many are steered instead of uniform (an extension of the paper's
+  /// direct control sampling, which draws all k uniformly): the joint velocities that move the
+  /// TCP towards p_rand over the candidate's duration by damped least squares on the Jacobian
+  /// (forward kinematics only; the physics still decides the outcome), scaled into the limits.
+  /// 0 = the paper's purely random sampling.
+  int steeredControls = 1;
+  /// Of the k candidates, this many (after the steered ones) are steered the same way towards
+  /// the nearest pose of R_goal's centre (the target's centre, side grasp at the heading nearest
+  /// the node's): a connection attempt, chosen only if it ends nearest p_rand or reaches R_goal.
+  /// 0 = off (the paper).
+  int goalSteeredControls = 1;
 };
 
 class KRRT : public ompl::base::Planner {
@@ -83,6 +95,12 @@ class KRRT : public ompl::base::Planner {
     double distance = 0.0;  ///< TCP pose distance of the end state to p_rand
   };
   int searchControls(const Node& near, const Pose& pRand, std::uint64_t iteration);
+  /// The steered control: joint velocities (within the limits) moving the TCP from its pose at
+  /// `q` towards `goal` in `duration` s (damped least squares; the error is capped per call).
+  /// The R_goal centre pose nearest a TCP pose (same heading and finger order, side grasp).
+  Pose nearestGoalPose(const Pose& tcp, const Pose& target) const;
+  std::vector<double> steeredControl(const std::vector<double>& q, double finger, const Pose& goal,
+                                     double duration) const;
   const std::vector<Candidate>& candidates() const { return candidates_; }
   const WorldState& candidateState(int j) const { return candidateStates_[static_cast<std::size_t>(j)]; }
 

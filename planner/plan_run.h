@@ -125,6 +125,12 @@ struct PlanOptions {
   std::optional<std::uint64_t> seed;      ///< overrides run.planner.seed
   std::optional<double> maxTime;          ///< s, overrides run.planner.max_time
   std::optional<int> threads;             ///< overrides run.planner.threads
+  /// KRRT: how many of the k candidates are steered towards p_rand (default 1; 0 = the paper's
+  /// purely random direct control sampling). Not yet a run-file key.
+  std::optional<int> steeredControls;
+  /// KRRT: how many candidates are steered towards the nearest R_goal centre pose (default 1;
+  /// 0 = off, the paper). Not yet a run-file key.
+  std::optional<int> goalSteeredControls;
   std::function<void(const Progress&)> progress;  ///< may be empty
   double progressInterval = 1.0;          ///< s
 };

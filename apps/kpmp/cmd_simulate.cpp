@@ -49,7 +49,8 @@ std::vector<double> parseControl(const std::string& spec, const RobotModel& robo
     const std::string value = item.substr(eq + 1);
     int index = -1;
     for (std::size_t i = 0; i < robot.dof(); ++i)
-      if (robot.joints()[static_cast<std::size_t>(robot.armJoints()[i])].name == name) index = static_cast<int>(i);
+      if (robot.joints()[static_cast<std::size_t>(robot.armJoints()[i])].name == name)
+        index = static_cast<int>(i);
     if (index < 0 && name.size() > 1 && name[0] == 'j' &&
         name.find_first_not_of("0123456789", 1) == std::string::npos) {
       const long n = std::strtol(name.c_str() + 1, nullptr, 10);
@@ -57,15 +58,17 @@ std::vector<double> parseControl(const std::string& spec, const RobotModel& robo
     }
     if (index < 0) {
       std::string names;
-      for (int j : robot.armJoints()) names += " " + robot.joints()[static_cast<std::size_t>(j)].name;
-      throw controlError("unknown arm joint '" + name + "'; use j1..j" + std::to_string(robot.dof()) +
-                         " or one of:" + names);
+      for (int j : robot.armJoints())
+        names += " " + robot.joints()[static_cast<std::size_t>(j)].name;
+      throw controlError("unknown arm joint '" + name + "'; use j1..j" +
+                         std::to_string(robot.dof()) + " or one of:" + names);
     }
     char* end = nullptr;
     const double v = std::strtod(value.c_str(), &end);
     if (end != value.c_str() + value.size() || !std::isfinite(v))
       throw controlError("value of '" + name + "' is not a finite number: '" + value + "'");
-    if (seen[static_cast<std::size_t>(index)]) throw controlError("joint '" + name + "' given twice");
+    if (seen[static_cast<std::size_t>(index)])
+      throw controlError("joint '" + name + "' given twice");
     seen[static_cast<std::size_t>(index)] = true;
     u[static_cast<std::size_t>(index)] = v;
     if (comma == spec.size()) break;
@@ -85,7 +88,8 @@ int simulate(const SimulateOptions& o) {
   const std::string engine = o.engine.empty() ? run.engine : o.engine;
   const SceneDescription& scene = *run.scene;
   const std::vector<double> u = parseControl(o.control, *scene.robotModel);
-  if (!(std::isfinite(o.seconds) && o.seconds > 0.0)) throw controlError("--seconds must be positive");
+  if (!(std::isfinite(o.seconds) && o.seconds > 0.0))
+    throw controlError("--seconds must be positive");
 
   auto world = makeWorld(engine, run.scene, run.physics);
   const WorldState s0 = world->state();
@@ -104,11 +108,12 @@ int simulate(const SimulateOptions& o) {
     }
   }
   const auto t1 = std::chrono::steady_clock::now();
-  const double usPerStep = std::chrono::duration<double, std::micro>(t1 - t0).count() / static_cast<double>(done);
+  const double usPerStep =
+      std::chrono::duration<double, std::micro>(t1 - t0).count() / static_cast<double>(done);
   const WorldState s1 = world->state();
 
-  std::printf("scene %s, engine %s, %ld steps of %g s (%g s)\n", scene.name.c_str(), engine.c_str(), done,
-              dt, static_cast<double>(done) * dt);
+  std::printf("scene %s, engine %s, %ld steps of %g s (%g s)\n", scene.name.c_str(), engine.c_str(),
+              done, dt, static_cast<double>(done) * dt);
   std::printf("control [rad/s]:");
   for (double v : u) std::printf(" %g", v);
   std::printf("\n\n%-20s %-14s %12s %10s\n", "object", "role", "moved [mm]", "on table");
@@ -125,14 +130,14 @@ int simulate(const SimulateOptions& o) {
     const Vec3 local = tableInv * p1.position;
     const bool onTable = std::abs(local.x()) <= half.x() && std::abs(local.y()) <= half.y() &&
                          p1.position.z() >= p0.position.z() - run.validity.fallHeight;
-    std::printf("%-20s %-14s %12.3f %10s\n", object.name.c_str(), toString(object.role), 1000.0 * moved,
-                onTable ? "yes" : "NO");
+    std::printf("%-20s %-14s %12.3f %10s\n", object.name.c_str(), toString(object.role),
+                1000.0 * moved, onTable ? "yes" : "NO");
   }
   std::printf("\nfinal state hash: %s\n", hashToString(s1.hash()).c_str());
   std::printf("step time: %.1f us/step (mean over %ld steps)\n", usPerStep, done);
   if (blownUp) {
-    std::printf("simulation BLEW UP at t = %g s (non-finite values or a speed beyond %g)\n", s1.time,
-                world->options().maxSpeed);
+    std::printf("simulation BLEW UP at t = %g s (non-finite values or a speed beyond %g)\n",
+                s1.time, world->options().maxSpeed);
     return kExitFailure;
   }
   return kExitOk;
@@ -143,13 +148,16 @@ int simulate(const SimulateOptions& o) {
 CommandRunner addSimulateCommand(CLI::App& app) {
   auto options = std::make_shared<SimulateOptions>();
   CLI::App* sub = app.add_subcommand(
-      "simulate", "Run a scene forward under a constant joint-velocity command and report object motion");
+      "simulate",
+      "Run a scene forward under a constant joint-velocity command and report object motion");
   sub->add_option("run", options->runFile, "run file (configs/runs/*.yaml)")->required();
-  sub->add_option("--engine", options->engine, "physics engine, overriding the run file's (ode, bullet)");
+  sub->add_option("--engine", options->engine,
+                  "physics engine, overriding the run file's (ode, bullet)");
   sub->add_option("--seconds", options->seconds, "simulated time in s (default 2)");
-  sub->add_option("--control", options->control,
-                  "joint velocities in rad/s, e.g. \"j1=0.3,j2=-0.2\" (jN = N-th arm joint, or URDF joint "
-                  "names); unnamed joints 0");
+  sub->add_option(
+      "--control", options->control,
+      "joint velocities in rad/s, e.g. \"j1=0.3,j2=-0.2\" (jN = N-th arm joint, or URDF joint "
+      "names); unnamed joints 0");
   return [options] { return simulate(*options); };
 }
 

@@ -24,6 +24,17 @@ std::string jointName(const RobotModel& robot, int joint) {
 
 }  // namespace
 
+btCollisionAlgorithm* ObjectMultipointCreateFunc::CreateCollisionAlgorithm(
+    btCollisionAlgorithmConstructionInfo& info, const btCollisionObjectWrapper* body0,
+    const btCollisionObjectWrapper* body1) {
+  const bool robot = btMultiBodyLinkCollider::upcast(body0->getCollisionObject()) != nullptr ||
+                     btMultiBodyLinkCollider::upcast(body1->getCollisionObject()) != nullptr;
+  const int perturbations = robot ? 0 : 3;  // 3 directions until the manifold has 3 points
+  void* memory = info.m_dispatcher1->allocateCollisionAlgorithm(sizeof(btConvexConvexAlgorithm));
+  return new (memory) btConvexConvexAlgorithm(info.m_manifold, info, body0, body1, m_pdSolver,
+                                              perturbations, perturbations);
+}
+
 btCollisionShape* BulletWorld::makePrimitive(const Shape& shape) {
   std::unique_ptr<btCollisionShape> made;
   switch (shape.type) {
@@ -67,11 +78,21 @@ void BulletWorld::buildWorld() {
   poolSizes.m_defaultMaxPersistentManifoldPoolSize = 256;
   poolSizes.m_defaultMaxCollisionAlgorithmPoolSize = 256;
   collisionConfig_ = std::make_unique<btDefaultCollisionConfiguration>(poolSizes);
-  // GJK gives one point per step; perturbing it gives a full support polygon in the first step
-  // after a restore (manifolds start empty), so a cylinder standing on the table does not rock.
-  collisionConfig_->setConvexConvexMultipointIterations(3, 3);
-  collisionConfig_->setPlaneConvexMultipointIterations(3, 3);
   dispatcher_ = std::make_unique<btCollisionDispatcher>(collisionConfig_.get());
+  // GJK gives one point per step; perturbing it gives a full support polygon in the first step
+  // after a restore (manifolds start empty), so a cylinder standing on the table does not rock
+  // (chained restores every 10 steps for 10 s: 0.08 mm drift instead of 0.23 mm). Only for pairs
+  // of non-robot bodies, see ObjectMultipointCreateFunc.
+  penetrationSolver_ = std::make_unique<btGjkEpaPenetrationDepthSolver>();
+  convexCreateFunc_ = std::make_unique<ObjectMultipointCreateFunc>(penetrationSolver_.get());
+  const int convexTypes[] = {BOX_SHAPE_PROXYTYPE, CYLINDER_SHAPE_PROXYTYPE, SPHERE_SHAPE_PROXYTYPE,
+                             CAPSULE_SHAPE_PROXYTYPE};
+  btCollisionAlgorithmCreateFunc* gjk =
+      collisionConfig_->getCollisionAlgorithmCreateFunc(CYLINDER_SHAPE_PROXYTYPE, CYLINDER_SHAPE_PROXYTYPE);
+  for (int a : convexTypes)
+    for (int b : convexTypes)
+      if (collisionConfig_->getCollisionAlgorithmCreateFunc(a, b) == gjk)
+        dispatcher_->registerCollisionCreateFunc(a, b, convexCreateFunc_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
   solver_ = std::make_unique<btMultiBodyConstraintSolver>();
   world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(),

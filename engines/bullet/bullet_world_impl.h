@@ -11,6 +11,9 @@
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
+#include <BulletCollision/CollisionDispatch/btConvexConvexAlgorithm.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
+
 #include <memory>
 #include <vector>
 
@@ -46,6 +49,20 @@ struct ArmLink {
   Pose comInLink;        ///< Bullet link frame (centre of mass, principal axes) in the URDF link frame
   int armIndex = -1;     ///< index into q / qd, or -1
   int fingerIndex = -1;  ///< index into fingers, or -1
+};
+
+/// GJK pairs (everything convex except box-box and sphere-sphere) with Bullet's multipoint
+/// perturbation only between bodies that are not robot links. The perturbation builds a full
+/// contact patch in one step, which keeps objects still after a restore (manifolds start empty),
+/// but Bullet runs it on every pair whose bounding boxes overlap, in contact or not: on the arm's
+/// many close, non-touching link pairs it was a quarter of a resting step.
+class ObjectMultipointCreateFunc final : public btConvexConvexAlgorithm::CreateFunc {
+ public:
+  explicit ObjectMultipointCreateFunc(btConvexPenetrationDepthSolver* solver)
+      : btConvexConvexAlgorithm::CreateFunc(solver) {}
+  btCollisionAlgorithm* CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& info,
+                                                 const btCollisionObjectWrapper* body0,
+                                                 const btCollisionObjectWrapper* body1) override;
 };
 
 /// Everything Bullet owns for one world. Destruction order matters (world before its parts), so it
@@ -94,6 +111,8 @@ class BulletWorld final : public IPhysicsWorld {
   BodyTable bodies_;
 
   std::unique_ptr<btDefaultCollisionConfiguration> collisionConfig_;
+  std::unique_ptr<btGjkEpaPenetrationDepthSolver> penetrationSolver_;
+  std::unique_ptr<ObjectMultipointCreateFunc> convexCreateFunc_;
   std::unique_ptr<btCollisionDispatcher> dispatcher_;
   std::unique_ptr<btBroadphaseInterface> broadphase_;
   std::unique_ptr<btMultiBodyConstraintSolver> solver_;

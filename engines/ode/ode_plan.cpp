@@ -58,7 +58,8 @@ std::shared_ptr<const Plan> makePlan(SceneHandle sceneHandle, const PhysicsOptio
       g.mass = object.mass;
       g.inertia = object.shape.inertia(object.mass);
       g.bodyPoseAtZero = object.pose;
-      plan->bodyMap[static_cast<std::size_t>(id)] = {static_cast<int>(plan->groups.size()), Pose(), true};
+      plan->bodyMap[static_cast<std::size_t>(id)] = {static_cast<int>(plan->groups.size()), Pose(),
+                                                     true};
       plan->groups.push_back(g);
     }
   }
@@ -74,7 +75,8 @@ std::shared_ptr<const Plan> makePlan(SceneHandle sceneHandle, const PhysicsOptio
   for (std::size_t l = 0; l < links.size(); ++l) {
     const int pj = links[l].parentJoint;
     if (pj >= 0 && joints[static_cast<std::size_t>(pj)].type == JointType::Fixed) {
-      linkGroup[l] = linkGroup[static_cast<std::size_t>(joints[static_cast<std::size_t>(pj)].parentLink)];
+      linkGroup[l] =
+          linkGroup[static_cast<std::size_t>(joints[static_cast<std::size_t>(pj)].parentLink)];
     } else {
       linkGroup[l] = static_cast<int>(plan->groups.size());
       GroupSpec g;
@@ -112,7 +114,8 @@ std::shared_ptr<const Plan> makePlan(SceneHandle sceneHandle, const PhysicsOptio
       const Pose rel = (static_cast<int>(l) == rootLink) ? Pose() : rootInv * linkAtZero[l];
       const Inertial& in = *links[l].inertial;
       const Mat3 r = (rel.orientation * in.origin.orientation).toRotationMatrix();
-      inertia += r * in.inertia * r.transpose() + in.mass * skewSquared(rel * in.origin.position - com);
+      inertia +=
+          r * in.inertia * r.transpose() + in.mass * skewSquared(rel * in.origin.position - com);
     }
     group.mass = mass;
     group.inertia = inertia;
@@ -130,17 +133,20 @@ std::shared_ptr<const Plan> makePlan(SceneHandle sceneHandle, const PhysicsOptio
     BodyMap& map = plan->bodyMap[static_cast<std::size_t>(id)];
     map.group = g;
     map.primary = static_cast<int>(l) == rootLink;
-    const Pose rel = map.primary ? Pose() : linkAtZero[static_cast<std::size_t>(rootLink)].inverse() * linkAtZero[l];
+    const Pose rel = map.primary
+                         ? Pose()
+                         : linkAtZero[static_cast<std::size_t>(rootLink)].inverse() * linkAtZero[l];
     map.offset = Pose(rel.position - groupCom[static_cast<std::size_t>(g)], rel.orientation);
     if (map.primary) map.offset.orientation = Quat::Identity();
   }
 
   // Geoms, in BodyTable order: table, objects, robot links.
-  plan->geoms.push_back({bodies.table(), Shape::box(scene.table.size), Pose(), scene.table.friction, 0.0});
+  plan->geoms.push_back(
+      {bodies.table(), Shape::box(scene.table.size), Pose(), scene.table.friction, 0.0});
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const auto& object = scene.objects[i];
-    plan->geoms.push_back({bodies.ofObject(static_cast<int>(i)), object.shape, Pose(), object.friction,
-                           object.restitution});
+    plan->geoms.push_back({bodies.ofObject(static_cast<int>(i)), object.shape, Pose(),
+                           object.friction, object.restitution});
   }
   for (std::size_t l = 0; l < links.size(); ++l) {
     const BodyId id = bodies.ofLink(static_cast<int>(l));
@@ -173,8 +179,8 @@ std::shared_ptr<const Plan> makePlan(SceneHandle sceneHandle, const PhysicsOptio
   plan->fingerTarget = robot.fingerPositionForOpening(scene.robot.gripperOpening);
 
   // Collision filter: a body never collides with itself, two static bodies never collide, links in
-  // one group or joined by a joint never collide, and the gripper (the group of the last arm joint's
-  // child and everything below it) does not collide with itself.
+  // one group or joined by a joint never collide, and the gripper (the group of the last arm
+  // joint's child and everything below it) does not collide with itself.
   const std::size_t n = bodies.size();
   plan->noCollide.assign(n * n, 0);
   auto groupOf = [&](BodyId id) { return plan->bodyMap[static_cast<std::size_t>(id)].group; };
@@ -206,10 +212,12 @@ std::shared_ptr<const Plan> makePlan(SceneHandle sceneHandle, const PhysicsOptio
       const bool staticA = ga < 0 || plan->groups[static_cast<std::size_t>(ga)].isStatic;
       const bool staticB = gb < 0 || plan->groups[static_cast<std::size_t>(gb)].isStatic;
       if (staticA && staticB) exclude = true;
-      const bool robotA = bodies[ia].role == BodyRole::Robot, robotB = bodies[ib].role == BodyRole::Robot;
+      const bool robotA = bodies[ia].role == BodyRole::Robot,
+                 robotB = bodies[ib].role == BodyRole::Robot;
       if (robotA && robotB) {
         if (ga == gb || joined(ga, gb)) exclude = true;
-        if (inGripper[static_cast<std::size_t>(ga)] && inGripper[static_cast<std::size_t>(gb)]) exclude = true;
+        if (inGripper[static_cast<std::size_t>(ga)] && inGripper[static_cast<std::size_t>(gb)])
+          exclude = true;
       }
       plan->noCollide[a * n + b] = exclude ? 1 : 0;
     }

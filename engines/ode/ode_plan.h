@@ -16,10 +16,10 @@ namespace kpmp::ode_detail {
 /// root link and links fixed to it) get no ODE body.
 struct GroupSpec {
   bool isStatic = false;
-  BodyId primary = -1;      ///< body whose frame gives the ODE body's axes
-  double mass = 0.0;        ///< kg
+  BodyId primary = -1;          ///< body whose frame gives the ODE body's axes
+  double mass = 0.0;            ///< kg
   Mat3 inertia = Mat3::Zero();  ///< kg m^2 about the COM, in the ODE body axes
-  Pose bodyPoseAtZero;      ///< ODE body (COM) pose in the world at q = 0, fingers closed
+  Pose bodyPoseAtZero;          ///< ODE body (COM) pose in the world at q = 0, fingers closed
 };
 
 /// Where a kpmp body lives in ODE.
@@ -54,14 +54,14 @@ struct Plan {
   BodyTable bodies;
   PhysicsOptions options;
   std::vector<GroupSpec> groups;
-  std::vector<BodyMap> bodyMap;  ///< indexed by BodyId
-  std::vector<GeomSpec> geoms;   ///< in the fixed order they are added to the space
-  std::vector<char> noCollide;   ///< bodies.size()^2, symmetric
-  std::vector<JointSpec> arm;    ///< RobotModel::armJoints() order
+  std::vector<BodyMap> bodyMap;    ///< indexed by BodyId
+  std::vector<GeomSpec> geoms;     ///< in the fixed order they are added to the space
+  std::vector<char> noCollide;     ///< bodies.size()^2, symmetric
+  std::vector<JointSpec> arm;      ///< RobotModel::armJoints() order
   std::vector<JointSpec> fingers;  ///< RobotModel::fingerJoints() order
-  double fingerTarget = 0.0;     ///< m, finger joint value for the scene's opening
-  BodyId eeOwner = -1;           ///< body the end-effector frame is rigidly attached to
-  Pose eeLocal;                  ///< end-effector frame in eeOwner's frame
+  double fingerTarget = 0.0;       ///< m, finger joint value for the scene's opening
+  BodyId eeOwner = -1;             ///< body the end-effector frame is rigidly attached to
+  Pose eeLocal;                    ///< end-effector frame in eeOwner's frame
   WorldState initial;
 
   explicit Plan(const SceneDescription& scene) : bodies(scene) {}

@@ -46,13 +46,16 @@ void toOde(const Quat& q, dQuaternion out) {
   out[3] = q.z();
 }
 
-bool finite3(const dReal* v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
+bool finite3(const dReal* v) {
+  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
 
 double norm3(const dReal* v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
 Vec3 rotate(const dReal* R, const Vec3& v) {
   // ODE stores a 3x4 row-major matrix (the 4th column is padding).
-  return Vec3(R[0] * v.x() + R[1] * v.y() + R[2] * v.z(), R[4] * v.x() + R[5] * v.y() + R[6] * v.z(),
+  return Vec3(R[0] * v.x() + R[1] * v.y() + R[2] * v.z(),
+              R[4] * v.x() + R[5] * v.y() + R[6] * v.z(),
               R[8] * v.x() + R[9] * v.y() + R[10] * v.z());
 }
 
@@ -77,10 +80,10 @@ Error stateError(const std::string& key, const std::string& message) {
 constexpr int kMaxContactsPerPair = 8;
 constexpr double kContactErp = 0.2;
 constexpr double kContactCfm = 1e-6;
-constexpr double kSurfaceLayer = 0.0001;    // m of penetration left uncorrected (no jitter)
-constexpr double kMaxCorrectingVel = 0.5;   // m/s, bounds the push-out velocity of deep contacts
-constexpr double kFingerGain = 20.0;        // 1/s, finger P-controller on the slider motor speed
-constexpr double kJointCfm = 1e-9;          // stiff joints (dWorldStep solves them exactly)
+constexpr double kSurfaceLayer = 0.0001;   // m of penetration left uncorrected (no jitter)
+constexpr double kMaxCorrectingVel = 0.5;  // m/s, bounds the push-out velocity of deep contacts
+constexpr double kFingerGain = 20.0;       // 1/s, finger P-controller on the slider motor speed
+constexpr double kJointCfm = 1e-9;         // stiff joints (dWorldStep solves them exactly)
 
 class OdeWorld final : public IPhysicsWorld {
  public:
@@ -125,9 +128,7 @@ class OdeWorld final : public IPhysicsWorld {
   StepStatus step() override;
   const std::vector<Contact>& contacts() const override { return contacts_; }
   Pose bodyPose(BodyId id) const override;
-  Pose endEffectorPose() const override {
-    return bodyPose(plan_->eeOwner) * plan_->eeLocal;
-  }
+  Pose endEffectorPose() const override { return bodyPose(plan_->eeOwner) * plan_->eeLocal; }
   std::unique_ptr<IPhysicsWorld> clone() const override;
 
  private:
@@ -152,7 +153,7 @@ class OdeWorld final : public IPhysicsWorld {
   std::vector<dBodyID> groupBody_;  ///< per plan group; null for static groups
   std::vector<dGeomID> geoms_;      ///< plan geom order
   std::vector<dJointID> arm_, fingers_;
-  std::vector<Pose> staticPose_;    ///< per BodyId, poses of static bodies
+  std::vector<Pose> staticPose_;  ///< per BodyId, poses of static bodies
   std::vector<double> command_;
   std::vector<Contact> contacts_;
   double time_ = 0.0;
@@ -191,7 +192,8 @@ void OdeWorld::build() {
     dBodyID b = dBodyCreate(world_);
     dMass m;
     const Mat3& I = spec.inertia;
-    dMassSetParameters(&m, spec.mass, 0, 0, 0, I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2));
+    dMassSetParameters(&m, spec.mass, 0, 0, 0, I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2),
+                       I(1, 2));
     if (!dMassCheck(&m))
       throw Error("ode: invalid mass or inertia for body '" + plan.bodies[spec.primary].name + "'");
     dBodySetMass(b, &m);
@@ -205,7 +207,8 @@ void OdeWorld::build() {
     groupBody_[g] = b;
   }
 
-  // Static poses: table and fixed objects from the scene, static robot links from forward kinematics.
+  // Static poses: table and fixed objects from the scene, static robot links from forward
+  // kinematics.
   staticPose_.assign(plan.bodies.size(), Pose());
   for (std::size_t id = 0; id < plan.bodies.size(); ++id)
     staticPose_[id] = plan.initial.bodies[id].pose;
@@ -217,10 +220,18 @@ void OdeWorld::build() {
     dGeomID g = nullptr;
     const Shape& s = spec.shape;
     switch (s.type) {
-      case ShapeType::Box: g = dCreateBox(nullptr, s.size.x(), s.size.y(), s.size.z()); break;
-      case ShapeType::Cylinder: g = dCreateCylinder(nullptr, s.radius, s.length); break;
-      case ShapeType::Sphere: g = dCreateSphere(nullptr, s.radius); break;
-      case ShapeType::Capsule: g = dCreateCapsule(nullptr, s.radius, s.length); break;
+      case ShapeType::Box:
+        g = dCreateBox(nullptr, s.size.x(), s.size.y(), s.size.z());
+        break;
+      case ShapeType::Cylinder:
+        g = dCreateCylinder(nullptr, s.radius, s.length);
+        break;
+      case ShapeType::Sphere:
+        g = dCreateSphere(nullptr, s.radius);
+        break;
+      case ShapeType::Capsule:
+        g = dCreateCapsule(nullptr, s.radius, s.length);
+        break;
     }
     dGeomSetData(g, reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
     dBodyID body = odeBodyOf(spec.owner);
@@ -323,7 +334,8 @@ WorldState OdeWorld::state() const {
     s.fingersVel.push_back(dJointGetSliderPositionRate(j));
   }
   s.bodies.resize(plan_->bodies.size());
-  for (std::size_t id = 0; id < s.bodies.size(); ++id) s.bodies[id] = bodyState(static_cast<BodyId>(id));
+  for (std::size_t id = 0; id < s.bodies.size(); ++id)
+    s.bodies[id] = bodyState(static_cast<BodyId>(id));
   return s;
 }
 
@@ -332,8 +344,8 @@ void OdeWorld::setState(const WorldState& s) {
   const Plan& plan = *plan_;
   const std::size_t n = plan.bodies.size();
   if (s.bodies.size() != n)
-    throw stateError("bodies", "state has " + std::to_string(s.bodies.size()) + " bodies, the world has " +
-                                   std::to_string(n));
+    throw stateError("bodies", "state has " + std::to_string(s.bodies.size()) +
+                                   " bodies, the world has " + std::to_string(n));
   if (s.q.size() != arm_.size() || s.qd.size() != arm_.size())
     throw stateError("q", "state has " + std::to_string(s.q.size()) + " joint positions and " +
                               std::to_string(s.qd.size()) + " velocities, the robot has " +
@@ -343,7 +355,8 @@ void OdeWorld::setState(const WorldState& s) {
   if (!s.allFinite()) throw stateError("", "state contains NaN or infinite values");
   for (std::size_t id = 0; id < n; ++id)
     if (std::abs(s.bodies[id].pose.orientation.squaredNorm() - 1.0) > 1e-6)
-      throw stateError("bodies[" + std::to_string(id) + "].pose", "orientation is not a unit quaternion");
+      throw stateError("bodies[" + std::to_string(id) + "].pose",
+                       "orientation is not a unit quaternion");
 
   checkJointsMatchBodies(s);
 
@@ -352,7 +365,8 @@ void OdeWorld::setState(const WorldState& s) {
   for (dGeomID g : geoms_) dSpaceRemove(space_, g);
 
   // Static scene bodies (table, fixed objects) take the state's poses; the robot's root is fixed
-  // by the scene. Re-placing them also marks their geoms dirty, as the space expects of re-added geoms.
+  // by the scene. Re-placing them also marks their geoms dirty, as the space expects of re-added
+  // geoms.
   for (std::size_t id = 0; id < n; ++id) {
     if (plan.bodyMap[id].group >= 0) continue;
     staticPose_[id] = s.bodies[id].pose;
@@ -405,7 +419,8 @@ void OdeWorld::checkJointsMatchBodies(const WorldState& s) const {
   const double finger = s.fingers.empty() ? 0.0 : s.fingers.front();
   for (std::size_t i = 1; i < s.fingers.size(); ++i)
     if (std::abs(s.fingers[i] - finger) > 1e-4)
-      throw stateError("fingers", "finger positions differ; the gripper moves its fingers symmetrically");
+      throw stateError("fingers",
+                       "finger positions differ; the gripper moves its fingers symmetrically");
   const std::vector<Pose> fk = robot.linkPoses(plan.scene->robot.basePose, s.q, finger);
   for (std::size_t l = 0; l < fk.size(); ++l) {
     const BodyId id = plan.bodies.ofLink(static_cast<int>(l));
@@ -416,18 +431,20 @@ void OdeWorld::checkJointsMatchBodies(const WorldState& s) const {
     if (dp > 1e-4 || dr > 1e-4)
       throw stateError("bodies[" + std::to_string(id) + "]",
                        "pose of link '" + plan.bodies[id].name +
-                           "' disagrees with the state's joint positions (by " + std::to_string(dp) +
-                           " m, " + std::to_string(dr) + " rad)");
+                           "' disagrees with the state's joint positions (by " +
+                           std::to_string(dp) + " m, " + std::to_string(dr) + " rad)");
   }
 }
 
 void OdeWorld::setJointVelocityCommand(const std::vector<double>& qdot) {
   if (qdot.size() != arm_.size())
     throw stateError("command", "joint velocity command has " + std::to_string(qdot.size()) +
-                                    " values, the robot has " + std::to_string(arm_.size()) + " joints");
+                                    " values, the robot has " + std::to_string(arm_.size()) +
+                                    " joints");
   for (std::size_t i = 0; i < qdot.size(); ++i)
     if (!std::isfinite(qdot[i]))
-      throw stateError("command[" + std::to_string(i) + "]", "joint velocity command is not finite");
+      throw stateError("command[" + std::to_string(i) + "]",
+                       "joint velocity command is not finite");
   command_ = qdot;
 }
 
@@ -498,7 +515,8 @@ bool OdeWorld::checkBlownUp() const {
     const dReal* q = dBodyGetQuaternion(b);
     const dReal* v = dBodyGetLinearVel(b);
     const dReal* w = dBodyGetAngularVel(b);
-    if (!finite3(p) || !finite3(v) || !finite3(w) || !std::isfinite(q[0]) || !finite3(q + 1)) return true;
+    if (!finite3(p) || !finite3(v) || !finite3(w) || !std::isfinite(q[0]) || !finite3(q + 1))
+      return true;
     if (!(norm3(v) <= limit) || !(norm3(w) <= limit)) return true;
   }
   return false;
@@ -510,7 +528,8 @@ StepStatus OdeWorld::step() {
   // next setState().
   if (blownUp_) return StepStatus::BlownUp;
   hasRestored_ = false;
-  for (std::size_t i = 0; i < arm_.size(); ++i) dJointSetHingeParam(arm_[i], dParamVel, command_[i]);
+  for (std::size_t i = 0; i < arm_.size(); ++i)
+    dJointSetHingeParam(arm_[i], dParamVel, command_[i]);
   const double gain = kFingerGain * plan_->options.motorGain;
   for (std::size_t i = 0; i < fingers_.size(); ++i) {
     const double limit = plan_->fingers[i].velocity > 0.0 ? plan_->fingers[i].velocity : 0.1;

@@ -7,3 +7,29 @@ if(TARGET engine_bench)
     COMMAND engine_bench --benchmark_min_time=0.01
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
+
+# `kpmp simulate`: every shipped run file with every engine reports every object still on the
+# table and a state hash; a malformed --control is bad input (exit 2).
+if(TARGET kpmp)
+  file(GLOB _run_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/runs/*.yaml)
+  foreach(_engine IN LISTS KPMP_ENGINES)
+    foreach(_run IN LISTS _run_files)
+      get_filename_component(_name ${_run} NAME_WE)
+      add_test(NAME simulate_${_engine}_${_name}_rests
+        COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:kpmp>
+          "-DARGS=simulate;${_run};--engine;${_engine};--seconds;1"
+          -DEXPECT_EXIT=0 "-DEXPECT_OUTPUT=final state hash: [0-9a-f]+"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake
+        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+      set_tests_properties(simulate_${_engine}_${_name}_rests PROPERTIES FAIL_REGULAR_EXPRESSION " NO\n")
+    endforeach()
+  endforeach()
+  foreach(_bad "j1=abc" "j9=0.1" "j1=0.1,j1=0.2" "j1" "lwr_joint_2=nan")
+    string(MAKE_C_IDENTIFIER "${_bad}" _id)
+    add_test(NAME simulate_bad_control_${_id}
+      COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:kpmp>
+        "-DARGS=simulate;configs/runs/scenario1.yaml;--control;${_bad}" -DEXPECT_EXIT=2
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  endforeach()
+endif()

@@ -46,7 +46,8 @@ std::vector<std::uint64_t> pushTcp(IPhysicsWorld& world, const Vec3& v, int step
   std::vector<std::uint64_t> hashes;
   const auto& robot = *world.scene().robotModel;
   for (int i = 0; i < steps; ++i) {
-    world.setJointVelocityCommand(test::tcpVelocityCommand(robot, world.state().q, v, test::gripperDown()));
+    world.setJointVelocityCommand(
+        test::tcpVelocityCommand(robot, world.state().q, v, test::gripperDown()));
     REQUIRE(world.step() == StepStatus::Ok);
     hashes.push_back(world.state().hash());
   }
@@ -60,7 +61,8 @@ std::vector<std::uint64_t> propagate(IPhysicsWorld& world, int steps, double pha
   for (int i = 0; i < steps; ++i) {
     if (i % 5 == 0) {
       std::vector<double> u(dof);
-      for (std::size_t j = 0; j < dof; ++j) u[j] = 0.4 * std::sin(phase + 0.7 * static_cast<double>(i + j));
+      for (std::size_t j = 0; j < dof; ++j)
+        u[j] = 0.4 * std::sin(phase + 0.7 * static_cast<double>(i + j));
       world.setJointVelocityCommand(u);
     }
     world.step();
@@ -103,9 +105,11 @@ TEST_CASE("objects resting on the table drift less than the tolerance in 2 s", "
   INFO("engine " << engine);
   const EngineTolerances tol = test::tolerancesFor(engine);
   auto world = makeWorld(
-      engine, test::makeTestScene({test::boxOnTable("box", BodyRole::Manipulatable, Vec3(0.06, 0.12, 0.10), 0.65, 0.3),
-                                   test::cylinderOnTable("tall", BodyRole::Manipulatable, 0.02, 0.16, 0.8, 0.35),
-                                   test::cylinderOnTable("wide", BodyRole::Manipulatable, 0.05, 0.08, 0.6, -0.3)}));
+      engine,
+      test::makeTestScene(
+          {test::boxOnTable("box", BodyRole::Manipulatable, Vec3(0.06, 0.12, 0.10), 0.65, 0.3),
+           test::cylinderOnTable("tall", BodyRole::Manipulatable, 0.02, 0.16, 0.8, 0.35),
+           test::cylinderOnTable("wide", BodyRole::Manipulatable, 0.05, 0.08, 0.6, -0.3)}));
   const auto s0 = world->state();
   run(*world, stepsFor(*world, 2.0));
   const auto s1 = world->state();
@@ -122,8 +126,9 @@ TEST_CASE("an object pushed over the table's edge falls off it", "[engines][rest
   INFO("engine " << engine);
   // Table x range [0.15, 1.15]; the box starts 5 cm from the far edge and would slide
   // v^2 / (2 mu g) = 16 cm on an endless table.
-  auto world = makeWorld(engine, test::makeTestScene({test::boxOnTable(
-                                     "box", BodyRole::Manipulatable, Vec3(0.06, 0.06, 0.06), 1.10, 0.3, 0.3, 0.2)}));
+  auto world = makeWorld(
+      engine, test::makeTestScene({test::boxOnTable("box", BodyRole::Manipulatable,
+                                                    Vec3(0.06, 0.06, 0.06), 1.10, 0.3, 0.3, 0.2)}));
   const BodyId id = idOf(*world, "box");
   auto s = world->state();
   s.bodies[id].twist.linear = Vec3(1.0, 0, 0);
@@ -138,7 +143,8 @@ TEST_CASE("static bodies never move, even when hit", "[engines][fixed]") {
   const std::string engine = GENERATE(from_range(engineNames()));
   INFO("engine " << engine);
   auto wall = test::boxOnTable("wall", BodyRole::Fixed, Vec3(0.05, 0.30, 0.20), 0.75, 0.3);
-  auto falling = test::boxOnTable("falling", BodyRole::Manipulatable, Vec3(0.05, 0.05, 0.05), 0.75, 0.3, 2.0);
+  auto falling =
+      test::boxOnTable("falling", BodyRole::Manipulatable, Vec3(0.05, 0.05, 0.05), 0.75, 0.3, 2.0);
   falling.pose.position.z() += 0.3;
   auto world = makeWorld(engine, test::makeTestScene({wall, falling}));
   const auto s0 = world->state();
@@ -157,7 +163,8 @@ TEST_CASE("static bodies never move, even when hit", "[engines][fixed]") {
   }
 }
 
-TEST_CASE("joint velocities track the command within 2% after 0.1 s in free space", "[engines][control]") {
+TEST_CASE("joint velocities track the command within 2% after 0.1 s in free space",
+          "[engines][control]") {
   const std::string engine = GENERATE(from_range(engineNames()));
   INFO("engine " << engine);
   const EngineTolerances tol = test::tolerancesFor(engine);
@@ -187,7 +194,8 @@ TEST_CASE("the arm holds its pose against gravity with zero command", "[engines]
   run(*world, stepsFor(*world, 1.0));
   const auto s1 = world->state();
   double worst = 0.0;
-  for (std::size_t j = 0; j < s0.q.size(); ++j) worst = std::max(worst, std::abs(s1.q[j] - s0.q[j]));
+  for (std::size_t j = 0; j < s0.q.size(); ++j)
+    worst = std::max(worst, std::abs(s1.q[j] - s0.q[j]));
   INFO("largest joint deviation " << worst << " rad");
   CHECK(worst < tol.sag);
   for (std::size_t f = 0; f < s0.fingers.size(); ++f)
@@ -216,15 +224,18 @@ TEST_CASE("the gripper pushes a box in the push direction and leaves the target 
   CHECK(d.x() > tol.pushMinAdvance);
   CHECK(std::abs(d.y()) < tol.pushMaxLateral);
   CHECK(std::abs(d.z()) < 0.002);
-  CHECK((s1.bodies[target].pose.position - s0.bodies[target].pose.position).norm() < tol.targetDisturbance);
+  CHECK((s1.bodies[target].pose.position - s0.bodies[target].pose.position).norm() <
+        tol.targetDisturbance);
 }
 
 TEST_CASE("a box with higher friction slides less after the same push", "[engines][friction]") {
   const std::string engine = GENERATE(from_range(engineNames()));
   INFO("engine " << engine);
   auto slide = [&](double friction) {
-    auto world = makeWorld(engine, test::makeTestScene({test::boxOnTable(
-                                       "box", BodyRole::Manipulatable, Vec3(0.06, 0.06, 0.06), 0.6, 0.3, 0.3, friction)}));
+    auto world = makeWorld(
+        engine,
+        test::makeTestScene({test::boxOnTable("box", BodyRole::Manipulatable,
+                                              Vec3(0.06, 0.06, 0.06), 0.6, 0.3, 0.3, friction)}));
     const BodyId id = idOf(*world, "box");
     auto s = world->state();
     s.bodies[id].twist.linear = Vec3(0.5, 0, 0);  // the push: 0.5 m/s along +x
@@ -244,7 +255,8 @@ TEST_CASE("a box with higher friction slides less after the same push", "[engine
   CHECK(high == Approx(analytic(0.8)).epsilon(0.25));
 }
 
-TEST_CASE("restoring a snapshot replays bit-identically, whatever ran in between", "[engines][determinism]") {
+TEST_CASE("restoring a snapshot replays bit-identically, whatever ran in between",
+          "[engines][determinism]") {
   const std::string engine = GENERATE(from_range(engineNames()));
   INFO("engine " << engine);
   auto world = makeWorld(engine, test::PushScene::make());
@@ -336,7 +348,8 @@ TEST_CASE("contacts name the touching bodies with the normal from a to b", "[eng
   const std::string engine = GENERATE(from_range(engineNames()));
   INFO("engine " << engine);
   auto world = makeWorld(engine, test::PushScene::make());
-  const BodyId box = idOf(*world, "box"), target = idOf(*world, "target"), table = world->bodies().table();
+  const BodyId box = idOf(*world, "box"), target = idOf(*world, "target"),
+               table = world->bodies().table();
 
   SECTION("resting objects touch the table, pushing up on them") {
     run(*world, 5);
@@ -386,7 +399,8 @@ TEST_CASE("contacts name the touching bodies with the normal from a to b", "[eng
   // resolved it: the validity checker compares it with its contact-velocity threshold, so a value
   // read after the solver (always about 0) would hide every impact.
   SECTION("a falling box reports a negative normal velocity when it hits") {
-    auto drop = test::boxOnTable("drop", BodyRole::Manipulatable, Vec3(0.05, 0.05, 0.05), 0.7, 0.35);
+    auto drop =
+        test::boxOnTable("drop", BodyRole::Manipulatable, Vec3(0.05, 0.05, 0.05), 0.7, 0.35);
     drop.pose.position.z() += 0.05;
     auto w2 = makeWorld(engine, test::makeTestScene({drop}));
     const BodyId id = idOf(*w2, "drop");
@@ -445,14 +459,16 @@ TEST_CASE("bad commands and states are rejected with an Error", "[engines][error
   CHECK(world->step() == StepStatus::Ok);
 }
 
-TEST_CASE("a runaway simulation is reported as BlownUp and a restore recovers", "[engines][errors]") {
+TEST_CASE("a runaway simulation is reported as BlownUp and a restore recovers",
+          "[engines][errors]") {
   const std::string engine = GENERATE(from_range(engineNames()));
   INFO("engine " << engine);
   auto box = test::boxOnTable("box", BodyRole::Manipulatable, Vec3(0.05, 0.05, 0.05), 0.7, 0.3);
   auto world = makeWorld(engine, test::makeTestScene({box}));
   const WorldState good = world->state();
   auto wild = good;
-  wild.bodies[static_cast<std::size_t>(idOf(*world, "box"))].twist.linear = Vec3(0, 0, 10.0 * world->options().maxSpeed);
+  wild.bodies[static_cast<std::size_t>(idOf(*world, "box"))].twist.linear =
+      Vec3(0, 0, 10.0 * world->options().maxSpeed);
   world->setState(wild);
   CHECK(world->step() == StepStatus::BlownUp);
   CHECK(world->step() == StepStatus::BlownUp);
@@ -460,7 +476,8 @@ TEST_CASE("a runaway simulation is reported as BlownUp and a restore recovers", 
   CHECK(world->step() == StepStatus::Ok);
 }
 
-TEST_CASE("every shipped scene rests: objects move less than the tolerance in 2 s", "[engines][rest][scenes]") {
+TEST_CASE("every shipped scene rests: objects move less than the tolerance in 2 s",
+          "[engines][rest][scenes]") {
   namespace fs = std::filesystem;
   std::vector<std::string> files;
   for (const auto& entry : fs::directory_iterator(test::sourcePath("configs/scenes")))

@@ -76,7 +76,8 @@ inline std::vector<double> tcpVelocityCommand(const RobotModel& robot, const std
 }
 
 /// Joint positions that put the TCP at `position` with orientation gripperDown(), by iterating
-/// the resolved-rate step from a forward-leaning seed. Deterministic; throws if it does not converge.
+/// the resolved-rate step from a forward-leaning seed. Deterministic; throws if it does not
+/// converge.
 inline std::vector<double> tcpInverseKinematics(const Vec3& position) {
   const auto& robot = *testRobot();
   std::vector<double> q = {0.0, -0.6, 0.0, 1.4, 0.0, -0.9, 0.0};
@@ -101,8 +102,8 @@ inline std::vector<double> waitingJoints() {
   return q;
 }
 
-inline ObjectDescription boxOnTable(const std::string& name, BodyRole role, const Vec3& size, double x,
-                                    double y, double mass = 0.3, double friction = 0.5) {
+inline ObjectDescription boxOnTable(const std::string& name, BodyRole role, const Vec3& size,
+                                    double x, double y, double mass = 0.3, double friction = 0.5) {
   ObjectDescription o;
   o.name = name;
   o.role = role;

@@ -1,0 +1,24 @@
+# paper.yaml cut to what a shared 2-core machine does in about an hour (bench/results/ was made
+# with it): the same scenes, engines, planners, parameter values and execution protocol, but
+# T_max = 30 s instead of 400 s, and the sweep is stopped when time runs out; runs are seed-major,
+# so every configuration has the same number of seeds (+-1) at any point. bench/results/summary.md
+# states how many seeds were completed.
+#
+#   kpmp bench configs/bench/paper_2core.yaml --out bench/results --jobs 2
+name: paper-2core
+runs: [../runs/scenario1.yaml, ../runs/scenario2.yaml, ../runs/scenario3.yaml]
+engines: [ode, bullet]
+planners: [krrt]
+seeds: 20
+time_limit: 30
+set: {threads: 1}
+execution: {trials: 20, engines: [ode, bullet]}
+experiments:
+  - name: bias
+    vary: {bias: [0, 0.1, 0.25, 0.3, 0.5, 0.75, 1]}
+    execution: {trials: 0}
+  - name: robustness
+    set: {bias: 0.3}
+    vary: {robustness_threshold: [0.3, 0.6, 0.9]}
+  - name: baselines
+    planners: [rrt, kpiece, sst]
