@@ -330,6 +330,13 @@ def figure_baselines(plt, rows, out, md):
 
 def status_table(rows, md):
     md.append("## Runs\n")
+    # Seeds per configuration (run id without its seed): a sweep stopped early shows it here.
+    per_config = defaultdict(int)
+    for r in rows:
+        per_config[r["id"].rsplit("/", 1)[0]] += 1
+    if per_config:
+        md.append("%d configurations, %d to %d seeds each.\n" % (
+            len(per_config), min(per_config.values()), max(per_config.values())))
     counts = defaultdict(lambda: defaultdict(int))
     statuses = set()
     for r in rows:

@@ -447,6 +447,7 @@ ReportOutcome writeReports(const SweepSpec& sweep, const std::string& outDir, co
   if (!options.plotsScript.empty()) {
     std::string cmd = shellQuote(options.python) + " " + shellQuote(options.plotsScript) + " --out " +
                       shellQuote(outDir) + " --name " + shellQuote(sweep.name);
+    if (!sweep.description.empty()) cmd += " --note " + shellQuote(sweep.description);
     for (const auto& c : csvs) cmd += " " + shellQuote(c);
     if (options.log) *options.log << "plots: " << cmd << std::endl;
     const int rc = std::system(cmd.c_str());

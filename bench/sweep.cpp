@@ -200,8 +200,10 @@ class SweepReader {
       p_.error(root["vary"], "vary", "put 'vary' inside an experiment (top-level 'vary' is only for a sweep without 'experiments')");
     if (!root["name"]) p_.error(root, "name", "missing key");
     else p_.string(root["name"], "name", spec.name);
-    if (root["description"] && !root["description"].IsScalar())
-      p_.error(root["description"], "description", "expected a string");
+    if (root["description"]) {
+      if (!root["description"].IsScalar()) p_.error(root["description"], "description", "expected a string");
+      else spec.description = root["description"].Scalar();
+    }
 
     Defaults defaults;
     readCommon(root, "", defaults, defaults);

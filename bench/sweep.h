@@ -6,6 +6,7 @@
 // naming file, line and key):
 //
 //   name: paper                      # experiment family; prefixes every OMPL log
+//   description: ...                 # optional; shown in summary.md (say how a sweep was cut)
 //   runs: [../runs/scenario1.yaml]   # run files, relative to this file; each names its scene
 //   engines: [ode, bullet]           # engines to PLAN in
 //   planners: [krrt]                 # krrt | rrt | kpiece | sst | est | pdst
@@ -94,6 +95,7 @@ struct ExperimentSpec {
 
 struct SweepSpec {
   std::string name;
+  std::string description;  ///< optional; printed under the title of summary.md
   std::string sourcePath;  ///< absolute path of the sweep file; empty if built inline
   std::vector<ExperimentSpec> experiments;
 

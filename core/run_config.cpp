@@ -1,4 +1,15 @@
 // loadRun: a run file -> RunConfig (with its scene), every problem with file, line and key.
+//
+// Schema (R = required; defaults are the member initialisers of run_config.h and
+// physics_world.h; paths relative to the run file):
+//   scene: R path         engine [ode]
+//   physics: {time_step, solver_iterations, max_speed, motor_gain}
+//   knowledge: R {ontology: R path, rules: R path, individuals: path}
+//   goal: {position_tolerance, orientation_tolerance, uncertainty_sigmas}
+//   validity: {contact_velocity_threshold, target_move_tolerance, fall_height}
+//   planner: R {type, max_time, max_iterations, bias, robustness_threshold, confidence_samples,
+//               control_samples, control_duration: [min, max] steps, velocity_scale,
+//               rotation_weight, seed, threads}
 #include "core/run_config.h"
 
 #include <algorithm>

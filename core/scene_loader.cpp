@@ -1,4 +1,20 @@
 // loadScene: YAML -> SceneDescription, reporting every problem with file, line and key.
+//
+// Schema (R = required, default in brackets; SI units; paths relative to the scene file):
+//   name: R string
+//   robot: R {urdf: R path, base_pose: R pose, end_effector [gripper_tcp],
+//             initial_joints: R [rad, one per arm joint], gripper_opening [0.08 m],
+//             friction [0.8]}
+//   table: R {size: R [x, y, z] m, pose: R pose (level: yaw only), friction [0.5]}
+//   objects: R list of {name: R, role: R target|manipulatable|fixed, class [inferred],
+//             shape: R {type: box, size: [x, y, z]} | {type: cylinder|capsule, radius, length}
+//                    | {type: sphere, radius},
+//             pose: R pose, mass: R kg unless fixed, friction [0.5], restitution [0]}
+//   uncertainty: {position_sigma [0 m], yaw_sigma [0 rad]}
+//   gravity: [0, 0, -9.81]
+//   pose = {xyz: R [x, y, z], rpy: [roll, pitch, yaw] rad, URDF convention}
+// Unknown keys are errors (with the closest known key suggested), so a typo never silently
+// falls back to a default.
 #include <filesystem>
 
 #include "core/scene.h"

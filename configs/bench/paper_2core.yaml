@@ -6,6 +6,12 @@
 #
 #   kpmp bench configs/bench/paper_2core.yaml --out bench/results --jobs 2
 name: paper-2core
+description: >-
+  Reduced from configs/bench/paper.yaml for a shared 2-core machine: T_max = 30 s instead of
+  400 s, and the sweep was stopped when the time available ran out (runs are seed-major, so every
+  configuration has the same number of seeds, +-1; see "Runs" below). Everything else (scenes,
+  engines, bias and threshold values, 20 executions per plan in both engines, baselines) is the
+  paper's protocol.
 runs: [../runs/scenario1.yaml, ../runs/scenario2.yaml, ../runs/scenario3.yaml]
 engines: [ode, bullet]
 planners: [krrt]

@@ -184,6 +184,23 @@ TEST_CASE("joint velocities track the command within 2% after 0.1 s in free spac
   }
 }
 
+TEST_CASE("setState resets the joint-velocity command to zero", "[engines][control]") {
+  const std::string engine = GENERATE(from_range(engineNames()));
+  INFO("engine " << engine);
+  auto world = makeWorld(engine, test::makeTestScene({}));
+  const WorldState s0 = world->state();
+  world->setJointVelocityCommand(std::vector<double>(s0.q.size(), 0.3));
+  run(*world, 5);
+  world->setState(s0);
+  run(*world, stepsFor(*world, 0.1));
+  const WorldState s1 = world->state();
+  for (std::size_t j = 0; j < s0.q.size(); ++j) {
+    INFO("joint " << j);
+    CHECK(std::abs(s1.q[j] - s0.q[j]) < 1e-3);
+    CHECK(std::abs(s1.qd[j]) < 1e-2);
+  }
+}
+
 TEST_CASE("the arm holds its pose against gravity with zero command", "[engines][control]") {
   const std::string engine = GENERATE(from_range(engineNames()));
   INFO("engine " << engine);
