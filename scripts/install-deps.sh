@@ -4,7 +4,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build ccache pkg-config
   libeigen3-dev libyaml-cpp-dev liburdfdom-dev liburdfdom-headers-dev
-  libompl-dev libode-dev libbullet-dev
+  libompl-dev libboost-serialization1.74-dev libode-dev libbullet-dev
   swi-prolog-nox nlohmann-json3-dev libcli11-dev catch2 libbenchmark-dev
   libsqlite3-dev sqlite3 python3 python3-matplotlib
 )

@@ -133,7 +133,6 @@ void BulletWorld::buildObjects() {
     body->setUserIndex(id);
     body->setActivationState(DISABLE_DEACTIVATION);
     world_->addRigidBody(body.get());
-    bodyObject_[static_cast<std::size_t>(id)] = body.get();
     rigidBodies_[static_cast<std::size_t>(id)] = std::move(body);
   };
 
@@ -273,11 +272,8 @@ void BulletWorld::buildArm() {
       arm_->setBaseCollider(collider.get());
     else
       arm_->getLink(arm.btLink).m_collider = collider.get();
-    if (arm.body >= 0) bodyObject_[static_cast<std::size_t>(arm.body)] = collider.get();
     colliders_.push_back(std::move(collider));
   }
-  for (std::size_t k = 0; k < armLinks_.size(); ++k)
-    if (armLinks_[k].body >= 0) bodyArmLink_[static_cast<std::size_t>(armLinks_[k].body)] = static_cast<int>(k);
 
   // Motors: arm joints track velocities with at most the URDF effort; fingers hold the opening.
   const double dt = options_.timeStep;

@@ -6,8 +6,9 @@
 // points saved with a state would need an engine-private side channel keyed on the state and would
 // still not cover states built elsewhere (perturbed by the planner, loaded from a file, or from
 // another engine). Emptying them costs well under a microsecond and makes the steps after
-// setState(s) a function of s alone; the multipoint perturbation in bullet_build.cpp rebuilds a
-// full contact patch in the first step, so a restored resting scene stays at rest. The overlapping
+// setState(s) a function of s alone; the multipoint perturbation (ObjectMultipointCreateFunc)
+// rebuilds an object's full contact patch in the first step, so a restored resting scene stays at
+// rest. The overlapping
 // pair cache is kept: with m_deterministicOverlappingPairs pairs are processed, and non-empty
 // manifolds reach the solver, in proxy-id order, so stale pairs (their manifolds are empty) change
 // nothing.
@@ -55,8 +56,6 @@ BulletWorld::BulletWorld(SceneHandle scene, const PhysicsOptions& options)
       bodies_(*scene_) {
   checkOptions(options_);
   if (!scene_->robotModel) throw Error("bullet: scene '" + scene_->name + "' has no robot model");
-  bodyObject_.assign(bodies_.size(), nullptr);
-  bodyArmLink_.assign(bodies_.size(), -1);
   buildWorld();
   buildObjects();
   buildArm();

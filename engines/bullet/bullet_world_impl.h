@@ -129,8 +129,6 @@ class BulletWorld final : public IPhysicsWorld {
   std::vector<ArmLink> armLinks_;        ///< [0] = base, then Bullet link order (parents first)
   std::vector<int> armJointLink_;        ///< q index -> Bullet link index
   std::vector<int> fingerJointLink_;     ///< finger index -> Bullet link index
-  std::vector<btCollisionObject*> bodyObject_;  ///< BodyId -> its collision object
-  std::vector<int> bodyArmLink_;         ///< BodyId -> index into armLinks_, or -1
   int eeArmLink_ = -1;                   ///< armLinks_ index the end-effector frame hangs from
   Pose eeInLink_;                        ///< end-effector frame in that link's URDF frame
   double fingerTarget_ = 0.0;            ///< m, finger joint value for the scene's opening
