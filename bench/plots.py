@@ -123,10 +123,19 @@ def save(fig, path):
     os.replace(tmp, path)
 
 
+def yerr(k, n):
+    """(below, above) error-bar lengths of the Wilson interval around k/n; never negative (the
+    interval's ends can miss 0 or 1 by a rounding error)."""
+    if n == 0:
+        return 0.0, 0.0
+    lo, hi = wilson(k, n)
+    return max(0.0, k / n - lo), max(0.0, hi - k / n)
+
+
 def errorbar_line(ax, xs, ks, ns, label, marker="o"):
     ys = [k / n if n else float("nan") for k, n in zip(ks, ns)]
-    lo = [y - wilson(k, n)[0] if n else 0 for y, k, n in zip(ys, ks, ns)]
-    hi = [wilson(k, n)[1] - y if n else 0 for y, k, n in zip(ys, ks, ns)]
+    lo = [yerr(k, n)[0] for k, n in zip(ks, ns)]
+    hi = [yerr(k, n)[1] for k, n in zip(ks, ns)]
     ax.errorbar(xs, ys, yerr=[lo, hi], marker=marker, capsize=3, label=label)
 
 
@@ -222,8 +231,8 @@ def figure_engines(plt, rows, engines_exec, out, md):
         xs = [i + ei * width for i in range(len(scenes))]
         for ax, data in ((axes[0], ps), (axes[2], ex)):
             ys = [k / n if n else 0 for k, n in data]
-            lo = [y - wilson(k, n)[0] if n else 0 for y, (k, n) in zip(ys, data)]
-            hi = [wilson(k, n)[1] - y if n else 0 for y, (k, n) in zip(ys, data)]
+            lo = [yerr(k, n)[0] for k, n in data]
+            hi = [yerr(k, n)[1] for k, n in data]
             ax.bar(xs, ys, width, yerr=[lo, hi], capsize=3, label=engine)
         axes[1].bar(xs, times, width, label=engine)
     for ax, title in zip(axes, ("planning success", "median planning time (s)", "execution success (own engine)")):
@@ -313,8 +322,8 @@ def figure_baselines(plt, rows, out, md):
         xs = [i + pi * width for i in range(len(scenes))]
         for ax, data in ((axes[0], ps), (axes[1], ts)):
             ys = [k / n if n else 0 for k, n in data]
-            lo = [y - wilson(k, n)[0] if n else 0 for y, (k, n) in zip(ys, data)]
-            hi = [wilson(k, n)[1] - y if n else 0 for y, (k, n) in zip(ys, data)]
+            lo = [yerr(k, n)[0] for k, n in data]
+            hi = [yerr(k, n)[1] for k, n in data]
             ax.bar(xs, ys, width, yerr=[lo, hi], capsize=3, label=planner)
     for ax, title in zip(axes, ("planning success", "task success (planned, then executed)")):
         ax.set_xticks([i + width * (len(planners) - 1) / 2 for i in range(len(scenes))])

@@ -199,7 +199,9 @@ class SweepReader {
     if (root["experiments"] && root["vary"])
       p_.error(root["vary"], "vary", "put 'vary' inside an experiment (top-level 'vary' is only for a sweep without 'experiments')");
     if (!root["name"]) p_.error(root, "name", "missing key");
-    else p_.string(root["name"], "name", spec.name);
+    else if (p_.string(root["name"], "name", spec.name) && spec.name.find_first_of("/ \t") != std::string::npos)
+      // The name starts every OMPL experiment name, which OMPL's log reader ends at a blank.
+      p_.error(root["name"], "name", "must not contain '/' or blanks: '" + spec.name + "'");
     if (root["description"]) {
       if (!root["description"].IsScalar()) p_.error(root["description"], "description", "expected a string");
       else spec.description = root["description"].Scalar();

@@ -286,7 +286,15 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     if (settings_.maxIterations && iterations_ >= settings_.maxIterations) break;
     const std::uint64_t it = iterations_++;
     Rng rng(streamSeed(settings_.seed, it, 0, kTagIteration));
-    const Pose pRand = sampler_.sample(rng);
+    Pose pRand;
+    if (settings_.goalBias > 0.0 && rng.uniform01() < settings_.goalBias) {
+      const Pose& t = context_.startTargetPose();
+      const Vec3 toTarget = t.position - context_.scene().robot.basePose.position;
+      const double heading = std::atan2(toTarget.y(), toTarget.x()) + rng.uniform(-0.5, 0.5) * 3.14159265358979323846;
+      pRand = Pose(t.position, RegionBiasedPoseSampler::preGraspOrientation(heading, rng.uniform01() < 0.5));
+    } else {
+      pRand = sampler_.sample(rng);
+    }
     Node* near = const_cast<Node*>(nearest(pRand));
     const int chosen = searchControls(*near, pRand, it);
     if (chosen < 0) {

@@ -51,6 +51,10 @@ struct KrrtSettings {
   /// the node's): a connection attempt, chosen only if it ends nearest p_rand or reaches R_goal.
   /// 0 = off (the paper).
   int goalSteeredControls = 1;
+  /// Probability that p_rand is an R_goal centre pose (target centre, side grasp at a heading
+  /// within +-90 deg of the base-to-target direction) instead of a sampler draw: RRT's goal bias,
+  /// an extension of Alg. 4 (0 = the paper).
+  double goalBias = 0.0;
 };
 
 class KRRT : public ompl::base::Planner {

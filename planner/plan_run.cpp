@@ -141,6 +141,7 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
     s.maxIterations = run.planner.maxIterations;
     if (options.steeredControls) s.steeredControls = *options.steeredControls;
     if (options.goalSteeredControls) s.goalSteeredControls = *options.goalSteeredControls;
+    if (options.goalBias) s.goalBias = *options.goalBias;
     krrt = std::make_shared<KRRT>(si, context, s);
     krrt->progress = options.progress;
     krrt->progressInterval = options.progressInterval;

@@ -35,6 +35,7 @@ struct Fixture {
 };
 
 const char* kPaperLike = R"(name: demo
+description: a test sweep
 runs: [runs/alpha.yaml, runs/beta.yaml]
 engines: [ode, bullet]
 planners: [krrt]
@@ -63,6 +64,7 @@ TEST_CASE("sweep expansion is the product of runs, engines, planners, values and
   Fixture f;
   const auto sweep = f.parse(kPaperLike);
   REQUIRE(sweep.experiments.size() == 3);
+  CHECK(sweep.description == "a test sweep");
   const auto runs = sweep.expand();
   // bias: 2 runs x 2 engines x 1 planner x 3 values x 3 seeds; robustness: 2x2x1x2x3;
   // baselines: 2x2x2x1x2.
@@ -174,6 +176,10 @@ TEST_CASE("bad sweep files are rejected with line and key", "[bench][sweep]") {
     CHECK(hasDiagnostic(ds, "time_limit", 6));
     CHECK(hasDiagnostic(ds, "experiments[0].name", 8));
     CHECK(hasDiagnostic(ds, "experiments[0].vary.threads[0]", 8));
+  }
+  SECTION("a name OMPL's log reader would cut") {
+    const auto ds = f.errors("name: my sweep\nruns: [runs/alpha.yaml]\nengines: [ode]\nplanners: [krrt]\nseeds: 1\n");
+    CHECK(hasDiagnostic(ds, "name", 1));
   }
   SECTION("duplicate experiment names") {
     const auto ds = f.errors(

@@ -17,3 +17,15 @@ if(TARGET kpmp::engines AND TARGET kpmp::knowledge)
     SOURCES engine_planning_test.cpp
     LIBS kpmp::planner kpmp::engines kpmp::knowledge)
 endif()
+
+# The CLI's exit codes for bad input (2) and for a run not solved within its budget (3).
+if(TARGET kpmp)
+  add_test(NAME planner_cli_plan_bad_input
+    COMMAND sh -c "$<TARGET_FILE:kpmp> plan ${PROJECT_SOURCE_DIR}/tests/data/does_not_exist.yaml; test $? -eq 2")
+  add_test(NAME planner_cli_execute_bad_input
+    COMMAND sh -c "$<TARGET_FILE:kpmp> execute ${PROJECT_SOURCE_DIR}/configs/runs/scenario1.yaml; test $? -eq 2")
+  if(TARGET kpmp::engines)
+    add_test(NAME planner_cli_plan_not_solved
+      COMMAND sh -c "$<TARGET_FILE:kpmp> plan ${PROJECT_SOURCE_DIR}/configs/runs/scenario1.yaml --iterations 3 --quiet; test $? -eq 3")
+  endif()
+endif()
