@@ -19,8 +19,9 @@ namespace fs = std::filesystem;
 const std::vector<std::string>& plannerStatusNames() {
   // ompl::base::PlannerStatus::asString() for UNKNOWN .. ABORT (OMPL 1.5 PlannerStatus.cpp).
   static const std::vector<std::string> names = {
-      "Unknown status", "Invalid start",  "Invalid goal", "Unrecognized goal type", "Timeout",
-      "Approximate solution", "Exact solution", "Crash", "Abort"};
+      "Unknown status",         "Invalid start", "Invalid goal",
+      "Unrecognized goal type", "Timeout",       "Approximate solution",
+      "Exact solution",         "Crash",         "Abort"};
   return names;
 }
 
@@ -38,9 +39,9 @@ int statusIndex(const std::string& status) {
 // OMPL's planner names, as getName() reports them, with the control-planner prefix Planner Arena
 // strips for display.
 std::string omplPlannerName(const std::string& planner) {
-  static const std::map<std::string, std::string> names = {
-      {"krrt", "KRRT"}, {"rrt", "RRT"}, {"kpiece", "KPIECE1"},
-      {"sst", "SST"},   {"est", "EST"}, {"pdst", "PDST"}};
+  static const std::map<std::string, std::string> names = {{"krrt", "KRRT"},      {"rrt", "RRT"},
+                                                           {"kpiece", "KPIECE1"}, {"sst", "SST"},
+                                                           {"est", "EST"},        {"pdst", "PDST"}};
   auto it = names.find(planner);
   return "control_" + (it != names.end() ? it->second : planner);
 }
@@ -51,7 +52,8 @@ std::string variedSegment(const std::string& id) {
   std::size_t start = 0;
   while (true) {
     const auto slash = id.find('/', start);
-    parts.push_back(id.substr(start, slash == std::string::npos ? std::string::npos : slash - start));
+    parts.push_back(
+        id.substr(start, slash == std::string::npos ? std::string::npos : slash - start));
     if (slash == std::string::npos) break;
     start = slash + 1;
   }
@@ -106,13 +108,16 @@ std::vector<OmplExperiment> buildExperiments(const std::string& sweepName,
           auto jt = r->parameters.find(p.name);
           shared = shared && jt != r->parameters.end() && jt->second == it->second;
         }
-      const bool isVaried = std::find(variedNames.begin(), variedNames.end(), p.name) != variedNames.end();
+      const bool isVaried =
+          std::find(variedNames.begin(), variedNames.end(), p.name) != variedNames.end();
       if (isVaried || shared)
-        e.parameters[std::string(p.name) + (p.integer ? " INTEGER" : " REAL")] = formatNumber(it->second);
+        e.parameters[std::string(p.name) + (p.integer ? " INTEGER" : " REAL")] =
+            formatNumber(it->second);
     }
     std::ostringstream setup;
     setup << "kpmp sweep '" << sweepName << "', experiment '" << first.experiment << "'\n"
-          << "run file: " << first.run << ", scene: " << first.scene << ", plan engine: " << first.engine << "\n";
+          << "run file: " << first.run << ", scene: " << first.scene
+          << ", plan engine: " << first.engine << "\n";
     if (!varied.empty()) setup << "varied: " << varied << "\n";
     e.setupInfo = setup.str();
 
@@ -217,7 +222,9 @@ std::string formatOmplLog(const OmplExperiment& e) {
 std::string logFileName(const OmplExperiment& e) {
   std::string name = e.name;
   for (auto& c : name)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_' || c == '=')) c = '_';
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_' ||
+          c == '='))
+      c = '_';
   return name + ".log";
 }
 
@@ -269,7 +276,8 @@ class Stmt {
  public:
   Stmt(Db& db, const std::string& sql) : db_(db) {
     if (sqlite3_prepare_v2(db.db, sql.c_str(), -1, &s_, nullptr) != SQLITE_OK)
-      throw Error(Diagnostic{db.path, 0, 0, "", std::string("SQLite: ") + sqlite3_errmsg(db.db) + " in: " + sql});
+      throw Error(Diagnostic{db.path, 0, 0, "",
+                             std::string("SQLite: ") + sqlite3_errmsg(db.db) + " in: " + sql});
   }
   ~Stmt() { sqlite3_finalize(s_); }
   Stmt& text(int i, const std::string& v) {
@@ -430,11 +438,13 @@ void readOneLog(Db& db, const std::string& path) {
     version = "OMPL 0.0.0";  // what the Python reader stores so Planner Arena accepts the file
   }
   w = words(expLine);
-  if (w.empty() || w[0] != "Experiment") log.fail("expected 'Experiment <name>', got '" + expLine + "'");
+  if (w.empty() || w[0] != "Experiment")
+    log.fail("expected 'Experiment <name>', got '" + expLine + "'");
   const std::string expName = w.back();
 
   // Optional experiment properties.
-  std::vector<std::pair<std::string, std::pair<std::string, std::string>>> props;  // name -> (value, type)
+  std::vector<std::pair<std::string, std::pair<std::string, std::string>>>
+      props;  // name -> (value, type)
   {
     const auto pos = log.tell();
     const int ln = log.line();
@@ -446,14 +456,17 @@ void readOneLog(Db& db, const std::string& path) {
         for (long long i = 0; i < n; ++i) {
           const auto entry = log.require("experiment property");
           const auto eq = entry.find(" = ");
-          if (eq == std::string::npos) log.fail("expected 'name TYPE = value', got '" + entry + "'");
+          if (eq == std::string::npos)
+            log.fail("expected 'name TYPE = value', got '" + entry + "'");
           auto nameAndType = words(entry.substr(0, eq));
-          if (nameAndType.size() < 2) log.fail("experiment property without a type: '" + entry + "'");
+          if (nameAndType.size() < 2)
+            log.fail("experiment property without a type: '" + entry + "'");
           std::string name;
           for (std::size_t k = 0; k + 1 < nameAndType.size(); ++k) name += nameAndType[k];
           std::replace(name.begin(), name.end(), '-', '_');
           std::string value = entry.substr(eq + 3);
-          while (!value.empty() && std::isspace(static_cast<unsigned char>(value.back()))) value.pop_back();
+          while (!value.empty() && std::isspace(static_cast<unsigned char>(value.back())))
+            value.pop_back();
           props.push_back({name, {value, nameAndType.back()}});
         }
       } else {
@@ -502,8 +515,10 @@ void readOneLog(Db& db, const std::string& path) {
     std::string l;
     log.next(l);
     auto rw = words(l);
-    if (rw.size() == 4 && rw[1] == "runs" && rw[2] == "per" && rw[3] == "planner") runCount = std::stoll(rw[0]);
-    else log.seek(pos, ln);
+    if (rw.size() == 4 && rw[1] == "runs" && rw[2] == "per" && rw[3] == "planner")
+      runCount = std::stoll(rw[0]);
+    else
+      log.seek(pos, ln);
   }
   const std::string totalTime = log.counted({"seconds", "spent", "to", "collect", "the", "data"},
                                             "seconds spent to collect the data");
@@ -514,8 +529,10 @@ void readOneLog(Db& db, const std::string& path) {
     std::string l;
     log.next(l);
     auto ew = words(l);
-    if (ew.size() == 3 && ew[1] == "enum") numEnums = std::stoll(ew[0]);
-    else log.seek(pos, ln);
+    if (ew.size() == 3 && ew[1] == "enum")
+      numEnums = std::stoll(ew[0]);
+    else
+      log.seek(pos, ln);
   }
   for (long long i = 0; i < numEnums; ++i) {
     const auto parts = splitBy(log.require("enum line"), "|");
@@ -530,19 +547,28 @@ void readOneLog(Db& db, const std::string& path) {
     }
   }
 
-  std::string cols = "name,totaltime,timelimit,memorylimit,runcount,version,hostname,cpuinfo,date,seed,setup";
+  std::string cols =
+      "name,totaltime,timelimit,memorylimit,runcount,version,hostname,cpuinfo,date,seed,setup";
   std::string marks = "?,?,?,?,?,?,?,?,?,?,?";
   for (const auto& pr : props) {
     cols += "," + quoteIdent(pr.first);
     marks += ",?";
   }
   Stmt insExp(db, "INSERT INTO experiments (" + cols + ") VALUES (" + marks + ")");
-  insExp.text(1, expName).text(2, totalTime).text(3, timeLimit).text(4, memLimit).integer(5, runCount)
-      .text(6, version).text(7, host);
-  if (haveCpu) insExp.text(8, cpu);
-  else insExp.null(8);
+  insExp.text(1, expName)
+      .text(2, totalTime)
+      .text(3, timeLimit)
+      .text(4, memLimit)
+      .integer(5, runCount)
+      .text(6, version)
+      .text(7, host);
+  if (haveCpu)
+    insExp.text(8, cpu);
+  else
+    insExp.null(8);
   insExp.text(9, date).text(10, seed).text(11, setup);
-  for (std::size_t i = 0; i < props.size(); ++i) insExp.text(static_cast<int>(12 + i), props[i].second.first);
+  for (std::size_t i = 0; i < props.size(); ++i)
+    insExp.text(static_cast<int>(12 + i), props[i].second.first);
   insExp.step();
   const long long experimentId = sqlite3_last_insert_rowid(db.db);
 
@@ -568,7 +594,8 @@ void readOneLog(Db& db, const std::string& path) {
       }
     }
     const auto existing = tableColumns(db, "runs");
-    const long long numProps = log.countedInt({"properties", "for", "each", "run"}, "properties for each run");
+    const long long numProps =
+        log.countedInt({"properties", "for", "each", "run"}, "properties for each run");
     std::vector<std::string> propNames = {"experimentid", "plannerid"};
     for (long long j = 0; j < numProps; ++j) {
       auto field = words(log.require("run property name"));
@@ -592,11 +619,14 @@ void readOneLog(Db& db, const std::string& path) {
       auto values = splitBy(log.require("run values"), "; ");
       values.pop_back();  // every value is followed by "; "
       if (values.size() != static_cast<std::size_t>(numProps))
-        log.fail("expected " + std::to_string(numProps) + " values, found " + std::to_string(values.size()));
+        log.fail("expected " + std::to_string(numProps) + " values, found " +
+                 std::to_string(values.size()));
       insRun.integer(1, experimentId).integer(2, plannerId);
       for (std::size_t k = 0; k < values.size(); ++k) {
-        if (invalidValue(values[k])) insRun.null(static_cast<int>(3 + k));
-        else insRun.text(static_cast<int>(3 + k), values[k]);
+        if (invalidValue(values[k]))
+          insRun.null(static_cast<int>(3 + k));
+        else
+          insRun.text(static_cast<int>(3 + k), values[k]);
       }
       insRun.step();
       insRun.reset();
@@ -632,10 +662,13 @@ void readOneLog(Db& db, const std::string& path) {
       for (const auto& sample : series) {
         auto vals = splitBy(sample, ",");
         vals.pop_back();
-        insProg.integer(1, j < static_cast<long long>(runIds.size()) ? runIds[static_cast<std::size_t>(j)] : 0);
+        insProg.integer(
+            1, j < static_cast<long long>(runIds.size()) ? runIds[static_cast<std::size_t>(j)] : 0);
         for (std::size_t k = 0; k < vals.size() && k + 2 <= progNames.size(); ++k) {
-          if (invalidValue(vals[k])) insProg.null(static_cast<int>(2 + k));
-          else insProg.text(static_cast<int>(2 + k), vals[k]);
+          if (invalidValue(vals[k]))
+            insProg.null(static_cast<int>(2 + k));
+          else
+            insProg.text(static_cast<int>(2 + k), vals[k]);
         }
         insProg.step();
         insProg.reset();
@@ -649,14 +682,16 @@ void readOneLog(Db& db, const std::string& path) {
 
 void convertLogsToDatabase(const std::vector<std::string>& logPaths, const std::string& dbPath) {
   const fs::path target(dbPath);
-  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()));
+  const fs::path tmp = target.parent_path() /
+                       ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()));
   std::error_code ec;
   fs::remove(tmp, ec);
   {
     Db db;
     db.path = tmp.string();
     if (sqlite3_open(db.path.c_str(), &db.db) != SQLITE_OK)
-      throw Error(Diagnostic{dbPath, 0, 0, "", std::string("cannot create database: ") + sqlite3_errmsg(db.db)});
+      throw Error(Diagnostic{dbPath, 0, 0, "",
+                             std::string("cannot create database: ") + sqlite3_errmsg(db.db)});
     try {
       db.exec("PRAGMA foreign_keys = ON");
       db.exec("BEGIN");
@@ -689,7 +724,8 @@ void convertLogsToDatabase(const std::vector<std::string>& logPaths, const std::
   fs::rename(tmp, target, ec);
   if (ec) {
     fs::remove(tmp, ec);
-    throw Error(Diagnostic{dbPath, 0, 0, "", "cannot move the database into place: " + ec.message()});
+    throw Error(
+        Diagnostic{dbPath, 0, 0, "", "cannot move the database into place: " + ec.message()});
   }
 }
 

@@ -53,7 +53,8 @@ const Setup& setup() {
 // A random control within the context's limits, from a fixed seed.
 std::vector<double> randomControl(const PlanningContext& ctx, std::mt19937_64& rng) {
   std::vector<double> u;
-  for (double lim : ctx.controlLimits()) u.push_back(std::uniform_real_distribution<double>(-lim, lim)(rng));
+  for (double lim : ctx.controlLimits())
+    u.push_back(std::uniform_real_distribution<double>(-lim, lim)(rng));
   return u;
 }
 
@@ -82,17 +83,24 @@ void propagate(benchmark::State& state, const std::string& engine) {
   std::size_t k = 0;
   const double start = nowSeconds();
   for (auto _ : state) {
-    const auto outcome = propagateControl(world, ctx.checker(), ctx.startState(), controls[k++ % controls.size()],
-                                          20, ctx.startTargetPose(), nullptr, out, counters);
+    const auto outcome =
+        propagateControl(world, ctx.checker(), ctx.startState(), controls[k++ % controls.size()],
+                         20, ctx.startTargetPose(), nullptr, out, counters);
     benchmark::DoNotOptimize(outcome.steps);
   }
   const double elapsed = nowSeconds() - start;
-  state.counters["steps/s"] = benchmark::Counter(static_cast<double>(counters.steps), benchmark::Counter::kIsRate);
-  state.counters["us/step"] = counters.steps ? 1e6 * counters.stepSeconds / static_cast<double>(counters.steps) : 0;
+  state.counters["steps/s"] =
+      benchmark::Counter(static_cast<double>(counters.steps), benchmark::Counter::kIsRate);
+  state.counters["us/step"] =
+      counters.steps ? 1e6 * counters.stepSeconds / static_cast<double>(counters.steps) : 0;
   state.counters["us/restore"] =
-      counters.propagations ? 1e6 * counters.restoreSeconds / static_cast<double>(counters.propagations) : 0;
+      counters.propagations
+          ? 1e6 * counters.restoreSeconds / static_cast<double>(counters.propagations)
+          : 0;
   state.counters["us/check"] =
-      counters.validityChecks ? 1e6 * counters.validitySeconds / static_cast<double>(counters.validityChecks) : 0;
+      counters.validityChecks
+          ? 1e6 * counters.validitySeconds / static_cast<double>(counters.validityChecks)
+          : 0;
   // Share of the propagation loop's wall time spent inside step(); the rest is restore, the
   // validity checks and our bookkeeping.
   state.counters["step_share"] = elapsed > 0 ? counters.stepSeconds / elapsed : 0;
@@ -146,8 +154,10 @@ void plan(benchmark::State& state, const std::string& engine, int threads) {
     for (const auto& e : p.edges) planHash = (planHash ^ e.stateHash) * 1099511628211ull;
   }
   const double n = static_cast<double>(state.iterations());
-  state.counters["propagations/s"] = wall > 0 ? static_cast<double>(last.propagations) * n / wall : 0;
-  state.counters["engine_share_of_cpu"] = last.cpuSeconds > 0 ? last.engineStepSeconds / last.cpuSeconds : 0;
+  state.counters["propagations/s"] =
+      wall > 0 ? static_cast<double>(last.propagations) * n / wall : 0;
+  state.counters["engine_share_of_cpu"] =
+      last.cpuSeconds > 0 ? last.engineStepSeconds / last.cpuSeconds : 0;
   state.counters["tree"] = static_cast<double>(last.treeSize);
   state.counters["solved"] = last.solved ? 1 : 0;
   state.SetLabel("plan " + hashToString(planHash));
@@ -171,7 +181,8 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark((engine + "/validity_check").c_str(), validityCheck, engine);
     benchmark::RegisterBenchmark((engine + "/propagate").c_str(), propagate, engine);
     for (int t : {1, 2})
-      benchmark::RegisterBenchmark((engine + "/plan/threads:" + std::to_string(t)).c_str(), plan, engine, t)
+      benchmark::RegisterBenchmark((engine + "/plan/threads:" + std::to_string(t)).c_str(), plan,
+                                   engine, t)
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
   }

@@ -28,13 +28,15 @@ namespace {
 
 // Columns before the parameters, the parameters (sweepParameters() order), the measurements,
 // then per execution engine two columns, then the trailer.
-const std::vector<std::string> kLead = {"id",     "index",   "experiment", "run", "scene",
+const std::vector<std::string> kLead = {"id",     "index",   "experiment", "run",       "scene",
                                         "engine", "planner", "seed",       "time_limit"};
 const std::vector<std::string> kMeasures = {
-    "status",          "solved",           "planning_time",   "iterations",
-    "tree_size",       "propagations",     "engine_steps",    "validity_checks",
-    "rejected_by_confidence", "engine_step_time", "restore_time", "validity_time",
-    "cpu_time",        "goal_distance",    "plan_controls",   "plan_duration"};
+    "status",           "solved",          "planning_time",
+    "iterations",       "tree_size",       "propagations",
+    "engine_steps",     "validity_checks", "rejected_by_confidence",
+    "engine_step_time", "restore_time",    "validity_time",
+    "cpu_time",         "goal_distance",   "plan_controls",
+    "plan_duration"};
 const std::vector<std::string> kTrail = {"wall_time", "error"};
 
 std::string oneLine(std::string text) {
@@ -120,33 +122,60 @@ std::string formatCsvRow(const RunResult& r, const std::vector<std::string>& hea
   bool first = true;
   for (const auto& col : header) {
     std::string v;
-    if (col == "id") v = r.id;
-    else if (col == "index") v = u64(r.index);
-    else if (col == "experiment") v = r.experiment;
-    else if (col == "run") v = r.run;
-    else if (col == "scene") v = r.scene;
-    else if (col == "engine") v = r.engine;
-    else if (col == "planner") v = r.planner;
-    else if (col == "seed") v = u64(r.seed);
-    else if (col == "time_limit") v = formatNumber(r.timeLimit);
-    else if (col == "status") v = r.status;
-    else if (col == "solved") v = r.solved ? "1" : "0";
-    else if (col == "planning_time") v = formatNumber(r.planningTime);
-    else if (col == "iterations") v = u64(r.iterations);
-    else if (col == "tree_size") v = u64(r.treeSize);
-    else if (col == "propagations") v = u64(r.propagations);
-    else if (col == "engine_steps") v = u64(r.engineSteps);
-    else if (col == "engine_step_time") v = formatNumber(r.engineStepTime);
-    else if (col == "validity_checks") v = u64(r.validityChecks);
-    else if (col == "rejected_by_confidence") v = u64(r.rejectedByConfidence);
-    else if (col == "restore_time") v = formatNumber(r.restoreTime);
-    else if (col == "validity_time") v = formatNumber(r.validityTime);
-    else if (col == "cpu_time") v = formatNumber(r.cpuTime);
-    else if (col == "goal_distance") v = formatNumber(r.goalDistance);
-    else if (col == "plan_controls") v = u64(r.planControls);
-    else if (col == "plan_duration") v = formatNumber(r.planDuration);
-    else if (col == "wall_time") v = formatNumber(r.wallTime);
-    else if (col == "error") v = oneLine(r.error);
+    if (col == "id")
+      v = r.id;
+    else if (col == "index")
+      v = u64(r.index);
+    else if (col == "experiment")
+      v = r.experiment;
+    else if (col == "run")
+      v = r.run;
+    else if (col == "scene")
+      v = r.scene;
+    else if (col == "engine")
+      v = r.engine;
+    else if (col == "planner")
+      v = r.planner;
+    else if (col == "seed")
+      v = u64(r.seed);
+    else if (col == "time_limit")
+      v = formatNumber(r.timeLimit);
+    else if (col == "status")
+      v = r.status;
+    else if (col == "solved")
+      v = r.solved ? "1" : "0";
+    else if (col == "planning_time")
+      v = formatNumber(r.planningTime);
+    else if (col == "iterations")
+      v = u64(r.iterations);
+    else if (col == "tree_size")
+      v = u64(r.treeSize);
+    else if (col == "propagations")
+      v = u64(r.propagations);
+    else if (col == "engine_steps")
+      v = u64(r.engineSteps);
+    else if (col == "engine_step_time")
+      v = formatNumber(r.engineStepTime);
+    else if (col == "validity_checks")
+      v = u64(r.validityChecks);
+    else if (col == "rejected_by_confidence")
+      v = u64(r.rejectedByConfidence);
+    else if (col == "restore_time")
+      v = formatNumber(r.restoreTime);
+    else if (col == "validity_time")
+      v = formatNumber(r.validityTime);
+    else if (col == "cpu_time")
+      v = formatNumber(r.cpuTime);
+    else if (col == "goal_distance")
+      v = formatNumber(r.goalDistance);
+    else if (col == "plan_controls")
+      v = u64(r.planControls);
+    else if (col == "plan_duration")
+      v = formatNumber(r.planDuration);
+    else if (col == "wall_time")
+      v = formatNumber(r.wallTime);
+    else if (col == "error")
+      v = oneLine(r.error);
     else if (findSweepParameter(col)) {
       auto it = r.parameters.find(col);
       if (it != r.parameters.end()) v = formatNumber(it->second);
@@ -157,7 +186,8 @@ std::string formatCsvRow(const RunResult& r, const std::vector<std::string>& hea
       const std::string engine =
           trials ? col.substr(5, col.size() - 5 - 7) : col.substr(5, col.size() - 5 - 10);
       auto it = r.execution.find(engine);
-      if (it != r.execution.end()) v = std::to_string(trials ? it->second.trials : it->second.successes);
+      if (it != r.execution.end())
+        v = std::to_string(trials ? it->second.trials : it->second.successes);
     }
     if (!first) line += ',';
     first = false;
@@ -191,12 +221,15 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
         throw Error(Diagnostic{path, lineNo, 0, "", "unterminated quoted field"});
       if (header.empty()) {
         header = f;
-        if (out.header.empty()) out.header = header;
+        if (out.header.empty())
+          out.header = header;
         else if (header != out.header)
-          throw Error(Diagnostic{path, lineNo, 0, "",
-                                 "header differs from " + paths.front() + " (results of another sweep?)"});
+          throw Error(
+              Diagnostic{path, lineNo, 0, "",
+                         "header differs from " + paths.front() + " (results of another sweep?)"});
         if (header.empty() || header.front() != "id")
-          throw Error(Diagnostic{path, lineNo, 0, "", "not a kpmp results CSV (first column must be 'id')"});
+          throw Error(Diagnostic{path, lineNo, 0, "",
+                                 "not a kpmp results CSV (first column must be 'id')"});
         continue;
       }
       if (f == header) continue;  // concatenated shard files repeat the header
@@ -214,35 +247,61 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
           throw Error(Diagnostic{path, lineNo, static_cast<int>(i + 1), col,
                                  "expected " + what + ", got '" + v + "'"});
         };
-        if (col == "id") r.id = v;
-        else if (col == "index") ok = parseNumber(v, r.index);
-        else if (col == "experiment") r.experiment = v;
-        else if (col == "run") r.run = v;
-        else if (col == "scene") r.scene = v;
-        else if (col == "engine") r.engine = v;
-        else if (col == "planner") r.planner = v;
-        else if (col == "seed") ok = parseNumber(v, r.seed);
-        else if (col == "time_limit") ok = parseNumber(v, r.timeLimit);
-        else if (col == "status") r.status = v;
+        if (col == "id")
+          r.id = v;
+        else if (col == "index")
+          ok = parseNumber(v, r.index);
+        else if (col == "experiment")
+          r.experiment = v;
+        else if (col == "run")
+          r.run = v;
+        else if (col == "scene")
+          r.scene = v;
+        else if (col == "engine")
+          r.engine = v;
+        else if (col == "planner")
+          r.planner = v;
+        else if (col == "seed")
+          ok = parseNumber(v, r.seed);
+        else if (col == "time_limit")
+          ok = parseNumber(v, r.timeLimit);
+        else if (col == "status")
+          r.status = v;
         else if (col == "solved") {
           if (v != "0" && v != "1") bad("0 or 1");
           r.solved = v == "1";
-        } else if (col == "planning_time") ok = parseNumber(v, r.planningTime);
-        else if (col == "iterations") ok = parseNumber(v, r.iterations);
-        else if (col == "tree_size") ok = parseNumber(v, r.treeSize);
-        else if (col == "propagations") ok = parseNumber(v, r.propagations);
-        else if (col == "engine_steps") ok = parseNumber(v, r.engineSteps);
-        else if (col == "engine_step_time") ok = parseNumber(v, r.engineStepTime);
-        else if (col == "validity_checks") ok = parseNumber(v, r.validityChecks);
-        else if (col == "rejected_by_confidence") ok = parseNumber(v, r.rejectedByConfidence);
-        else if (col == "restore_time") ok = parseNumber(v, r.restoreTime);
-        else if (col == "validity_time") ok = parseNumber(v, r.validityTime);
-        else if (col == "cpu_time") ok = parseNumber(v, r.cpuTime);
-        else if (col == "goal_distance") ok = parseNumber(v, r.goalDistance);
-        else if (col == "plan_controls") ok = parseNumber(v, r.planControls);
-        else if (col == "plan_duration") ok = parseNumber(v, r.planDuration);
-        else if (col == "wall_time") ok = parseNumber(v, r.wallTime);
-        else if (col == "error") r.error = v;
+        } else if (col == "planning_time")
+          ok = parseNumber(v, r.planningTime);
+        else if (col == "iterations")
+          ok = parseNumber(v, r.iterations);
+        else if (col == "tree_size")
+          ok = parseNumber(v, r.treeSize);
+        else if (col == "propagations")
+          ok = parseNumber(v, r.propagations);
+        else if (col == "engine_steps")
+          ok = parseNumber(v, r.engineSteps);
+        else if (col == "engine_step_time")
+          ok = parseNumber(v, r.engineStepTime);
+        else if (col == "validity_checks")
+          ok = parseNumber(v, r.validityChecks);
+        else if (col == "rejected_by_confidence")
+          ok = parseNumber(v, r.rejectedByConfidence);
+        else if (col == "restore_time")
+          ok = parseNumber(v, r.restoreTime);
+        else if (col == "validity_time")
+          ok = parseNumber(v, r.validityTime);
+        else if (col == "cpu_time")
+          ok = parseNumber(v, r.cpuTime);
+        else if (col == "goal_distance")
+          ok = parseNumber(v, r.goalDistance);
+        else if (col == "plan_controls")
+          ok = parseNumber(v, r.planControls);
+        else if (col == "plan_duration")
+          ok = parseNumber(v, r.planDuration);
+        else if (col == "wall_time")
+          ok = parseNumber(v, r.wallTime);
+        else if (col == "error")
+          r.error = v;
         else if (findSweepParameter(col)) {
           if (!v.empty()) {
             double x = 0;
@@ -307,12 +366,14 @@ CsvAppender::CsvAppender(const std::string& path, std::vector<std::string> heade
     // Cut a torn last row so the next append starts on its own line.
     const std::size_t keep = lastNl == std::string::npos ? 0 : lastNl + 1;
     if (keep < text.size()) {
-      if (::truncate(path.c_str(), static_cast<off_t>(keep)) != 0) sysError(path, "cannot truncate torn row");
+      if (::truncate(path.c_str(), static_cast<off_t>(keep)) != 0)
+        sysError(path, "cannot truncate torn row");
     }
     if (keep > 0) {
       std::vector<std::string> first;
       splitCsv(text.substr(0, text.find('\n')), first);
-      if (!first.empty() && !first.back().empty() && first.back().back() == '\r') first.back().pop_back();
+      if (!first.empty() && !first.back().empty() && first.back().back() == '\r')
+        first.back().pop_back();
       if (first != header_)
         throw Error(Diagnostic{path, 1, 0, "",
                                "existing results CSV has a different header (another sweep's "
@@ -338,7 +399,8 @@ void CsvAppender::append(const RunResult& result) {
 
 void writeFileAtomically(const std::string& path, const std::string& text) {
   const fs::path target(path);
-  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()));
+  const fs::path tmp = target.parent_path() /
+                       ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()));
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) sysError(tmp.string(), "cannot create");
   try {

@@ -42,22 +42,22 @@ struct RunResult {
   bool solved = false;  ///< exact solution: the goal region was reached
   double planningTime = 0.0;
   std::uint64_t iterations = 0;
-  std::uint64_t treeSize = 0;        ///< nodes in the tree
-  std::uint64_t propagations = 0;    ///< control propagations (each a run of engine steps)
+  std::uint64_t treeSize = 0;      ///< nodes in the tree
+  std::uint64_t propagations = 0;  ///< control propagations (each a run of engine steps)
   std::uint64_t engineSteps = 0;
-  std::uint64_t validityChecks = 0;  ///< per-step validity checks
+  std::uint64_t validityChecks = 0;        ///< per-step validity checks
   std::uint64_t rejectedByConfidence = 0;  ///< KRRT: controls with c <= R_threshold
-  double engineStepTime = 0.0;       ///< s inside IPhysicsWorld::step(), summed over threads
-  double restoreTime = 0.0;          ///< s inside setState, summed over threads
-  double validityTime = 0.0;         ///< s inside the validity checker, summed over threads
-  double cpuTime = 0.0;              ///< s of busy worker time, summed over threads
-  double goalDistance = 0.0;         ///< m + w*rad, best tree node to the goal pose
-  std::uint64_t planControls = 0;    ///< controls in the plan
-  double planDuration = 0.0;         ///< s of simulated motion in the plan
+  double engineStepTime = 0.0;             ///< s inside IPhysicsWorld::step(), summed over threads
+  double restoreTime = 0.0;                ///< s inside setState, summed over threads
+  double validityTime = 0.0;               ///< s inside the validity checker, summed over threads
+  double cpuTime = 0.0;                    ///< s of busy worker time, summed over threads
+  double goalDistance = 0.0;               ///< m + w*rad, best tree node to the goal pose
+  std::uint64_t planControls = 0;          ///< controls in the plan
+  double planDuration = 0.0;               ///< s of simulated motion in the plan
   /// Per execution engine; engines a run did not execute in are absent.
   std::map<std::string, ExecutionTally> execution;
-  double wallTime = 0.0;             ///< s for the whole run, loading and execution included
-  std::string error;                 ///< one line; empty unless status is error or crash
+  double wallTime = 0.0;  ///< s for the whole run, loading and execution included
+  std::string error;      ///< one line; empty unless status is error or crash
 
   /// Fraction of successful executions over every engine, or -1 when nothing was executed.
   double executionSuccessRate() const;

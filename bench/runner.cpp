@@ -34,17 +34,28 @@ void applyRunSpec(const RunSpec& spec, RunConfig& run) {
   if (spec.timeLimit > 0) run.planner.maxTime = spec.timeLimit;
   for (const auto& [name, value] : spec.parameters) {
     auto& p = run.planner;
-    if (name == "bias") p.bias = value;
-    else if (name == "robustness_threshold") p.robustnessThreshold = value;
-    else if (name == "confidence_samples") p.confidenceSamples = static_cast<int>(value);
-    else if (name == "control_samples") p.controlSamples = static_cast<int>(value);
-    else if (name == "velocity_scale") p.velocityScale = value;
-    else if (name == "rotation_weight") p.rotationWeight = value;
-    else if (name == "max_iterations") p.maxIterations = static_cast<std::uint64_t>(value);
-    else if (name == "threads") p.threads = static_cast<int>(value);
-    else if (name == "time_step") run.physics.timeStep = value;
-    else if (name == "solver_iterations") run.physics.solverIterations = static_cast<int>(value);
-    else throw Error("sweep parameter '" + name + "' has no run-file field");
+    if (name == "bias")
+      p.bias = value;
+    else if (name == "robustness_threshold")
+      p.robustnessThreshold = value;
+    else if (name == "confidence_samples")
+      p.confidenceSamples = static_cast<int>(value);
+    else if (name == "control_samples")
+      p.controlSamples = static_cast<int>(value);
+    else if (name == "velocity_scale")
+      p.velocityScale = value;
+    else if (name == "rotation_weight")
+      p.rotationWeight = value;
+    else if (name == "max_iterations")
+      p.maxIterations = static_cast<std::uint64_t>(value);
+    else if (name == "threads")
+      p.threads = static_cast<int>(value);
+    else if (name == "time_step")
+      run.physics.timeStep = value;
+    else if (name == "solver_iterations")
+      run.physics.solverIterations = static_cast<int>(value);
+    else
+      throw Error("sweep parameter '" + name + "' has no run-file field");
   }
 }
 
@@ -203,7 +214,8 @@ pid_t spawnWorker(const std::vector<std::string>& argv, const std::string& outpu
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   // The worker's chatter (planner progress, warnings) goes to a per-run file, kept for failures.
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, outputFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, outputFile.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
@@ -211,7 +223,9 @@ pid_t spawnWorker(const std::vector<std::string>& argv, const std::string& outpu
   pid_t pid = -1;
   const int rc = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw Error(std::string("cannot start a worker process (") + args[0] + "): " + std::strerror(rc));
+  if (rc != 0)
+    throw Error(std::string("cannot start a worker process (") + args[0] +
+                "): " + std::strerror(rc));
   return pid;
 }
 
@@ -241,7 +255,8 @@ void logLine(std::ostream* log, std::size_t done, std::size_t total, const RunRe
     line.setf(std::ios::fixed);
     line.precision(2);
     line << " in " << r.planningTime << " s";
-    for (const auto& [engine, t] : r.execution) line << ", exec " << engine << " " << t.successes << "/" << t.trials;
+    for (const auto& [engine, t] : r.execution)
+      line << ", exec " << engine << " " << t.successes << "/" << t.trials;
   } else if (!r.error.empty()) {
     line << " (" << r.error << ")";
   }
@@ -260,8 +275,9 @@ SweepOutcome runSweep(const SweepSpec& sweep, const SweepOptions& options, RunCo
   std::error_code ec;
   if (fs::exists(outcome.csvPath, ec) && fs::file_size(outcome.csvPath, ec) > 0) {
     if (!options.resume)
-      throw Error(Diagnostic{outcome.csvPath, 0, 0, "--resume",
-                             "results already exist; pass --resume to continue this sweep or choose another --out"});
+      throw Error(Diagnostic{
+          outcome.csvPath, 0, 0, "--resume",
+          "results already exist; pass --resume to continue this sweep or choose another --out"});
     done = finishedIds(readResultsCsv({outcome.csvPath}).rows);
   }
   CsvAppender csv(outcome.csvPath, header);
@@ -271,7 +287,9 @@ SweepOutcome runSweep(const SweepSpec& sweep, const SweepOptions& options, RunCo
     std::set<std::string> all;
     for (const auto& r : sweep.expand()) all.insert(r.id);
     for (const auto& id : options.only)
-      if (!all.count(id)) throw Error(Diagnostic{sweep.sourcePath, 0, 0, "--only", "the sweep has no run '" + id + "'"});
+      if (!all.count(id))
+        throw Error(
+            Diagnostic{sweep.sourcePath, 0, 0, "--only", "the sweep has no run '" + id + "'"});
     selected.erase(std::remove_if(selected.begin(), selected.end(),
                                   [&](const RunSpec& r) { return !options.only.count(r.id); }),
                    selected.end());
@@ -279,12 +297,15 @@ SweepOutcome runSweep(const SweepSpec& sweep, const SweepOptions& options, RunCo
   outcome.selected = selected.size();
   std::deque<RunSpec> todo;
   for (const auto& r : selected) {
-    if (done.count(r.id)) ++outcome.skipped;
-    else todo.push_back(r);
+    if (done.count(r.id))
+      ++outcome.skipped;
+    else
+      todo.push_back(r);
   }
   const std::size_t total = todo.size();
   if (options.log && outcome.skipped > 0)
-    *options.log << "resuming: " << outcome.skipped << " of " << selected.size() << " runs already done" << std::endl;
+    *options.log << "resuming: " << outcome.skipped << " of " << selected.size()
+                 << " runs already done" << std::endl;
 
   auto record = [&](const RunResult& r) {
     csv.append(r);
@@ -326,7 +347,8 @@ SweepOutcome runSweep(const SweepSpec& sweep, const SweepOptions& options, RunCo
       if (errno == EINTR) continue;
       throw Error(std::string("waitpid failed: ") + std::strerror(errno));
     }
-    auto it = std::find_if(running.begin(), running.end(), [&](const Child& c) { return c.pid == pid; });
+    auto it =
+        std::find_if(running.begin(), running.end(), [&](const Child& c) { return c.pid == pid; });
     if (it == running.end()) continue;  // not one of ours
     Child c = std::move(*it);
     running.erase(it);
@@ -344,8 +366,9 @@ SweepOutcome runSweep(const SweepSpec& sweep, const SweepOptions& options, RunCo
       }
     }
     if (!ok) {
-      std::string why = WIFSIGNALED(status) ? "worker killed by signal " + std::to_string(WTERMSIG(status))
-                                            : "worker exited with status " + std::to_string(WEXITSTATUS(status));
+      std::string why = WIFSIGNALED(status)
+                            ? "worker killed by signal " + std::to_string(WTERMSIG(status))
+                            : "worker exited with status " + std::to_string(WEXITSTATUS(status));
       result = crashResult(c.spec, why + "; its output is in " + c.outputFile, wall);
     } else {
       fs::remove(c.outputFile, ec);
@@ -357,7 +380,8 @@ SweepOutcome runSweep(const SweepSpec& sweep, const SweepOptions& options, RunCo
   return outcome;
 }
 
-void runWorker(const SweepSpec& sweep, const std::string& id, const std::string& outFile, RunContext& context) {
+void runWorker(const SweepSpec& sweep, const std::string& id, const std::string& outFile,
+               RunContext& context) {
   for (const auto& spec : sweep.expand()) {
     if (spec.id != id) continue;
     const auto result = context.run(spec);
@@ -386,8 +410,10 @@ std::string isoNow() {
 std::string shellQuote(const std::string& s) {
   std::string out = "'";
   for (char c : s) {
-    if (c == '\'') out += "'\\''";
-    else out += c;
+    if (c == '\'')
+      out += "'\\''";
+    else
+      out += c;
   }
   return out + "'";
 }
@@ -409,12 +435,14 @@ ReportOptions defaultReportOptions() {
   return o;
 }
 
-ReportOutcome writeReports(const SweepSpec& sweep, const std::string& outDir, const ReportOptions& options) {
+ReportOutcome writeReports(const SweepSpec& sweep, const std::string& outDir,
+                           const ReportOptions& options) {
   ReportOutcome outcome;
   std::vector<std::string> csvs;
   for (const auto& entry : fs::directory_iterator(outDir)) {
     const auto name = entry.path().filename().string();
-    if (entry.is_regular_file() && name.rfind("results", 0) == 0 && entry.path().extension() == ".csv")
+    if (entry.is_regular_file() && name.rfind("results", 0) == 0 &&
+        entry.path().extension() == ".csv")
       csvs.push_back(entry.path().string());
   }
   std::sort(csvs.begin(), csvs.end());
@@ -440,21 +468,22 @@ ReportOutcome writeReports(const SweepSpec& sweep, const std::string& outDir, co
   }
   // Logs of configurations no longer in the results would pollute the database.
   for (const auto& entry : fs::directory_iterator(logDir))
-    if (entry.path().extension() == ".log" && !written.count(entry.path().string())) fs::remove(entry.path());
+    if (entry.path().extension() == ".log" && !written.count(entry.path().string()))
+      fs::remove(entry.path());
   outcome.database = (fs::path(outDir) / "benchmark.db").string();
   if (!outcome.logs.empty()) convertLogsToDatabase(outcome.logs, outcome.database);
 
   if (!options.plotsScript.empty()) {
-    std::string cmd = shellQuote(options.python) + " " + shellQuote(options.plotsScript) + " --out " +
-                      shellQuote(outDir) + " --name " + shellQuote(sweep.name);
+    std::string cmd = shellQuote(options.python) + " " + shellQuote(options.plotsScript) +
+                      " --out " + shellQuote(outDir) + " --name " + shellQuote(sweep.name);
     if (!sweep.description.empty()) cmd += " --note " + shellQuote(sweep.description);
     for (const auto& c : csvs) cmd += " " + shellQuote(c);
     if (options.log) *options.log << "plots: " << cmd << std::endl;
     const int rc = std::system(cmd.c_str());
     outcome.plotted = rc == 0;
     if (!outcome.plotted && options.log)
-      *options.log << "warning: plots.py failed (status " << rc << "); the CSV, logs and database are complete"
-                   << std::endl;
+      *options.log << "warning: plots.py failed (status " << rc
+                   << "); the CSV, logs and database are complete" << std::endl;
   }
   return outcome;
 }

@@ -49,8 +49,8 @@ class RunContext {
 
 struct SweepOptions {
   std::string outDir;
-  int jobs = 1;            ///< > 1: runs in that many worker processes at once
-  bool resume = false;     ///< skip runs already in the CSV; without it an existing CSV is an error
+  int jobs = 1;         ///< > 1: runs in that many worker processes at once
+  bool resume = false;  ///< skip runs already in the CSV; without it an existing CSV is an error
   Shard shard;
   /// Non-empty: run only these ids (each must be a run of the sweep, else Error).
   std::set<std::string> only;
@@ -64,7 +64,7 @@ struct SweepOutcome {
   std::size_t selected = 0;  ///< runs in this shard
   std::size_t skipped = 0;   ///< already in the CSV (--resume)
   std::size_t ran = 0;
-  std::size_t failed = 0;    ///< status error or crash
+  std::size_t failed = 0;  ///< status error or crash
   std::string csvPath;
 };
 
@@ -100,6 +100,7 @@ struct ReportOutcome {
 
 /// Rebuilds <out>/logs/*.log, <out>/benchmark.db and (via plots.py) <out>/*.png and
 /// <out>/summary.md from every results*.csv in <out> (shards merged, duplicates by id dropped).
-ReportOutcome writeReports(const SweepSpec& sweep, const std::string& outDir, const ReportOptions& options);
+ReportOutcome writeReports(const SweepSpec& sweep, const std::string& outDir,
+                           const ReportOptions& options);
 
 }  // namespace kpmp::bench

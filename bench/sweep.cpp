@@ -197,14 +197,20 @@ class SweepReader {
                  {"name", "description", "runs", "engines", "planners", "seeds", "time_limit",
                   "set", "vary", "execution", "experiments"});
     if (root["experiments"] && root["vary"])
-      p_.error(root["vary"], "vary", "put 'vary' inside an experiment (top-level 'vary' is only for a sweep without 'experiments')");
-    if (!root["name"]) p_.error(root, "name", "missing key");
-    else if (p_.string(root["name"], "name", spec.name) && spec.name.find_first_of("/ \t") != std::string::npos)
+      p_.error(root["vary"], "vary",
+               "put 'vary' inside an experiment (top-level 'vary' is only for a sweep without "
+               "'experiments')");
+    if (!root["name"])
+      p_.error(root, "name", "missing key");
+    else if (p_.string(root["name"], "name", spec.name) &&
+             spec.name.find_first_of("/ \t") != std::string::npos)
       // The name starts every OMPL experiment name, which OMPL's log reader ends at a blank.
       p_.error(root["name"], "name", "must not contain '/' or blanks: '" + spec.name + "'");
     if (root["description"]) {
-      if (!root["description"].IsScalar()) p_.error(root["description"], "description", "expected a string");
-      else spec.description = root["description"].Scalar();
+      if (!root["description"].IsScalar())
+        p_.error(root["description"], "description", "expected a string");
+      else
+        spec.description = root["description"].Scalar();
     }
 
     Defaults defaults;
@@ -230,7 +236,8 @@ class SweepReader {
                      {"name", "description", "runs", "engines", "planners", "seeds", "time_limit",
                       "set", "vary", "execution"});
         std::string name;
-        if (!node["name"]) p_.error(node, key + ".name", "missing key");
+        if (!node["name"])
+          p_.error(node, key + ".name", "missing key");
         else if (p_.string(node["name"], key + ".name", name)) {
           if (name.find_first_of("/ \t") != std::string::npos)
             p_.error(node["name"], key + ".name", "must not contain '/' or blanks: '" + name + "'");
@@ -309,8 +316,10 @@ class SweepReader {
       double t = 0;
       const auto key = Parser::join(prefix, "time_limit");
       if (p_.number(n, key, t)) {
-        if (t <= 0) p_.error(n, key, "must be > 0 s, got " + n.Scalar());
-        else out.timeLimit = t;
+        if (t <= 0)
+          p_.error(n, key, "must be > 0 s, got " + n.Scalar());
+        else
+          out.timeLimit = t;
       }
     }
     if (const auto n = node["set"]) {
@@ -324,8 +333,10 @@ class SweepReader {
           if (!parameterValue(kv.first, kv.second, Parser::join(key, name), name, v)) continue;
           auto it = std::find_if(out.set.begin(), out.set.end(),
                                  [&](const auto& e) { return e.first == name; });
-          if (it != out.set.end()) it->second = v;
-          else out.set.emplace_back(name, v);
+          if (it != out.set.end())
+            it->second = v;
+          else
+            out.set.emplace_back(name, v);
         }
       }
     }
@@ -338,7 +349,8 @@ class SweepReader {
       long long count = 0;
       if (p_.integer(n, key, 1, count)) {
         if (count > 100000) p_.error(n, key, "more than 100000 seeds");
-        for (long long s = 1; s <= count && s <= 100000; ++s) out.seeds.push_back(static_cast<std::uint64_t>(s));
+        for (long long s = 1; s <= count && s <= 100000; ++s)
+          out.seeds.push_back(static_cast<std::uint64_t>(s));
         out.hasSeeds = true;
       }
       return;
@@ -369,7 +381,8 @@ class SweepReader {
     p_.checkKeys(n, key, {"trials", "engines", "sigma"});
     if (const auto t = n["trials"]) {
       long long trials = 0;
-      if (p_.integer(t, key + ".trials", 0, trials)) out.execution.trials = static_cast<int>(trials);
+      if (p_.integer(t, key + ".trials", 0, trials))
+        out.execution.trials = static_cast<int>(trials);
     }
     if (const auto e = n["engines"])
       if (p_.stringList(e, key + ".engines", out.execution.engines))
@@ -377,8 +390,11 @@ class SweepReader {
     if (const auto s = n["sigma"]) {
       double v = 0;
       if (p_.number(s, key + ".sigma", v)) {
-        if (v < 0 || v > 1) p_.error(s, key + ".sigma", "perturbation std. dev. must be in [0, 1] (m, rad), got " + s.Scalar());
-        else out.execution.sigma = v;
+        if (v < 0 || v > 1)
+          p_.error(s, key + ".sigma",
+                   "perturbation std. dev. must be in [0, 1] (m, rad), got " + s.Scalar());
+        else
+          out.execution.sigma = v;
       }
     }
   }
@@ -388,13 +404,15 @@ class SweepReader {
     const auto* param = findSweepParameter(name);
     if (!param) {
       std::string list;
-      for (const auto& sp : sweepParameters()) list += (list.empty() ? "" : ", ") + std::string(sp.name);
+      for (const auto& sp : sweepParameters())
+        list += (list.empty() ? "" : ", ") + std::string(sp.name);
       p_.error(keyNode, key, "unknown parameter (known: " + list + ")");
       return false;
     }
     if (!p_.number(value, key, out)) return false;
     if (param->integer && out != std::floor(out)) {
-      p_.error(value, key, std::string(param->meaning) + ": expected a whole number, got " + value.Scalar());
+      p_.error(value, key,
+               std::string(param->meaning) + ": expected a whole number, got " + value.Scalar());
       return false;
     }
     if (out < param->min || out > param->max) {
@@ -420,10 +438,15 @@ class SweepReader {
     e.execution = d.execution;
     const auto where = prefix.empty() ? std::string("the sweep") : prefix;
     // A missing list is reported once, at the experiment, unless the top level already erred.
-    if (!d.hasRuns && !root["runs"]) p_.error(node, Parser::join(prefix, "runs"), "missing key (no run files for " + where + ")");
-    if (!d.hasEngines && !root["engines"]) p_.error(node, Parser::join(prefix, "engines"), "missing key (no engines for " + where + ")");
-    if (!d.hasPlanners && !root["planners"]) p_.error(node, Parser::join(prefix, "planners"), "missing key (no planners for " + where + ")");
-    if (!d.hasSeeds && !root["seeds"]) p_.error(node, Parser::join(prefix, "seeds"), "missing key (no seeds for " + where + ")");
+    if (!d.hasRuns && !root["runs"])
+      p_.error(node, Parser::join(prefix, "runs"), "missing key (no run files for " + where + ")");
+    if (!d.hasEngines && !root["engines"])
+      p_.error(node, Parser::join(prefix, "engines"), "missing key (no engines for " + where + ")");
+    if (!d.hasPlanners && !root["planners"])
+      p_.error(node, Parser::join(prefix, "planners"),
+               "missing key (no planners for " + where + ")");
+    if (!d.hasSeeds && !root["seeds"])
+      p_.error(node, Parser::join(prefix, "seeds"), "missing key (no seeds for " + where + ")");
 
     if (const auto v = node["vary"]) {
       const auto key = Parser::join(prefix, "vary");
@@ -441,18 +464,21 @@ class SweepReader {
           bool ok = true;
           for (std::size_t i = 0; i < kv.second.size(); ++i) {
             double x = 0;
-            if (!parameterValue(kv.first, kv.second[i], pkey + "[" + std::to_string(i) + "]", pname, x)) {
+            if (!parameterValue(kv.first, kv.second[i], pkey + "[" + std::to_string(i) + "]", pname,
+                                x)) {
               ok = false;
               continue;
             }
             if (std::find(values.begin(), values.end(), x) != values.end()) {
-              p_.error(kv.second[i], pkey + "[" + std::to_string(i) + "]", "duplicate value " + kv.second[i].Scalar());
+              p_.error(kv.second[i], pkey + "[" + std::to_string(i) + "]",
+                       "duplicate value " + kv.second[i].Scalar());
               ok = false;
               continue;
             }
             values.push_back(x);
           }
-          if (std::any_of(e.set.begin(), e.set.end(), [&](const auto& s) { return s.first == pname; })) {
+          if (std::any_of(e.set.begin(), e.set.end(),
+                          [&](const auto& s) { return s.first == pname; })) {
             // Varying what is also set is ambiguous: the experiment's own set wins nowhere.
             if (node["set"] && node["set"][pname]) {
               p_.error(kv.first, pkey, "'" + pname + "' is both set and varied in this experiment");
@@ -472,13 +498,15 @@ class SweepReader {
   }
 
   // Flags engine names this build does not have.
-  void checkEngines(const YAML::Node& n, const std::string& key, const std::vector<std::string>& names) {
+  void checkEngines(const YAML::Node& n, const std::string& key,
+                    const std::vector<std::string>& names) {
     if (engines_.empty()) return;
     for (std::size_t i = 0; i < names.size(); ++i) {
       if (std::find(engines_.begin(), engines_.end(), names[i]) != engines_.end()) continue;
       std::string list;
       for (const auto& k : engines_) list += (list.empty() ? "" : ", ") + k;
-      p_.error(n.IsSequence() ? n[i] : n, n.IsSequence() ? key + "[" + std::to_string(i) + "]" : key,
+      p_.error(n.IsSequence() ? n[i] : n,
+               n.IsSequence() ? key + "[" + std::to_string(i) + "]" : key,
                "unknown engine '" + names[i] + "' (this build has: " + list + ")");
     }
   }
@@ -561,7 +589,8 @@ std::vector<RunSpec> SweepSpec::expand() const {
                 if (it != values.end()) r.parameters.emplace_back(sp.name, it->second);
               }
               r.id = e.name + "/" + r.runName + "/" + engine + "/" + planner + "/" +
-                     (variedText.empty() ? "" : variedText + "/") + "seed=" + std::to_string(r.seed);
+                     (variedText.empty() ? "" : variedText + "/") +
+                     "seed=" + std::to_string(r.seed);
               r.index = runs.size();
               if (!idLine.emplace(r.id, e.line).second)
                 throw Error(Diagnostic{sourcePath, e.line, 0, "experiments",
@@ -585,8 +614,9 @@ std::vector<std::string> SweepSpec::executionEngines() const {
 Shard Shard::parse(const std::string& text) {
   const auto slash = text.find('/');
   auto bad = [&](const std::string& why) {
-    return Error(Diagnostic{"<command line>", 0, 0, "--shard",
-                            "expected i/N with 0 <= i < N, got '" + text + "'" + (why.empty() ? "" : ": " + why)});
+    return Error(Diagnostic{
+        "<command line>", 0, 0, "--shard",
+        "expected i/N with 0 <= i < N, got '" + text + "'" + (why.empty() ? "" : ": " + why)});
   };
   if (slash == std::string::npos) throw bad("");
   auto num = [&](const std::string& s, std::size_t& out) {
@@ -595,7 +625,8 @@ Shard Shard::parse(const std::string& text) {
     return res.ec == std::errc() && res.ptr == s.data() + s.size();
   };
   Shard shard;
-  if (!num(text.substr(0, slash), shard.index) || !num(text.substr(slash + 1), shard.count)) throw bad("");
+  if (!num(text.substr(0, slash), shard.index) || !num(text.substr(slash + 1), shard.count))
+    throw bad("");
   if (shard.count == 0) throw bad("N must be >= 1");
   if (shard.index >= shard.count) throw bad("i must be < N (shards count from 0)");
   return shard;

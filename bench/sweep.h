@@ -35,8 +35,8 @@ namespace kpmp::bench {
 
 /// One parameter a sweep may set or vary, with its legal range (inclusive).
 struct SweepParameter {
-  const char* name;     ///< YAML key, as in the run file (e.g. "robustness_threshold")
-  bool integer;         ///< values must be whole numbers
+  const char* name;  ///< YAML key, as in the run file (e.g. "robustness_threshold")
+  bool integer;      ///< values must be whole numbers
   double min;
   double max;
   const char* meaning;  ///< one line for error messages and docs
@@ -61,15 +61,15 @@ struct ExecutionSpec {
 
 /// One planning run of a sweep, fully determined: what the runner needs and the CSV records.
 struct RunSpec {
-  std::size_t index = 0;         ///< position in expansion order (stable for an unchanged file)
-  std::string id;                ///< stable identity, e.g. "bias/scenario1/ode/krrt/bias=0.25/seed=3"
-  std::string experiment;        ///< experiment name
-  std::string runFile;           ///< absolute path of the run file
-  std::string runName;           ///< run file stem, e.g. "scenario1"
-  std::string engine;            ///< plan engine
+  std::size_t index = 0;   ///< position in expansion order (stable for an unchanged file)
+  std::string id;          ///< stable identity, e.g. "bias/scenario1/ode/krrt/bias=0.25/seed=3"
+  std::string experiment;  ///< experiment name
+  std::string runFile;     ///< absolute path of the run file
+  std::string runName;     ///< run file stem, e.g. "scenario1"
+  std::string engine;      ///< plan engine
   std::string planner;
   std::uint64_t seed = 1;
-  double timeLimit = 0.0;        ///< s; 0 = the run file's planner.max_time
+  double timeLimit = 0.0;  ///< s; 0 = the run file's planner.max_time
   /// Parameter overrides (set, then vary), in sweepParameters() order, each at most once.
   std::vector<std::pair<std::string, double>> parameters;
   /// Names of the parameters this run's experiment varies (a subset of `parameters`).
@@ -96,7 +96,7 @@ struct ExperimentSpec {
 struct SweepSpec {
   std::string name;
   std::string description;  ///< optional; printed under the title of summary.md
-  std::string sourcePath;  ///< absolute path of the sweep file; empty if built inline
+  std::string sourcePath;   ///< absolute path of the sweep file; empty if built inline
   std::vector<ExperimentSpec> experiments;
 
   /// All runs, seed-major: every experiment's first seed, then every second seed, ... so a sweep

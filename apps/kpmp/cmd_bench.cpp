@@ -38,13 +38,19 @@ struct BenchArgs {
 CommandRunner addBenchCommand(CLI::App& app) {
   auto a = std::make_shared<BenchArgs>();
   auto* sub = app.add_subcommand(
-      "bench", "Run a benchmark sweep (configs/bench/*.yaml): CSV, OMPL logs, Planner Arena DB, plots");
+      "bench",
+      "Run a benchmark sweep (configs/bench/*.yaml): CSV, OMPL logs, Planner Arena DB, plots");
   sub->add_option("sweep", a->sweep, "sweep file (BENCH.yaml)")->required();
   sub->add_option("--out", a->out, "output directory (default: bench-<sweep name>)");
-  sub->add_option("-j,--jobs", a->jobs, "runs in parallel, each in its own process")->check(CLI::Range(1, 256));
-  sub->add_flag("--resume", a->resume, "continue an interrupted sweep: skip runs already in the CSV");
-  sub->add_option("--shard", a->shard, "run only slice i of N (0 <= i < N), e.g. $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT");
-  sub->add_flag("--report-only", a->reportOnly, "run nothing; rebuild logs, database, plots from the CSVs in --out");
+  sub->add_option("-j,--jobs", a->jobs, "runs in parallel, each in its own process")
+      ->check(CLI::Range(1, 256));
+  sub->add_flag("--resume", a->resume,
+                "continue an interrupted sweep: skip runs already in the CSV");
+  sub->add_option(
+      "--shard", a->shard,
+      "run only slice i of N (0 <= i < N), e.g. $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT");
+  sub->add_flag("--report-only", a->reportOnly,
+                "run nothing; rebuild logs, database, plots from the CSVs in --out");
   sub->add_flag("--no-plots", a->noPlots, "skip plots.py (CSV, logs and database only)");
   sub->add_option("--only", a->only, "run just the run with this id (see the CSV's id column)");
   sub->add_option("--worker", a->worker)->group("");
@@ -69,12 +75,14 @@ CommandRunner addBenchCommand(CLI::App& app) {
       options.resume = a->resume;
       if (!a->shard.empty()) options.shard = bench::Shard::parse(a->shard);
       options.log = &std::cout;
-      options.workerArgv = {"/proc/self/exe", "bench", std::filesystem::absolute(a->sweep).string()};
+      options.workerArgv = {"/proc/self/exe", "bench",
+                            std::filesystem::absolute(a->sweep).string()};
       if (!a->only.empty()) options.only = {a->only};
       const auto result = bench::runSweep(sweep, options, context);
       std::cout << "sweep '" << sweep.name << "': " << result.ran << " run(s) done";
       if (result.skipped) std::cout << ", " << result.skipped << " already done";
-      if (result.failed) std::cout << ", " << result.failed << " failed (status error/crash in the CSV)";
+      if (result.failed)
+        std::cout << ", " << result.failed << " failed (status error/crash in the CSV)";
       std::cout << "; results in " << result.csvPath << std::endl;
     }
 
@@ -82,8 +90,8 @@ CommandRunner addBenchCommand(CLI::App& app) {
     reportOptions.log = &std::cout;
     if (a->noPlots) reportOptions.plotsScript.clear();
     const auto report = bench::writeReports(sweep, out, reportOptions);
-    std::cout << "reports: " << report.rows << " rows, " << report.logs.size() << " OMPL logs in " << out
-              << "/logs, database " << report.database;
+    std::cout << "reports: " << report.rows << " rows, " << report.logs.size() << " OMPL logs in "
+              << out << "/logs, database " << report.database;
     if (report.plotted) std::cout << ", plots and summary.md in " << out;
     std::cout << std::endl;
     return kExitOk;

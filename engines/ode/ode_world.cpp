@@ -412,8 +412,13 @@ void OdeWorld::setState(const WorldState& s) {
 
 // The state's link poses are what setState() applies to the robot; its joint values must describe
 // the same configuration (checked by forward kinematics before anything is changed, so a rejected
-// state leaves the world untouched).
+// state leaves the world untouched). The tolerance is loose on purpose: ODE's joints are
+// constraints solved with error reduction, so the link poses of a state produced by step() sit
+// off exact forward kinematics by the joint error (measured above 1e-4 m while the arm moves
+// fast or pushes), and such states must restore. What it catches is a state whose q and link
+// poses describe different configurations.
 void OdeWorld::checkJointsMatchBodies(const WorldState& s) const {
+  constexpr double kJointErrorTolerance = 2e-2;  // m and rad
   const Plan& plan = *plan_;
   const RobotModel& robot = *plan.scene->robotModel;
   const double finger = s.fingers.empty() ? 0.0 : s.fingers.front();
@@ -428,7 +433,7 @@ void OdeWorld::checkJointsMatchBodies(const WorldState& s) const {
     const Pose& p = s.bodies[static_cast<std::size_t>(id)].pose;
     const double dp = (p.position - fk[l].position).norm();
     const double dr = p.orientation.angularDistance(fk[l].orientation);
-    if (dp > 1e-4 || dr > 1e-4)
+    if (dp > kJointErrorTolerance || dr > kJointErrorTolerance)
       throw stateError("bodies[" + std::to_string(id) + "]",
                        "pose of link '" + plan.bodies[id].name +
                            "' disagrees with the state's joint positions (by " +

@@ -18,3 +18,10 @@ if(TARGET kpmp::bench)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_check.cmake)
   set_tests_properties(bench_smoke_sweep PROPERTIES TIMEOUT 600 LABELS "bench;slow")
 endif()
+
+if(TARGET planner_bench)
+  # Every benchmark runs once in CI with a tiny budget so it cannot rot (timings are not checked).
+  add_test(NAME planner_bench_once
+    COMMAND planner_bench --benchmark_min_time=0.01 --iterations-budget 20)
+  set_tests_properties(planner_bench_once PROPERTIES TIMEOUT 300 LABELS "bench")
+endif()

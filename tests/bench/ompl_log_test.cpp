@@ -1,5 +1,5 @@
-#include <catch2/catch.hpp>
 #include <sqlite3.h>
+#include <catch2/catch.hpp>
 
 #include <sstream>
 
@@ -14,8 +14,8 @@ using kpmp::bench::test::writeText;
 
 namespace {
 
-RunResult result(const std::string& planner, const std::string& varied, std::uint64_t seed, bool solved,
-                 int odeSuccesses) {
+RunResult result(const std::string& planner, const std::string& varied, std::uint64_t seed,
+                 bool solved, int odeSuccesses) {
   RunResult r;
   r.experiment = "robustness";
   r.run = "scenario1";
@@ -23,10 +23,11 @@ RunResult result(const std::string& planner, const std::string& varied, std::uin
   r.engine = "ode";
   r.planner = planner;
   r.seed = seed;
-  r.id = r.experiment + "/" + r.run + "/" + r.engine + "/" + planner + "/" + (varied.empty() ? "" : varied + "/") +
-         "seed=" + std::to_string(seed);
+  r.id = r.experiment + "/" + r.run + "/" + r.engine + "/" + planner + "/" +
+         (varied.empty() ? "" : varied + "/") + "seed=" + std::to_string(seed);
   r.timeLimit = 30;
-  r.parameters = {{"bias", 0.3}, {"robustness_threshold", varied == "robustness_threshold=0.9" ? 0.9 : 0.6}};
+  r.parameters = {{"bias", 0.3},
+                  {"robustness_threshold", varied == "robustness_threshold=0.9" ? 0.9 : 0.6}};
   r.status = solved ? "exact" : "timeout";
   r.solved = solved;
   r.planningTime = solved ? 4.0 + seed : 30.0;
@@ -79,8 +80,9 @@ TEST_CASE("results group into one OMPL experiment per configuration", "[bench][o
 }
 
 TEST_CASE("the log has OMPL's layout", "[bench][ompl]") {
-  const auto exps = buildExperiments("paper", {result("krrt", "robustness_threshold=0.6", 1, true, 7)}, "host1",
-                                     "cpu\n", "2026-01-01T00:00:00");
+  const auto exps =
+      buildExperiments("paper", {result("krrt", "robustness_threshold=0.6", 1, true, 7)}, "host1",
+                       "cpu\n", "2026-01-01T00:00:00");
   const auto text = formatOmplLog(exps.at(0));
   std::istringstream in(text);
   std::string line;
@@ -89,11 +91,13 @@ TEST_CASE("the log has OMPL's layout", "[bench][ompl]") {
   CHECK(lines[0] == "kpmp version 0.1.0");
   CHECK(lines[1] == "Experiment paper.robustness.scenario1.ode.robustness_threshold=0.6");
   CHECK(lines[2] == "6 experiment properties");
-  CHECK(text.find("\nRunning on host1\nStarting at 2026-01-01T00:00:00\n<<<|\n") != std::string::npos);
+  CHECK(text.find("\nRunning on host1\nStarting at 2026-01-01T00:00:00\n<<<|\n") !=
+        std::string::npos);
   CHECK(text.find("\n30 seconds per run\n") != std::string::npos);
   CHECK(text.find("\n1 runs per planner\n") != std::string::npos);
   CHECK(text.find("\n1 enum type\nstatus|Unknown status|Invalid start|") != std::string::npos);
-  CHECK(text.find("\n1 planners\ncontrol_KRRT\n2 common properties\nbias = 0.3\n") != std::string::npos);
+  CHECK(text.find("\n1 planners\ncontrol_KRRT\n2 common properties\nbias = 0.3\n") !=
+        std::string::npos);
   // Each run line: every property value followed by "; ".
   const auto runs = text.find("\n1 runs\n");
   REQUIRE(runs != std::string::npos);
@@ -110,7 +114,8 @@ TEST_CASE("logs convert into a Planner Arena database", "[bench][ompl][sqlite]")
                                result("rrt", "robustness_threshold=0.6", 1, false, 0),
                                result("krrt", "robustness_threshold=0.9", 1, true, 9)};
   std::vector<std::string> logs;
-  for (const auto& e : buildExperiments("paper", rs, "host1", "cpu model\n", "2026-01-01T00:00:00")) {
+  for (const auto& e :
+       buildExperiments("paper", rs, "host1", "cpu model\n", "2026-01-01T00:00:00")) {
     logs.push_back(dir.file(logFileName(e)));
     writeText(logs.back(), formatOmplLog(e));
   }
@@ -125,11 +130,14 @@ TEST_CASE("logs convert into a Planner Arena database", "[bench][ompl][sqlite]")
   // Sweep values are experiment columns; execution success is a run column (NULL = not executed).
   CHECK(query(db, "SELECT robustness_threshold FROM experiments ORDER BY id") ==
         std::vector<std::string>{"0.6", "0.9"});
-  CHECK(query(db, "SELECT version FROM experiments LIMIT 1") == std::vector<std::string>{"kpmp 0.1.0"});
+  CHECK(query(db, "SELECT version FROM experiments LIMIT 1") ==
+        std::vector<std::string>{"kpmp 0.1.0"});
   CHECK(query(db,
               "SELECT execution_success FROM runs JOIN plannerConfigs p ON p.id = runs.plannerid "
-              "WHERE p.name = 'control_KRRT' ORDER BY runs.id") == std::vector<std::string>{"1.0", "0.5", "0.9"});
-  CHECK(query(db, "SELECT execution_success FROM runs WHERE solved = 0") == std::vector<std::string>{"NULL"});
+              "WHERE p.name = 'control_KRRT' ORDER BY runs.id") ==
+        std::vector<std::string>{"1.0", "0.5", "0.9"});
+  CHECK(query(db, "SELECT execution_success FROM runs WHERE solved = 0") ==
+        std::vector<std::string>{"NULL"});
   CHECK(query(db, "SELECT description FROM enums WHERE name = 'status' AND value = 6") ==
         std::vector<std::string>{"Exact solution"});
   CHECK(query(db, "SELECT status FROM runs WHERE solved = 0") == std::vector<std::string>{"4"});

@@ -1,5 +1,5 @@
-#include <catch2/catch.hpp>
 #include <sqlite3.h>
+#include <catch2/catch.hpp>
 
 #include <cstdlib>
 #include <set>
@@ -46,7 +46,8 @@ TEST_CASE("sweep overrides reach the run config", "[bench][runner]") {
   spec.planner = "sst";
   spec.seed = 42;
   spec.timeLimit = 7;
-  spec.parameters = {{"bias", 0.75}, {"robustness_threshold", 0.9}, {"threads", 1}, {"time_step", 0.002}};
+  spec.parameters = {
+      {"bias", 0.75}, {"robustness_threshold", 0.9}, {"threads", 1}, {"time_step", 0.002}};
   applyRunSpec(spec, run);
   CHECK(run.engine == "bullet");
   CHECK(run.planner.type == "sst");
@@ -61,7 +62,8 @@ TEST_CASE("sweep overrides reach the run config", "[bench][runner]") {
   CHECK(eff.at("bias") == 0.75);
 }
 
-TEST_CASE("a failing run is recorded, not thrown, and resume skips finished runs", "[bench][runner]") {
+TEST_CASE("a failing run is recorded, not thrown, and resume skips finished runs",
+          "[bench][runner]") {
   BrokenSweep s;
   RunContext context(builtinEngines());
   auto options = s.options("out");
@@ -142,7 +144,8 @@ TEST_CASE("shards write separate CSVs that the reports merge", "[bench][runner]"
   sqlite3* db = nullptr;
   REQUIRE(sqlite3_open_v2(r.database.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK);
   sqlite3_stmt* st = nullptr;
-  REQUIRE(sqlite3_prepare_v2(db, "SELECT count(*) FROM runs WHERE status = 8", -1, &st, nullptr) == SQLITE_OK);
+  REQUIRE(sqlite3_prepare_v2(db, "SELECT count(*) FROM runs WHERE status = 8", -1, &st, nullptr) ==
+          SQLITE_OK);
   REQUIRE(sqlite3_step(st) == SQLITE_ROW);
   CHECK(sqlite3_column_int(st, 0) == 6);  // every run aborted with an error: OMPL's "Abort"
   sqlite3_finalize(st);

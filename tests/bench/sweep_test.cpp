@@ -21,7 +21,9 @@ struct Fixture {
     writeText(dir.file("runs/alpha.yaml"), "scene: x\n");
     writeText(dir.file("runs/beta.yaml"), "scene: y\n");
   }
-  SweepSpec parse(const std::string& yaml) const { return parseSweep(yaml, dir.file("sweep.yaml")); }
+  SweepSpec parse(const std::string& yaml) const {
+    return parseSweep(yaml, dir.file("sweep.yaml"));
+  }
   // The diagnostics of a sweep that must be rejected.
   std::vector<Diagnostic> errors(const std::string& yaml) const {
     try {
@@ -55,12 +57,14 @@ experiments:
 )";
 
 bool hasDiagnostic(const std::vector<Diagnostic>& ds, const std::string& key, int line) {
-  return std::any_of(ds.begin(), ds.end(), [&](const Diagnostic& d) { return d.key == key && d.line == line; });
+  return std::any_of(ds.begin(), ds.end(),
+                     [&](const Diagnostic& d) { return d.key == key && d.line == line; });
 }
 
 }  // namespace
 
-TEST_CASE("sweep expansion is the product of runs, engines, planners, values and seeds", "[bench][sweep]") {
+TEST_CASE("sweep expansion is the product of runs, engines, planners, values and seeds",
+          "[bench][sweep]") {
   Fixture f;
   const auto sweep = f.parse(kPaperLike);
   REQUIRE(sweep.experiments.size() == 3);
@@ -85,14 +89,16 @@ TEST_CASE("sweep expansion is the product of runs, engines, planners, values and
   CHECK(first.varied == std::vector<std::string>{"bias"});
 
   // Both varied parameters appear in the id, in file order, and in the overrides.
-  auto rob = std::find_if(runs.begin(), runs.end(), [](const RunSpec& r) { return r.experiment == "robustness"; });
+  auto rob = std::find_if(runs.begin(), runs.end(),
+                          [](const RunSpec& r) { return r.experiment == "robustness"; });
   REQUIRE(rob != runs.end());
   CHECK(rob->id == "robustness/alpha/ode/krrt/robustness_threshold=0.3,bias=0.3/seed=1");
   CHECK(rob->parameter("bias", -1) == 0.3);
   CHECK(rob->execution.trials == 4);
   CHECK(rob->execution.engines == std::vector<std::string>{"ode", "bullet"});
 
-  auto base = std::find_if(runs.begin(), runs.end(), [](const RunSpec& r) { return r.experiment == "baselines"; });
+  auto base = std::find_if(runs.begin(), runs.end(),
+                           [](const RunSpec& r) { return r.experiment == "baselines"; });
   REQUIRE(base != runs.end());
   CHECK(base->seed == 7);
   CHECK(base->id == "baselines/alpha/ode/rrt/seed=7");
@@ -111,8 +117,10 @@ TEST_CASE("sweep expansion is seed-major and stable", "[bench][sweep]") {
   std::size_t lastFirstSeed = 0, firstLaterSeed = a.size();
   for (std::size_t i = 0; i < a.size(); ++i) {
     const bool isFirst = a[i].seed == 1 || a[i].seed == 7;
-    if (isFirst) lastFirstSeed = i;
-    else firstLaterSeed = std::min(firstLaterSeed, i);
+    if (isFirst)
+      lastFirstSeed = i;
+    else
+      firstLaterSeed = std::min(firstLaterSeed, i);
   }
   CHECK(lastFirstSeed < firstLaterSeed);
 }
@@ -149,7 +157,8 @@ TEST_CASE("shard option parses i/N and rejects everything else", "[bench][sweep]
 TEST_CASE("bad sweep files are rejected with line and key", "[bench][sweep]") {
   Fixture f;
   SECTION("unknown top-level key") {
-    const auto ds = f.errors("name: x\nruns: [runs/alpha.yaml]\nengines: [ode]\nplanners: [krrt]\nseeds: 1\nbogus: 3\n");
+    const auto ds = f.errors(
+        "name: x\nruns: [runs/alpha.yaml]\nengines: [ode]\nplanners: [krrt]\nseeds: 1\nbogus: 3\n");
     CHECK(hasDiagnostic(ds, "bogus", 6));
   }
   SECTION("out-of-range varied value") {
@@ -160,11 +169,13 @@ TEST_CASE("bad sweep files are rejected with line and key", "[bench][sweep]") {
   }
   SECTION("unknown parameter") {
     const auto ds = f.errors(
-        "name: x\nruns: [runs/alpha.yaml]\nengines: [ode]\nplanners: [krrt]\nseeds: 1\nset:\n  biass: 0.2\n");
+        "name: x\nruns: [runs/alpha.yaml]\nengines: [ode]\nplanners: [krrt]\nseeds: 1\nset:\n  "
+        "biass: 0.2\n");
     CHECK(hasDiagnostic(ds, "set.biass", 7));
   }
   SECTION("missing run file") {
-    const auto ds = f.errors("name: x\nruns:\n  - runs/nope.yaml\nengines: [ode]\nplanners: [krrt]\nseeds: 1\n");
+    const auto ds = f.errors(
+        "name: x\nruns:\n  - runs/nope.yaml\nengines: [ode]\nplanners: [krrt]\nseeds: 1\n");
     CHECK(hasDiagnostic(ds, "runs[0]", 3));
   }
   SECTION("unknown planner, wrong types, missing keys, all reported at once") {
@@ -178,7 +189,8 @@ TEST_CASE("bad sweep files are rejected with line and key", "[bench][sweep]") {
     CHECK(hasDiagnostic(ds, "experiments[0].vary.threads[0]", 8));
   }
   SECTION("a name OMPL's log reader would cut") {
-    const auto ds = f.errors("name: my sweep\nruns: [runs/alpha.yaml]\nengines: [ode]\nplanners: [krrt]\nseeds: 1\n");
+    const auto ds = f.errors(
+        "name: my sweep\nruns: [runs/alpha.yaml]\nengines: [ode]\nplanners: [krrt]\nseeds: 1\n");
     CHECK(hasDiagnostic(ds, "name", 1));
   }
   SECTION("duplicate experiment names") {
@@ -189,8 +201,9 @@ TEST_CASE("bad sweep files are rejected with line and key", "[bench][sweep]") {
   }
   SECTION("unknown engine when the build's engines are given") {
     try {
-      parseSweep("name: x\nruns: [runs/alpha.yaml]\nengines: [ode, mujoco]\nplanners: [krrt]\nseeds: 1\n",
-                 f.dir.file("sweep.yaml"), {"ode", "bullet"});
+      parseSweep(
+          "name: x\nruns: [runs/alpha.yaml]\nengines: [ode, mujoco]\nplanners: [krrt]\nseeds: 1\n",
+          f.dir.file("sweep.yaml"), {"ode", "bullet"});
       FAIL("accepted an unknown engine");
     } catch (const Error& e) {
       CHECK(hasDiagnostic(e.diagnostics(), "engines[1]", 3));
@@ -212,10 +225,14 @@ TEST_CASE("numbers in ids use the shortest round-trip form", "[bench][sweep]") {
 }
 
 TEST_CASE("shipped sweep files load", "[bench][sweep]") {
-  for (const char* name : {"paper.yaml", "smoke.yaml"}) {
+  for (const char* name : {"paper.yaml", "paper_2core.yaml", "smoke.yaml"}) {
     INFO(name);
     const auto path = std::string(KPMP_SOURCE_DIR) + "/configs/bench/" + name;
     const auto sweep = loadSweep(path);
     CHECK_FALSE(sweep.expand().empty());
   }
+  // The paper's protocol: 3 scenes x 2 engines x 20 seeds x (7 biases + 3 thresholds + 3 baselines).
+  const auto paper = loadSweep(std::string(KPMP_SOURCE_DIR) + "/configs/bench/paper.yaml");
+  CHECK(paper.expand().size() == 3 * 2 * 20 * (7 + 3 + 3));
+  CHECK(paper.executionEngines() == std::vector<std::string>{"bullet", "ode"});
 }
