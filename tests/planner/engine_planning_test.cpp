@@ -35,9 +35,9 @@ TEST_CASE("KRRT plans scenario1 in every engine; the plan replays and executes u
   const auto engine = GENERATE(from_range(builtinEngines().names()));
   const Shipped& s = scenario1();
   RunConfig run = s.run;
-  // Seed 2 solves scenario1 in Bullet in 527 iterations (about 30 s on 2 loaded cores).
+  // Seed 2 solves scenario1 in Bullet in 527 iterations (~9-30 s) and in ODE in 1855 (~10 s).
   run.planner.seed = 2;
-  run.planner.maxIterations = 800;
+  run.planner.maxIterations = 2000;
   run.planner.maxTime = 300;
   PlanOptions options;
   options.engines = builtinEngines();
@@ -64,7 +64,7 @@ TEST_CASE("KRRT plans scenario1 in every engine; the plan replays and executes u
   const ExecutionReport perturbed = executePlan(plan, s.run, s.km, exec);
   INFO("perturbed successes " << perturbed.successes << "/20");
   // At R = 0.6 a 21-edge plan compounds edge confidences of 0.7-0.9 near the objects: measured
-  // 9/20 in Bullet. The bound is well below that and far above a non-robust plan's near zero.
+  // 8-9/20 in Bullet. The bound is well below that and far above a non-robust plan's near zero.
   CHECK(perturbed.successes >= 5);
 }
 
