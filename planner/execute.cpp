@@ -76,9 +76,10 @@ ExecutionReport executePlan(const Plan& plan, const RunConfig& runIn, const Mani
     r.finalEndEffector = context.endEffector(a);
     r.finalStateHash = a.hash();
     if (r.outcome == Validity::Valid) {
-      // The true target pose is known in simulation: no uncertainty margin.
-      const bool reached = context.goal().contains(r.finalEndEffector, a.bodies[static_cast<std::size_t>(target)].pose,
-                                                   Vec3::Zero(), a.fingers);
+      // The true target pose is known in simulation: success is whether the gripper could close
+      // on it, not whether the open-loop TCP landed within R_goal's tolerance of the true pose.
+      const bool reached = context.goal().graspable(
+          r.finalEndEffector, a.bodies[static_cast<std::size_t>(target)].pose, a.fingers);
       if (!reached) r.outcome = Validity::GoalNotReached;
     }
   });

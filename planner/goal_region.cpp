@@ -24,6 +24,38 @@ GoalRegion::GoalRegion(SceneHandle scene, const GoalConfig& config, double rotat
   targetShape_ = target.shape;
   opening_ = scene_->robot.gripperOpening;
   heldFinger_ = scene_->robotModel->fingerPositionForOpening(opening_);
+  // Pad geometry from the first finger's collision shape; finger link frames are parallel to the
+  // TCP frame (configs/robots/kuka_lwr_gripper.urdf convention).
+  const RobotModel& robot = *scene_->robotModel;
+  if (!robot.fingerJoints().empty()) {
+    const Joint& joint = robot.joints()[static_cast<std::size_t>(robot.fingerJoints().front())];
+    const Link& finger = robot.links()[static_cast<std::size_t>(joint.childLink)];
+    if (!finger.collisions.empty()) {
+      const CollisionShape& c = finger.collisions.front();
+      const Vec3 half = c.origin.rotation().cwiseAbs() * c.shape.localHalfExtents();
+      fingerLength_ = 2.0 * half.z();
+      fingerHalfHeight_ = half.x();
+    }
+  }
+}
+
+bool GoalRegion::graspable(const Pose& tcp, const Pose& target,
+                           const std::vector<double>& fingers) const {
+  for (double f : fingers)
+    if (std::abs(f - heldFinger_) > kFingerTolerance) return false;
+  const Mat3 r = tcp.rotation();
+  const Vec3 vertical = r.col(0), closing = r.col(1), approach = r.col(2);
+  if (std::asin(std::min(1.0, std::abs(closing.z()))) > config_.orientationTolerance ||
+      std::asin(std::min(1.0, std::abs(approach.z()))) > config_.orientationTolerance)
+    return false;
+  const Vec3 d = target.position - tcp.position;
+  if (std::abs(d.dot(closing)) + targetHalfWidth(target, closing) > 0.5 * opening_) return false;
+  const double along = d.dot(approach);  // < 0: behind the fingertips, between the pads
+  if (along > config_.positionTolerance || along < -std::max(fingerLength_, config_.positionTolerance))
+    return false;
+  const double verticalReach =
+      std::max(config_.positionTolerance, targetHalfWidth(target, vertical) - fingerHalfHeight_);
+  return std::abs(d.dot(vertical)) <= verticalReach;
 }
 
 double GoalRegion::targetHalfWidth(const Pose& target, const Vec3& axis) const {

@@ -43,6 +43,14 @@ class GoalRegion {
     return evaluate(tcp, target, targetSigma, fingers).satisfied;
   }
 
+  /// Execution's success test, for the TRUE target pose after an open-loop replay: could the
+  /// gripper close on the target from this TCP pose? Fingers open, axes horizontal as in R_goal,
+  /// the target fits between the pads along the closing axis, its centre lies between the
+  /// fingertips' plane (+ position_tolerance) and the palm end of the pads (finger length) along
+  /// the approach axis, and the pads overlap it vertically. R_goal itself is stricter (centred
+  /// within position_tolerance, k-sigma margin) because the planner cannot see the true pose.
+  bool graspable(const Pose& tcp, const Pose& target, const std::vector<double>& fingers) const;
+
   /// Whether R_goal can contain any pose for this target pose and uncertainty: a side grasp
   /// centred on the target satisfies it. False means the k-sigma target cannot fit the opening.
   bool feasible(const Pose& target, const Vec3& targetSigma) const;
@@ -60,6 +68,8 @@ class GoalRegion {
   Shape targetShape_;
   double opening_ = 0.0;
   double heldFinger_ = 0.0;
+  double fingerLength_ = 0.0;      ///< m, pad extent along the approach axis (TCP z)
+  double fingerHalfHeight_ = 0.0;  ///< m, pad half extent along TCP x
 };
 
 }  // namespace kpmp

@@ -1,11 +1,16 @@
 #!/usr/bin/env bash
-# The README's first command: install what is missing, build, run the default planning run.
+# The README's first command: install what is missing, build, run the default planning run
+# (plan scenario1 in ODE, then execute the plan 20 times under the scene's pose uncertainty).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh
-if ./build/apps/kpmp/kpmp --help | grep -q '^  plan'; then
-  ./build/apps/kpmp/kpmp plan configs/runs/scenario1.yaml --out build/scenario1_plan.json
-else
-  ./build/apps/kpmp/kpmp check configs/runs/scenario1.yaml
-fi
+kpmp=./build/apps/kpmp/kpmp
+plan=build/scenario1_plan.json
+status=0
+"$kpmp" plan configs/runs/scenario1.yaml --out "$plan" || status=$?
+case $status in
+  0) "$kpmp" execute "$plan" --trials 20 ;;
+  3) echo "kpmp: no plan within the run's time limit (exit 3); try another --seed or a longer --time" ;;
+  *) exit "$status" ;;
+esac

@@ -22,3 +22,11 @@ experiments:
     vary: {robustness_threshold: [0.3, 0.9]}
   - name: baselines
     planners: [rrt]
+  # One run with the default budget-sized search, so CI also covers executing a solved plan in
+  # both engines (seed 3 solves scenario1 in ODE in under 700 iterations).
+  - name: execution
+    engines: [ode]
+    seeds: [3]
+    time_limit: 60
+    set: {max_iterations: 1500, confidence_samples: 10, control_samples: 10, bias: 0.3,
+          robustness_threshold: 0.6}

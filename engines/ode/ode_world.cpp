@@ -423,7 +423,7 @@ void OdeWorld::checkJointsMatchBodies(const WorldState& s) const {
   const RobotModel& robot = *plan.scene->robotModel;
   const double finger = s.fingers.empty() ? 0.0 : s.fingers.front();
   for (std::size_t i = 1; i < s.fingers.size(); ++i)
-    if (std::abs(s.fingers[i] - finger) > 1e-4)
+    if (std::abs(s.fingers[i] - finger) > kJointErrorTolerance)
       throw stateError("fingers",
                        "finger positions differ; the gripper moves its fingers symmetrically");
   const std::vector<Pose> fk = robot.linkPoses(plan.scene->robot.basePose, s.q, finger);

@@ -68,3 +68,20 @@ TEST_CASE("pose distance is translation plus weighted rotation angle", "[goal]")
   const Pose c(Vec3::Zero(), Quat(-1, 0, 0, 0));
   CHECK(poseDistance(a, c, 1.0) == Approx(0.0).margin(1e-7));
 }
+
+TEST_CASE("execution success: the true target between the pads is graspable, beside them is not",
+          "[goal]") {
+  Fixture f;
+  // Approach axis +x: a TCP 4 cm past the target centre has it between the 7.5 cm pads: outside
+  // R_goal's 2 cm tolerance but graspable.
+  CHECK_FALSE(f.goal.contains(f.tcp(Vec3(0.04, 0, 0)), f.target, Vec3::Zero(), f.open));
+  CHECK(f.goal.graspable(f.tcp(Vec3(0.04, 0, 0)), f.target, f.open));
+  // Beyond the pads' palm end, or short of the fingertips by more than the tolerance: not.
+  CHECK_FALSE(f.goal.graspable(f.tcp(Vec3(0.09, 0, 0)), f.target, f.open));
+  CHECK_FALSE(f.goal.graspable(f.tcp(Vec3(-0.03, 0, 0)), f.target, f.open));
+  // Across the closing axis the target must fit the opening: 0.025 + |dy| <= 0.05.
+  CHECK(f.goal.graspable(f.tcp(Vec3(0, 0.02, 0)), f.target, f.open));
+  CHECK_FALSE(f.goal.graspable(f.tcp(Vec3(0, 0.03, 0)), f.target, f.open));
+  // Closed fingers or a tilted gripper cannot grasp.
+  CHECK_FALSE(f.goal.graspable(f.tcp(Vec3::Zero()), f.target, std::vector<double>(2, 0.0)));
+}
