@@ -9,9 +9,10 @@ if(NOT rc EQUAL 0)
 endif()
 file(STRINGS ${OUT}/results.csv lines)
 list(LENGTH lines n)
-# smoke.yaml: bias 2 values + robustness 2 values + 1 baseline, x 2 engines, 1 seed = 10 runs.
-if(NOT n EQUAL 11)
-  message(FATAL_ERROR "results.csv has ${n} lines, expected a header and 10 rows")
+# smoke.yaml: (bias 2 values + robustness 2 values + 1 baseline) x 2 engines x 1 seed, plus one
+# execution run = 11 runs.
+if(NOT n EQUAL 12)
+  message(FATAL_ERROR "results.csv has ${n} lines, expected a header and 11 rows")
 endif()
 foreach(line ${lines})
   if(line MATCHES ",(error|crash),")
@@ -26,13 +27,14 @@ foreach(f benchmark.db summary.md fig6a_planning_success_vs_bias.png fig6b_execu
 endforeach()
 file(GLOB logs ${OUT}/logs/*.log)
 list(LENGTH logs nlogs)
-# One log per (experiment, engine, varied values): bias 2x2 + robustness 2x2 + baselines 2.
-if(NOT nlogs EQUAL 10)
-  message(FATAL_ERROR "expected 10 OMPL logs, found ${nlogs}")
+# One log per (experiment, engine, varied values): bias 2x2 + robustness 2x2 + baselines 2 +
+# execution 1.
+if(NOT nlogs EQUAL 11)
+  message(FATAL_ERROR "expected 11 OMPL logs, found ${nlogs}")
 endif()
 # A second invocation with --resume has nothing left to run and leaves the CSV unchanged.
 execute_process(COMMAND ${KPMP_CLI} bench ${SWEEP} --out ${OUT} --resume --no-plots
   RESULT_VARIABLE rc OUTPUT_VARIABLE out2)
-if(NOT rc EQUAL 0 OR NOT out2 MATCHES "0 run\\(s\\) done, 10 already done")
+if(NOT rc EQUAL 0 OR NOT out2 MATCHES "0 run\\(s\\) done, 11 already done")
   message(FATAL_ERROR "resume did not skip the finished runs: ${out2}")
 endif()

@@ -30,7 +30,7 @@ const Shipped& scenario1() {
 
 }  // namespace
 
-TEST_CASE("KRRT plans scenario1 in every engine; the plan replays and executes under uncertainty",
+TEST_CASE("KRRT plans scenario1 in every engine, and the plan replays and executes under uncertainty",
           "[engine][krrt]") {
   const auto engine = GENERATE(from_range(builtinEngines().names()));
   const Shipped& s = scenario1();
