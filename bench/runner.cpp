@@ -295,14 +295,14 @@ SweepOutcome runSweep(const SweepSpec& sweep, const SweepOptions& options, RunCo
                    selected.end());
   }
   outcome.selected = selected.size();
-  std::deque<RunSpec> todo;
+  std::deque<RunSpec> pending;
   for (const auto& r : selected) {
     if (done.count(r.id))
       ++outcome.skipped;
     else
-      todo.push_back(r);
+      pending.push_back(r);
   }
-  const std::size_t total = todo.size();
+  const std::size_t total = pending.size();
   if (options.log && outcome.skipped > 0)
     *options.log << "resuming: " << outcome.skipped << " of " << selected.size()
                  << " runs already done" << std::endl;
@@ -315,7 +315,7 @@ SweepOutcome runSweep(const SweepSpec& sweep, const SweepOptions& options, RunCo
   };
 
   if (options.jobs <= 1) {
-    for (const auto& spec : todo) record(context.run(spec));
+    for (const auto& spec : pending) record(context.run(spec));
     return outcome;
   }
 
@@ -326,11 +326,11 @@ SweepOutcome runSweep(const SweepSpec& sweep, const SweepOptions& options, RunCo
   // "/proc/self/exe" names this binary; resolve it here, before the exec replaces "self".
   if (base[0] == "/proc/self/exe") base[0] = selfExe(base[0]);
   std::vector<Child> running;
-  while (!todo.empty() || !running.empty()) {
-    while (!todo.empty() && static_cast<int>(running.size()) < options.jobs) {
+  while (!pending.empty() || !running.empty()) {
+    while (!pending.empty() && static_cast<int>(running.size()) < options.jobs) {
       Child c;
-      c.spec = todo.front();
-      todo.pop_front();
+      c.spec = pending.front();
+      pending.pop_front();
       const auto stem = "run-" + std::to_string(c.spec.index);
       c.rowFile = (work / (stem + ".row.csv")).string();
       c.outputFile = (work / (stem + ".out")).string();

@@ -32,19 +32,6 @@ std::string vec(const Vec3& v) {
 
 nlohmann::ordered_json jvec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
-const char* roleName(BodyRole role) {
-  switch (role) {
-    case BodyRole::Fixed:
-      return "fixed";
-    case BodyRole::Manipulatable:
-      return "manipulatable";
-    case BodyRole::Target:
-      return "target";
-    default:
-      return toString(role);
-  }
-}
-
 // A region box of an object, placed in the world at the object's pose.
 Box toWorld(const Box& local, const Pose& objectPose) {
   Box world;
@@ -96,7 +83,7 @@ nlohmann::ordered_json toJson(const RunConfig& run, const ManipulationKnowledge&
                            {"aabb_half_extents", jvec(w.aabbHalfExtents())}}}});
     }
     objects.push_back({{"name", ok.name},
-                       {"role", roleName(o.role)},
+                       {"role", toString(o.role)},
                        {"class", ok.objectClass},
                        {"in_target_region", km.inTargetRegion(ok.name)},
                        {"regions", regions}});
@@ -121,7 +108,7 @@ void printText(const RunConfig& run, const ManipulationKnowledge& km) {
                "then world)\n";
   for (const ObjectKnowledge& ok : km.objects) {
     const ObjectDescription& o = scene.objects[static_cast<std::size_t>(scene.findObject(ok.name))];
-    std::cout << "  " << ok.name << ": " << roleName(o.role) << ", class " << ok.objectClass
+    std::cout << "  " << ok.name << ": " << toString(o.role) << ", class " << ok.objectClass
               << (km.inTargetRegion(ok.name) ? ", in the target region" : "") << "\n";
     if (ok.regions.empty()) {
       std::cout << "    no manipulation regions (" << noRegionReason(o.role) << ")\n";
