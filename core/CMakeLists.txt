@@ -11,6 +11,7 @@ kpmp_add_library(kpmp_core kpmp::core
     yaml_util.cpp
     world_state.cpp
     body_table.cpp
+    robot_collision.cpp
     engine_registry.cpp
   PUBLIC_LIBS
     Eigen3::Eigen

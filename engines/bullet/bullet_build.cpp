@@ -242,6 +242,7 @@ void BulletWorld::buildArm() {
   world_->addMultiBody(arm_.get());
 
   // Link colliders, in BodyTable (= RobotModel link) order, so proxy ids follow BodyIds.
+  selfExclusions_ = robotSelfCollisionExclusions(scene, bodies_);
   const double friction = std::sqrt(scene.robot.friction);
   for (ArmLink& arm : armLinks_) {
     const Link& link = links[static_cast<std::size_t>(arm.modelLink)];
@@ -257,7 +258,8 @@ void BulletWorld::buildArm() {
       shapes_.push_back(std::move(compound));
       shape = shapes_.back().get();
     }
-    auto collider = std::make_unique<btMultiBodyLinkCollider>(arm_.get(), arm.btLink);
+    auto collider = std::make_unique<FilteredLinkCollider>(arm_.get(), arm.btLink, &selfExclusions_,
+                                                           bodies_.size());
     collider->setCollisionShape(shape);
     collider->setFriction(friction);
     collider->setRestitution(0.0);

@@ -14,10 +14,12 @@
 #include <BulletCollision/CollisionDispatch/btConvexConvexAlgorithm.h>
 #include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
 
+#include <cmath>
 #include <memory>
 #include <vector>
 
 #include "core/physics_world.h"
+#include "core/robot_collision.h"
 
 #ifndef BT_USE_DOUBLE_PRECISION
 #error "kpmp's Bullet backend needs Bullet's float64 build (pkg-config bullet-float64)"
@@ -49,6 +51,32 @@ struct ArmLink {
   Pose comInLink;        ///< Bullet link frame (centre of mass, principal axes) in the URDF link frame
   int armIndex = -1;     ///< index into q / qd, or -1
   int fingerIndex = -1;  ///< index into fingers, or -1
+};
+
+/// A link collider that applies core's robot self-collision rule (core/robot_collision.h) on top
+/// of Bullet's own parent/child filter, so Bullet meets the same self-contacts as every other
+/// engine (Bullet alone lets e.g. a finger touch the link above the wrist, ODE does not).
+class FilteredLinkCollider final : public btMultiBodyLinkCollider {
+ public:
+  /// `excluded`: the n x n matrix of robotSelfCollisionExclusions, owned by the world.
+  FilteredLinkCollider(btMultiBody* body, int link, const std::vector<char>* excluded,
+                       std::size_t bodyCount)
+      : btMultiBodyLinkCollider(body, link), excluded_(excluded), n_(bodyCount) {}
+
+  bool checkCollideWithOverride(const btCollisionObject* other) const override {
+    const btMultiBodyLinkCollider* link = btMultiBodyLinkCollider::upcast(other);
+    if (link && link->m_multiBody == m_multiBody) {
+      const int a = getUserIndex(), b = link->getUserIndex();
+      if (a >= 0 && b >= 0 && static_cast<std::size_t>(a) < n_ && static_cast<std::size_t>(b) < n_ &&
+          (*excluded_)[static_cast<std::size_t>(a) * n_ + static_cast<std::size_t>(b)])
+        return false;
+    }
+    return btMultiBodyLinkCollider::checkCollideWithOverride(other);
+  }
+
+ private:
+  const std::vector<char>* excluded_;
+  std::size_t n_;
 };
 
 /// GJK pairs (everything convex except box-box and sphere-sphere) with Bullet's multipoint
@@ -122,6 +150,7 @@ class BulletWorld final : public IPhysicsWorld {
   std::vector<std::unique_ptr<btRigidBody>> rigidBodies_;  ///< table and objects, BodyTable order
   std::unique_ptr<btMultiBody> arm_;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
+  std::vector<char> selfExclusions_;  ///< robotSelfCollisionExclusions, read by the colliders
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints_;
   std::vector<btMultiBodyJointMotor*> armMotors_;     ///< per arm joint (q order)
   std::vector<btMultiBodyJointMotor*> fingerMotors_;  ///< per finger joint
