@@ -7,6 +7,7 @@ kpmp_add_test(core_tests
     robot_model_test.cpp
     types_test.cpp
     world_state_test.cpp
+    robot_collision_test.cpp
     ${KPMP_CORE_CONFIG_TESTS}
   LIBS
     kpmp::core
