@@ -38,9 +38,12 @@ inline Pose fromBt(const btTransform& t) { return Pose(fromBt(t.getOrigin()), fr
 /// box and cylinder shapes keep their full extents (the margin is taken from inside).
 constexpr double kCollisionMargin = 0.001;
 
-/// A manifold point counts as a reported contact when the surfaces are at most this far apart
-/// (m): Bullet keeps speculative points up to its breaking threshold (~cm), which are not touches.
-constexpr double kContactReportDistance = 0.0005;
+/// A manifold point counts as a reported contact when the surfaces meet or overlap (distance <= 0,
+/// m), the meaning ODE's contacts have. Bullet also keeps speculative points with a gap, up to its
+/// breaking threshold (~cm); those are not touches. Reporting points within even 0.5 mm made a
+/// plan made in ODE fail in Bullet on grazing link pairs ODE never reports (lwr_link_5 against
+/// lwr_link_7 at distance ~0).
+constexpr double kContactReportDistance = 0.0;
 
 /// One multibody link as built from a URDF link.
 struct ArmLink {
