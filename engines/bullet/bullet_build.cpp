@@ -11,8 +11,8 @@ namespace {
 
 /// Mass (kg) and inertia (kg m^2) given to a link that must exist in the multibody but has no
 /// URDF inertial (a frame carrying children, or a collision-only link). Small against the arm.
-constexpr double kPlaceholderMass = 1e-3;
-constexpr double kPlaceholderInertia = 1e-7;
+constexpr double kMasslessLinkMass = 1e-3;
+constexpr double kMasslessLinkInertia = 1e-7;
 
 bool isIdentity(const Pose& p) {
   return p.position.squaredNorm() == 0.0 && p.orientation.vec().squaredNorm() == 0.0;
@@ -175,8 +175,8 @@ void BulletWorld::buildArm() {
     arm.modelJoint = links[i].parentJoint;
     arm.btLink = static_cast<int>(armLinks_.size()) - 1;
     arm.body = bodies_.ofLink(static_cast<int>(i));
-    double m = kPlaceholderMass;
-    btVector3 diag(kPlaceholderInertia, kPlaceholderInertia, kPlaceholderInertia);
+    double m = kMasslessLinkMass;
+    btVector3 diag(kMasslessLinkInertia, kMasslessLinkInertia, kMasslessLinkInertia);
     if (links[i].inertial && links[i].inertial->mass > 0.0) {
       const Inertial& in = *links[i].inertial;
       m = in.mass;
