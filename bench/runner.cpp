@@ -108,8 +108,9 @@ const RunContext::Loaded& RunContext::load(const std::string& runFile) {
   return *cache_.emplace(runFile, std::move(loaded)).first->second;
 }
 
-RunResult RunContext::run(const RunSpec& spec) {
-  const auto start = std::chrono::steady_clock::now();
+namespace {
+/// A result row that names its run; the outcome fields are filled by the caller.
+RunResult resultFor(const RunSpec& spec) {
   RunResult r;
   r.id = spec.id;
   r.index = spec.index;
@@ -119,6 +120,13 @@ RunResult RunContext::run(const RunSpec& spec) {
   r.planner = spec.planner;
   r.seed = spec.seed;
   r.timeLimit = spec.timeLimit;
+  return r;
+}
+}  // namespace
+
+RunResult RunContext::run(const RunSpec& spec) {
+  const auto start = std::chrono::steady_clock::now();
+  RunResult r = resultFor(spec);
   const Loaded& loaded = load(spec.runFile);
   if (!loaded.error.empty()) {
     r.status = "error";
@@ -230,15 +238,7 @@ pid_t spawnWorker(const std::vector<std::string>& argv, const std::string& outpu
 }
 
 RunResult crashResult(const RunSpec& spec, const std::string& why, double wall) {
-  RunResult r;
-  r.id = spec.id;
-  r.index = spec.index;
-  r.experiment = spec.experiment;
-  r.run = spec.runName;
-  r.engine = spec.engine;
-  r.planner = spec.planner;
-  r.seed = spec.seed;
-  r.timeLimit = spec.timeLimit;
+  RunResult r = resultFor(spec);
   // The overrides are known without loading the run file; the rest of the parameters are not.
   for (const auto& [name, value] : spec.parameters) r.parameters[name] = value;
   r.status = "crash";

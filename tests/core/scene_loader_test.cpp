@@ -3,6 +3,8 @@
 // validateScene work on scenes built in memory.
 #include <catch2/catch.hpp>
 
+#include "tests/core/bad_corpus.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -27,38 +29,9 @@ const std::vector<std::string> kEngines{"ode", "bullet"};
 std::string sourceDir() { return KPMP_SOURCE_DIR; }
 std::string urdfPath() { return sourceDir() + "/configs/robots/kuka_lwr_gripper.urdf"; }
 
-std::vector<std::string> yamlFiles(const std::string& dir) {
-  std::vector<std::string> files;
-  for (const auto& entry : fs::directory_iterator(dir))
-    if (entry.path().extension() == ".yaml") files.push_back(entry.path().string());
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
-struct Expected {
-  std::string file;
-  int line = 0;
-  std::string key;
-};
-
-std::vector<Expected> readManifest() {
-  std::ifstream in(sourceDir() + "/tests/data/bad/EXPECTED.tsv");
-  REQUIRE(in);
-  std::vector<Expected> out;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream fields(line);
-    Expected e;
-    std::string number;
-    std::getline(fields, e.file, '\t');
-    std::getline(fields, number, '\t');
-    std::getline(fields, e.key);
-    e.line = std::stoi(number);
-    out.push_back(e);
-  }
-  return out;
-}
+using kpmp::test::yamlFiles;
+using kpmp::test::Expected;
+using kpmp::test::readManifest;
 
 std::vector<Diagnostic> diagnosticsOf(const std::string& path) {
   try {
