@@ -54,6 +54,12 @@ void applyRunSpec(const RunSpec& spec, RunConfig& run) {
       run.physics.timeStep = value;
     else if (name == "solver_iterations")
       run.physics.solverIterations = static_cast<int>(value);
+    else if (name == "steered_controls")
+      p.steeredControls = static_cast<int>(value);
+    else if (name == "goal_steered_controls")
+      p.goalSteeredControls = static_cast<int>(value);
+    else if (name == "goal_bias")
+      p.goalBias = value;
     else
       throw Error("sweep parameter '" + name + "' has no run-file field");
   }
@@ -70,7 +76,10 @@ std::map<std::string, double> effectiveParameters(const RunConfig& run) {
           {"max_iterations", static_cast<double>(p.maxIterations)},
           {"threads", p.threads},
           {"time_step", run.physics.timeStep},
-          {"solver_iterations", run.physics.solverIterations}};
+          {"solver_iterations", run.physics.solverIterations},
+          {"steered_controls", p.steeredControls},
+          {"goal_steered_controls", p.goalSteeredControls},
+          {"goal_bias", p.goalBias}};
 }
 
 namespace {

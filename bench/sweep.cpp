@@ -27,6 +27,9 @@ const std::vector<SweepParameter>& sweepParameters() {
       {"threads", true, 1, 256, "planner worker threads"},
       {"time_step", false, 1e-5, 0.1, "s, physics step"},
       {"solver_iterations", true, 1, 10000, "iterative solver iterations"},
+      {"steered_controls", true, 0, 1000, "KRRT controls steered towards p_rand"},
+      {"goal_steered_controls", true, 0, 1000, "KRRT controls steered towards R_goal"},
+      {"goal_bias", false, 0.0, 1.0, "KRRT probability of p_rand in R_goal"},
   };
   return params;
 }

@@ -9,7 +9,8 @@
 //   validity: {contact_velocity_threshold, target_move_tolerance, fall_height}
 //   planner: R {type, max_time, max_iterations, bias, robustness_threshold, confidence_samples,
 //               control_samples, control_duration: [min, max] steps, velocity_scale,
-//               rotation_weight, seed, threads}
+//               rotation_weight, steered_controls, goal_steered_controls, goal_bias, seed,
+//               threads}
 #include "core/run_config.h"
 
 #include <algorithm>
@@ -102,7 +103,8 @@ void parsePlanner(MapReader& top, PlannerConfig& planner) {
   MapReader map(top.reader(), *node, "planner",
                 {"type", "max_time", "max_iterations", "bias", "robustness_threshold",
                  "confidence_samples", "control_samples", "control_duration", "velocity_scale",
-                 "rotation_weight", "seed", "threads"});
+                 "rotation_weight", "steered_controls", "goal_steered_controls", "goal_bias",
+                 "seed", "threads"});
   if (!map.ok()) return;
   map.string("type", planner.type, Need::Optional);
   map.number("max_time", planner.maxTime, Need::Optional);
@@ -129,6 +131,9 @@ void parsePlanner(MapReader& top, PlannerConfig& planner) {
   }
   map.number("velocity_scale", planner.velocityScale, Need::Optional);
   map.number("rotation_weight", planner.rotationWeight, Need::Optional);
+  readInt(map, "steered_controls", planner.steeredControls);
+  readInt(map, "goal_steered_controls", planner.goalSteeredControls);
+  map.number("goal_bias", planner.goalBias, Need::Optional);
   map.unsignedInteger("seed", planner.seed, Need::Optional);
   readInt(map, "threads", planner.threads);
 }
@@ -274,6 +279,18 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
   if (!(std::isfinite(p.rotationWeight) && p.rotationWeight >= 0.0))
     add("planner.rotation_weight",
         "must be a finite number >= 0 (m/rad), got " + fmt(p.rotationWeight));
+  if (p.steeredControls < 0)
+    add("planner.steered_controls", "must be >= 0, got " + std::to_string(p.steeredControls));
+  if (p.goalSteeredControls < 0)
+    add("planner.goal_steered_controls",
+        "must be >= 0, got " + std::to_string(p.goalSteeredControls));
+  if (p.steeredControls >= 0 && p.goalSteeredControls >= 0 && p.controlSamples >= 1 &&
+      p.steeredControls + p.goalSteeredControls > p.controlSamples)
+    add(p.goalSteeredControls > 0 ? "planner.goal_steered_controls" : "planner.steered_controls",
+        "steered_controls + goal_steered_controls = " +
+            std::to_string(p.steeredControls + p.goalSteeredControls) +
+            " exceeds control_samples = " + std::to_string(p.controlSamples));
+  unitInterval("planner.goal_bias", p.goalBias);
   if (p.threads < 1)
     add("planner.threads", "needs at least 1 thread, got " + std::to_string(p.threads));
   return out;

@@ -44,6 +44,10 @@ struct PlannerConfig {
   std::array<int, 2> controlDuration{{5, 40}};  ///< [min, max] propagation steps per control
   double velocityScale = 0.5;         ///< fraction of the URDF velocity limits used by controls
   double rotationWeight = 0.2;        ///< w, m per rad in the end-effector pose distance
+  /// Extensions of the paper's Alg. 4 (0 = the paper; see planner/krrt.h KrrtSettings):
+  int steeredControls = 1;      ///< of the k controls, this many steered towards p_rand
+  int goalSteeredControls = 1;  ///< of the k controls, this many steered towards R_goal
+  double goalBias = 0.0;        ///< probability of p_rand = an R_goal centre pose
   std::uint64_t seed = 1;
   int threads = 2;
 };

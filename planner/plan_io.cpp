@@ -91,6 +91,8 @@ json configJson(const RunConfig& c) {
                    {"confidence_samples", p.confidenceSamples}, {"control_samples", p.controlSamples},
                    {"control_duration", {p.controlDuration[0], p.controlDuration[1]}},
                    {"velocity_scale", p.velocityScale}, {"rotation_weight", p.rotationWeight},
+                   {"steered_controls", p.steeredControls},
+                   {"goal_steered_controls", p.goalSteeredControls}, {"goal_bias", p.goalBias},
                    {"seed", p.seed}, {"threads", p.threads}}}};
 }
 void readConfig(const json& j, RunConfig& c) {
@@ -124,6 +126,10 @@ void readConfig(const json& j, RunConfig& c) {
   q.controlDuration = {{p.at("control_duration").at(0).get<int>(), p.at("control_duration").at(1).get<int>()}};
   q.velocityScale = p.at("velocity_scale").get<double>();
   q.rotationWeight = p.at("rotation_weight").get<double>();
+  // Absent in format-1 files written before these keys existed: those plans used the defaults.
+  q.steeredControls = p.value("steered_controls", q.steeredControls);
+  q.goalSteeredControls = p.value("goal_steered_controls", q.goalSteeredControls);
+  q.goalBias = p.value("goal_bias", q.goalBias);
   q.seed = p.at("seed").get<std::uint64_t>();
   q.threads = p.at("threads").get<int>();
 }

@@ -139,9 +139,9 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
     s.maxSteps = run.planner.controlDuration[1];
     s.seed = run.planner.seed;
     s.maxIterations = run.planner.maxIterations;
-    if (options.steeredControls) s.steeredControls = *options.steeredControls;
-    if (options.goalSteeredControls) s.goalSteeredControls = *options.goalSteeredControls;
-    if (options.goalBias) s.goalBias = *options.goalBias;
+    s.steeredControls = run.planner.steeredControls;
+    s.goalSteeredControls = run.planner.goalSteeredControls;
+    s.goalBias = run.planner.goalBias;
     krrt = std::make_shared<KRRT>(si, context, s);
     krrt->progress = options.progress;
     krrt->progressInterval = options.progressInterval;

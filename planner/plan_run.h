@@ -125,15 +125,6 @@ struct PlanOptions {
   std::optional<std::uint64_t> seed;      ///< overrides run.planner.seed
   std::optional<double> maxTime;          ///< s, overrides run.planner.max_time
   std::optional<int> threads;             ///< overrides run.planner.threads
-  /// KRRT: how many of the k candidates are steered towards p_rand (default 1; 0 = the paper's
-  /// purely random direct control sampling). Not yet a run-file key.
-  std::optional<int> steeredControls;
-  /// KRRT: how many candidates are steered towards the nearest R_goal centre pose (default 1;
-  /// 0 = off, the paper). Not yet a run-file key.
-  std::optional<int> goalSteeredControls;
-  /// KRRT: probability of p_rand = an R_goal centre pose (default 0, the paper; 0.05-0.15 helped
-  /// in the mock world, was inconclusive in Bullet).
-  std::optional<double> goalBias;
   std::function<void(const Progress&)> progress;  ///< may be empty
   double progressInterval = 1.0;          ///< s
 };

@@ -178,7 +178,9 @@ void printRun(const RunConfig& run, std::ostream& out) {
       << "] steps (" << p.controlDuration[0] * ph.timeStep << "-"
       << p.controlDuration[1] * ph.timeStep << " s)\n"
       << "    velocity scale " << p.velocityScale << ", rotation weight " << p.rotationWeight
-      << " m/rad, seed " << p.seed << ", threads " << p.threads << "\n";
+      << " m/rad, seed " << p.seed << ", threads " << p.threads << "\n"
+      << "    steered controls " << p.steeredControls << " towards p_rand, "
+      << p.goalSteeredControls << " towards R_goal, goal bias " << p.goalBias << "\n";
 }
 
 }  // namespace

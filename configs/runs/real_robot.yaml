@@ -16,5 +16,8 @@ planner:
   control_duration: [5, 40]      # propagation steps
   velocity_scale: 0.5            # of the URDF velocity limits
   rotation_weight: 0.2           # m per rad
+  steered_controls: 1            # of the k, steered towards p_rand (extension; 0 = the paper)
+  goal_steered_controls: 1       # of the k, steered towards R_goal (extension; 0 = the paper)
+  goal_bias: 0                   # probability of p_rand in R_goal (extension; 0 = the paper)
   seed: 1
   threads: 2

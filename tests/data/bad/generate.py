@@ -170,6 +170,12 @@ case('zero_samples.yaml', 'zero confidence samples', R,
      [('confidence_samples:', 0, '  confidence_samples: 0')], 'planner.confidence_samples')
 case('zero_control_samples.yaml', 'zero control samples', R,
      [('control_samples:', 0, '  control_samples: 0')], 'planner.control_samples')
+case('too_many_steered_controls.yaml', 'more steered controls than control samples (4 + 7 > 10)', R,
+     [('seed:', 0, ['  steered_controls: 4', '  goal_steered_controls: 7', '  seed: 1'])],
+     'planner.goal_steered_controls', expect_at=lambda L: idx(L, 'goal_steered_controls:'))
+case('goal_bias_out_of_range.yaml', 'goal bias 2, outside [0, 1]', R,
+     [('seed:', 0, ['  goal_bias: 2', '  seed: 1'])], 'planner.goal_bias',
+     expect_at=lambda L: idx(L, 'goal_bias:'))
 case('zero_threads.yaml', 'zero worker threads', R, [('threads:', 0, '  threads: 0')], 'planner.threads')
 case('nonpositive_time_step.yaml', 'a physics time step of 0', R,
      [('physics:', 0, 'physics: {time_step: 0}')], 'physics.time_step')
