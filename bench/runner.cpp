@@ -60,6 +60,8 @@ void applyRunSpec(const RunSpec& spec, RunConfig& run) {
       p.goalSteeredControls = static_cast<int>(value);
     else if (name == "goal_bias")
       p.goalBias = value;
+    else if (name == "push_bias")
+      p.pushBias = value;
     else
       throw Error("sweep parameter '" + name + "' has no run-file field");
   }
@@ -79,7 +81,8 @@ std::map<std::string, double> effectiveParameters(const RunConfig& run) {
           {"solver_iterations", run.physics.solverIterations},
           {"steered_controls", p.steeredControls},
           {"goal_steered_controls", p.goalSteeredControls},
-          {"goal_bias", p.goalBias}};
+          {"goal_bias", p.goalBias},
+          {"push_bias", p.pushBias}};
 }
 
 namespace {

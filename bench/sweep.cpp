@@ -30,6 +30,7 @@ const std::vector<SweepParameter>& sweepParameters() {
       {"steered_controls", true, 0, 1000, "KRRT controls steered towards p_rand"},
       {"goal_steered_controls", true, 0, 1000, "KRRT controls steered towards R_goal"},
       {"goal_bias", false, 0.0, 1.0, "KRRT probability of p_rand in R_goal"},
+      {"push_bias", false, 0.0, 1.0, "KRRT probability of p_rand = a push pose"},
   };
   return params;
 }

@@ -9,8 +9,8 @@
 //   validity: {contact_velocity_threshold, target_move_tolerance, fall_height}
 //   planner: R {type, max_time, max_iterations, bias, robustness_threshold, confidence_samples,
 //               control_samples, control_duration: [min, max] steps, velocity_scale,
-//               rotation_weight, steered_controls, goal_steered_controls, goal_bias, seed,
-//               threads}
+//               rotation_weight, steered_controls, goal_steered_controls, goal_bias, push_bias,
+//               seed, threads}
 #include "core/run_config.h"
 
 #include <algorithm>
@@ -104,7 +104,7 @@ void parsePlanner(MapReader& top, PlannerConfig& planner) {
                 {"type", "max_time", "max_iterations", "bias", "robustness_threshold",
                  "confidence_samples", "control_samples", "control_duration", "velocity_scale",
                  "rotation_weight", "steered_controls", "goal_steered_controls", "goal_bias",
-                 "seed", "threads"});
+                 "push_bias", "seed", "threads"});
   if (!map.ok()) return;
   map.string("type", planner.type, Need::Optional);
   map.number("max_time", planner.maxTime, Need::Optional);
@@ -134,6 +134,7 @@ void parsePlanner(MapReader& top, PlannerConfig& planner) {
   readInt(map, "steered_controls", planner.steeredControls);
   readInt(map, "goal_steered_controls", planner.goalSteeredControls);
   map.number("goal_bias", planner.goalBias, Need::Optional);
+  map.number("push_bias", planner.pushBias, Need::Optional);
   map.unsignedInteger("seed", planner.seed, Need::Optional);
   readInt(map, "threads", planner.threads);
 }
@@ -291,6 +292,7 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
             std::to_string(p.steeredControls + p.goalSteeredControls) +
             " exceeds control_samples = " + std::to_string(p.controlSamples));
   unitInterval("planner.goal_bias", p.goalBias);
+  unitInterval("planner.push_bias", p.pushBias);
   if (p.threads < 1)
     add("planner.threads", "needs at least 1 thread, got " + std::to_string(p.threads));
   return out;

@@ -48,6 +48,7 @@ struct PlannerConfig {
   int steeredControls = 1;      ///< of the k controls, this many steered towards p_rand
   int goalSteeredControls = 1;  ///< of the k controls, this many steered towards R_goal
   double goalBias = 0.0;        ///< probability of p_rand = an R_goal centre pose
+  double pushBias = 0.4;        ///< probability of p_rand = a push through a manipulation region
   std::uint64_t seed = 1;
   int threads = 2;
 };

@@ -12,6 +12,7 @@ kpmp_add_library(kpmp_planner kpmp::planner
     uncertainty.cpp
     goal_region.cpp
     pose_sampler.cpp
+    push_sampler.cpp
     worker_pool.cpp
     context.cpp
     ompl_glue.cpp

@@ -16,6 +16,8 @@ namespace {
 constexpr std::uint64_t kTagIteration = 0x49544552ULL;
 constexpr std::uint64_t kTagCandidate = 0x43414e44ULL;
 constexpr std::uint64_t kTagTrial = 0x545249414cULL;
+// Push samples steer the TCP at this fraction of validity.contact_velocity_threshold.
+constexpr double kPushSpeedFraction = 0.7;
 
 bool hasSpread(const UncertaintyRegion& region) {
   for (const auto& g : region.objects)
@@ -29,7 +31,8 @@ KRRT::KRRT(const oc::SpaceInformationPtr& si, PlanningContext& context, KrrtSett
       siC_(si.get()),
       context_(context),
       settings_(settings),
-      sampler_(context.scene(), context.knowledge().targetRegion, settings.bias) {
+      sampler_(context.scene(), context.knowledge().targetRegion, settings.bias),
+      pushSampler_(context.scene(), context.knowledge()) {
   specs_.approximateSolutions = false;
   specs_.directed = true;
 }
@@ -105,7 +108,7 @@ const KRRT::Node* KRRT::nearest(const Pose& p) const {
   return found;
 }
 
-int KRRT::searchControls(const Node& near, const Pose& pRand, std::uint64_t iteration) {
+int KRRT::searchControls(const Node& near, const Pose& pRand, std::uint64_t iteration, double maxTcpSpeed) {
   const int k = std::max(1, settings_.controlSamples);
   const auto& limits = context_.controlLimits();
   candidates_.resize(static_cast<std::size_t>(k));
@@ -121,7 +124,7 @@ int KRRT::searchControls(const Node& near, const Pose& pRand, std::uint64_t iter
     const double finger = w.fingers.empty() ? 0.0 : w.fingers.front();
     const double duration = c.steps * context_.run().physics.timeStep;
     if (j < settings_.steeredControls) {
-      c.u = steeredControl(w.q, finger, pRand, duration);
+      c.u = steeredControl(w.q, finger, pRand, duration, maxTcpSpeed);
     } else if (j < settings_.steeredControls + settings_.goalSteeredControls) {
       const Pose goal = nearestGoalPose(near.state->ee, w.bodies[static_cast<std::size_t>(context_.checker().target())].pose);
       c.u = steeredControl(w.q, finger, goal, duration);
@@ -168,7 +171,7 @@ Pose KRRT::nearestGoalPose(const Pose& tcp, const Pose& target) const {
 }
 
 std::vector<double> KRRT::steeredControl(const std::vector<double>& q, double finger, const Pose& goal,
-                                        double duration) const {
+                                        double duration, double maxTcpSpeed) const {
   // Per-call error caps keep the linearisation meaningful; the tree takes the rest.
   constexpr double kMaxTranslation = 0.10;  // m
   constexpr double kMaxRotation = 0.6;      // rad
@@ -186,6 +189,13 @@ std::vector<double> KRRT::steeredControl(const std::vector<double>& q, double fi
   Vec3 dr = aa.angle() * aa.axis();
   if (aa.angle() > 3.14159265358979323846) dr = (aa.angle() - 2 * 3.14159265358979323846) * aa.axis();
   if (dr.norm() > kMaxRotation) dr *= kMaxRotation / dr.norm();
+  // A push must reach its object slower than the contact-velocity limit: shorten the whole step.
+  const double reach = maxTcpSpeed * duration;
+  if (dp.norm() > reach) {
+    const double f = reach / dp.norm();
+    dp *= f;
+    dr *= f;
+  }
   e << dp, dr;
   Eigen::Matrix<double, 6, Eigen::Dynamic> jac(6, static_cast<Eigen::Index>(n));
   for (std::size_t i = 0; i < n; ++i) {
@@ -287,16 +297,21 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     const std::uint64_t it = iterations_++;
     Rng rng(streamSeed(settings_.seed, it, 0, kTagIteration));
     Pose pRand;
+    double maxTcpSpeed = std::numeric_limits<double>::infinity();
     if (settings_.goalBias > 0.0 && rng.uniform01() < settings_.goalBias) {
       const Pose& t = context_.startTargetPose();
       const Vec3 toTarget = t.position - context_.scene().robot.basePose.position;
       const double heading = std::atan2(toTarget.y(), toTarget.x()) + rng.uniform(-0.5, 0.5) * 3.14159265358979323846;
       pRand = Pose(t.position, RegionBiasedPoseSampler::preGraspOrientation(heading, rng.uniform01() < 0.5));
+    } else if (settings_.pushBias > 0.0 && !pushSampler_.empty() && rng.uniform01() < settings_.pushBias) {
+      pRand = pushSampler_.sample(rng);
+      // Below the contact-velocity limit (validity), with a margin for the arm's tracking lag.
+      maxTcpSpeed = kPushSpeedFraction * context_.run().validity.contactVelocityThreshold;
     } else {
       pRand = sampler_.sample(rng);
     }
     Node* near = const_cast<Node*>(nearest(pRand));
-    const int chosen = searchControls(*near, pRand, it);
+    const int chosen = searchControls(*near, pRand, it, maxTcpSpeed);
     if (chosen < 0) {
       ++noValidControl_;
     } else {

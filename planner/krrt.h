@@ -18,6 +18,7 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -26,6 +27,7 @@
 
 #include "planner/context.h"
 #include "planner/ompl_glue.h"
+#include "planner/push_sampler.h"
 
 namespace kpmp {
 
@@ -55,6 +57,10 @@ struct KrrtSettings {
   /// within +-90 deg of the base-to-target direction) instead of a sampler draw: RRT's goal bias,
   /// an extension of Alg. 4 (0 = the paper).
   double goalBias = 0.0;
+  /// Probability that p_rand is a push pose beyond a manipulation region of a movable object of
+  /// the target region (push_sampler.h) instead of a SampleRandomPose draw: an extension of
+  /// Alg. 4 (0 = the paper). Applied after goalBias; B governs the remaining draws.
+  double pushBias = 0.4;
 };
 
 class KRRT : public ompl::base::Planner {
@@ -98,13 +104,16 @@ class KRRT : public ompl::base::Planner {
     ControlOutcome outcome;
     double distance = 0.0;  ///< TCP pose distance of the end state to p_rand
   };
-  int searchControls(const Node& near, const Pose& pRand, std::uint64_t iteration);
+  /// `maxTcpSpeed` (m/s) caps the TCP speed of the p_rand-steered candidates (push samples).
+  int searchControls(const Node& near, const Pose& pRand, std::uint64_t iteration,
+                     double maxTcpSpeed = std::numeric_limits<double>::infinity());
   /// The steered control: joint velocities (within the limits) moving the TCP from its pose at
   /// `q` towards `goal` in `duration` s (damped least squares; the error is capped per call).
   /// The R_goal centre pose nearest a TCP pose (same heading and finger order, side grasp).
   Pose nearestGoalPose(const Pose& tcp, const Pose& target) const;
   std::vector<double> steeredControl(const std::vector<double>& q, double finger, const Pose& goal,
-                                     double duration) const;
+                                     double duration,
+                                     double maxTcpSpeed = std::numeric_limits<double>::infinity()) const;
   const std::vector<Candidate>& candidates() const { return candidates_; }
   const WorldState& candidateState(int j) const { return candidateStates_[static_cast<std::size_t>(j)]; }
 
@@ -131,6 +140,7 @@ class KRRT : public ompl::base::Planner {
   PlanningContext& context_;
   KrrtSettings settings_;
   RegionBiasedPoseSampler sampler_;
+  PushPoseSampler pushSampler_;
   std::shared_ptr<ompl::NearestNeighbors<Node*>> nn_;
   std::vector<Node*> nodes_;
   Node* solution_ = nullptr;

@@ -93,6 +93,7 @@ json configJson(const RunConfig& c) {
                    {"velocity_scale", p.velocityScale}, {"rotation_weight", p.rotationWeight},
                    {"steered_controls", p.steeredControls},
                    {"goal_steered_controls", p.goalSteeredControls}, {"goal_bias", p.goalBias},
+                   {"push_bias", p.pushBias},
                    {"seed", p.seed}, {"threads", p.threads}}}};
 }
 void readConfig(const json& j, RunConfig& c) {
@@ -130,6 +131,7 @@ void readConfig(const json& j, RunConfig& c) {
   q.steeredControls = p.value("steered_controls", q.steeredControls);
   q.goalSteeredControls = p.value("goal_steered_controls", q.goalSteeredControls);
   q.goalBias = p.value("goal_bias", q.goalBias);
+  q.pushBias = p.value("push_bias", q.pushBias);
   q.seed = p.at("seed").get<std::uint64_t>();
   q.threads = p.at("threads").get<int>();
 }

@@ -142,6 +142,7 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
     s.steeredControls = run.planner.steeredControls;
     s.goalSteeredControls = run.planner.goalSteeredControls;
     s.goalBias = run.planner.goalBias;
+    s.pushBias = run.planner.pushBias;
     krrt = std::make_shared<KRRT>(si, context, s);
     krrt->progress = options.progress;
     krrt->progressInterval = options.progressInterval;

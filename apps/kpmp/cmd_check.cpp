@@ -180,7 +180,8 @@ void printRun(const RunConfig& run, std::ostream& out) {
       << "    velocity scale " << p.velocityScale << ", rotation weight " << p.rotationWeight
       << " m/rad, seed " << p.seed << ", threads " << p.threads << "\n"
       << "    steered controls " << p.steeredControls << " towards p_rand, "
-      << p.goalSteeredControls << " towards R_goal, goal bias " << p.goalBias << "\n";
+      << p.goalSteeredControls << " towards R_goal, goal bias " << p.goalBias << ", push bias "
+      << p.pushBias << "\n";
 }
 
 }  // namespace

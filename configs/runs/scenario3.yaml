@@ -19,5 +19,6 @@ planner:
   steered_controls: 1            # of the k, steered towards p_rand (extension; 0 = the paper)
   goal_steered_controls: 1       # of the k, steered towards R_goal (extension; 0 = the paper)
   goal_bias: 0                   # probability of p_rand in R_goal (extension; 0 = the paper)
+  push_bias: 0.4                 # probability of p_rand = a push pose (extension; 0 = the paper)
   seed: 1
   threads: 2
