@@ -62,6 +62,10 @@ void applyRunSpec(const RunSpec& spec, RunConfig& run) {
       p.goalBias = value;
     else if (name == "push_bias")
       p.pushBias = value;
+    else if (name == "validation_trials")
+      p.validationTrials = static_cast<int>(value);
+    else if (name == "validation_success")
+      p.validationSuccess = value;
     else
       throw Error("sweep parameter '" + name + "' has no run-file field");
   }
@@ -82,7 +86,9 @@ std::map<std::string, double> effectiveParameters(const RunConfig& run) {
           {"steered_controls", p.steeredControls},
           {"goal_steered_controls", p.goalSteeredControls},
           {"goal_bias", p.goalBias},
-          {"push_bias", p.pushBias}};
+          {"push_bias", p.pushBias},
+          {"validation_trials", p.validationTrials},
+          {"validation_success", p.validationSuccess}};
 }
 
 namespace {

@@ -10,7 +10,7 @@
 //   planner: R {type, max_time, max_iterations, bias, robustness_threshold, confidence_samples,
 //               control_samples, control_duration: [min, max] steps, velocity_scale,
 //               rotation_weight, steered_controls, goal_steered_controls, goal_bias, push_bias,
-//               seed, threads}
+//               validation_trials, validation_success, seed, threads}
 #include "core/run_config.h"
 
 #include <algorithm>
@@ -104,7 +104,7 @@ void parsePlanner(MapReader& top, PlannerConfig& planner) {
                 {"type", "max_time", "max_iterations", "bias", "robustness_threshold",
                  "confidence_samples", "control_samples", "control_duration", "velocity_scale",
                  "rotation_weight", "steered_controls", "goal_steered_controls", "goal_bias",
-                 "push_bias", "seed", "threads"});
+                 "push_bias", "validation_trials", "validation_success", "seed", "threads"});
   if (!map.ok()) return;
   map.string("type", planner.type, Need::Optional);
   map.number("max_time", planner.maxTime, Need::Optional);
@@ -135,6 +135,8 @@ void parsePlanner(MapReader& top, PlannerConfig& planner) {
   readInt(map, "goal_steered_controls", planner.goalSteeredControls);
   map.number("goal_bias", planner.goalBias, Need::Optional);
   map.number("push_bias", planner.pushBias, Need::Optional);
+  readInt(map, "validation_trials", planner.validationTrials);
+  map.number("validation_success", planner.validationSuccess, Need::Optional);
   map.unsignedInteger("seed", planner.seed, Need::Optional);
   readInt(map, "threads", planner.threads);
 }
@@ -293,6 +295,10 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
             " exceeds control_samples = " + std::to_string(p.controlSamples));
   unitInterval("planner.goal_bias", p.goalBias);
   unitInterval("planner.push_bias", p.pushBias);
+  if (p.validationTrials < 0)
+    add("planner.validation_trials", "must be >= 0 (0 = no plan validation), got " +
+                                         std::to_string(p.validationTrials));
+  unitInterval("planner.validation_success", p.validationSuccess);
   if (p.threads < 1)
     add("planner.threads", "needs at least 1 thread, got " + std::to_string(p.threads));
   return out;

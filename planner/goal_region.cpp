@@ -107,10 +107,15 @@ GoalRegion::Evaluation GoalRegion::evaluate(const Pose& tcp, const Pose& target,
 
   const Vec3 offset = tcp.position - target.position;
   const double posExcess = std::max(0.0, offset.norm() - config_.positionTolerance);
-
-  // Aperture: the k-sigma target along the closing axis between the pads.
   const double k = config_.uncertaintySigmas;
   const double sigmaXY = std::max(targetSigma.x(), targetSigma.y());
+  // Depth: graspable() accepts the target centre up to position_tolerance in front of the
+  // fingertips, so a k-sigma target must lie that far behind them: the TCP ends no nearer than
+  // k sigma - tolerance in front of the centre (at or past it for k sigma = tolerance).
+  const double along = -offset.dot(approach);  // target centre ahead of the TCP (m)
+  const double depthExcess = std::max(0.0, along + k * sigmaXY - config_.positionTolerance);
+
+  // Aperture: the k-sigma target along the closing axis between the pads.
   double halfWidth = targetHalfWidth(target, closing);
   if (targetSigma.z() > 0.0) {
     for (double s : {-1.0, 1.0}) {
@@ -126,8 +131,9 @@ GoalRegion::Evaluation GoalRegion::evaluate(const Pose& tcp, const Pose& target,
   for (double f : fingers) fingerExcess = std::max(fingerExcess, std::abs(f - heldFinger_) - kFingerTolerance);
   fingerExcess = std::max(0.0, fingerExcess);
 
-  e.distance = posExcess + apertureExcess + fingerExcess + rotationWeight_ * tiltExcess;
-  e.satisfied = tiltExcess == 0.0 && posExcess == 0.0 && apertureExcess == 0.0 && fingerExcess == 0.0;
+  e.distance = posExcess + depthExcess + apertureExcess + fingerExcess + rotationWeight_ * tiltExcess;
+  e.satisfied = tiltExcess == 0.0 && posExcess == 0.0 && depthExcess == 0.0 && apertureExcess == 0.0 &&
+                fingerExcess == 0.0;
   return e;
 }
 

@@ -8,7 +8,10 @@
 //  - the target's k-sigma uncertainty (k = uncertainty_sigmas) fits the aperture: along the
 //    closing axis, |offset| + half width of the target + k * sigma_xy (+ the half-width change
 //    of a non-round target over +-k * sigma_yaw) <= opening / 2, where the opening is the gap
-//    between the finger pads (the URDF's convention: gripper_opening = 2 * finger joint value).
+//    between the finger pads (the URDF's convention: gripper_opening = 2 * finger joint value);
+//  - the k-sigma target is deep enough between the pads: along the approach axis the target
+//    centre lies at most position_tolerance - k * sigma_xy ahead of the TCP (the fingertips), so
+//    a target displaced by k sigma towards the palm or away from it is still graspable().
 // Thread-safe: const after construction.
 #pragma once
 

@@ -16,6 +16,7 @@ namespace {
 constexpr std::uint64_t kTagIteration = 0x49544552ULL;
 constexpr std::uint64_t kTagCandidate = 0x43414e44ULL;
 constexpr std::uint64_t kTagTrial = 0x545249414cULL;
+constexpr std::uint64_t kTagValidation = 0x56414c49ULL;
 // Push samples steer the TCP at this fraction of validity.contact_velocity_threshold.
 constexpr double kPushSpeedFraction = 0.7;
 
@@ -68,7 +69,7 @@ void KRRT::clear() {
   ob::Planner::clear();
   freeMemory();
   if (nn_) nn_->clear();
-  iterations_ = rejectedByConfidence_ = noValidControl_ = 0;
+  iterations_ = rejectedByConfidence_ = noValidControl_ = rejectedPlans_ = 0;
 }
 
 KRRT::Node* KRRT::addNode(Node* parent, const WorldState& state, std::vector<double> u, int steps,
@@ -252,6 +253,43 @@ KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<doubl
   return result;
 }
 
+double KRRT::validatePlan(const Node& goal, std::uint64_t iteration) {
+  std::vector<const Node*> path;
+  for (const Node* n = &goal; n->parent; n = n->parent) path.insert(path.begin(), n);
+  const Node& root = *nodes_.front();
+  const BodyId target = context_.checker().target();
+  const auto m = static_cast<std::size_t>(settings_.validationTrials);
+  validationOk_.assign(m, 0);
+  validationStates_.resize(static_cast<std::size_t>(2 * context_.pool().size()));
+  context_.pool().parallelFor(m, [&](std::size_t t, int worker) {
+    const double t0 = nowSeconds();
+    ProfileCounters& counters = context_.counters()[static_cast<std::size_t>(worker)];
+    WorldState& a = validationStates_[static_cast<std::size_t>(2 * worker)];
+    WorldState& b = validationStates_[static_cast<std::size_t>(2 * worker + 1)];
+    Rng rng(streamSeed(settings_.seed, iteration, t, kTagValidation));
+    context_.uncertainty().sampleState(root.state->world, root.region, rng, a);
+    const Pose reference = a.bodies[static_cast<std::size_t>(target)].pose;
+    bool ok = true;
+    for (const Node* n : path) {
+      const ControlOutcome o = propagateControl(context_.pool().world(worker), context_.checker(), a, n->u,
+                                                n->steps, reference, nullptr, b, counters);
+      std::swap(a, b);
+      if (o.validity != Validity::Valid) {
+        ok = false;
+        break;
+      }
+    }
+    if (ok)
+      ok = context_.goal().graspable(context_.endEffector(a), a.bodies[static_cast<std::size_t>(target)].pose,
+                                     a.fingers);
+    validationOk_[t] = ok ? 1 : 0;
+    counters.busySeconds += nowSeconds() - t0;
+  });
+  std::size_t ok = 0;
+  for (char v : validationOk_) ok += static_cast<std::size_t>(v);
+  return static_cast<double>(ok) / static_cast<double>(m);
+}
+
 std::vector<const KRRT::Node*> KRRT::solutionNodes() const {
   std::vector<const Node*> path;
   for (const Node* n = solution_; n; n = n->parent) path.insert(path.begin(), n);
@@ -330,8 +368,12 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
                              std::move(region));
         const auto& w = node->state->world;
         if (context_.goal().contains(node->state->ee, w.bodies[static_cast<std::size_t>(target)].pose,
-                                     context_.targetSigma(node->region), w.fingers))
-          solution_ = node;
+                                     context_.targetSigma(node->region), w.fingers)) {
+          if (settings_.validationTrials <= 0 || validatePlan(*node, it) >= settings_.validationSuccess)
+            solution_ = node;
+          else
+            ++rejectedPlans_;
+        }
       } else {
         ++rejectedByConfidence_;
       }

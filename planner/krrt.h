@@ -61,6 +61,14 @@ struct KrrtSettings {
   /// the target region (push_sampler.h) instead of a SampleRandomPose draw: an extension of
   /// Alg. 4 (0 = the paper). Applied after goalBias; B governs the remaining draws.
   double pushBias = 0.4;
+  /// Plan validation (an extension of Alg. 4 line 13): when E_new reaches R_goal, the path from
+  /// the root is replayed open-loop from this many initial states sampled from U_E_init (as
+  /// `kpmp execute` does) and accepted as the solution only if at least `validationSuccess` of
+  /// the replays stay valid and end graspable; otherwise the node stays in the tree and the
+  /// search goes on. Per-edge confidence compounds along a path (and the edges near the target
+  /// share one true target pose); this bounds the whole plan's success instead. 0 = off (the paper).
+  int validationTrials = 0;
+  double validationSuccess = 0.5;
 };
 
 class KRRT : public ompl::base::Planner {
@@ -94,6 +102,8 @@ class KRRT : public ompl::base::Planner {
   std::uint64_t treeSize() const { return nodes_.size(); }
   std::uint64_t rejectedByConfidence() const { return rejectedByConfidence_; }
   std::uint64_t noValidControl() const { return noValidControl_; }
+  /// Goal-reaching paths that failed plan validation.
+  std::uint64_t rejectedPlans() const { return rejectedPlans_; }
   double bestGoalDistance() const { return bestGoalDistance_; }
 
   // Steps of Alg. 4, public for tests.
@@ -110,6 +120,9 @@ class KRRT : public ompl::base::Planner {
   /// The steered control: joint velocities (within the limits) moving the TCP from its pose at
   /// `q` towards `goal` in `duration` s (damped least squares; the error is capped per call).
   /// The R_goal centre pose nearest a TCP pose (same heading and finger order, side grasp).
+  /// Fraction of settings_.validationTrials open-loop replays of the root-to-`goal` path that
+  /// stay valid and end graspable (streams (seed, iteration, t)).
+  double validatePlan(const Node& goal, std::uint64_t iteration);
   Pose nearestGoalPose(const Pose& tcp, const Pose& target) const;
   std::vector<double> steeredControl(const std::vector<double>& q, double finger, const Pose& goal,
                                      double duration,
@@ -150,10 +163,13 @@ class KRRT : public ompl::base::Planner {
   std::vector<WorldState> candidateStates_;
   std::vector<WorldState> trialNear_, trialNew_;
   std::vector<char> trialValid_;
+  std::vector<char> validationOk_;
+  std::vector<WorldState> validationStates_;  ///< two per worker
 
   std::uint64_t iterations_ = 0;
   std::uint64_t rejectedByConfidence_ = 0;
   std::uint64_t noValidControl_ = 0;
+  std::uint64_t rejectedPlans_ = 0;
   double bestGoalDistance_ = 0.0;
 };
 

@@ -93,7 +93,8 @@ json configJson(const RunConfig& c) {
                    {"velocity_scale", p.velocityScale}, {"rotation_weight", p.rotationWeight},
                    {"steered_controls", p.steeredControls},
                    {"goal_steered_controls", p.goalSteeredControls}, {"goal_bias", p.goalBias},
-                   {"push_bias", p.pushBias},
+                   {"push_bias", p.pushBias}, {"validation_trials", p.validationTrials},
+                   {"validation_success", p.validationSuccess},
                    {"seed", p.seed}, {"threads", p.threads}}}};
 }
 void readConfig(const json& j, RunConfig& c) {
@@ -132,6 +133,8 @@ void readConfig(const json& j, RunConfig& c) {
   q.goalSteeredControls = p.value("goal_steered_controls", q.goalSteeredControls);
   q.goalBias = p.value("goal_bias", q.goalBias);
   q.pushBias = p.value("push_bias", q.pushBias);
+  q.validationTrials = p.value("validation_trials", q.validationTrials);
+  q.validationSuccess = p.value("validation_success", q.validationSuccess);
   q.seed = p.at("seed").get<std::uint64_t>();
   q.threads = p.at("threads").get<int>();
 }
@@ -140,7 +143,8 @@ json statsJson(const PlanStatistics& s) {
   return json{{"solved", s.solved}, {"approximate", s.approximate}, {"planning_time", s.planningTime},
               {"iterations", s.iterations}, {"tree_size", s.treeSize}, {"propagations", s.propagations},
               {"steps", s.steps}, {"validity_checks", s.validityChecks},
-              {"rejected_by_confidence", s.rejectedByConfidence}, {"no_valid_control", s.noValidControl},
+              {"rejected_by_confidence", s.rejectedByConfidence},
+              {"rejected_plans", s.rejectedPlans}, {"no_valid_control", s.noValidControl},
               {"engine_step_seconds", s.engineStepSeconds}, {"restore_seconds", s.restoreSeconds},
               {"validity_seconds", s.validitySeconds}, {"cpu_seconds", s.cpuSeconds},
               {"best_goal_distance", s.bestGoalDistance}, {"rejections", s.rejections}};
@@ -155,6 +159,7 @@ void readStats(const json& j, PlanStatistics& s) {
   s.steps = j.at("steps").get<std::uint64_t>();
   s.validityChecks = j.at("validity_checks").get<std::uint64_t>();
   s.rejectedByConfidence = j.at("rejected_by_confidence").get<std::uint64_t>();
+  s.rejectedPlans = j.value("rejected_plans", std::uint64_t{0});
   s.noValidControl = j.at("no_valid_control").get<std::uint64_t>();
   s.engineStepSeconds = j.at("engine_step_seconds").get<double>();
   s.restoreSeconds = j.at("restore_seconds").get<double>();

@@ -143,6 +143,8 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
     s.goalSteeredControls = run.planner.goalSteeredControls;
     s.goalBias = run.planner.goalBias;
     s.pushBias = run.planner.pushBias;
+    s.validationTrials = run.planner.validationTrials;
+    s.validationSuccess = run.planner.validationSuccess;
     krrt = std::make_shared<KRRT>(si, context, s);
     krrt->progress = options.progress;
     krrt->progressInterval = options.progressInterval;
@@ -198,6 +200,7 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
     plan.stats.iterations = krrt->iterations();
     plan.stats.treeSize = krrt->treeSize();
     plan.stats.rejectedByConfidence = krrt->rejectedByConfidence();
+    plan.stats.rejectedPlans = krrt->rejectedPlans();
     plan.stats.noValidControl = krrt->noValidControl();
     plan.stats.bestGoalDistance = krrt->bestGoalDistance();
     plan.stats.solved = status == ob::PlannerStatus::EXACT_SOLUTION;

@@ -101,6 +101,11 @@ UncertaintyRegion UncertaintyModel::update(const std::vector<const WorldState*>&
     const auto id = static_cast<std::size_t>(bodies_[i]);
     for (std::size_t j = 0; j < newTrials.size(); ++j) samples[j] = planarPose(newTrials[j]->bodies[id].pose);
     next.objects[i] = meanAndDeviation(samples);
+    // A push does not make an object's pose better known: the spread of the surviving trials is
+    // conditioned on survival and estimated from at most n samples, so on its own it shrinks
+    // (overconfident regions, then plans that fail in execution). Displacement only enlarges
+    // U (the paper's Fig. 2c).
+    next.objects[i].sigma = next.objects[i].sigma.cwiseMax(prior.objects[i].sigma);
   }
   return next;
 }

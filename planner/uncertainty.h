@@ -71,7 +71,10 @@ class UncertaintyModel {
   /// the mean and deviation (Eqs. 2-3) of its pose over the valid outcomes `newTrials`; objects
   /// that were not displaced keep their region from `prior` (they were not interacted with, and
   /// re-estimating them from n samples would only add noise). With fewer than 2 valid outcomes
-  /// the prior is kept (a deviation from one sample would be 0).
+  /// the prior is kept (a deviation from one sample would be 0). The deviation never drops below
+  /// the prior's, component by component (a departure from Eq. 3, see uncertainty.cpp):
+  /// displacement enlarges U (the paper's Fig. 2c), and the spread of the trials that survived
+  /// underestimates the spread execution meets.
   UncertaintyRegion update(const std::vector<const WorldState*>& nearTrials,
                            const std::vector<const WorldState*>& newTrials,
                            const UncertaintyRegion& prior) const;

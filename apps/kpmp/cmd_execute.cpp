@@ -1,5 +1,6 @@
 // kpmp execute plan.json: replay a plan open-loop from perturbed initial states, in the planning
 // engine or another one, and report the execution success rate with a 95% Wilson interval.
+#include <map>
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -53,7 +54,18 @@ int runExecute(const ExecuteArgs& args) {
               100.0 * r.ciLow, 100.0 * r.ciHigh);
   if (!r.failures.empty()) {
     std::printf("failures:\n");
-    for (const auto& [reason, n] : r.failures) std::printf("  %-28s %d\n", reason.c_str(), n);
+    for (const auto& [reason, n] : r.failures) {
+      // Which edges fail tells a fragile push from a fragile final approach.
+      std::map<int, int> edges;
+      for (const auto& t : r.results)
+        if (t.outcome != Validity::Valid && reason == toString(t.outcome)) ++edges[t.failedEdge];
+      std::string where;
+      for (const auto& [edge, count] : edges) {
+        if (edge < 0) continue;
+        where += (where.empty() ? "" : ", ") + std::to_string(edge) + (count > 1 ? " x" + std::to_string(count) : "");
+      }
+      std::printf("  %-28s %d%s\n", reason.c_str(), n, where.empty() ? "" : ("  (at edge " + where + ")").c_str());
+    }
   }
   return kExitOk;
 }

@@ -88,6 +88,10 @@ int runPlan(const PlanArgs& args) {
   if (plan.plannerType == "krrt")
     std::printf(", %llu controls below R, %llu iterations without a valid control",
                 static_cast<unsigned long long>(s.rejectedByConfidence), static_cast<unsigned long long>(s.noValidControl));
+  if (plan.plannerType == "krrt" && plan.config.planner.validationTrials > 0)
+    std::printf(", %llu goal-reaching paths failed validation (%d replays, >= %.0f %% to pass)",
+                static_cast<unsigned long long>(s.rejectedPlans), plan.config.planner.validationTrials,
+                100.0 * plan.config.planner.validationSuccess);
   std::printf("\n");
   if (s.solved) {
     const double dt = plan.config.physics.timeStep;

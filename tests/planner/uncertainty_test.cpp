@@ -62,7 +62,7 @@ TEST_CASE("SampleState draws uncertain objects from their Gaussians and nothing 
   CHECK(g.sigma.z() == Approx(0.05).epsilon(0.05));
 }
 
-TEST_CASE("Alg. 3 updates only displaced objects, from the valid outcomes", "[uncertainty]") {
+TEST_CASE("Alg. 3 updates only displaced objects, from the valid outcomes, never below the prior spread", "[uncertainty]") {
   auto scene = makeBlockedScene();
   BodyTable bodies(*scene);
   const WorldState s0 = initialState(*scene, bodies);
@@ -87,7 +87,9 @@ TEST_CASE("Alg. 3 updates only displaced objects, from the valid outcomes", "[un
   CHECK(next.objects[0].sigma == prior.objects[0].sigma);
   CHECK(next.objects[1].mean.y() == Approx(-0.07));
   CHECK(next.objects[1].sigma.y() == Approx(std::sqrt((0.0004 + 0.0 + 0.0004) / 3)));
-  CHECK(next.objects[1].sigma.x() == Approx(0.0).margin(1e-12));
+  // Eq. 3 gives 0 along x (all outcomes share x); a push never makes a pose better known.
+  CHECK(next.objects[1].sigma.x() == Approx(prior.objects[1].sigma.x()));
+  CHECK(next.objects[1].sigma.z() == Approx(prior.objects[1].sigma.z()));
 
   // One valid outcome is not enough for a deviation: the prior is kept.
   const UncertaintyRegion one = model.update({np[0]}, {wp[0]}, prior);
