@@ -78,8 +78,11 @@ double GoalRegion::targetHalfWidth(const Pose& target, const Vec3& axis) const {
 }
 
 bool GoalRegion::feasible(const Pose& target, const Vec3& targetSigma) const {
-  // Side grasps centred on the target at a few headings (a box target may fit one way only).
+  // Side grasps on the target at a few headings (a box target may fit one way only), the TCP as
+  // far past the centre as the depth condition needs (see evaluate()).
   const std::vector<double> fingers(scene_->robotModel->fingerJoints().size(), heldFinger_);
+  const double depth = std::max(0.0, config_.uncertaintySigmas * std::max(targetSigma.x(), targetSigma.y()) -
+                                         config_.positionTolerance);
   for (int i = 0; i < 16; ++i) {
     const double heading = i * 3.14159265358979323846 / 16;
     const Vec3 z(std::cos(heading), std::sin(heading), 0.0);
@@ -88,7 +91,7 @@ bool GoalRegion::feasible(const Pose& target, const Vec3& targetSigma) const {
     r.col(0) = y.cross(z);
     r.col(1) = y;
     r.col(2) = z;
-    if (contains(Pose(target.position, Quat(r)), target, targetSigma, fingers)) return true;
+    if (contains(Pose(target.position + depth * z, Quat(r)), target, targetSigma, fingers)) return true;
   }
   return false;
 }

@@ -85,3 +85,28 @@ TEST_CASE("execution success: the true target between the pads is graspable, bes
   // Closed fingers or a tilted gripper cannot grasp.
   CHECK_FALSE(f.goal.graspable(f.tcp(Vec3::Zero()), f.target, std::vector<double>(2, 0.0)));
 }
+
+TEST_CASE("R_goal keeps a k-sigma displaced target between the pads along the approach", "[goal]") {
+  Fixture f;
+  // graspable() takes the target centre up to 2 cm ahead of the fingertips; with 2 sigma = 2 cm
+  // the TCP must end at or past the centre. Approach axis is +x at heading 0.
+  CHECK(f.goal.contains(f.tcp(Vec3(0.0, 0, 0)), f.target, f.sigma, f.open));
+  CHECK_FALSE(f.goal.contains(f.tcp(Vec3(-0.005, 0, 0)), f.target, f.sigma, f.open));
+  // A target displaced 2 sigma away from every TCP in R_goal along the approach is graspable.
+  for (double along : {0.0, 0.01, 0.019}) {
+    const Pose tcp = f.tcp(Vec3(along, 0, 0));
+    REQUIRE(f.goal.contains(tcp, f.target, f.sigma, f.open));
+    for (double shift : {-0.019, 0.019}) {
+      Pose moved = f.target;
+      moved.position.x() += shift;
+      CHECK(f.goal.graspable(tcp, moved, f.open));
+    }
+  }
+  // Known pose (sigma 0): the 2 cm tolerance applies on both sides again.
+  CHECK(f.goal.contains(f.tcp(Vec3(-0.015, 0, 0)), f.target, Vec3::Zero(), f.open));
+  // 1.2 cm sigma (real_robot): R_goal is not empty, it starts 4 mm past the centre.
+  const Vec3 wide(0.012, 0.012, 0.05);
+  CHECK(f.goal.feasible(f.target, wide));
+  CHECK_FALSE(f.goal.contains(f.tcp(Vec3(0.0, 0, 0)), f.target, wide, f.open));
+  CHECK(f.goal.contains(f.tcp(Vec3(0.005, 0, 0)), f.target, wide, f.open));
+}

@@ -229,3 +229,46 @@ TEST_CASE("OMPL baselines run on the same propagator", "[baselines]") {
     CHECK(again.stats.propagations == plan.stats.propagations);
   }
 }
+
+namespace {
+/// A mock engine that shoves the target 5 cm at the first step whenever it starts at y > 0: an
+/// open-loop replay fails for about half of the sampled initial states, the nominal one is fine.
+EngineRegistry halfFailingRegistry() {
+  EngineRegistry registry;
+  registry.add("mock", [](SceneHandle scene, const PhysicsOptions& options) {
+    auto world = std::make_unique<MockWorld>(scene, options);
+    const BodyId target = BodyTable(*scene).target();
+    world->setStepHook([=](WorldState& s, int) {
+      if (s.bodies[static_cast<std::size_t>(target)].pose.position.y() > 1e-9)
+        s.bodies[static_cast<std::size_t>(target)].pose.position.x() += 0.05;
+    });
+    return std::unique_ptr<IPhysicsWorld>(std::move(world));
+  });
+  return registry;
+}
+
+Plan planValidated(double validationSuccess) {
+  auto scene = makeFreeScene();
+  RunConfig run = makeRun(scene);
+  run.planner.maxIterations = 3000;
+  run.planner.robustnessThreshold = 0.0;  // edges with c ~ 0.5 enter the tree
+  run.planner.validationTrials = 20;
+  run.planner.validationSuccess = validationSuccess;
+  PlanOptions options;
+  options.engines = halfFailingRegistry();
+  options.threads = 2;
+  options.seed = 3;
+  return planRun(run, makeKnowledge(*run.scene), options);
+}
+}  // namespace
+
+TEST_CASE("plan validation rejects goal-reaching paths whose replays fail too often", "[krrt][validation]") {
+  // About half of the replays fail, so 18 of 20 are (almost) never reached: no plan passes.
+  const Plan strict = planValidated(0.9);
+  CHECK_FALSE(strict.stats.solved);
+  CHECK(strict.stats.rejectedPlans > 0);
+  // 4 of 20 are: the first goal-reaching path passes.
+  const Plan lenient = planValidated(0.2);
+  CHECK(lenient.stats.solved);
+  CHECK(lenient.stats.rejectedPlans < 3);
+}
