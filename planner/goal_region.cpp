@@ -81,8 +81,11 @@ bool GoalRegion::feasible(const Pose& target, const Vec3& targetSigma) const {
   // Side grasps on the target at a few headings (a box target may fit one way only), the TCP as
   // far past the centre as the depth condition needs (see evaluate()).
   const std::vector<double> fingers(scene_->robotModel->fingerJoints().size(), heldFinger_);
-  const double depth = std::max(0.0, config_.uncertaintySigmas * std::max(targetSigma.x(), targetSigma.y()) -
-                                         config_.positionTolerance);
+  // 1e-9 m inside the depth bound, so that rounding in evaluate() cannot put it outside.
+  const double depth = std::min(
+      config_.positionTolerance,
+      std::max(0.0, config_.uncertaintySigmas * std::max(targetSigma.x(), targetSigma.y()) -
+                        config_.positionTolerance) + 1e-9);
   for (int i = 0; i < 16; ++i) {
     const double heading = i * 3.14159265358979323846 / 16;
     const Vec3 z(std::cos(heading), std::sin(heading), 0.0);

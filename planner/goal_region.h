@@ -11,7 +11,8 @@
 //    between the finger pads (the URDF's convention: gripper_opening = 2 * finger joint value);
 //  - the k-sigma target is deep enough between the pads: along the approach axis the target
 //    centre lies at most position_tolerance - k * sigma_xy ahead of the TCP (the fingertips), so
-//    a target displaced by k sigma towards the palm or away from it is still graspable().
+//    a target displaced by k sigma away from the palm is still graspable() (towards the palm it
+//    is as long as the pads are longer than position_tolerance + k sigma, as the shipped ones are).
 // Thread-safe: const after construction.
 #pragma once
 

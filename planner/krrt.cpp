@@ -369,10 +369,13 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
         const auto& w = node->state->world;
         if (context_.goal().contains(node->state->ee, w.bodies[static_cast<std::size_t>(target)].pose,
                                      context_.targetSigma(node->region), w.fingers)) {
-          if (settings_.validationTrials <= 0 || validatePlan(*node, it) >= settings_.validationSuccess)
+          if (settings_.validationTrials <= 0 || validatePlan(*node, it) >= settings_.validationSuccess) {
             solution_ = node;
-          else
+          } else {
+            // Its children would start inside R_goal and fail validation the same way.
             ++rejectedPlans_;
+            nn_->remove(node);
+          }
         }
       } else {
         ++rejectedByConfidence_;

@@ -117,13 +117,14 @@ class KRRT : public ompl::base::Planner {
   /// `maxTcpSpeed` (m/s) caps the TCP speed of the p_rand-steered candidates (push samples).
   int searchControls(const Node& near, const Pose& pRand, std::uint64_t iteration,
                      double maxTcpSpeed = std::numeric_limits<double>::infinity());
-  /// The steered control: joint velocities (within the limits) moving the TCP from its pose at
-  /// `q` towards `goal` in `duration` s (damped least squares; the error is capped per call).
-  /// The R_goal centre pose nearest a TCP pose (same heading and finger order, side grasp).
   /// Fraction of settings_.validationTrials open-loop replays of the root-to-`goal` path that
   /// stay valid and end graspable (streams (seed, iteration, t)).
   double validatePlan(const Node& goal, std::uint64_t iteration);
+  /// The R_goal centre pose nearest a TCP pose (same heading and finger order, side grasp).
   Pose nearestGoalPose(const Pose& tcp, const Pose& target) const;
+  /// The steered control: joint velocities (within the limits) moving the TCP from its pose at
+  /// `q` towards `goal` in `duration` s (damped least squares; the error is capped per call).
+  /// `maxTcpSpeed` caps the TCP's translation speed (the rotation is scaled with it).
   std::vector<double> steeredControl(const std::vector<double>& q, double finger, const Pose& goal,
                                      double duration,
                                      double maxTcpSpeed = std::numeric_limits<double>::infinity()) const;

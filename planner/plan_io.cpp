@@ -128,11 +128,12 @@ void readConfig(const json& j, RunConfig& c) {
   q.controlDuration = {{p.at("control_duration").at(0).get<int>(), p.at("control_duration").at(1).get<int>()}};
   q.velocityScale = p.at("velocity_scale").get<double>();
   q.rotationWeight = p.at("rotation_weight").get<double>();
-  // Absent in format-1 files written before these keys existed: those plans used the defaults.
+  // Absent in format-1 files written before these keys existed: those plans used the defaults
+  // of the time (the current ones, except push sampling, which did not exist).
   q.steeredControls = p.value("steered_controls", q.steeredControls);
   q.goalSteeredControls = p.value("goal_steered_controls", q.goalSteeredControls);
   q.goalBias = p.value("goal_bias", q.goalBias);
-  q.pushBias = p.value("push_bias", q.pushBias);
+  q.pushBias = p.value("push_bias", 0.0);  // before push sampling existed
   q.validationTrials = p.value("validation_trials", q.validationTrials);
   q.validationSuccess = p.value("validation_success", q.validationSuccess);
   q.seed = p.at("seed").get<std::uint64_t>();

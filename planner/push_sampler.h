@@ -9,8 +9,9 @@
 //
 // A draw: an object of the target region with manipulation regions (uniformly), one of its
 // regions (uniformly), a contact point uniform in that region box (object frame, mapped with the
-// object's initial pose), a push direction from the point towards the object's centre projected
-// on the horizontal plane (uniform horizontal if the region is centred on the object), and a push
+// object's initial pose), a push direction from the region's centre towards the object's centre
+// projected on the horizontal plane (uniform horizontal if the region is centred on the object;
+// one direction per region, so a face pushes along its normal), and a push
 // depth uniform in [minDepth, maxDepth] along it. The orientation is the pre-grasp one of
 // RegionBiasedPoseSampler (approach and closing axes horizontal) at a heading within +-90 deg of
 // the base-to-target direction, so the gripper pushes with its fingers or its side.

@@ -21,6 +21,7 @@ set: {threads: 1}               # one thread per run; parallelism comes from --j
 execution: {trials: 20, engines: [ode, bullet]}
 experiments:
   - name: bias                  # Fig. 6a
+    set: {push_bias: 0}         # B alone decides where p_rand lies (push sampling off)
     vary: {bias: [0, 0.1, 0.25, 0.3, 0.5, 0.75, 1]}
     execution: {trials: 0}      # planning success only, as in the paper
   - name: robustness            # Fig. 6b and the transfer matrix

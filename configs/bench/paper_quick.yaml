@@ -21,6 +21,7 @@ set: {threads: 1}
 execution: {trials: 20, engines: [ode, bullet]}
 experiments:
   - name: bias
+    set: {push_bias: 0}         # B alone decides where p_rand lies (push sampling off)
     vary: {bias: [0, 0.1, 0.25, 0.3, 0.5, 0.75, 1]}
     execution: {trials: 0}
   - name: robustness

@@ -1,0 +1,43 @@
+#!/usr/bin/env python3
+"""The planner issue's table from a planner_table.yaml sweep CSV: per scene x engine x R_threshold,
+planning success within the time limit, median planning time (solved runs and all runs, unsolved
+counted at the limit), and execution success over the solved plans' trials in each engine.
+
+    python3 bench/planner_table.py bench/results/planner_table/results.csv > table.md
+"""
+import csv
+import statistics
+import sys
+from collections import defaultdict
+
+
+def main(path):
+    rows = [r for r in csv.DictReader(open(path)) if r["id"] != "id"]
+    groups = defaultdict(list)
+    for r in rows:
+        groups[(r["scene"], r["engine"], float(r["robustness_threshold"]))].append(r)
+    engines = sorted({r["engine"] for r in rows})
+    print("| scene | engine | R | solved | median time, solved (s) | median time, all (s) | "
+          + " | ".join(f"exec in {e}" for e in engines) + " |")
+    print("|---|---|---|---|---|---|" + "---|" * len(engines))
+    for (scene, engine, r_thr), g in sorted(groups.items()):
+        errors = [r for r in g if r["status"] == "error"]
+        ok = [r for r in g if r["status"] != "error"]
+        solved = [r for r in ok if r["solved"] == "1"]
+        limit = float(g[0]["time_limit"])
+        t_solved = [float(r["planning_time"]) for r in solved]
+        t_all = [float(r["planning_time"]) if r["solved"] == "1" else limit for r in ok]
+        cells = []
+        for e in engines:
+            trials = sum(int(r[f"exec_{e}_trials"] or 0) for r in solved)
+            succ = sum(int(r[f"exec_{e}_successes"] or 0) for r in solved)
+            cells.append(f"{succ}/{trials} = {100.0 * succ / trials:.0f} %" if trials else "-")
+        med_s = f"{statistics.median(t_solved):.1f}" if t_solved else "-"
+        med_a = f"{statistics.median(t_all):.1f}" if t_all else "-"
+        note = f" ({len(errors)} errors)" if errors else ""
+        print(f"| {scene} | {engine} | {r_thr:g} | {len(solved)}/{len(ok)}{note} | {med_s} | {med_a} | "
+              + " | ".join(cells) + " |")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])
