@@ -20,5 +20,7 @@ planner:
   goal_steered_controls: 1       # of the k, steered towards R_goal (extension; 0 = the paper)
   goal_bias: 0                   # probability of p_rand in R_goal (extension; 0 = the paper)
   push_bias: 0.4                 # probability of p_rand = a push pose (extension; 0 = the paper)
+  validation_trials: 0           # open-loop replays a goal path must pass (extension; 0 = the paper)
+  validation_success: 0.5        # fraction of those replays that must succeed
   seed: 1
   threads: 2
