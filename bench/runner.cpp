@@ -27,68 +27,66 @@ namespace kpmp::bench {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+/// A sweep parameter's run-file field: one table serves both writing a sweep value into a run
+/// and reading the effective value back for the CSV.
+struct ParameterField {
+  const char* name;
+  double (*get)(const RunConfig&);
+  void (*set)(RunConfig&, double);
+};
+
+#define KPMP_FIELD(key, path) \
+  ParameterField { \
+    key, [](const RunConfig& r) { return static_cast<double>(r.path); }, \
+        [](RunConfig& r, double v) { r.path = static_cast<decltype(r.path)>(v); } \
+  }
+
+const std::vector<ParameterField>& parameterFields() {
+  static const std::vector<ParameterField> fields = {
+      KPMP_FIELD("bias", planner.bias),
+      KPMP_FIELD("robustness_threshold", planner.robustnessThreshold),
+      KPMP_FIELD("confidence_samples", planner.confidenceSamples),
+      KPMP_FIELD("control_samples", planner.controlSamples),
+      KPMP_FIELD("velocity_scale", planner.velocityScale),
+      KPMP_FIELD("rotation_weight", planner.rotationWeight),
+      KPMP_FIELD("max_iterations", planner.maxIterations),
+      KPMP_FIELD("threads", planner.threads),
+      KPMP_FIELD("time_step", physics.timeStep),
+      KPMP_FIELD("solver_iterations", physics.solverIterations),
+      KPMP_FIELD("steered_controls", planner.steeredControls),
+      KPMP_FIELD("goal_steered_controls", planner.goalSteeredControls),
+      KPMP_FIELD("goal_bias", planner.goalBias),
+      KPMP_FIELD("push_bias", planner.pushBias),
+      KPMP_FIELD("validation_trials", planner.validationTrials),
+      KPMP_FIELD("validation_success", planner.validationSuccess),
+  };
+  return fields;
+}
+
+#undef KPMP_FIELD
+
+}  // namespace
+
 void applyRunSpec(const RunSpec& spec, RunConfig& run) {
   run.engine = spec.engine;
   run.planner.type = spec.planner;
   run.planner.seed = spec.seed;
   if (spec.timeLimit > 0) run.planner.maxTime = spec.timeLimit;
   for (const auto& [name, value] : spec.parameters) {
-    auto& p = run.planner;
-    if (name == "bias")
-      p.bias = value;
-    else if (name == "robustness_threshold")
-      p.robustnessThreshold = value;
-    else if (name == "confidence_samples")
-      p.confidenceSamples = static_cast<int>(value);
-    else if (name == "control_samples")
-      p.controlSamples = static_cast<int>(value);
-    else if (name == "velocity_scale")
-      p.velocityScale = value;
-    else if (name == "rotation_weight")
-      p.rotationWeight = value;
-    else if (name == "max_iterations")
-      p.maxIterations = static_cast<std::uint64_t>(value);
-    else if (name == "threads")
-      p.threads = static_cast<int>(value);
-    else if (name == "time_step")
-      run.physics.timeStep = value;
-    else if (name == "solver_iterations")
-      run.physics.solverIterations = static_cast<int>(value);
-    else if (name == "steered_controls")
-      p.steeredControls = static_cast<int>(value);
-    else if (name == "goal_steered_controls")
-      p.goalSteeredControls = static_cast<int>(value);
-    else if (name == "goal_bias")
-      p.goalBias = value;
-    else if (name == "push_bias")
-      p.pushBias = value;
-    else if (name == "validation_trials")
-      p.validationTrials = static_cast<int>(value);
-    else if (name == "validation_success")
-      p.validationSuccess = value;
-    else
-      throw Error("sweep parameter '" + name + "' has no run-file field");
+    const auto& fields = parameterFields();
+    const auto it = std::find_if(fields.begin(), fields.end(),
+                                 [&](const ParameterField& f) { return name == f.name; });
+    if (it == fields.end()) throw Error("sweep parameter '" + name + "' has no run-file field");
+    it->set(run, value);
   }
 }
 
 std::map<std::string, double> effectiveParameters(const RunConfig& run) {
-  const auto& p = run.planner;
-  return {{"bias", p.bias},
-          {"robustness_threshold", p.robustnessThreshold},
-          {"confidence_samples", p.confidenceSamples},
-          {"control_samples", p.controlSamples},
-          {"velocity_scale", p.velocityScale},
-          {"rotation_weight", p.rotationWeight},
-          {"max_iterations", static_cast<double>(p.maxIterations)},
-          {"threads", p.threads},
-          {"time_step", run.physics.timeStep},
-          {"solver_iterations", run.physics.solverIterations},
-          {"steered_controls", p.steeredControls},
-          {"goal_steered_controls", p.goalSteeredControls},
-          {"goal_bias", p.goalBias},
-          {"push_bias", p.pushBias},
-          {"validation_trials", p.validationTrials},
-          {"validation_success", p.validationSuccess}};
+  std::map<std::string, double> out;
+  for (const auto& f : parameterFields()) out[f.name] = f.get(run);
+  return out;
 }
 
 namespace {
