@@ -145,6 +145,7 @@ std::vector<OmplExperiment> buildExperiments(const std::string& sweepName,
         run["engine step time REAL"] = formatNumber(r->engineStepTime);
         run["validity checks INTEGER"] = std::to_string(r->validityChecks);
         run["rejected by confidence INTEGER"] = std::to_string(r->rejectedByConfidence);
+        run["rejected plans INTEGER"] = std::to_string(r->rejectedPlans);
         run["restore time REAL"] = formatNumber(r->restoreTime);
         run["validity time REAL"] = formatNumber(r->validityTime);
         run["cpu time REAL"] = formatNumber(r->cpuTime);

@@ -34,6 +34,7 @@ const std::vector<std::string> kMeasures = {
     "status",           "solved",          "planning_time",
     "iterations",       "tree_size",       "propagations",
     "engine_steps",     "validity_checks", "rejected_by_confidence",
+    "rejected_plans",
     "engine_step_time", "restore_time",    "validity_time",
     "cpu_time",         "goal_distance",   "plan_controls",
     "plan_duration"};
@@ -160,6 +161,8 @@ std::string formatCsvRow(const RunResult& r, const std::vector<std::string>& hea
       v = u64(r.validityChecks);
     else if (col == "rejected_by_confidence")
       v = u64(r.rejectedByConfidence);
+    else if (col == "rejected_plans")
+      v = u64(r.rejectedPlans);
     else if (col == "restore_time")
       v = formatNumber(r.restoreTime);
     else if (col == "validity_time")
@@ -286,6 +289,8 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
           ok = parseNumber(v, r.validityChecks);
         else if (col == "rejected_by_confidence")
           ok = parseNumber(v, r.rejectedByConfidence);
+        else if (col == "rejected_plans")
+          ok = parseNumber(v, r.rejectedPlans);
         else if (col == "restore_time")
           ok = parseNumber(v, r.restoreTime);
         else if (col == "validity_time")

@@ -61,6 +61,7 @@ const std::vector<ParameterField>& parameterFields() {
       KPMP_FIELD("push_bias", planner.pushBias),
       KPMP_FIELD("validation_trials", planner.validationTrials),
       KPMP_FIELD("validation_success", planner.validationSuccess),
+      KPMP_FIELD("path_confidence", planner.pathConfidence),
   };
   return fields;
 }
@@ -171,6 +172,7 @@ RunResult RunContext::run(const RunSpec& spec) {
     r.engineSteps = s.steps;
     r.validityChecks = s.validityChecks;
     r.rejectedByConfidence = s.rejectedByConfidence;
+    r.rejectedPlans = s.rejectedPlans;
     r.engineStepTime = s.engineStepSeconds;
     r.restoreTime = s.restoreSeconds;
     r.validityTime = s.validitySeconds;

@@ -10,7 +10,8 @@
 //   planner: R {type, max_time, max_iterations, bias, robustness_threshold, confidence_samples,
 //               control_samples, control_duration: [min, max] steps, velocity_scale,
 //               rotation_weight, steered_controls, goal_steered_controls, goal_bias, push_bias,
-//               validation_trials, validation_success, seed, threads}
+//               validation_trials, validation_success, path_confidence (0 | 1), seed,
+//               threads}
 #include "core/run_config.h"
 
 #include <algorithm>
@@ -104,7 +105,8 @@ void parsePlanner(MapReader& top, PlannerConfig& planner) {
                 {"type", "max_time", "max_iterations", "bias", "robustness_threshold",
                  "confidence_samples", "control_samples", "control_duration", "velocity_scale",
                  "rotation_weight", "steered_controls", "goal_steered_controls", "goal_bias",
-                 "push_bias", "validation_trials", "validation_success", "seed", "threads"});
+                 "push_bias", "validation_trials", "validation_success", "path_confidence", "seed",
+                 "threads"});
   if (!map.ok()) return;
   map.string("type", planner.type, Need::Optional);
   map.number("max_time", planner.maxTime, Need::Optional);
@@ -137,6 +139,7 @@ void parsePlanner(MapReader& top, PlannerConfig& planner) {
   map.number("push_bias", planner.pushBias, Need::Optional);
   readInt(map, "validation_trials", planner.validationTrials);
   map.number("validation_success", planner.validationSuccess, Need::Optional);
+  readInt(map, "path_confidence", planner.pathConfidence);
   map.unsignedInteger("seed", planner.seed, Need::Optional);
   readInt(map, "threads", planner.threads);
 }
@@ -299,6 +302,10 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
     add("planner.validation_trials", "must be >= 0 (0 = no plan validation), got " +
                                          std::to_string(p.validationTrials));
   unitInterval("planner.validation_success", p.validationSuccess);
+  if (p.pathConfidence != 0 && p.pathConfidence != 1)
+    add("planner.path_confidence",
+        "must be 0 (per-edge trials, the paper) or 1 (trials carried along the path), got " +
+            std::to_string(p.pathConfidence));
   if (p.threads < 1)
     add("planner.threads", "needs at least 1 thread, got " + std::to_string(p.threads));
   return out;

@@ -51,6 +51,7 @@ struct PlannerConfig {
   double pushBias = 0.4;        ///< probability of p_rand = a push through a manipulation region
   int validationTrials = 0;     ///< open-loop replays of a goal-reaching path before accepting it
   double validationSuccess = 0.5;  ///< fraction of those replays that must succeed
+  int pathConfidence = 0;       ///< 1: the n trials are carried along the path (c = survivors / n)
   std::uint64_t seed = 1;
   int threads = 2;
 };

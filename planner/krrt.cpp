@@ -17,6 +17,7 @@ constexpr std::uint64_t kTagIteration = 0x49544552ULL;
 constexpr std::uint64_t kTagCandidate = 0x43414e44ULL;
 constexpr std::uint64_t kTagTrial = 0x545249414cULL;
 constexpr std::uint64_t kTagValidation = 0x56414c49ULL;
+constexpr std::uint64_t kTagParticle = 0x50415254ULL;
 // Push samples steer the TCP at this fraction of validity.contact_velocity_threshold.
 constexpr double kPushSpeedFraction = 0.7;
 
@@ -191,9 +192,12 @@ std::vector<double> KRRT::steeredControl(const std::vector<double>& q, double fi
   if (aa.angle() > 3.14159265358979323846) dr = (aa.angle() - 2 * 3.14159265358979323846) * aa.axis();
   if (dr.norm() > kMaxRotation) dr *= kMaxRotation / dr.norm();
   // A push must reach its object slower than the contact-velocity limit: shorten the whole step.
+  // A finger point kLever from the TCP moves |dp| + kLever |dr| at most, so rotation counts too.
+  constexpr double kLever = 0.10;  // m, bounds the TCP-to-fingertip/palm distance of a parallel gripper
   const double reach = maxTcpSpeed * duration;
-  if (dp.norm() > reach) {
-    const double f = reach / dp.norm();
+  const double sweep = dp.norm() + kLever * dr.norm();
+  if (sweep > reach) {
+    const double f = reach / sweep;
     dp *= f;
     dr *= f;
   }
@@ -225,32 +229,51 @@ KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<doubl
                                        std::uint64_t iteration) {
   Confidence result;
   const int n = std::max(1, settings_.confidenceSamples);
-  trialNear_.resize(static_cast<std::size_t>(n));
-  trialNew_.resize(static_cast<std::size_t>(n));
-  trialValid_.assign(static_cast<std::size_t>(n), 0);
   const UncertaintyModel& model = context_.uncertainty();
   const BodyId target = context_.checker().target();
-  context_.pool().parallelFor(static_cast<std::size_t>(n), [&](std::size_t t, int worker) {
+  const bool carried = !near.particles.empty();
+  const std::size_t trials = carried ? near.particles.size() : static_cast<std::size_t>(n);
+  trialNear_.resize(std::max(trialNear_.size(), trials));
+  trialNew_.resize(std::max(trialNew_.size(), trials));
+  trialValid_.assign(trials, 0);
+  context_.pool().parallelFor(trials, [&](std::size_t t, int worker) {
     const double t0 = nowSeconds();
     ProfileCounters& counters = context_.counters()[static_cast<std::size_t>(worker)];
-    Rng rng(streamSeed(settings_.seed, iteration, t, kTagTrial));
-    model.sampleState(near.state->world, near.region, rng, trialNear_[t]);
-    // The target may not move away from where this trial placed it.
-    const Pose reference = trialNear_[t].bodies[static_cast<std::size_t>(target)].pose;
+    Pose reference;
+    if (carried) {
+      trialNear_[t] = near.particles[t];
+      reference = near.particleTargets[t];
+    } else {
+      Rng rng(streamSeed(settings_.seed, iteration, t, kTagTrial));
+      model.sampleState(near.state->world, near.region, rng, trialNear_[t]);
+      // The target may not move away from where this trial placed it.
+      reference = trialNear_[t].bodies[static_cast<std::size_t>(target)].pose;
+    }
     const ControlOutcome o = propagateControl(context_.pool().world(worker), context_.checker(), trialNear_[t], u,
                                               steps, reference, nullptr, trialNew_[t], counters);
     trialValid_[t] = o.validity == Validity::Valid && o.steps == steps ? 1 : 0;
     counters.busySeconds += nowSeconds() - t0;
   });
   int valid = 0;
-  for (int t = 0; t < n; ++t) {
-    if (!trialValid_[static_cast<std::size_t>(t)]) continue;
+  for (std::size_t t = 0; t < trials; ++t) {
+    if (!trialValid_[t]) continue;
     ++valid;
-    result.nearTrials.push_back(&trialNear_[static_cast<std::size_t>(t)]);
-    result.newTrials.push_back(&trialNew_[static_cast<std::size_t>(t)]);
+    result.nearTrials.push_back(&trialNear_[t]);
+    result.newTrials.push_back(&trialNew_[t]);
+    if (carried) result.valid.push_back(t);
   }
   result.c = static_cast<double>(valid) / static_cast<double>(n);
   return result;
+}
+
+double KRRT::graspableFraction(const Node& node) const {
+  const BodyId target = context_.checker().target();
+  std::size_t ok = 0;
+  for (const WorldState& p : node.particles)
+    if (context_.goal().graspable(context_.endEffector(p), p.bodies[static_cast<std::size_t>(target)].pose,
+                                  p.fingers))
+      ++ok;
+  return static_cast<double>(ok) / static_cast<double>(std::max(1, settings_.confidenceSamples));
 }
 
 double KRRT::validatePlan(const Node& goal, std::uint64_t iteration) {
@@ -305,7 +328,19 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     const SceneDescription& scene = context_.scene();
     UncertaintyRegion region = context_.uncertainty().initialRegion(
         s->world, scene.uncertainty.positionSigma, scene.uncertainty.yawSigma);
-    addNode(nullptr, s->world, {}, 0, 1.0, std::move(region));
+    const bool spread = hasSpread(region);
+    Node* root = addNode(nullptr, s->world, {}, 0, 1.0, std::move(region));
+    if (settings_.pathConfidence && settings_.useConfidence && spread) {
+      const int n = std::max(1, settings_.confidenceSamples);
+      const BodyId target = context_.checker().target();
+      root->particles.resize(static_cast<std::size_t>(n));
+      for (int t = 0; t < n; ++t) {
+        Rng rng(streamSeed(settings_.seed, 0, static_cast<std::uint64_t>(t), kTagParticle));
+        WorldState& p = root->particles[static_cast<std::size_t>(t)];
+        context_.uncertainty().sampleState(root->state->world, root->region, rng, p);
+        root->particleTargets.push_back(p.bodies[static_cast<std::size_t>(target)].pose);
+      }
+    }
   }
   const double startTime = nowSeconds();
   double lastProgress = startTime;
@@ -357,19 +392,33 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
       const int steps = cand.outcome.steps;
       double c = 1.0;
       UncertaintyRegion region = near->region;
-      if (settings_.useConfidence && hasSpread(near->region)) {
+      std::vector<WorldState> particles;
+      std::vector<Pose> particleTargets;
+      if (settings_.useConfidence && (!near->particles.empty() || hasSpread(near->region))) {
         Confidence conf = confidenceIndex(*near, cand.u, steps, it);
         c = conf.c;
-        if (c > settings_.robustnessThreshold)
+        if (c > settings_.robustnessThreshold) {
           region = context_.uncertainty().update(conf.nearTrials, conf.newTrials, near->region);
+          for (std::size_t i = 0; i < conf.valid.size(); ++i) {
+            particles.push_back(*conf.newTrials[i]);
+            particleTargets.push_back(near->particleTargets[conf.valid[i]]);
+          }
+        }
       }
       if (c > settings_.robustnessThreshold || (!settings_.useConfidence)) {
         Node* node = addNode(near, candidateStates_[static_cast<std::size_t>(chosen)], cand.u, steps, c,
                              std::move(region));
+        node->particles = std::move(particles);
+        node->particleTargets = std::move(particleTargets);
         const auto& w = node->state->world;
         if (context_.goal().contains(node->state->ee, w.bodies[static_cast<std::size_t>(target)].pose,
                                      context_.targetSigma(node->region), w.fingers)) {
-          if (settings_.validationTrials <= 0 || validatePlan(*node, it) >= settings_.validationSuccess) {
+          // Path confidence: the trials must also end graspable (more than R_threshold of n);
+          // otherwise the node stays, and a child may still centre the gripper better.
+          if (!node->particles.empty() && graspableFraction(*node) <= settings_.robustnessThreshold) {
+            ++rejectedPlans_;
+          } else if (settings_.validationTrials <= 0 ||
+                     validatePlan(*node, it) >= settings_.validationSuccess) {
             solution_ = node;
           } else {
             // Its children would start inside R_goal and fail validation the same way.

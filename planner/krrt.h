@@ -69,6 +69,15 @@ struct KrrtSettings {
   /// share one true target pose); this bounds the whole plan's success instead. 0 = off (the paper).
   int validationTrials = 0;
   double validationSuccess = 0.5;
+  /// Path confidence (an extension of Alg. 2-3): the root draws n trial states from U_E_init
+  /// once, and every edge propagates the end states of the trials that survived the path so far
+  /// (instead of n fresh draws from U_E_near), so c = survivors / n estimates the open-loop
+  /// success of the whole root-to-node path, and a node in R_goal is a solution only if more
+  /// than R_threshold of the n trials also end graspable. Alg. 3 still gives U_E (R_goal's
+  /// target sigma). Why: per-edge trials redraw the target pose at every edge, so failures that
+  /// share one true pose (edges near the target) compound in execution but not in c.
+  /// false = the paper.
+  bool pathConfidence = false;
 };
 
 class KRRT : public ompl::base::Planner {
@@ -79,9 +88,13 @@ class KRRT : public ompl::base::Planner {
     Node* parent = nullptr;
     std::vector<double> u;      ///< rad/s
     int steps = 0;
-    double confidence = 1.0;
+    double confidence = 1.0;    ///< c of the edge (path confidence: of the whole path)
     UncertaintyRegion region;   ///< U_E of this node
     double goalDistance = 0.0;
+    /// Path confidence only: end states of the root's trials that stayed valid up to here, and
+    /// each trial's initial target pose (its target-moved reference, as in `kpmp execute`).
+    std::vector<WorldState> particles;
+    std::vector<Pose> particleTargets;
   };
 
   KRRT(const ompl::control::SpaceInformationPtr& si, PlanningContext& context, KrrtSettings settings);
@@ -124,7 +137,7 @@ class KRRT : public ompl::base::Planner {
   Pose nearestGoalPose(const Pose& tcp, const Pose& target) const;
   /// The steered control: joint velocities (within the limits) moving the TCP from its pose at
   /// `q` towards `goal` in `duration` s (damped least squares; the error is capped per call).
-  /// `maxTcpSpeed` caps the TCP's translation speed (the rotation is scaled with it).
+  /// `maxTcpSpeed` caps the speed of a point 10 cm from the TCP (translation plus lever-arm rotation).
   std::vector<double> steeredControl(const std::vector<double>& q, double finger, const Pose& goal,
                                      double duration,
                                      double maxTcpSpeed = std::numeric_limits<double>::infinity()) const;
@@ -135,10 +148,15 @@ class KRRT : public ompl::base::Planner {
     double c = 0.0;
     std::vector<const WorldState*> nearTrials;  ///< valid trials' start states
     std::vector<const WorldState*> newTrials;   ///< their end states
+    std::vector<std::size_t> valid;             ///< path confidence: indices into near.particles
   };
-  /// ConfidenceIndex (Alg. 2) of holding `u` for `steps` from `near`.
+  /// ConfidenceIndex (Alg. 2) of holding `u` for `steps` from `near`: n fresh trials from
+  /// U_E_near, or, when `near` carries particles (path confidence), one trial per particle with
+  /// c = survivors / n.
   Confidence confidenceIndex(const Node& near, const std::vector<double>& u, int steps,
                              std::uint64_t iteration);
+  /// Path confidence: the fraction of the n trials whose state at `node` is graspable.
+  double graspableFraction(const Node& node) const;
   /// The node nearest `p` by TCP pose distance.
   const Node* nearest(const Pose& p) const;
   const Node* root() const { return nodes_.empty() ? nullptr : nodes_.front(); }

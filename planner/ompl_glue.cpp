@@ -103,7 +103,10 @@ void PoseStateSampler::sampleUniform(ob::State* state) {
 void PoseStateSampler::sampleUniformNear(ob::State* state, const ob::State* near, double distance) {
   auto* s = ws(state);
   const Pose& c = ws(near)->ee;
-  const Vec3 d(rng_.uniform(-1, 1), rng_.uniform(-1, 1), rng_.uniform(-1, 1));
+  const double dz = rng_.uniform(-1, 1);  // one draw per statement: argument order is unspecified
+  const double dy = rng_.uniform(-1, 1);
+  const double dx = rng_.uniform(-1, 1);
+  const Vec3 d(dx, dy, dz);
   s->ee = Pose(c.position + distance * d, c.orientation);
   s->stamp = 0;
 }
@@ -111,7 +114,10 @@ void PoseStateSampler::sampleUniformNear(ob::State* state, const ob::State* near
 void PoseStateSampler::sampleGaussian(ob::State* state, const ob::State* mean, double stdDev) {
   auto* s = ws(state);
   const Pose& c = ws(mean)->ee;
-  const Vec3 d(rng_.gaussian(), rng_.gaussian(), rng_.gaussian());
+  const double dz = rng_.gaussian();  // one draw per statement: argument order is unspecified
+  const double dy = rng_.gaussian();
+  const double dx = rng_.gaussian();
+  const Vec3 d(dx, dy, dz);
   s->ee = Pose(c.position + stdDev * d, c.orientation);
   s->stamp = 0;
 }

@@ -95,6 +95,7 @@ json configJson(const RunConfig& c) {
                    {"goal_steered_controls", p.goalSteeredControls}, {"goal_bias", p.goalBias},
                    {"push_bias", p.pushBias}, {"validation_trials", p.validationTrials},
                    {"validation_success", p.validationSuccess},
+                   {"path_confidence", p.pathConfidence},
                    {"seed", p.seed}, {"threads", p.threads}}}};
 }
 void readConfig(const json& j, RunConfig& c) {
@@ -136,6 +137,7 @@ void readConfig(const json& j, RunConfig& c) {
   q.pushBias = p.value("push_bias", 0.0);  // before push sampling existed
   q.validationTrials = p.value("validation_trials", q.validationTrials);
   q.validationSuccess = p.value("validation_success", q.validationSuccess);
+  q.pathConfidence = p.value("path_confidence", 0);
   q.seed = p.at("seed").get<std::uint64_t>();
   q.threads = p.at("threads").get<int>();
 }

@@ -7,8 +7,12 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 Vec3 uniformInBox(const Box& box, Rng& rng) {
-  const Vec3 local(rng.uniform(-1, 1) * box.halfExtents.x(), rng.uniform(-1, 1) * box.halfExtents.y(),
-                   rng.uniform(-1, 1) * box.halfExtents.z());
+  // Draws in a fixed order (z, y, x: GCC's order when they were constructor arguments, kept so
+  // recorded seeds reproduce); argument evaluation order is unspecified in C++.
+  const double uz = rng.uniform(-1, 1);
+  const double uy = rng.uniform(-1, 1);
+  const double ux = rng.uniform(-1, 1);
+  const Vec3 local(ux * box.halfExtents.x(), uy * box.halfExtents.y(), uz * box.halfExtents.z());
   return box.pose * local;
 }
 }  // namespace

@@ -36,8 +36,12 @@ PushPoseSampler::PushPoseSampler(const SceneDescription& scene, const Manipulati
 Pose PushPoseSampler::sample(Rng& rng) const {
   const auto& faces = objects_[static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(objects_.size()) - 1))];
   const Face& f = faces[static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(faces.size()) - 1))];
-  const Vec3 local(rng.uniform(-1, 1) * f.region.halfExtents.x(), rng.uniform(-1, 1) * f.region.halfExtents.y(),
-                   rng.uniform(-1, 1) * f.region.halfExtents.z());
+  // Draws in a fixed order (z, y, x: GCC's order when they were constructor arguments, kept so
+  // recorded seeds reproduce); argument evaluation order is unspecified in C++.
+  const double uz = rng.uniform(-1, 1);
+  const double uy = rng.uniform(-1, 1);
+  const double ux = rng.uniform(-1, 1);
+  const Vec3 local(ux * f.region.halfExtents.x(), uy * f.region.halfExtents.y(), uz * f.region.halfExtents.z());
   const Vec3 contact = f.region.pose * local;
   Vec3 inward = f.objectCentre - f.region.pose.position;
   inward.z() = 0.0;

@@ -67,8 +67,12 @@ void UncertaintyModel::sampleState(const WorldState& nominal, const UncertaintyR
   out = nominal;
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     const PlanarGaussian& g = region.objects[i];
-    const Vec3 sample(rng.gaussian(g.mean.x(), g.sigma.x()), rng.gaussian(g.mean.y(), g.sigma.y()),
-                      rng.gaussian(g.mean.z(), g.sigma.z()));
+    // Fixed draw order (yaw, y, x: GCC's order when these were constructor arguments, kept so
+    // recorded seeds reproduce); argument evaluation order is unspecified in C++.
+    const double yaw = rng.gaussian(g.mean.z(), g.sigma.z());
+    const double y = rng.gaussian(g.mean.y(), g.sigma.y());
+    const double x = rng.gaussian(g.mean.x(), g.sigma.x());
+    const Vec3 sample(x, y, yaw);
     setPlanarPose(out.bodies[static_cast<std::size_t>(bodies_[i])].pose, sample);
   }
 }

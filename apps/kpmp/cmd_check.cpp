@@ -184,7 +184,10 @@ void printRun(const RunConfig& run, std::ostream& out) {
       << p.pushBias << "\n"
       << "    plan validation: " << (p.validationTrials > 0 ? std::to_string(p.validationTrials) + " replays, >= " +
                                                            std::to_string(p.validationSuccess) + " to pass"
-                                                     : std::string("off")) << "\n";
+                                                     : std::string("off")) << "\n"
+      << "    confidence trials: "
+      << (p.pathConfidence ? "carried along the path (c = survivors / n)" : "drawn per edge from U_E (the paper)")
+      << "\n";
 }
 
 }  // namespace

@@ -22,5 +22,6 @@ planner:
   push_bias: 0.4                 # probability of p_rand = a push pose (extension; 0 = the paper)
   validation_trials: 0           # open-loop replays a goal path must pass (extension; 0 = the paper)
   validation_success: 0.5        # fraction of those replays that must succeed
+  path_confidence: 0             # 1: trials carried along the path, c = survivors / n (0 = the paper)
   seed: 1
   threads: 2

@@ -35,6 +35,7 @@ RunResult sampleResult(std::size_t index, const std::string& id) {
   r.engineSteps = 45678;
   r.validityChecks = 45000;
   r.rejectedByConfidence = 7;
+  r.rejectedPlans = 2;
   r.engineStepTime = 1.25;
   r.restoreTime = 0.01;
   r.validityTime = 0.05;
@@ -74,6 +75,7 @@ TEST_CASE("a CSV row reads back to the same result", "[bench][csv]") {
   CHECK(b.planningTime == r.planningTime);
   CHECK(b.engineSteps == r.engineSteps);
   CHECK(b.rejectedByConfidence == 7);
+  CHECK(b.rejectedPlans == 2);
   CHECK(b.planDuration == 2.125);
   CHECK(b.execution.at("ode").successes == 17);
   CHECK(b.execution.at("bullet").trials == 20);

@@ -272,3 +272,42 @@ TEST_CASE("plan validation rejects goal-reaching paths whose replays fail too of
   CHECK(lenient.stats.solved);
   CHECK(lenient.stats.rejectedPlans < 3);
 }
+
+TEST_CASE("path confidence carries the root's trials: c counts the trials that survived the whole path",
+          "[krrt][confidence][path]") {
+  auto scene = makeBlockedScene();
+  RunConfig run = makeRun(scene);
+  const auto km = makeKnowledge(*scene);
+  KrrtSettings settings;
+  settings.confidenceSamples = 40;
+  settings.pathConfidence = true;
+  settings.maxIterations = 40;
+  // Shoves the target whenever the blocker's y > 0.01: a trial survives an edge iff its blocker
+  // sits at y <= 0.01, so the survivors of the first edge survive every later one.
+  KrrtHarness h(run, km, shovingRegistry(0.01), 2, settings);
+  const auto* root = h.krrt->root();
+  REQUIRE(root->particles.size() == 40);
+  REQUIRE(root->particleTargets.size() == 40);
+  const BodyId blocker = h.context->bodies().find("blocker");
+  std::size_t safe = 0;
+  for (const WorldState& p : root->particles)
+    if (p.bodies[static_cast<std::size_t>(blocker)].pose.position.y() <= 0.01) ++safe;
+  REQUIRE(safe > 24);  // Phi(1) = 0.84 of 40: above R_threshold = 0.6, so the tree can grow
+  const std::vector<double> still(7, 0.0);
+  const auto conf = h.krrt->confidenceIndex(*root, still, 5, 0);
+  CHECK(conf.c == Approx(static_cast<double>(safe) / 40.0));
+  CHECK(conf.valid.size() == safe);
+  // The trials are the particles, not fresh draws: another iteration's stream changes nothing.
+  CHECK(h.krrt->confidenceIndex(*root, still, 5, 7).c == conf.c);
+
+  h.krrt->solve(ompl::base::timedPlannerTerminationCondition(60.0));
+  REQUIRE(h.krrt->nodes().size() > 1);
+  for (const auto* node : h.krrt->nodes()) {
+    if (!node->parent) continue;
+    INFO("node confidence " << node->confidence);
+    CHECK(node->particles.size() == node->particleTargets.size());
+    CHECK(node->confidence == Approx(static_cast<double>(node->particles.size()) / 40.0));
+    CHECK(node->confidence <= node->parent->confidence + 1e-12);
+    CHECK(node->confidence > settings.robustnessThreshold);
+  }
+}

@@ -176,6 +176,9 @@ case('too_many_steered_controls.yaml', 'more steered controls than control sampl
 case('goal_bias_out_of_range.yaml', 'goal bias 2, outside [0, 1]', R,
      [('seed:', 0, ['  goal_bias: 2', '  seed: 1'])], 'planner.goal_bias',
      expect_at=lambda L: idx(L, 'goal_bias:'))
+case('path_confidence_not_a_flag.yaml', 'path confidence 2, not 0 or 1', R,
+     [('seed:', 0, ['  path_confidence: 2', '  seed: 1'])], 'planner.path_confidence',
+     expect_at=lambda L: idx(L, 'path_confidence:'))
 case('zero_threads.yaml', 'zero worker threads', R, [('threads:', 0, '  threads: 0')], 'planner.threads')
 case('nonpositive_time_step.yaml', 'a physics time step of 0', R,
      [('physics:', 0, 'physics: {time_step: 0}')], 'physics.time_step')
