@@ -47,7 +47,7 @@ struct RunResult {
   std::uint64_t engineSteps = 0;
   std::uint64_t validityChecks = 0;        ///< per-step validity checks
   std::uint64_t rejectedByConfidence = 0;  ///< KRRT: controls with c <= R_threshold
-  std::uint64_t rejectedPlans = 0;         ///< KRRT: goal-reaching paths that failed validation
+  std::uint64_t rejectedPlans = 0;         ///< KRRT: goal-reaching paths rejected (validation, path confidence)
   double engineStepTime = 0.0;             ///< s inside IPhysicsWorld::step(), summed over threads
   double restoreTime = 0.0;                ///< s inside setState, summed over threads
   double validityTime = 0.0;               ///< s inside the validity checker, summed over threads

@@ -413,10 +413,12 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
         const auto& w = node->state->world;
         if (context_.goal().contains(node->state->ee, w.bodies[static_cast<std::size_t>(target)].pose,
                                      context_.targetSigma(node->region), w.fingers)) {
-          // Path confidence: the trials must also end graspable (more than R_threshold of n);
-          // otherwise the node stays, and a child may still centre the gripper better.
+          // Path confidence: the trials must also end graspable (more than R_threshold of n).
+          // A rejected node leaves the nearest-neighbour structure: candidates from it start
+          // inside R_goal, stop after one step and would be chosen as near-copies of it.
           if (!node->particles.empty() && graspableFraction(*node) <= settings_.robustnessThreshold) {
             ++rejectedPlans_;
+            nn_->remove(node);
           } else if (settings_.validationTrials <= 0 ||
                      validatePlan(*node, it) >= settings_.validationSuccess) {
             solution_ = node;

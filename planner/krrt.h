@@ -7,13 +7,17 @@
 //     each propagated with a validity check at every step (and stopped early on entering
 //     R_goal); keep the valid one whose end TCP pose is nearest p_rand (R_goal wins)
 //  8: ConfidenceIndex (Alg. 2): re-propagate that control from n states sampled from U_E_near;
-//     c = valid / n (c = 1 without evaluation when U_E_near has no spread)
+//     c = valid / n (c = 1 without evaluation when U_E_near has no spread). With path
+//     confidence (KrrtSettings::pathConfidence) the trials are instead the surviving trial
+//     states carried from the root, and c = survivors / n is the whole path's
 //  9: add E_new only if c > R_threshold (note: R = 0, the ablation, still needs c > 0, i.e. at
 //     least one valid trial; R = 1 admits nothing when n trials can fail)
 // 12: U_E_new <- UpdateUncertaintyRegion (Alg. 3, Eqs. 2-3) over the valid trials
-// 13: stop when the TCP of E_new is in R_goal for U_E_new's target uncertainty.
+// 13: stop when the TCP of E_new is in R_goal for U_E_new's target uncertainty (path confidence:
+//     and more than R_threshold of the n trials end graspable; plan validation: and the path
+//     passes its replays).
 // Random numbers: iteration i, candidate j and trial t each draw from their own stream seeded by
-// (seed, i, j or t), and candidates/trials run on the context's worker pool writing per-index
+// (seed, i, j or t) (the root's carried trials by (seed, 0, t)), and candidates/trials run on the context's worker pool writing per-index
 // results, so the tree is identical for any thread count.
 #pragma once
 
@@ -64,7 +68,7 @@ struct KrrtSettings {
   /// Plan validation (an extension of Alg. 4 line 13): when E_new reaches R_goal, the path from
   /// the root is replayed open-loop from this many initial states sampled from U_E_init (as
   /// `kpmp execute` does) and accepted as the solution only if at least `validationSuccess` of
-  /// the replays stay valid and end graspable; otherwise the node stays in the tree and the
+  /// the replays stay valid and end graspable; otherwise the node stays in the tree (out of nearest-neighbour selection) and the
   /// search goes on. Per-edge confidence compounds along a path (and the edges near the target
   /// share one true target pose); this bounds the whole plan's success instead. 0 = off (the paper).
   int validationTrials = 0;
@@ -115,7 +119,7 @@ class KRRT : public ompl::base::Planner {
   std::uint64_t treeSize() const { return nodes_.size(); }
   std::uint64_t rejectedByConfidence() const { return rejectedByConfidence_; }
   std::uint64_t noValidControl() const { return noValidControl_; }
-  /// Goal-reaching paths that failed plan validation.
+  /// Goal-reaching paths rejected: plan validation, or (path confidence) too few trials graspable.
   std::uint64_t rejectedPlans() const { return rejectedPlans_; }
   double bestGoalDistance() const { return bestGoalDistance_; }
 
@@ -127,7 +131,8 @@ class KRRT : public ompl::base::Planner {
     ControlOutcome outcome;
     double distance = 0.0;  ///< TCP pose distance of the end state to p_rand
   };
-  /// `maxTcpSpeed` (m/s) caps the TCP speed of the p_rand-steered candidates (push samples).
+  /// `maxTcpSpeed` (m/s) caps the speed of the p_rand-steered candidates (push samples), as
+  /// steeredControl does.
   int searchControls(const Node& near, const Pose& pRand, std::uint64_t iteration,
                      double maxTcpSpeed = std::numeric_limits<double>::infinity());
   /// Fraction of settings_.validationTrials open-loop replays of the root-to-`goal` path that

@@ -81,7 +81,7 @@ struct PlanStatistics {
   std::uint64_t steps = 0;           ///< physics steps taken
   std::uint64_t validityChecks = 0;  ///< per-step validity checks
   std::uint64_t rejectedByConfidence = 0;  ///< KRRT: controls with c <= R_threshold
-  std::uint64_t rejectedPlans = 0;  ///< KRRT: goal-reaching paths that failed plan validation
+  std::uint64_t rejectedPlans = 0;  ///< KRRT: goal-reaching paths rejected by plan validation or path confidence's graspable check
   std::uint64_t noValidControl = 0;        ///< KRRT: iterations where all k controls failed
   double engineStepSeconds = 0.0;    ///< s, summed over threads, spent inside IPhysicsWorld::step
   double restoreSeconds = 0.0;       ///< s, summed over threads, spent in setState

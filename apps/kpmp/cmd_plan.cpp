@@ -89,9 +89,13 @@ int runPlan(const PlanArgs& args) {
     std::printf(", %llu controls below R, %llu iterations without a valid control",
                 static_cast<unsigned long long>(s.rejectedByConfidence), static_cast<unsigned long long>(s.noValidControl));
   if (plan.plannerType == "krrt" && plan.config.planner.validationTrials > 0)
-    std::printf(", %llu goal-reaching paths failed validation (%d replays, >= %.0f %% to pass)",
+    std::printf(", %llu goal-reaching paths rejected (validation: %d replays, >= %.0f %% to pass%s)",
                 static_cast<unsigned long long>(s.rejectedPlans), plan.config.planner.validationTrials,
-                100.0 * plan.config.planner.validationSuccess);
+                100.0 * plan.config.planner.validationSuccess,
+                plan.config.planner.pathConfidence ? "; or too few trials graspable" : "");
+  else if (plan.plannerType == "krrt" && plan.config.planner.pathConfidence)
+    std::printf(", %llu goal-reaching paths rejected (no more than R of the trials graspable)",
+                static_cast<unsigned long long>(s.rejectedPlans));
   std::printf("\n");
   if (s.solved) {
     const double dt = plan.config.physics.timeStep;

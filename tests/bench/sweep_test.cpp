@@ -225,8 +225,8 @@ TEST_CASE("numbers in ids use the shortest round-trip form", "[bench][sweep]") {
 }
 
 TEST_CASE("shipped sweep files load", "[bench][sweep]") {
-  for (const char* name : {"paper.yaml", "paper_2core.yaml", "paper_quick.yaml", "smoke.yaml", "planner_table.yaml",
-                           "fig6a_baselines.yaml"}) {
+  for (const char* name : {"paper.yaml", "paper_2core.yaml", "paper_quick.yaml", "smoke.yaml",
+                           "planner_table.yaml", "planner_table_path.yaml", "fig6a_baselines.yaml"}) {
     INFO(name);
     const auto path = std::string(KPMP_SOURCE_DIR) + "/configs/bench/" + name;
     const auto sweep = loadSweep(path);

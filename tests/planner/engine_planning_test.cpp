@@ -35,6 +35,7 @@ TEST_CASE("KRRT plans scenario1 in every engine, and the plan replays and execut
   const auto engine = GENERATE(from_range(builtinEngines().names()));
   const Shipped& s = scenario1();
   RunConfig run = s.run;
+  run.planner.pathConfidence = 0;  // the paper's per-edge trials (path confidence: below)
   // Seed 2 solves scenario1 in Bullet in 527 iterations (~9-30 s) and in ODE in 1855 (~10 s).
   run.planner.seed = 2;
   run.planner.maxIterations = 2000;
@@ -66,6 +67,39 @@ TEST_CASE("KRRT plans scenario1 in every engine, and the plan replays and execut
   // At R = 0.6 a 21-edge plan compounds edge confidences of 0.7-0.9 near the objects: measured
   // 8-9/20 in Bullet. The bound is well below that and far above a non-robust plan's near zero.
   CHECK(perturbed.successes >= 5);
+}
+
+TEST_CASE("KRRT with path confidence plans scenario1 in ODE, and the plan succeeds in most executions",
+          "[engine][krrt][path]") {
+  if (!builtinEngines().has("ode")) return;
+  const Shipped& s = scenario1();
+  RunConfig run = s.run;
+  run.planner.pathConfidence = 1;
+  run.planner.robustnessThreshold = 0.6;
+  // Seed 1 solves it in 1134 iterations (bench/results/planner_table_path: 9.7 s at 1 thread).
+  run.planner.seed = 1;
+  run.planner.maxIterations = 1500;
+  run.planner.maxTime = 300;
+  PlanOptions options;
+  options.engines = builtinEngines();
+  options.engine = "ode";
+  options.threads = 2;
+  const Plan plan = planRun(run, s.km, options);
+  INFO("iterations " << plan.stats.iterations << " tree " << plan.stats.treeSize);
+  REQUIRE(plan.stats.solved);
+  // Path confidence never rises along the path, and the last edge's is above R.
+  for (std::size_t i = 1; i < plan.edges.size(); ++i)
+    CHECK(plan.edges[i].confidence <= plan.edges[i - 1].confidence);
+  CHECK(plan.edges.back().confidence > run.planner.robustnessThreshold);
+
+  ExecutionOptions exec;
+  exec.engines = builtinEngines();
+  exec.trials = 20;
+  exec.threads = 2;
+  const ExecutionReport perturbed = executePlan(plan, s.run, s.km, exec);
+  INFO("perturbed successes " << perturbed.successes << "/20");
+  // The planner's own estimate is c > 0.6 of its 10 trials; 20 fresh draws must agree.
+  CHECK(perturbed.successes >= 11);
 }
 
 TEST_CASE("OMPL baselines run on the real engines without crashing", "[engine][baselines]") {

@@ -166,6 +166,20 @@ TEST_CASE("KRRT plans do not depend on the thread count", "[krrt][determinism]")
   requireSamePlan(one, two);
   requireSamePlan(one, three);
   CHECK(one.stats.treeSize > 1);
+  // Path confidence: the carried trials are propagated on the pool too.
+  run.planner.pathConfidence = 1;
+  const Plan pathOne = planMock(run, 1, 11);
+  const Plan pathTwo = planMock(run, 2, 11);
+  requireSamePlan(pathOne, pathTwo);
+  CHECK(pathOne.stats.treeSize > 1);
+  CHECK(pathOne.stats.rejectedPlans == pathTwo.stats.rejectedPlans);
+  // It is on: path confidences are survivor counts over n and never rise along the plan.
+  const double n = run.planner.confidenceSamples;
+  for (std::size_t i = 0; i < pathOne.edges.size(); ++i) {
+    const double c = pathOne.edges[i].confidence;
+    CHECK(std::abs(c * n - std::round(c * n)) < 1e-9);
+    if (i > 0) CHECK(c <= pathOne.edges[i - 1].confidence);
+  }
 }
 
 TEST_CASE("same seed gives the same plan, another seed another tree", "[krrt][determinism]") {
@@ -302,10 +316,17 @@ TEST_CASE("path confidence carries the root's trials: c counts the trials that s
 
   h.krrt->solve(ompl::base::timedPlannerTerminationCondition(60.0));
   REQUIRE(h.krrt->nodes().size() > 1);
+  const BodyId target = h.context->bodies().target();
   for (const auto* node : h.krrt->nodes()) {
     if (!node->parent) continue;
     INFO("node confidence " << node->confidence);
-    CHECK(node->particles.size() == node->particleTargets.size());
+    REQUIRE(node->particles.size() == node->particleTargets.size());
+    // A surviving trial's target never moved, so it still sits at its own reference pose
+    // (another trial's reference is ~1 cm away): the references follow their trials.
+    for (std::size_t i = 0; i < node->particles.size(); ++i)
+      CHECK((node->particles[i].bodies[static_cast<std::size_t>(target)].pose.position -
+             node->particleTargets[i].position)
+                .norm() < 1e-9);
     CHECK(node->confidence == Approx(static_cast<double>(node->particles.size()) / 40.0));
     CHECK(node->confidence <= node->parent->confidence + 1e-12);
     CHECK(node->confidence > settings.robustnessThreshold);

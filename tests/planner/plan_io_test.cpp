@@ -4,6 +4,8 @@
 #include <fstream>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include "planner/plan_run.h"
 #include "tests/support/mock_world.h"
 #include "tests/support/scenes.h"
@@ -31,8 +33,15 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   const Plan plan = planRun(run, makeKnowledge(*scene), options);
   REQUIRE(plan.stats.solved);
   const std::string path = tempPath("roundtrip.json");
-  writePlanJson(plan, path);
+  Plan written = plan;  // non-default extension keys, to see them come back
+  written.config.planner.pathConfidence = 1;
+  written.config.planner.validationTrials = 7;
+  written.config.planner.pushBias = 0.25;
+  writePlanJson(written, path);
   const Plan back = readPlanJson(path);
+  CHECK(back.config.planner.pathConfidence == 1);
+  CHECK(back.config.planner.validationTrials == 7);
+  CHECK(back.config.planner.pushBias == 0.25);
 
   CHECK(back.formatVersion == Plan::kFormatVersion);
   CHECK(back.engine == plan.engine);
@@ -67,6 +76,17 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   // Written atomically: no temporary file is left next to it.
   std::ifstream leftover(path + ".tmp." + std::to_string(::getpid()));
   CHECK_FALSE(leftover.good());
+
+  // A file from before push sampling and path confidence existed reads them as off.
+  nlohmann::json j;
+  std::ifstream(path) >> j;
+  j["config"]["planner"].erase("push_bias");
+  j["config"]["planner"].erase("path_confidence");
+  std::ofstream(path) << j.dump();
+  const Plan old = readPlanJson(path);
+  CHECK(old.config.planner.pushBias == 0.0);
+  CHECK(old.config.planner.pathConfidence == 0);
+  CHECK(old.edges.size() == plan.edges.size());
   std::remove(path.c_str());
 }
 
