@@ -36,9 +36,9 @@ TEST_CASE("KRRT plans scenario1 in every engine, and the plan replays and execut
   const Shipped& s = scenario1();
   RunConfig run = s.run;
   run.planner.pathConfidence = 0;  // the paper's per-edge trials (path confidence: below)
-  // Seed 2 solves scenario1 in Bullet in 527 iterations (~9-30 s) and in ODE in 1855 (~10 s).
-  run.planner.seed = 2;
-  run.planner.maxIterations = 2000;
+  // Seed 1 solves scenario1 in Bullet in 224 iterations and in ODE in 695 (~5 s each at 1 thread).
+  run.planner.seed = 1;
+  run.planner.maxIterations = 1500;
   run.planner.maxTime = 300;
   PlanOptions options;
   options.engines = builtinEngines();
@@ -64,9 +64,11 @@ TEST_CASE("KRRT plans scenario1 in every engine, and the plan replays and execut
   exec.threads = 2;
   const ExecutionReport perturbed = executePlan(plan, s.run, s.km, exec);
   INFO("perturbed successes " << perturbed.successes << "/20");
-  // At R = 0.6 a 21-edge plan compounds edge confidences of 0.7-0.9 near the objects: measured
-  // 8-9/20 in Bullet. The bound is well below that and far above a non-robust plan's near zero.
-  CHECK(perturbed.successes >= 5);
+  // At R = 0.6 per-edge confidences of 0.7-0.9 near the objects compound along the plan; these
+  // plans executed 17/20 (ODE) and 14/20 (Bullet) with the bench's execution seed, and the
+  // planner table's median is about half. The bound is well below that and far above a
+  // non-robust plan's near zero.
+  CHECK(perturbed.successes >= 8);
 }
 
 TEST_CASE("KRRT with path confidence plans scenario1 in ODE, and the plan succeeds in most executions",
