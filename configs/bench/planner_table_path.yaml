@@ -2,14 +2,14 @@
 # along the path, so c estimates the plan's execution success): every shipped scene in both
 # engines, 10 seeds, T_max = 60 s, R_threshold = 0.6, each solved plan executed 20 times in both
 # engines. bench/results/planner_table_path was recorded with one run at a time (one planner
-# thread) while another sweep used the other core, and stopped after 5 of the 10 seeds (41 runs).
+# thread) while another sweep used the other core, in two parts (41 runs, then --resume).
 #
 #   kpmp bench configs/bench/planner_table_path.yaml --out bench/results/planner_table_path --jobs 2
 name: planner-table-path
 description: >-
   KRRT with path confidence on every shipped scene, ODE and Bullet, 10 seeds, T_max = 60 s,
   R_threshold 0.6, B = 0.3, n = 10, plans executed 20 times in both engines (one planner thread
-  per run, one run at a time). Recorded: stopped after 5 seeds (41 runs; seed-major order).
+  per run, one run at a time, beside another sweep on the other core).
 runs: [../runs/scenario1.yaml, ../runs/scenario2.yaml, ../runs/scenario3.yaml, ../runs/real_robot.yaml]
 engines: [ode, bullet]
 planners: [krrt]
