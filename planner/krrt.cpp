@@ -233,15 +233,16 @@ KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<doubl
   const BodyId target = context_.checker().target();
   const bool carried = !near.particles.empty();
   const std::size_t trials = carried ? near.particles.size() : static_cast<std::size_t>(n);
-  trialNear_.resize(std::max(trialNear_.size(), trials));
+  if (!carried) trialNear_.resize(std::max(trialNear_.size(), trials));
   trialNew_.resize(std::max(trialNew_.size(), trials));
   trialValid_.assign(trials, 0);
   context_.pool().parallelFor(trials, [&](std::size_t t, int worker) {
     const double t0 = nowSeconds();
     ProfileCounters& counters = context_.counters()[static_cast<std::size_t>(worker)];
+    // Carried trials start from the node's own copies; fresh ones are drawn into trialNear_.
+    const WorldState* start = carried ? &near.particles[t] : &trialNear_[t];
     Pose reference;
     if (carried) {
-      trialNear_[t] = near.particles[t];
       reference = near.particleTargets[t];
     } else {
       Rng rng(streamSeed(settings_.seed, iteration, t, kTagTrial));
@@ -249,7 +250,7 @@ KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<doubl
       // The target may not move away from where this trial placed it.
       reference = trialNear_[t].bodies[static_cast<std::size_t>(target)].pose;
     }
-    const ControlOutcome o = propagateControl(context_.pool().world(worker), context_.checker(), trialNear_[t], u,
+    const ControlOutcome o = propagateControl(context_.pool().world(worker), context_.checker(), *start, u,
                                               steps, reference, nullptr, trialNew_[t], counters);
     trialValid_[t] = o.validity == Validity::Valid && o.steps == steps ? 1 : 0;
     counters.busySeconds += nowSeconds() - t0;
@@ -258,7 +259,7 @@ KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<doubl
   for (std::size_t t = 0; t < trials; ++t) {
     if (!trialValid_[t]) continue;
     ++valid;
-    result.nearTrials.push_back(&trialNear_[t]);
+    result.nearTrials.push_back(carried ? &near.particles[t] : &trialNear_[t]);
     result.newTrials.push_back(&trialNew_[t]);
     if (carried) result.valid.push_back(t);
   }

@@ -151,7 +151,7 @@ class KRRT : public ompl::base::Planner {
 
   struct Confidence {
     double c = 0.0;
-    std::vector<const WorldState*> nearTrials;  ///< valid trials' start states
+    std::vector<const WorldState*> nearTrials;  ///< valid trials' start states (carried: in near.particles)
     std::vector<const WorldState*> newTrials;   ///< their end states
     std::vector<std::size_t> valid;             ///< path confidence: indices into near.particles
   };
