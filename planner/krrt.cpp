@@ -70,12 +70,13 @@ void KRRT::clear() {
   ob::Planner::clear();
   freeMemory();
   if (nn_) nn_->clear();
-  iterations_ = rejectedByConfidence_ = noValidControl_ = rejectedPlans_ = 0;
+  iterations_ = rejectedByConfidence_ = noValidControl_ = rejectedPlans_ = lazilyRejected_ = 0;
 }
 
 KRRT::Node* KRRT::addNode(Node* parent, const WorldState& state, std::vector<double> u, int steps,
-                          double confidence, UncertaintyRegion region) {
+                          double confidence, UncertaintyRegion region, bool pending) {
   auto* node = new Node();
+  node->pending = pending;
   node->state = static_cast<StateType*>(si_->allocState());
   const auto* space = static_cast<const omplglue::WorldStateSpace*>(si_->getStateSpace().get());
   space->setWorld(node->state, state);
@@ -89,15 +90,89 @@ KRRT::Node* KRRT::addNode(Node* parent, const WorldState& state, std::vector<dou
     auto* values = node->control->as<oc::RealVectorControlSpace::ControlType>()->values;
     for (std::size_t i = 0; i < node->u.size(); ++i) values[i] = node->u[i];
   }
-  const BodyId target = context_.checker().target();
-  node->goalDistance = context_.goal()
-                           .evaluate(node->state->ee, state.bodies[static_cast<std::size_t>(target)].pose,
-                                     context_.targetSigma(node->region), state.fingers)
-                           .distance;
-  if (nodes_.empty() || node->goalDistance < bestGoalDistance_) bestGoalDistance_ = node->goalDistance;
+  node->goalDistance = goalDistanceOf(*node);
+  // A pending node's distance uses its parent's target sigma: it counts once evaluated.
+  if (!pending && (nodes_.empty() || node->goalDistance < bestGoalDistance_)) bestGoalDistance_ = node->goalDistance;
   nodes_.push_back(node);
   nn_->add(node);
   return node;
+}
+
+double KRRT::goalDistanceOf(const Node& node) const {
+  const auto& w = node.state->world;
+  return context_.goal()
+      .evaluate(node.state->ee, w.bodies[static_cast<std::size_t>(context_.checker().target())].pose,
+                context_.targetSigma(node.region), w.fingers)
+      .distance;
+}
+
+std::uint64_t KRRT::unevaluated() const {
+  std::uint64_t n = 0;
+  for (const Node* node : nodes_) n += node->pending ? 1 : 0;
+  return n;
+}
+
+KRRT::Node* KRRT::selectNear(const Pose& p) {
+  for (;;) {
+    if (nn_->size() == 0) return nullptr;
+    Node* n = const_cast<Node*>(nearest(p));
+    if (!n->pending) return n;
+    Evaluation e;
+    if (evaluateEdge(*n->parent, n->u, n->steps, n->iteration, e)) {
+      n->pending = false;
+      n->confidence = e.c;
+      n->region = std::move(e.region);
+      n->particles = std::move(e.particles);
+      n->particleTargets = std::move(e.particleTargets);
+      n->goalDistance = goalDistanceOf(*n);
+      bestGoalDistance_ = std::min(bestGoalDistance_, n->goalDistance);
+      return n;
+    }
+    // The eager order would never have added it: out of the tree, and the next nearest node.
+    n->confidence = e.c;
+    n->rejected = true;
+    ++rejectedByConfidence_;
+    ++lazilyRejected_;
+    nn_->remove(n);
+  }
+}
+
+bool KRRT::evaluateEdge(const Node& parent, const std::vector<double>& u, int steps, std::uint64_t iteration,
+                        Evaluation& out) {
+  out.c = 1.0;
+  out.region = parent.region;
+  if (settings_.useConfidence && (!parent.particles.empty() || hasSpread(parent.region))) {
+    Confidence conf = confidenceIndex(parent, u, steps, iteration);
+    out.c = conf.c;
+    if (out.c > settings_.robustnessThreshold) {
+      out.region = context_.uncertainty().update(conf.nearTrials, conf.newTrials, parent.region);
+      for (std::size_t i = 0; i < conf.valid.size(); ++i) {
+        out.particles.push_back(*conf.newTrials[i]);
+        out.particleTargets.push_back(parent.particleTargets[conf.valid[i]]);
+      }
+    }
+  }
+  return out.c > settings_.robustnessThreshold || !settings_.useConfidence;
+}
+
+void KRRT::checkGoal(Node& node, std::uint64_t iteration) {
+  const auto& w = node.state->world;
+  if (!context_.goal().contains(node.state->ee, w.bodies[static_cast<std::size_t>(context_.checker().target())].pose,
+                                context_.targetSigma(node.region), w.fingers))
+    return;
+  // Path confidence: the trials must also end graspable (more than R_threshold of n).
+  // A rejected node leaves the nearest-neighbour structure: candidates from it start
+  // inside R_goal, stop after one step and would be chosen as near-copies of it.
+  if (!node.particles.empty() && graspableFraction(node) <= settings_.robustnessThreshold) {
+    ++rejectedPlans_;
+    nn_->remove(&node);
+  } else if (settings_.validationTrials <= 0 || validatePlan(node, iteration) >= settings_.validationSuccess) {
+    solution_ = &node;
+  } else {
+    // Its children would start inside R_goal and fail validation the same way.
+    ++rejectedPlans_;
+    nn_->remove(&node);
+  }
 }
 
 const KRRT::Node* KRRT::nearest(const Pose& p) const {
@@ -384,53 +459,34 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     } else {
       pRand = sampler_.sample(rng);
     }
-    Node* near = const_cast<Node*>(nearest(pRand));
+    Node* near = settings_.lazyConfidence ? selectNear(pRand) : const_cast<Node*>(nearest(pRand));
+    if (!near) break;  // every node left the tree (rejected goal nodes): nothing to expand
     const int chosen = searchControls(*near, pRand, it, maxTcpSpeed);
     if (chosen < 0) {
       ++noValidControl_;
     } else {
       const Candidate& cand = candidates_[static_cast<std::size_t>(chosen)];
-      const int steps = cand.outcome.steps;
-      double c = 1.0;
-      UncertaintyRegion region = near->region;
-      std::vector<WorldState> particles;
-      std::vector<Pose> particleTargets;
-      if (settings_.useConfidence && (!near->particles.empty() || hasSpread(near->region))) {
-        Confidence conf = confidenceIndex(*near, cand.u, steps, it);
-        c = conf.c;
-        if (c > settings_.robustnessThreshold) {
-          region = context_.uncertainty().update(conf.nearTrials, conf.newTrials, near->region);
-          for (std::size_t i = 0; i < conf.valid.size(); ++i) {
-            particles.push_back(*conf.newTrials[i]);
-            particleTargets.push_back(near->particleTargets[conf.valid[i]]);
-          }
-        }
-      }
-      if (c > settings_.robustnessThreshold || (!settings_.useConfidence)) {
-        Node* node = addNode(near, candidateStates_[static_cast<std::size_t>(chosen)], cand.u, steps, c,
-                             std::move(region));
-        node->particles = std::move(particles);
-        node->particleTargets = std::move(particleTargets);
-        const auto& w = node->state->world;
-        if (context_.goal().contains(node->state->ee, w.bodies[static_cast<std::size_t>(target)].pose,
-                                     context_.targetSigma(node->region), w.fingers)) {
-          // Path confidence: the trials must also end graspable (more than R_threshold of n).
-          // A rejected node leaves the nearest-neighbour structure: candidates from it start
-          // inside R_goal, stop after one step and would be chosen as near-copies of it.
-          if (!node->particles.empty() && graspableFraction(*node) <= settings_.robustnessThreshold) {
-            ++rejectedPlans_;
-            nn_->remove(node);
-          } else if (settings_.validationTrials <= 0 ||
-                     validatePlan(*node, it) >= settings_.validationSuccess) {
-            solution_ = node;
-          } else {
-            // Its children would start inside R_goal and fail validation the same way.
-            ++rejectedPlans_;
-            nn_->remove(node);
-          }
-        }
+      const WorldState& end = candidateStates_[static_cast<std::size_t>(chosen)];
+      const bool trials = settings_.useConfidence && (!near->particles.empty() || hasSpread(near->region));
+      // Alg. 3 never lowers the target's sigma and R_goal only shrinks as it grows, so a node
+      // outside R_goal for its parent's sigma cannot be a goal node: it may wait (lazy confidence).
+      const auto& tw = end.bodies[static_cast<std::size_t>(target)].pose;
+      const bool mayBeGoal = context_.goal().contains(context_.endEffector(end), tw,
+                                                      context_.targetSigma(near->region), end.fingers);
+      if (trials && settings_.lazyConfidence && !mayBeGoal) {
+        Node* node = addNode(near, end, cand.u, cand.outcome.steps, 1.0, near->region, /*pending=*/true);
+        node->iteration = it;
       } else {
-        ++rejectedByConfidence_;
+        Evaluation e;
+        if (evaluateEdge(*near, cand.u, cand.outcome.steps, it, e)) {
+          Node* node = addNode(near, end, cand.u, cand.outcome.steps, e.c, std::move(e.region));
+          node->iteration = it;
+          node->particles = std::move(e.particles);
+          node->particleTargets = std::move(e.particleTargets);
+          checkGoal(*node, it);
+        } else {
+          ++rejectedByConfidence_;
+        }
       }
     }
     if (progress && nowSeconds() - lastProgress >= progressInterval) {
@@ -454,6 +510,7 @@ void KRRT::getPlannerData(ob::PlannerData& data) const {
   ob::Planner::getPlannerData(data);
   const double dt = siC_->getPropagationStepSize();
   for (const Node* n : nodes_) {
+    if (n->rejected) continue;
     if (n->parent)
       data.addEdge(ob::PlannerDataVertex(n->parent->state), ob::PlannerDataVertex(n->state),
                    oc::PlannerDataEdgeControl(n->control, n->steps * dt));

@@ -11,7 +11,10 @@
 //     confidence (KrrtSettings::pathConfidence) the trials are instead the surviving trial
 //     states carried from the root, and c = survivors / n is the whole path's
 //  9: add E_new only if c > R_threshold (note: R = 0, the ablation, still needs c > 0, i.e. at
-//     least one valid trial; R = 1 admits nothing when n trials can fail)
+//     least one valid trial; R = 1 admits nothing when n trials can fail). Lazily by default
+//     (KrrtSettings::lazyConfidence): E_new enters the tree unevaluated and lines 8-12 run when
+//     line 6 first selects it (it leaves the tree if c <= R_threshold) or at once if it may be in
+//     R_goal; the tree that grows, and the plan, are those of the eager order
 // 12: U_E_new <- UpdateUncertaintyRegion (Alg. 3, Eqs. 2-3) over the valid trials
 // 13: stop when the TCP of E_new is in R_goal for U_E_new's target uncertainty (path confidence:
 //     and more than R_threshold of the n trials end graspable; plan validation: and the path
@@ -82,6 +85,14 @@ struct KrrtSettings {
   /// share one true pose (edges near the target) compound in execution but not in c.
   /// false = the paper.
   bool pathConfidence = false;
+  /// Evaluate lines 8-12 of Alg. 4 when a node is first selected as E_near instead of when it is
+  /// made. Never-expanded nodes (about 40 % of a tree) then cost no trials, and the plan is the
+  /// same: a node is only ever used as a parent, or as a solution, after it passed, so every
+  /// selection, candidate and trial is the one the eager order makes (streams are keyed by the
+  /// iteration that made the node). A node that may be in R_goal (its nominal state is in R_goal
+  /// for its parent's target sigma, which Alg. 3 never lowers) is evaluated at once.
+  /// Only the counters differ: rejections count evaluated nodes. false = the eager order.
+  bool lazyConfidence = true;
 };
 
 class KRRT : public ompl::base::Planner {
@@ -99,6 +110,11 @@ class KRRT : public ompl::base::Planner {
     /// each trial's initial target pose (its target-moved reference, as in `kpmp execute`).
     std::vector<WorldState> particles;
     std::vector<Pose> particleTargets;
+    /// Lazy confidence: lines 8-12 have not run yet (confidence and region are the parent's
+    /// placeholders until they do); `iteration` is the one that made the node (its trial streams).
+    bool pending = false;
+    bool rejected = false;  ///< failed its lazy evaluation: out of the tree (kept for ownership)
+    std::uint64_t iteration = 0;
   };
 
   KRRT(const ompl::control::SpaceInformationPtr& si, PlanningContext& context, KrrtSettings settings);
@@ -116,7 +132,11 @@ class KRRT : public ompl::base::Planner {
   /// Root-to-goal nodes of the last solution (empty if none). Valid until clear().
   std::vector<const Node*> solutionNodes() const;
   std::uint64_t iterations() const { return iterations_; }
-  std::uint64_t treeSize() const { return nodes_.size(); }
+  /// Nodes in the tree (the root, evaluated nodes and, with lazy confidence, nodes not yet
+  /// evaluated); nodes that failed a lazy evaluation are not counted.
+  std::uint64_t treeSize() const { return nodes_.size() - lazilyRejected_; }
+  /// Nodes whose confidence index was never evaluated (lazy confidence).
+  std::uint64_t unevaluated() const;
   std::uint64_t rejectedByConfidence() const { return rejectedByConfidence_; }
   std::uint64_t noValidControl() const { return noValidControl_; }
   /// Goal-reaching paths rejected: plan validation, or (path confidence) too few trials graspable.
@@ -162,15 +182,31 @@ class KRRT : public ompl::base::Planner {
                              std::uint64_t iteration);
   /// Path confidence: the fraction of the n trials whose state at `node` is graspable.
   double graspableFraction(const Node& node) const;
-  /// The node nearest `p` by TCP pose distance.
+  /// The node nearest `p` by TCP pose distance (evaluated or not).
   const Node* nearest(const Pose& p) const;
+  /// Line 6 with lazy confidence: the nearest node that has passed its confidence index,
+  /// evaluating pending nodes on the way (those that fail leave the tree). Null only if none is left.
+  Node* selectNear(const Pose& p);
   const Node* root() const { return nodes_.empty() ? nullptr : nodes_.front(); }
   /// Every node of the tree, in insertion order (the root first).
   const std::vector<Node*>& nodes() const { return nodes_; }
 
  private:
   Node* addNode(Node* parent, const WorldState& state, std::vector<double> u, int steps,
-                double confidence, UncertaintyRegion region);
+                double confidence, UncertaintyRegion region, bool pending = false);
+  /// Lines 8-12 for holding `u` for `steps` from `parent` (trial streams of `iteration`): c, and
+  /// on c > R_threshold U_E_new and the carried trials. Returns c > R_threshold.
+  struct Evaluation {
+    double c = 1.0;
+    UncertaintyRegion region;
+    std::vector<WorldState> particles;
+    std::vector<Pose> particleTargets;
+  };
+  bool evaluateEdge(const Node& parent, const std::vector<double>& u, int steps, std::uint64_t iteration,
+                    Evaluation& out);
+  /// Line 13 for an evaluated node (path confidence and plan validation included).
+  void checkGoal(Node& node, std::uint64_t iteration);
+  double goalDistanceOf(const Node& node) const;
   void freeMemory();
 
   const ompl::control::SpaceInformation* siC_;
@@ -194,6 +230,7 @@ class KRRT : public ompl::base::Planner {
   std::uint64_t rejectedByConfidence_ = 0;
   std::uint64_t noValidControl_ = 0;
   std::uint64_t rejectedPlans_ = 0;
+  std::uint64_t lazilyRejected_ = 0;
   double bestGoalDistance_ = 0.0;
 };
 

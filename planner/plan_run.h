@@ -128,6 +128,9 @@ struct PlanOptions {
   std::optional<int> threads;             ///< overrides run.planner.threads
   std::function<void(const Progress&)> progress;  ///< may be empty
   double progressInterval = 1.0;          ///< s
+  /// KRRT evaluates a node's confidence index when it is first expanded (KrrtSettings::
+  /// lazyConfidence): the same plan, fewer trials. false = when the node is made (for comparison).
+  bool lazyConfidence = true;
 };
 
 /// Plans the run's grasp approach with run.planner.type. Throws Error for bad input (unknown

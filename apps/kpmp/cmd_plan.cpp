@@ -30,6 +30,7 @@ struct PlanArgs {
   int threads = 0;
   bool profile = false;
   bool quiet = false;
+  bool eagerConfidence = false;
 };
 
 void printProfile(const Plan& plan) {
@@ -61,6 +62,7 @@ int runPlan(const PlanArgs& args) {
   if (args.seed) options.seed = args.seed;
   if (args.time > 0) options.maxTime = args.time;
   if (args.threads > 0) options.threads = args.threads;
+  options.lazyConfidence = !args.eagerConfidence;
   RunConfig effective = run;
   if (!args.planner.empty()) effective.planner.type = args.planner;
   if (args.iterations) effective.planner.maxIterations = args.iterations;
@@ -133,6 +135,9 @@ CommandRunner addPlanCommand(CLI::App& app) {
   sub->add_option("--threads", args->threads, "Worker threads (overrides planner.threads)");
   sub->add_flag("--profile", args->profile, "Print where the planning time went");
   sub->add_flag("--quiet", args->quiet, "No progress lines");
+  sub->add_flag("--eager-confidence", args->eagerConfidence,
+                "KRRT: evaluate each node's confidence index when it is made, not when first expanded "
+                "(same plan, more trials; for comparison)");
   return [args] { return runPlan(*args); };
 }
 

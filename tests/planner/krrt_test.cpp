@@ -276,6 +276,48 @@ Plan planValidated(double validationSuccess) {
 }
 }  // namespace
 
+namespace {
+Plan planHalfFailing(RunConfig run, bool lazy, std::uint64_t seed) {
+  PlanOptions options;
+  options.engines = halfFailingRegistry();
+  options.threads = 2;
+  options.seed = seed;
+  options.lazyConfidence = lazy;
+  return planRun(run, makeKnowledge(*run.scene), options);
+}
+}  // namespace
+
+TEST_CASE("lazy confidence grows the eager tree: the same plan from fewer trials", "[krrt][confidence]") {
+  auto scene = makeFreeScene();
+  RunConfig run = makeRun(scene);
+  run.planner.maxIterations = 3000;
+  for (int path : {0, 1}) {
+    // Each trial fails iff it starts with the target at y > 0. Per-edge trials: c ~ Binomial(n,
+    // 1/2) / n, so about a third of the edges fall below R = 0.4 and the lazy order must drop
+    // exactly those it selects. Path confidence: every edge keeps the root's survivors, 8 of 10
+    // for seed 4 (only 2 of seed 3's 10 root trials start at y <= 0: nothing would pass).
+    run.planner.pathConfidence = path;
+    run.planner.robustnessThreshold = 0.4;
+    INFO("path confidence " << path);
+    const std::uint64_t seed = path ? 4 : 3;
+    const Plan eager = planHalfFailing(run, false, seed);
+    const Plan lazy = planHalfFailing(run, true, seed);
+    REQUIRE(eager.stats.solved);
+    if (!path) REQUIRE(eager.stats.rejectedByConfidence > 0);
+    REQUIRE(lazy.stats.solved);
+    REQUIRE(lazy.stats.iterations == eager.stats.iterations);
+    REQUIRE(lazy.edges.size() == eager.edges.size());
+    for (std::size_t i = 0; i < eager.edges.size(); ++i) {
+      CHECK(lazy.edges[i].control == eager.edges[i].control);
+      CHECK(lazy.edges[i].steps == eager.edges[i].steps);
+      CHECK(lazy.edges[i].confidence == eager.edges[i].confidence);
+      CHECK(lazy.edges[i].stateHash == eager.edges[i].stateHash);
+    }
+    // Never-expanded nodes cost no trials.
+    CHECK(lazy.stats.propagations < eager.stats.propagations);
+  }
+}
+
 TEST_CASE("plan validation rejects goal-reaching paths whose replays fail too often", "[krrt][validation]") {
   // About half of the replays fail, so 18 of 20 are (almost) never reached: no plan passes.
   const Plan strict = planValidated(0.9);
@@ -318,7 +360,7 @@ TEST_CASE("path confidence carries the root's trials: c counts the trials that s
   REQUIRE(h.krrt->nodes().size() > 1);
   const BodyId target = h.context->bodies().target();
   for (const auto* node : h.krrt->nodes()) {
-    if (!node->parent) continue;
+    if (!node->parent || node->pending || node->rejected) continue;  // lazy: not evaluated / failed
     INFO("node confidence " << node->confidence);
     REQUIRE(node->particles.size() == node->particleTargets.size());
     // A surviving trial's target never moved, so it still sits at its own reference pose
