@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <filesystem>
 #include <map>
 #include <set>
 
@@ -225,13 +226,18 @@ TEST_CASE("numbers in ids use the shortest round-trip form", "[bench][sweep]") {
 }
 
 TEST_CASE("shipped sweep files load", "[bench][sweep]") {
-  for (const char* name : {"paper.yaml", "paper_2core.yaml", "paper_quick.yaml", "smoke.yaml",
-                           "planner_table.yaml", "planner_table_path.yaml", "fig6a_baselines.yaml"}) {
-    INFO(name);
-    const auto path = std::string(KPMP_SOURCE_DIR) + "/configs/bench/" + name;
-    const auto sweep = loadSweep(path);
+  std::size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(KPMP_SOURCE_DIR) + "/configs/bench")) {
+    if (entry.path().extension() != ".yaml") continue;
+    INFO(entry.path().string());
+    const auto sweep = loadSweep(entry.path().string());
     CHECK_FALSE(sweep.expand().empty());
+    ++files;
   }
+  CHECK(files >= 9);
+  // The 2-core speed table: 4 scenes x 2 engines x 10 seeds of the defaults.
+  CHECK(loadSweep(std::string(KPMP_SOURCE_DIR) + "/configs/bench/planner_table_2threads.yaml").expand().size() ==
+        4 * 2 * 10);
   // The paper's protocol: 3 scenes x 2 engines x 20 seeds x (7 biases + 3 thresholds + 3 baselines).
   const auto paper = loadSweep(std::string(KPMP_SOURCE_DIR) + "/configs/bench/paper.yaml");
   CHECK(paper.expand().size() == 3 * 2 * 20 * (7 + 3 + 3));

@@ -1,4 +1,4 @@
-// KRRT, plan replay, execution and the baselines against the real engines on a shipped scene.
+// KRRT, plan replay, execution and the baselines against the real engines on the shipped scenes.
 // Budgets are iteration counts (deterministic); each engine's section takes well under a minute.
 #include <catch2/catch.hpp>
 
@@ -18,13 +18,15 @@ struct Shipped {
   ManipulationKnowledge km;
 };
 
+Shipped load(const std::string& name) {
+  Shipped x;
+  x.run = loadRun(runPath(name));
+  x.km = reason(x.run);
+  return x;
+}
+
 const Shipped& scenario1() {
-  static const Shipped s = [] {
-    Shipped x;
-    x.run = loadRun(runPath("scenario1.yaml"));
-    x.km = reason(x.run);
-    return x;
-  }();
+  static const Shipped s = load("scenario1.yaml");
   return s;
 }
 
@@ -102,6 +104,64 @@ TEST_CASE("KRRT with path confidence plans scenario1 in ODE, and the plan succee
   INFO("perturbed successes " << perturbed.successes << "/20");
   // The planner's own estimate is c > 0.6 of its 10 trials; 20 fresh draws must agree.
   CHECK(perturbed.successes >= 11);
+}
+
+namespace {
+struct SceneCase {
+  const char* run;
+  const char* engine;
+  std::uint64_t seed;
+  std::uint64_t iterations;  ///< the budget: what the seed needs, plus a margin
+  int minSuccesses;          ///< of 20 perturbed executions in the planning engine
+};
+}  // namespace
+
+TEST_CASE("KRRT plans the other shipped scenes in both engines, and the plans execute under uncertainty",
+          "[engine][krrt][scenes]") {
+  // Seeds and iteration counts from bench/results/planner_table_2threads (the defaults, R = 0.6;
+  // iteration counts do not depend on the thread count): for each scene and engine the solved
+  // seed with the fewest iterations, budget about 10 % above them. These plans succeed in 11, 13,
+  // 12, 10 and 5 of these 20 executions (execution seed 1); the bounds sit below that and well
+  // above a non-robust plan's near zero. scenario2 is solved in 3 of 10 seeds per engine, and its
+  // plans succeed less often (13 % over the table's ODE plans); in Bullet its fastest seed needs
+  // 3628 iterations (48 s), too long for the suite.
+  const SceneCase c = GENERATE(values<SceneCase>({
+      {"scenario3.yaml", "ode", 9, 200, 8},      // 174 iterations
+      {"scenario3.yaml", "bullet", 9, 200, 8},   // 165
+      {"real_robot.yaml", "ode", 5, 1450, 8},    // 1296
+      {"real_robot.yaml", "bullet", 4, 1800, 8}, // 1600
+      {"scenario2.yaml", "ode", 2, 1600, 3},     // 1463
+  }));
+  if (!builtinEngines().has(c.engine)) return;
+  const Shipped s = load(c.run);
+  RunConfig run = s.run;
+  run.planner.seed = c.seed;
+  run.planner.maxIterations = c.iterations;
+  run.planner.maxTime = 300;
+  PlanOptions options;
+  options.engines = builtinEngines();
+  options.engine = c.engine;
+  options.threads = 2;
+  const Plan plan = planRun(run, s.km, options);
+  INFO(c.run << " in " << c.engine << ", seed " << c.seed << ": iterations " << plan.stats.iterations << " tree "
+             << plan.stats.treeSize << " best goal distance " << plan.stats.bestGoalDistance);
+  REQUIRE(plan.stats.solved);
+  for (const auto& e : plan.edges) CHECK(e.confidence > run.planner.robustnessThreshold);
+
+  ExecutionOptions exec;
+  exec.engines = builtinEngines();
+  exec.trials = 1;
+  exec.includeNominal = true;
+  const ExecutionReport nominal = executePlan(plan, s.run, s.km, exec);
+  CHECK(nominal.results[0].outcome == Validity::Valid);
+  CHECK(nominal.results[0].finalStateHash == plan.edges.back().stateHash);
+
+  exec.trials = 20;
+  exec.includeNominal = false;
+  exec.threads = 2;
+  const ExecutionReport perturbed = executePlan(plan, s.run, s.km, exec);
+  INFO("perturbed successes " << perturbed.successes << "/20");
+  CHECK(perturbed.successes >= c.minSuccesses);
 }
 
 TEST_CASE("OMPL baselines run on the real engines without crashing", "[engine][baselines]") {
