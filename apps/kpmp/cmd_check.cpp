@@ -1,11 +1,15 @@
-// kpmp check FILE...: validate scene and run files, report every problem of every file, and
-// print a readable summary of each good one.
+// kpmp check FILE...: validate scene, run and sweep files, report every problem of every file,
+// and print a readable summary of each good one.
 #include <CLI/CLI.hpp>
+
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -15,6 +19,10 @@
 #include "core/run_config.h"
 #include "core/scene.h"
 #include "engines/builtin.h"
+#ifdef KPMP_CLI_BENCH
+#include "bench/runner.h"
+#include "bench/sweep.h"
+#endif
 
 namespace kpmp::cli {
 
@@ -190,14 +198,97 @@ void printRun(const RunConfig& run, std::ostream& out) {
       << "\n";
 }
 
+bool isSweepFile(const std::string& path) {
+  try {
+    const YAML::Node doc = YAML::LoadFile(path);
+    return doc.IsMap() && doc["runs"] && !doc["scene"];
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
+#ifdef KPMP_CLI_BENCH
+using bench::ExperimentSpec;
+using bench::RunSpec;
+using bench::SweepSpec;
+using bench::applyRunSpec;
+using bench::loadSweep;
+
+/// Everything `kpmp bench` would reject, found before a long sweep starts: the sweep file, every
+/// run file it names, and every run's overrides applied to its run file.
+void checkSweep(const std::string& file, const std::vector<std::string>& engines, bool quiet) {
+  const SweepSpec sweep = loadSweep(file, engines);
+  const std::vector<RunSpec> runs = sweep.expand();
+  std::map<std::string, RunConfig> loaded;
+  std::set<std::string> broken;
+  std::vector<Diagnostic> problems;
+  std::size_t badRuns = 0;
+  for (const RunSpec& spec : runs) {
+    if (broken.count(spec.runFile)) continue;
+    auto it = loaded.find(spec.runFile);
+    if (it == loaded.end()) {
+      try {
+        it = loaded.emplace(spec.runFile, loadRun(spec.runFile, engines)).first;
+      } catch (const Error& e) {
+        broken.insert(spec.runFile);
+        problems.insert(problems.end(), e.diagnostics().begin(), e.diagnostics().end());
+        continue;
+      }
+    }
+    RunConfig config = it->second;
+    applyRunSpec(spec, config);
+    const auto found = validateRunParameters(config);
+    if (found.empty()) continue;
+    // One line per problem and run is too many for a big sweep: the first run shows each.
+    if (badRuns++ < 3)
+      for (Diagnostic d : found) {
+        d.file = sweep.sourcePath;
+        for (const ExperimentSpec& x : sweep.experiments)
+          if (x.name == spec.experiment) d.line = x.line;
+        d.message = "run " + spec.id + ": " + d.message;
+        problems.push_back(std::move(d));
+      }
+  }
+  if (badRuns > 3) {
+    Diagnostic d;
+    d.file = sweep.sourcePath;
+    d.message = std::to_string(badRuns) + " of " + std::to_string(runs.size()) +
+                " runs have invalid parameters (the first 3 are shown)";
+    problems.push_back(std::move(d));
+  }
+  if (!problems.empty()) throw Error(problems);
+  if (quiet) return;
+  std::cout << file << ": sweep OK\n  sweep '" << sweep.name << "': " << runs.size() << " runs, "
+            << sweep.experiments.size() << " experiment" << (sweep.experiments.size() == 1 ? "" : "s")
+            << ", executions in";
+  for (const auto& e : sweep.executionEngines()) std::cout << " " << e;
+  std::cout << "\n";
+  for (const ExperimentSpec& x : sweep.experiments) {
+    std::size_t n = 0;
+    for (const RunSpec& r : runs) n += r.experiment == x.name ? 1 : 0;
+    std::cout << "  experiment " << x.name << ": " << n << " runs (" << x.runFiles.size() << " run files x "
+              << x.engines.size() << " engines x " << x.planners.size() << " planners x " << x.seeds.size()
+              << " seeds";
+    for (const auto& [key, values] : x.vary) std::cout << " x " << values.size() << " " << key;
+    std::cout << "), time limit ";
+    if (x.timeLimit > 0)
+      std::cout << x.timeLimit << " s";
+    else
+      std::cout << "from the run files";
+    std::cout << ", " << x.execution.trials << " executions per plan\n";
+  }
+}
+#endif
+
 }  // namespace
 
 CommandRunner addCheckCommand(CLI::App& app) {
   auto files = std::make_shared<std::vector<std::string>>();
   auto quiet = std::make_shared<bool>(false);
   auto* sub = app.add_subcommand(
-      "check", "Validate scene and run files; report every error, print a summary of each");
-  sub->add_option("files", *files, "scene or run YAML files (a run file has a 'scene:' key)")
+      "check", "Validate scene, run and sweep files; report every error, print a summary of each");
+  sub->add_option("files", *files,
+                  "scene, run or sweep YAML files (a run file has a 'scene:' key, a sweep file a 'runs:' key)")
       ->required();
   sub->add_flag("-q,--quiet", *quiet, "print only errors");
   return [files, quiet]() {
@@ -205,7 +296,13 @@ CommandRunner addCheckCommand(CLI::App& app) {
     int bad = 0;
     for (const auto& file : *files) {
       try {
-        if (isRunFile(file)) {
+        if (isSweepFile(file)) {
+#ifdef KPMP_CLI_BENCH
+          checkSweep(file, engines, *quiet);
+#else
+          throw Error(file + ": a sweep file, and this kpmp was built without the benchmark runner");
+#endif
+        } else if (isRunFile(file)) {
           const RunConfig run = loadRun(file, engines);
           if (!*quiet) {
             std::cout << file << ": run OK\n";

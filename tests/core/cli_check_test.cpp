@@ -5,6 +5,7 @@
 #include "tests/core/bad_corpus.h"
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -124,4 +125,44 @@ TEST_CASE("kpmp check on a missing file is bad input", "[cli]") {
   INFO(r.output);
   CHECK(r.exitCode == 2);
   CHECK(r.output.find("does not exist") != std::string::npos);
+}
+
+TEST_CASE("kpmp check exits 0 on the shipped sweep files and prints their size", "[cli][sweep]") {
+  const auto files = yamlFiles(sourceDir() + "/configs/bench");
+  REQUIRE_FALSE(files.empty());
+  const Result r = runCheck(files);
+  INFO(r.output);
+  CHECK(r.exitCode == 0);
+  for (const char* part : {"paper.yaml: sweep OK", "sweep 'paper': 1560 runs",
+                           "3 run files x 2 engines x 1 planners x 20 seeds x 7 bias", "time limit 400 s",
+                           "20 executions per plan"})
+    CHECK(r.output.find(part) != std::string::npos);
+}
+
+TEST_CASE("kpmp check on a sweep finds what kpmp bench would reject in the middle of it", "[cli][sweep]") {
+  const fs::path dir = fs::temp_directory_path() / ("kpmp_check_sweep_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  auto write = [&](const std::string& name, const std::string& runFile, const std::string& extra) {
+    std::ofstream(dir / name) << "name: x\nruns: [" << runFile
+                              << "]\nengines: [ode]\nplanners: [krrt]\nseeds: 2\n" << extra
+                              << "experiments:\n  - name: a\n";
+    return (dir / name).string();
+  };
+  const std::string scenario1 = sourceDir() + "/configs/runs/scenario1.yaml";
+  // Valid alone, invalid with the run file's steered candidates (1 + 1 of k = 1): every run fails.
+  const std::string overrides = write("overrides.yaml", scenario1, "set: {control_samples: 1}\n");
+  Result r = runCheck({overrides});
+  INFO(r.output);
+  CHECK(r.exitCode == 2);
+  CHECK(r.output.find(overrides + ":8: planner.goal_steered_controls: run a/scenario1/ode/krrt/seed=1") !=
+        std::string::npos);
+  // A bad run file is reported at its own line, once.
+  const std::string badRun = sourceDir() + "/tests/data/bad/bias_out_of_range.yaml";
+  const std::string named = write("bad_run.yaml", badRun, "");
+  r = runCheck({named});
+  INFO(r.output);
+  CHECK(r.exitCode == 2);
+  CHECK(r.output.find(badRun + ":10:") != std::string::npos);
+  CHECK(r.output.find("planner.bias") != std::string::npos);
+  fs::remove_all(dir);
 }
