@@ -7,6 +7,7 @@ namespace kpmp {
 namespace {
 // Fingers within this distance (m) of their held value count as open at the configured opening.
 constexpr double kFingerTolerance = 0.005;
+constexpr double kPi = 3.14159265358979323846;
 }  // namespace
 
 double rotationAngle(const Quat& a, const Quat& b) {
@@ -77,6 +78,42 @@ double GoalRegion::targetHalfWidth(const Pose& target, const Vec3& axis) const {
   return targetShape_.localHalfExtents().maxCoeff();
 }
 
+double GoalRegion::widestHalfWidth(const Pose& target, const Vec3& axis, double yawSpread) const {
+  auto turned = [&](double yaw) {
+    Pose p = target;
+    p.orientation = Quat(Eigen::AngleAxisd(yaw, Vec3::UnitZ())) * target.orientation;
+    return targetHalfWidth(p, axis);
+  };
+  double widest = turned(0.0);
+  if (yawSpread <= 0.0) return widest;
+  widest = std::max({widest, turned(-yawSpread), turned(yawSpread)});
+  if (targetShape_.type == ShapeType::Box) {
+    // In the box frame the axis turned by -yaw is a(yaw) = cos(yaw) U + sin(yaw) V + W, and the
+    // half width sum_i h_i |a_i| is, between sign changes, a sinusoid P cos + Q sin + const. Its
+    // maximum over the interval is at an end or at the peak of one sign pattern's sinusoid (the
+    // kinks of |.| are minima), so those peaks are the only other candidates.
+    const Quat inv = target.orientation.conjugate();
+    const Vec3 u = inv * Vec3(axis.x(), axis.y(), 0.0);
+    const Vec3 v = inv * Vec3(axis.y(), -axis.x(), 0.0);
+    const Vec3 h = 0.5 * targetShape_.size;
+    for (int signs = 0; signs < 8; ++signs) {
+      double p = 0.0, q = 0.0;
+      for (int i = 0; i < 3; ++i) {
+        const double s = (signs >> i) & 1 ? -1.0 : 1.0;
+        p += s * h[i] * u[i];
+        q += s * h[i] * v[i];
+      }
+      const double peak = std::atan2(q, p);
+      for (double yaw : {peak - 2.0 * kPi, peak, peak + 2.0 * kPi})
+        if (std::abs(yaw) <= yawSpread) widest = std::max(widest, turned(yaw));
+    }
+    return widest;
+  }
+  constexpr int kSamples = 64;
+  for (int i = 1; i < kSamples; ++i) widest = std::max(widest, turned(-yawSpread + 2.0 * yawSpread * i / kSamples));
+  return widest;
+}
+
 bool GoalRegion::feasible(const Pose& target, const Vec3& targetSigma) const {
   // Side grasps on the target at a few headings (a box target may fit one way only), the TCP as
   // far past the centre as the depth condition needs (see evaluate()).
@@ -121,15 +158,9 @@ GoalRegion::Evaluation GoalRegion::evaluate(const Pose& tcp, const Pose& target,
   const double along = -offset.dot(approach);  // target centre ahead of the TCP (m)
   const double depthExcess = std::max(0.0, along + k * sigmaXY - config_.positionTolerance);
 
-  // Aperture: the k-sigma target along the closing axis between the pads.
-  double halfWidth = targetHalfWidth(target, closing);
-  if (targetSigma.z() > 0.0) {
-    for (double s : {-1.0, 1.0}) {
-      Pose turned = target;
-      turned.orientation = Quat(Eigen::AngleAxisd(s * k * targetSigma.z(), Vec3::UnitZ())) * target.orientation;
-      halfWidth = std::max(halfWidth, targetHalfWidth(turned, closing));
-    }
-  }
+  // Aperture: the k-sigma target along the closing axis between the pads, at its widest within
+  // k sigma_yaw (a box is widest across its diagonal, which may lie inside the interval).
+  const double halfWidth = widestHalfWidth(target, closing, k * std::max(0.0, targetSigma.z()));
   const double lateral = std::abs(offset.dot(closing));
   const double apertureExcess = std::max(0.0, lateral + halfWidth + k * sigmaXY - 0.5 * opening_);
 

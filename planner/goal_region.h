@@ -61,6 +61,10 @@ class GoalRegion {
 
   /// Half width (m) of the target along a world direction `axis` (unit) at the target's pose.
   double targetHalfWidth(const Pose& target, const Vec3& axis) const;
+  /// The largest half width along `axis` over the target turned about the vertical by any angle
+  /// in [-yawSpread, yawSpread] (exact for boxes; 64 angles for the round shapes, whose width
+  /// does not change with yaw when they stand upright).
+  double widestHalfWidth(const Pose& target, const Vec3& axis, double yawSpread) const;
   double opening() const { return opening_; }
   double heldFingerPosition() const { return heldFinger_; }
   const GoalConfig& config() const { return config_; }

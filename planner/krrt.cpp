@@ -7,6 +7,8 @@
 
 #include <cmath>
 
+#include "core/error.h"
+
 namespace kpmp {
 namespace ob = ompl::base;
 namespace oc = ompl::control;
@@ -108,7 +110,7 @@ double KRRT::goalDistanceOf(const Node& node) const {
 
 std::uint64_t KRRT::unevaluated() const {
   std::uint64_t n = 0;
-  for (const Node* node : nodes_) n += node->pending ? 1 : 0;
+  for (const Node* node : nodes_) n += node->pending && !node->rejected ? 1 : 0;
   return n;
 }
 
@@ -130,10 +132,12 @@ KRRT::Node* KRRT::selectNear(const Pose& p) {
     }
     // The eager order would never have added it: out of the tree, and the next nearest node.
     n->confidence = e.c;
+    n->pending = false;
     n->rejected = true;
     ++rejectedByConfidence_;
     ++lazilyRejected_;
-    nn_->remove(n);
+    // A node that stayed in the structure would be selected and evaluated again forever.
+    if (!nn_->remove(n)) throw Error("KRRT: a node failing its confidence index could not leave the tree");
   }
 }
 
@@ -425,7 +429,7 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     Progress p;
     p.elapsed = nowSeconds() - startTime;
     p.iterations = iterations_;
-    p.treeSize = nodes_.size();
+    p.treeSize = treeSize();
     p.propagations = context_.totalCounters().propagations;
     p.bestGoalDistance = bestGoalDistance_;
     progress(p);
@@ -460,7 +464,7 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
       pRand = sampler_.sample(rng);
     }
     Node* near = settings_.lazyConfidence ? selectNear(pRand) : const_cast<Node*>(nearest(pRand));
-    if (!near) break;  // every node left the tree (rejected goal nodes): nothing to expand
+    if (!near) break;  // defensive: the root is evaluated and never removed
     const int chosen = searchControls(*near, pRand, it, maxTcpSpeed);
     if (chosen < 0) {
       ++noValidControl_;
@@ -468,11 +472,14 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
       const Candidate& cand = candidates_[static_cast<std::size_t>(chosen)];
       const WorldState& end = candidateStates_[static_cast<std::size_t>(chosen)];
       const bool trials = settings_.useConfidence && (!near->particles.empty() || hasSpread(near->region));
-      // Alg. 3 never lowers the target's sigma and R_goal only shrinks as it grows, so a node
-      // outside R_goal for its parent's sigma cannot be a goal node: it may wait (lazy confidence).
+      // Alg. 3 never lowers the target's sigma_xy and R_goal shrinks as sigma_xy grows; sigma_yaw
+      // only widens the target (R_goal takes its widest pose within k sigma_yaw, the unturned one
+      // included), so R_goal for (the parent's sigma_xy, sigma_yaw = 0) holds every R_goal the
+      // node can get from Alg. 3. A node outside it cannot be a goal node: it may wait.
       const auto& tw = end.bodies[static_cast<std::size_t>(target)].pose;
-      const bool mayBeGoal = context_.goal().contains(context_.endEffector(end), tw,
-                                                      context_.targetSigma(near->region), end.fingers);
+      Vec3 loosest = context_.targetSigma(near->region);
+      loosest.z() = 0.0;
+      const bool mayBeGoal = context_.goal().contains(context_.endEffector(end), tw, loosest, end.fingers);
       if (trials && settings_.lazyConfidence && !mayBeGoal) {
         Node* node = addNode(near, end, cand.u, cand.outcome.steps, 1.0, near->region, /*pending=*/true);
         node->iteration = it;

@@ -76,18 +76,22 @@ struct PlanStatistics {
   bool approximate = false;          ///< baselines: OMPL returned an approximate solution
   double planningTime = 0.0;         ///< s, wall clock of the solve
   std::uint64_t iterations = 0;      ///< KRRT: Alg. 4 loop iterations; baselines: 0 (unknown)
-  std::uint64_t treeSize = 0;        ///< vertices (KRRT) or OMPL planner-data vertices
+  /// Vertices (KRRT: including nodes whose confidence index was never evaluated, see
+  /// KrrtSettings::lazyConfidence) or OMPL planner-data vertices.
+  std::uint64_t treeSize = 0;
   std::uint64_t propagations = 0;    ///< controls propagated (candidates + confidence trials)
   std::uint64_t steps = 0;           ///< physics steps taken
   std::uint64_t validityChecks = 0;  ///< per-step validity checks
-  std::uint64_t rejectedByConfidence = 0;  ///< KRRT: controls with c <= R_threshold
+  /// KRRT: evaluated edges with c <= R_threshold (lazy confidence evaluates an edge when its node
+  /// is first expanded, so edges never expanded are not counted).
+  std::uint64_t rejectedByConfidence = 0;
   std::uint64_t rejectedPlans = 0;  ///< KRRT: goal-reaching paths rejected by plan validation or path confidence's graspable check
   std::uint64_t noValidControl = 0;        ///< KRRT: iterations where all k controls failed
   double engineStepSeconds = 0.0;    ///< s, summed over threads, spent inside IPhysicsWorld::step
   double restoreSeconds = 0.0;       ///< s, summed over threads, spent in setState
   double validitySeconds = 0.0;      ///< s, summed over threads, in the validity checker
   double cpuSeconds = 0.0;           ///< s, summed busy time of all workers (for the profile)
-  double bestGoalDistance = 0.0;     ///< m + w*rad, best tree node to the goal pose
+  double bestGoalDistance = 0.0;     ///< m + w*rad, best (evaluated) tree node to the goal pose
   std::map<std::string, std::uint64_t> rejections;  ///< Validity name -> per-step rejections
 };
 

@@ -110,3 +110,38 @@ TEST_CASE("R_goal keeps a k-sigma displaced target between the pads along the ap
   CHECK_FALSE(f.goal.contains(f.tcp(Vec3(0.0, 0, 0)), f.target, wide, f.open));
   CHECK(f.goal.contains(f.tcp(Vec3(0.005, 0, 0)), f.target, wide, f.open));
 }
+
+TEST_CASE("R_goal's aperture takes a box target at its widest within k sigma_yaw", "[goal]") {
+  auto scene = makeFreeScene();
+  scene->objects[0].shape = Shape::box(Vec3(0.04, 0.03, 0.10));
+  const GoalRegion goal(scene, GoalConfig{}, 0.2);
+  const Vec3 across = Vec3::UnitY();
+  Pose target = scene->objects[0].pose;
+  // Brute force over the interval against the exact candidates, for several poses and spreads.
+  for (double yaw0 : {0.0, 0.4, -1.1, 2.5}) {
+    target.orientation = Quat(Eigen::AngleAxisd(yaw0, Vec3::UnitZ()));
+    for (double spread : {0.0, 0.1, 0.5, 0.9, 1.6, 3.1}) {
+      double brute = 0.0;
+      for (int i = 0; i <= 20000; ++i) {
+        Pose p = target;
+        const double yaw = -spread + 2.0 * spread * i / 20000.0;
+        p.orientation = Quat(Eigen::AngleAxisd(yaw, Vec3::UnitZ())) * target.orientation;
+        brute = std::max(brute, goal.targetHalfWidth(p, across));
+      }
+      INFO("yaw " << yaw0 << " spread " << spread);
+      const double widest = goal.widestHalfWidth(target, across, spread);
+      CHECK(widest >= brute - 1e-12);
+      CHECK(widest <= brute + 1e-6);  // the grid's resolution
+    }
+  }
+  // Unturned, the box shows its 1.5 cm half side across the closing axis; within +-1.4 rad it
+  // reaches its half diagonal (2.5 cm, at 0.93 rad), which neither end of the interval shows.
+  target.orientation = Quat::Identity();
+  CHECK(goal.widestHalfWidth(target, across, 0.0) == Approx(0.015));
+  CHECK(goal.widestHalfWidth(target, across, 1.4) == Approx(0.025));
+  for (double yaw : {-1.4, 1.4}) {
+    Pose end = target;
+    end.orientation = Quat(Eigen::AngleAxisd(yaw, Vec3::UnitZ()));
+    CHECK(goal.targetHalfWidth(end, across) < 0.023);
+  }
+}

@@ -277,9 +277,26 @@ Plan planValidated(double validationSuccess) {
 }  // namespace
 
 namespace {
-Plan planHalfFailing(RunConfig run, bool lazy, std::uint64_t seed) {
+/// Trials fail when the target sits at y above a threshold in [0, 6 mm] that varies with the
+/// arm's first joint, so c depends on the control, its duration and the start state, not only
+/// on the trial's stream (the nominal state, at y = 0, never fails).
+EngineRegistry trajectoryFailingRegistry() {
+  EngineRegistry registry;
+  registry.add("mock", [](SceneHandle scene, const PhysicsOptions& options) {
+    auto world = std::make_unique<MockWorld>(scene, options);
+    const BodyId target = BodyTable(*scene).target();
+    world->setStepHook([=](WorldState& s, int) {
+      auto& p = s.bodies[static_cast<std::size_t>(target)].pose.position;
+      if (p.y() > 0.003 * (1.0 + std::sin(40.0 * s.q[0]))) p.x() += 0.05;
+    });
+    return std::unique_ptr<IPhysicsWorld>(std::move(world));
+  });
+  return registry;
+}
+
+Plan planTrajectoryFailing(RunConfig run, bool lazy, std::uint64_t seed) {
   PlanOptions options;
-  options.engines = halfFailingRegistry();
+  options.engines = trajectoryFailingRegistry();
   options.threads = 2;
   options.seed = seed;
   options.lazyConfidence = lazy;
@@ -291,19 +308,18 @@ TEST_CASE("lazy confidence grows the eager tree: the same plan from fewer trials
   auto scene = makeFreeScene();
   RunConfig run = makeRun(scene);
   run.planner.maxIterations = 3000;
+  run.planner.robustnessThreshold = 0.4;
   for (int path : {0, 1}) {
-    // Each trial fails iff it starts with the target at y > 0. Per-edge trials: c ~ Binomial(n,
-    // 1/2) / n, so about a third of the edges fall below R = 0.4 and the lazy order must drop
-    // exactly those it selects. Path confidence: every edge keeps the root's survivors, 8 of 10
-    // for seed 4 (only 2 of seed 3's 10 root trials start at y <= 0: nothing would pass).
     run.planner.pathConfidence = path;
-    run.planner.robustnessThreshold = 0.4;
     INFO("path confidence " << path);
-    const std::uint64_t seed = path ? 4 : 3;
-    const Plan eager = planHalfFailing(run, false, seed);
-    const Plan lazy = planHalfFailing(run, true, seed);
+    const std::uint64_t seed = 4;
+    const Plan eager = planTrajectoryFailing(run, false, seed);
+    const Plan lazy = planTrajectoryFailing(run, true, seed);
     REQUIRE(eager.stats.solved);
-    if (!path) REQUIRE(eager.stats.rejectedByConfidence > 0);
+    // Edges fall below R in both orders, and the lazy order evaluates (and drops) fewer.
+    REQUIRE(eager.stats.rejectedByConfidence > 0);
+    CHECK(lazy.stats.rejectedByConfidence > 0);
+    CHECK(lazy.stats.rejectedByConfidence < eager.stats.rejectedByConfidence);
     REQUIRE(lazy.stats.solved);
     REQUIRE(lazy.stats.iterations == eager.stats.iterations);
     REQUIRE(lazy.edges.size() == eager.edges.size());
@@ -312,6 +328,15 @@ TEST_CASE("lazy confidence grows the eager tree: the same plan from fewer trials
       CHECK(lazy.edges[i].steps == eager.edges[i].steps);
       CHECK(lazy.edges[i].confidence == eager.edges[i].confidence);
       CHECK(lazy.edges[i].stateHash == eager.edges[i].stateHash);
+      REQUIRE(lazy.edges[i].objects.size() == eager.edges[i].objects.size());
+      for (std::size_t o = 0; o < eager.edges[i].objects.size(); ++o) {
+        const auto& a = lazy.edges[i].objects[o];
+        const auto& b = eager.edges[i].objects[o];
+        CHECK(a.mean.position == b.mean.position);
+        CHECK(a.sigmaX == b.sigmaX);
+        CHECK(a.sigmaY == b.sigmaY);
+        CHECK(a.sigmaYaw == b.sigmaYaw);
+      }
     }
     // Never-expanded nodes cost no trials.
     CHECK(lazy.stats.propagations < eager.stats.propagations);
