@@ -30,25 +30,17 @@ const Shipped& scenario1() {
   return s;
 }
 
-}  // namespace
-
-TEST_CASE("KRRT plans scenario1 in every engine, and the plan replays and executes under uncertainty",
-          "[engine][krrt]") {
-  const auto engine = GENERATE(from_range(builtinEngines().names()));
-  const Shipped& s = scenario1();
-  RunConfig run = s.run;
-  run.planner.pathConfidence = 0;  // the paper's per-edge trials (path confidence: below)
-  // Seed 1 solves scenario1 in Bullet in 224 iterations and in ODE in 695 (~5 s each at 1 thread).
-  run.planner.seed = 1;
-  run.planner.maxIterations = 1500;
-  run.planner.maxTime = 300;
+/// Plans `run` in `engine` (2 threads) and requires a solution whose edges are all above R, whose
+/// nominal replay is valid and bit-identical to the plan; returns the successes of 20 perturbed
+/// executions in the planning engine (execution seed 1).
+int planReplayExecute(const Shipped& s, const RunConfig& run, const std::string& engine) {
   PlanOptions options;
   options.engines = builtinEngines();
   options.engine = engine;
   options.threads = 2;
   const Plan plan = planRun(run, s.km, options);
-  INFO("engine " << engine << " seed " << plan.seed << " iterations " << plan.stats.iterations << " tree "
-                 << plan.stats.treeSize << " best goal distance " << plan.stats.bestGoalDistance);
+  INFO(run.sourcePath << " in " << engine << ", seed " << plan.seed << ": iterations " << plan.stats.iterations
+                      << " tree " << plan.stats.treeSize << " best goal distance " << plan.stats.bestGoalDistance);
   REQUIRE(plan.stats.solved);
   for (const auto& e : plan.edges) CHECK(e.confidence > run.planner.robustnessThreshold);
 
@@ -64,13 +56,28 @@ TEST_CASE("KRRT plans scenario1 in every engine, and the plan replays and execut
   exec.trials = 20;
   exec.includeNominal = false;
   exec.threads = 2;
-  const ExecutionReport perturbed = executePlan(plan, s.run, s.km, exec);
-  INFO("perturbed successes " << perturbed.successes << "/20");
+  return executePlan(plan, s.run, s.km, exec).successes;
+}
+
+}  // namespace
+
+TEST_CASE("KRRT plans scenario1 in every engine, and the plan replays and executes under uncertainty",
+          "[engine][krrt]") {
+  const auto engine = GENERATE(from_range(builtinEngines().names()));
+  const Shipped& s = scenario1();
+  RunConfig run = s.run;
+  run.planner.pathConfidence = 0;  // the paper's per-edge trials (path confidence: below)
+  // Seed 1 solves scenario1 in Bullet in 224 iterations and in ODE in 695 (~5 s each at 1 thread).
+  run.planner.seed = 1;
+  run.planner.maxIterations = 1500;
+  run.planner.maxTime = 300;
+  const int successes = planReplayExecute(s, run, engine);
+  INFO("perturbed successes " << successes << "/20");
   // At R = 0.6 per-edge confidences of 0.7-0.9 near the objects compound along the plan; these
   // plans executed 17/20 (ODE) and 14/20 (Bullet) with the bench's execution seed, and the
   // planner table's median is about half. The bound is well below that and far above a
   // non-robust plan's near zero.
-  CHECK(perturbed.successes >= 8);
+  CHECK(successes >= 8);
 }
 
 TEST_CASE("KRRT with path confidence plans scenario1 in ODE, and the plan succeeds in most executions",
@@ -138,30 +145,9 @@ TEST_CASE("KRRT plans the other shipped scenes in both engines, and the plans ex
   run.planner.seed = c.seed;
   run.planner.maxIterations = c.iterations;
   run.planner.maxTime = 300;
-  PlanOptions options;
-  options.engines = builtinEngines();
-  options.engine = c.engine;
-  options.threads = 2;
-  const Plan plan = planRun(run, s.km, options);
-  INFO(c.run << " in " << c.engine << ", seed " << c.seed << ": iterations " << plan.stats.iterations << " tree "
-             << plan.stats.treeSize << " best goal distance " << plan.stats.bestGoalDistance);
-  REQUIRE(plan.stats.solved);
-  for (const auto& e : plan.edges) CHECK(e.confidence > run.planner.robustnessThreshold);
-
-  ExecutionOptions exec;
-  exec.engines = builtinEngines();
-  exec.trials = 1;
-  exec.includeNominal = true;
-  const ExecutionReport nominal = executePlan(plan, s.run, s.km, exec);
-  CHECK(nominal.results[0].outcome == Validity::Valid);
-  CHECK(nominal.results[0].finalStateHash == plan.edges.back().stateHash);
-
-  exec.trials = 20;
-  exec.includeNominal = false;
-  exec.threads = 2;
-  const ExecutionReport perturbed = executePlan(plan, s.run, s.km, exec);
-  INFO("perturbed successes " << perturbed.successes << "/20");
-  CHECK(perturbed.successes >= c.minSuccesses);
+  const int successes = planReplayExecute(s, run, c.engine);
+  INFO("perturbed successes " << successes << "/20");
+  CHECK(successes >= c.minSuccesses);
 }
 
 TEST_CASE("OMPL baselines run on the real engines without crashing", "[engine][baselines]") {
