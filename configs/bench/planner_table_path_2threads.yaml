@@ -7,7 +7,8 @@ name: planner-table-path-2threads
 description: >-
   KRRT with path confidence (R_threshold 0.6, B 0.3) on every shipped scene, ODE and
   Bullet, 10 seeds, T_max = 60 s, two planner threads per run and one run at a time on 2 cores,
-  plans executed 20 times in both engines.
+  plans executed 20 times in both engines; stopped after seed 7 of 10 when the time available ran
+  out (seed-major order: 7 seeds per configuration).
 runs: [../runs/scenario1.yaml, ../runs/scenario2.yaml, ../runs/scenario3.yaml, ../runs/real_robot.yaml]
 engines: [ode, bullet]
 planners: [krrt]
