@@ -108,12 +108,6 @@ double KRRT::goalDistanceOf(const Node& node) const {
       .distance;
 }
 
-std::uint64_t KRRT::unevaluated() const {
-  std::uint64_t n = 0;
-  for (const Node* node : nodes_) n += node->pending && !node->rejected ? 1 : 0;
-  return n;
-}
-
 KRRT::Node* KRRT::selectNear(const Pose& p) {
   for (;;) {
     if (nn_->size() == 0) return nullptr;

@@ -135,8 +135,6 @@ class KRRT : public ompl::base::Planner {
   /// Nodes in the tree (the root, evaluated nodes and, with lazy confidence, nodes not yet
   /// evaluated); nodes that failed a lazy evaluation are not counted.
   std::uint64_t treeSize() const { return nodes_.size() - lazilyRejected_; }
-  /// Nodes whose confidence index was never evaluated (lazy confidence).
-  std::uint64_t unevaluated() const;
   std::uint64_t rejectedByConfidence() const { return rejectedByConfidence_; }
   std::uint64_t noValidControl() const { return noValidControl_; }
   /// Goal-reaching paths rejected: plan validation, or (path confidence) too few trials graspable.
