@@ -110,8 +110,8 @@ class KRRT : public ompl::base::Planner {
     /// each trial's initial target pose (its target-moved reference, as in `kpmp execute`).
     std::vector<WorldState> particles;
     std::vector<Pose> particleTargets;
-    /// Lazy confidence: lines 8-12 have not run yet (confidence and region are the parent's
-    /// placeholders until they do); `iteration` is the one that made the node (its trial streams).
+    /// Lazy confidence: lines 8-12 have not run yet, so confidence is 1 and region is the
+    /// parent's until they do; `iteration` is the one that made the node (its trial streams).
     bool pending = false;
     bool rejected = false;  ///< failed its lazy evaluation: out of the tree (kept for ownership)
     std::uint64_t iteration = 0;
