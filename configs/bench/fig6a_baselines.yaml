@@ -11,7 +11,7 @@ description: >-
   Fig. 6a (planning success vs B, push_bias 0) and the baselines (OMPL control RRT, KPIECE1, SST
   with the knowledge-based validity checker, their plans executed 20 times in both engines) on
   scenes 1-3, ODE and Bullet, T_max = 30 s, one planner thread, one run at a time; stopped after
-  seed 6 of 20 when the time available ran out (seed-major order: 6 seeds per configuration).
+  seed 7 of 20 when the time available ran out (seed-major order: 7 seeds per configuration).
 runs: [../runs/scenario1.yaml, ../runs/scenario2.yaml, ../runs/scenario3.yaml]
 engines: [ode, bullet]
 planners: [krrt]
