@@ -245,20 +245,27 @@ TEST_CASE("OMPL baselines run on the same propagator", "[baselines]") {
 }
 
 namespace {
-/// A mock engine that shoves the target 5 cm at the first step whenever it starts at y > 0: an
-/// open-loop replay fails for about half of the sampled initial states, the nominal one is fine.
-EngineRegistry halfFailingRegistry() {
+/// A mock engine whose step hook shoves the target 5 cm along x whenever `fails(target position,
+/// state)` holds: the trial (or replay) fails with "target moved".
+template <class Fails>
+EngineRegistry targetShovingRegistry(Fails fails) {
   EngineRegistry registry;
-  registry.add("mock", [](SceneHandle scene, const PhysicsOptions& options) {
+  registry.add("mock", [fails](SceneHandle scene, const PhysicsOptions& options) {
     auto world = std::make_unique<MockWorld>(scene, options);
     const BodyId target = BodyTable(*scene).target();
     world->setStepHook([=](WorldState& s, int) {
-      if (s.bodies[static_cast<std::size_t>(target)].pose.position.y() > 1e-9)
-        s.bodies[static_cast<std::size_t>(target)].pose.position.x() += 0.05;
+      auto& p = s.bodies[static_cast<std::size_t>(target)].pose.position;
+      if (fails(p, s)) p.x() += 0.05;
     });
     return std::unique_ptr<IPhysicsWorld>(std::move(world));
   });
   return registry;
+}
+
+/// Shoves the target whenever it starts at y > 0: an open-loop replay fails for about half of the
+/// sampled initial states, the nominal one is fine.
+EngineRegistry halfFailingRegistry() {
+  return targetShovingRegistry([](const Vec3& p, const WorldState&) { return p.y() > 1e-9; });
 }
 
 Plan planValidated(double validationSuccess) {
@@ -281,17 +288,8 @@ namespace {
 /// arm's first joint, so c depends on the control, its duration and the start state, not only
 /// on the trial's stream (the nominal state, at y = 0, never fails).
 EngineRegistry trajectoryFailingRegistry() {
-  EngineRegistry registry;
-  registry.add("mock", [](SceneHandle scene, const PhysicsOptions& options) {
-    auto world = std::make_unique<MockWorld>(scene, options);
-    const BodyId target = BodyTable(*scene).target();
-    world->setStepHook([=](WorldState& s, int) {
-      auto& p = s.bodies[static_cast<std::size_t>(target)].pose.position;
-      if (p.y() > 0.003 * (1.0 + std::sin(40.0 * s.q[0]))) p.x() += 0.05;
-    });
-    return std::unique_ptr<IPhysicsWorld>(std::move(world));
-  });
-  return registry;
+  return targetShovingRegistry(
+      [](const Vec3& p, const WorldState& s) { return p.y() > 0.003 * (1.0 + std::sin(40.0 * s.q[0])); });
 }
 
 Plan planTrajectoryFailing(RunConfig run, bool lazy, std::uint64_t seed) {
