@@ -86,6 +86,11 @@ double GoalRegion::widestHalfWidth(const Pose& target, const Vec3& axis, double 
   };
   double widest = turned(0.0);
   if (yawSpread <= 0.0) return widest;
+  // A sphere, or a round shape standing upright, is as wide at every yaw. This runs at every
+  // candidate step (GoalStop), so that common case costs one width evaluation.
+  if (targetShape_.type != ShapeType::Box &&
+      (targetShape_.type == ShapeType::Sphere || std::abs((target.orientation * Vec3::UnitZ()).z()) >= 1.0 - 1e-12))
+    return widest;
   widest = std::max({widest, turned(-yawSpread), turned(yawSpread)});
   if (targetShape_.type == ShapeType::Box) {
     // In the box frame the axis turned by -yaw is a(yaw) = cos(yaw) U + sin(yaw) V + W, and the
