@@ -62,6 +62,7 @@ const std::vector<ParameterField>& parameterFields() {
       KPMP_FIELD("validation_trials", planner.validationTrials),
       KPMP_FIELD("validation_success", planner.validationSuccess),
       KPMP_FIELD("path_confidence", planner.pathConfidence),
+      KPMP_FIELD("predicted_candidates", planner.predictedCandidates),
   };
   return fields;
 }

@@ -34,6 +34,7 @@ const std::vector<SweepParameter>& sweepParameters() {
       {"validation_trials", true, 0, 10000, "KRRT open-loop replays validating a plan"},
       {"validation_success", false, 0.0, 1.0, "KRRT success fraction a plan must reach"},
       {"path_confidence", true, 0, 1, "KRRT 1 = confidence trials carried along the path"},
+      {"predicted_candidates", true, 0, 1, "KRRT 1 = controls propagated in predicted order"},
   };
   return params;
 }

@@ -10,7 +10,8 @@
 //   planner: R {type, max_time, max_iterations, bias, robustness_threshold, confidence_samples,
 //               control_samples, control_duration: [min, max] steps, velocity_scale,
 //               rotation_weight, steered_controls, goal_steered_controls, goal_bias, push_bias,
-//               validation_trials, validation_success, path_confidence (0 | 1), seed,
+//               validation_trials, validation_success, path_confidence (0 | 1),
+//               predicted_candidates (0 | 1), seed,
 //               threads}
 #include "core/run_config.h"
 
@@ -105,8 +106,8 @@ void parsePlanner(MapReader& top, PlannerConfig& planner) {
                 {"type", "max_time", "max_iterations", "bias", "robustness_threshold",
                  "confidence_samples", "control_samples", "control_duration", "velocity_scale",
                  "rotation_weight", "steered_controls", "goal_steered_controls", "goal_bias",
-                 "push_bias", "validation_trials", "validation_success", "path_confidence", "seed",
-                 "threads"});
+                 "push_bias", "validation_trials", "validation_success", "path_confidence",
+                 "predicted_candidates", "seed", "threads"});
   if (!map.ok()) return;
   map.string("type", planner.type, Need::Optional);
   map.number("max_time", planner.maxTime, Need::Optional);
@@ -140,6 +141,7 @@ void parsePlanner(MapReader& top, PlannerConfig& planner) {
   readInt(map, "validation_trials", planner.validationTrials);
   map.number("validation_success", planner.validationSuccess, Need::Optional);
   readInt(map, "path_confidence", planner.pathConfidence);
+  readInt(map, "predicted_candidates", planner.predictedCandidates);
   map.unsignedInteger("seed", planner.seed, Need::Optional);
   readInt(map, "threads", planner.threads);
 }
@@ -306,6 +308,10 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
     add("planner.path_confidence",
         "must be 0 (per-edge trials, the paper) or 1 (trials carried along the path), got " +
             std::to_string(p.pathConfidence));
+  if (p.predictedCandidates != 0 && p.predictedCandidates != 1)
+    add("planner.predicted_candidates",
+        "must be 0 (propagate all k controls, the paper) or 1 (in predicted order until one is valid), got " +
+            std::to_string(p.predictedCandidates));
   if (p.threads < 1)
     add("planner.threads", "needs at least 1 thread, got " + std::to_string(p.threads));
   return out;

@@ -52,6 +52,7 @@ struct PlannerConfig {
   int validationTrials = 0;     ///< open-loop replays of a goal-reaching path before accepting it
   double validationSuccess = 0.5;  ///< fraction of those replays that must succeed
   int pathConfidence = 0;       ///< 1: the n trials are carried along the path (c = survivors / n)
+  int predictedCandidates = 1;  ///< 1: controls propagated in predicted order until one is valid
   std::uint64_t seed = 1;
   int threads = 2;
 };

@@ -5,6 +5,7 @@
 #include <ompl/control/PlannerData.h>
 #include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -72,7 +73,7 @@ void KRRT::clear() {
   ob::Planner::clear();
   freeMemory();
   if (nn_) nn_->clear();
-  iterations_ = rejectedByConfidence_ = noValidControl_ = rejectedPlans_ = lazilyRejected_ = 0;
+  iterations_ = rejectedByConfidence_ = noValidControl_ = rejectedPlans_ = lazilyRejected_ = prunedNodes_ = 0;
 }
 
 KRRT::Node* KRRT::addNode(Node* parent, const WorldState& state, std::vector<double> u, int steps,
@@ -130,6 +131,7 @@ KRRT::Node* KRRT::selectNear(const Pose& p) {
     n->rejected = true;
     ++rejectedByConfidence_;
     ++lazilyRejected_;
+    n->outOfSelection = true;
     // A node that stayed in the structure would be selected and evaluated again forever.
     if (!nn_->remove(n)) throw Error("KRRT: a node failing its confidence index could not leave the tree");
   }
@@ -163,13 +165,40 @@ void KRRT::checkGoal(Node& node, std::uint64_t iteration) {
   // inside R_goal, stop after one step and would be chosen as near-copies of it.
   if (!node.particles.empty() && graspableFraction(node) <= settings_.robustnessThreshold) {
     ++rejectedPlans_;
+    node.outOfSelection = true;
     nn_->remove(&node);
   } else if (settings_.validationTrials <= 0 || validatePlan(node, iteration) >= settings_.validationSuccess) {
     solution_ = &node;
   } else {
-    // Its children would start inside R_goal and fail validation the same way.
     ++rejectedPlans_;
-    nn_->remove(&node);
+    pruneBelowWeakestEdge(node);
+  }
+}
+
+void KRRT::pruneBelowWeakestEdge(Node& goal) {
+  std::vector<Node*> path;
+  for (Node* n = &goal; n->parent; n = n->parent) path.insert(path.begin(), n);
+  // The edge at which most replays failed (a replay that stayed valid but did not end graspable
+  // counts against the last edge); ties go to the earliest.
+  std::vector<int> failures(path.size(), 0);
+  for (int e : validationFailedAt_)
+    if (e >= 0) ++failures[std::min(static_cast<std::size_t>(e), path.size() - 1)];
+  std::size_t weakest = path.size() - 1;
+  for (std::size_t e = 0; e < path.size(); ++e)
+    if (failures[e] > failures[weakest] || (failures[e] == failures[weakest] && e < weakest)) weakest = e;
+  // The nodes below that edge (parents precede children in nodes_) leave selection: expanding
+  // them would only rebuild paths through it. The goal node goes in any case; its children
+  // would start inside R_goal and fail validation the same way.
+  Node* top = path[weakest];
+  top->pruned = true;
+  for (Node* n : nodes_)
+    if (n != top && n->parent && n->parent->pruned && !n->pruned) n->pruned = true;
+  goal.pruned = true;
+  for (Node* n : nodes_) {
+    if (!n->pruned || n->rejected || n->outOfSelection) continue;
+    n->outOfSelection = true;
+    nn_->remove(n);
+    ++prunedNodes_;
   }
 }
 
@@ -208,15 +237,19 @@ int KRRT::searchControls(const Node& near, const Pose& pRand, std::uint64_t iter
   GoalStop stop{&context_.goal(), context_.targetSigma(near.region)};
   const Pose reference = context_.startTargetPose();
   const double w = context_.run().planner.rotationWeight;
-  context_.pool().parallelFor(static_cast<std::size_t>(k), [&](std::size_t j, int worker) {
+  auto propagate = [&](std::size_t j, int worker) {
     const double t0 = nowSeconds();
     Candidate& c = candidates_[j];
     ProfileCounters& counters = context_.counters()[static_cast<std::size_t>(worker)];
+    c.propagated = true;
     c.outcome = propagateControl(context_.pool().world(worker), context_.checker(), near.state->world, c.u,
                                  c.steps, reference, &stop, candidateStates_[j], counters);
     c.distance = poseDistance(context_.endEffector(candidateStates_[j]), pRand, w);
     counters.busySeconds += nowSeconds() - t0;
-  });
+  };
+  for (Candidate& c : candidates_) c.propagated = false;
+  if (settings_.predictedCandidates) return searchInPredictedOrder(near, pRand, stop.targetSigma, propagate);
+  context_.pool().parallelFor(static_cast<std::size_t>(k), propagate);
   int best = -1;
   for (int j = 0; j < k; ++j) {
     const Candidate& c = candidates_[static_cast<std::size_t>(j)];
@@ -233,6 +266,66 @@ int KRRT::searchControls(const Node& near, const Pose& pRand, std::uint64_t iter
     }
   }
   return best;
+}
+
+int KRRT::searchInPredictedOrder(const Node& near, const Pose& pRand, const Vec3& targetSigma,
+                                 const std::function<void(std::size_t, int)>& propagate) {
+  const WorldState& from = near.state->world;
+  const Pose& target = from.bodies[static_cast<std::size_t>(context_.checker().target())].pose;
+  const double dt = context_.run().physics.timeStep;
+  const double w = context_.run().planner.rotationWeight;
+  const int k = static_cast<int>(candidates_.size());
+  const int goalBegin = settings_.steeredControls, goalEnd = goalBegin + settings_.goalSteeredControls;
+  // Rank key: (does not pass through R_goal, predicted end distance to p_rand). The prediction is
+  // forward kinematics of q + u t: the joint motors track the commanded velocities closely, and
+  // contacts that would bend the motion are what the propagation then finds out.
+  struct Ranked {
+    int missesGoal;
+    double distance;
+    int index;
+  };
+  std::vector<Ranked> order;
+  order.reserve(static_cast<std::size_t>(k));
+  WorldState probe;
+  probe.fingers = from.fingers;
+  for (int j = 0; j < k; ++j) {
+    const Candidate& c = candidates_[static_cast<std::size_t>(j)];
+    probe.q = from.q;
+    auto at = [&](int step) {
+      for (std::size_t i = 0; i < probe.q.size(); ++i) probe.q[i] = from.q[i] + c.u[i] * dt * step;
+      return context_.endEffector(probe);
+    };
+    // Only the R_goal-steered controls are expected to pass through R_goal (the others may
+    // still reach it, which the propagation's goal stop records); those are checked per step.
+    bool goal = false;
+    Pose end = at(c.steps);
+    if (j >= goalBegin && j < goalEnd) {
+      for (int s = 1; s <= c.steps && !goal; ++s) {
+        const Pose p = at(s);
+        if (context_.goal().contains(p, target, targetSigma, from.fingers)) {
+          goal = true;
+          end = p;
+        }
+      }
+    }
+    order.push_back({goal ? 0 : 1, poseDistance(end, pRand, w), j});
+  }
+  std::stable_sort(order.begin(), order.end(), [](const Ranked& a, const Ranked& b) {
+    return a.missesGoal != b.missesGoal ? a.missesGoal < b.missesGoal : a.distance < b.distance;
+  });
+  // One batch of one candidate per worker at a time; the first valid one in rank order wins,
+  // whatever the batch size, so the choice does not depend on the thread count.
+  const std::size_t batch = static_cast<std::size_t>(context_.pool().size());
+  for (std::size_t start = 0; start < order.size(); start += batch) {
+    const std::size_t count = std::min(batch, order.size() - start);
+    context_.pool().parallelFor(count, [&](std::size_t i, int worker) {
+      propagate(static_cast<std::size_t>(order[start + i].index), worker);
+    });
+    for (std::size_t i = start; i < start + count; ++i)
+      if (candidates_[static_cast<std::size_t>(order[i].index)].outcome.validity == Validity::Valid)
+        return order[i].index;
+  }
+  return -1;
 }
 
 Pose KRRT::nearestGoalPose(const Pose& tcp, const Pose& target) const {
@@ -357,6 +450,7 @@ double KRRT::validatePlan(const Node& goal, std::uint64_t iteration) {
   const BodyId target = context_.checker().target();
   const auto m = static_cast<std::size_t>(settings_.validationTrials);
   validationOk_.assign(m, 0);
+  validationFailedAt_.assign(m, -1);
   validationStates_.resize(static_cast<std::size_t>(2 * context_.pool().size()));
   context_.pool().parallelFor(m, [&](std::size_t t, int worker) {
     const double t0 = nowSeconds();
@@ -367,18 +461,22 @@ double KRRT::validatePlan(const Node& goal, std::uint64_t iteration) {
     context_.uncertainty().sampleState(root.state->world, root.region, rng, a);
     const Pose reference = a.bodies[static_cast<std::size_t>(target)].pose;
     bool ok = true;
-    for (const Node* n : path) {
+    for (std::size_t e = 0; e < path.size(); ++e) {
+      const Node* n = path[e];
       const ControlOutcome o = propagateControl(context_.pool().world(worker), context_.checker(), a, n->u,
                                                 n->steps, reference, nullptr, b, counters);
       std::swap(a, b);
       if (o.validity != Validity::Valid) {
         ok = false;
+        validationFailedAt_[t] = static_cast<int>(e);
         break;
       }
     }
-    if (ok)
+    if (ok) {
       ok = context_.goal().graspable(context_.endEffector(a), a.bodies[static_cast<std::size_t>(target)].pose,
                                      a.fingers);
+      if (!ok) validationFailedAt_[t] = static_cast<int>(path.size());
+    }
     validationOk_[t] = ok ? 1 : 0;
     counters.busySeconds += nowSeconds() - t0;
   });

@@ -5,7 +5,9 @@
 //  7: SearchControls: k random controls x random durations in [min, max] steps from E_near
 //     (optionally one of them steered towards p_rand, see KrrtSettings::steeredControls),
 //     each propagated with a validity check at every step (and stopped early on entering
-//     R_goal); keep the valid one whose end TCP pose is nearest p_rand (R_goal wins)
+//     R_goal); keep the valid one whose end TCP pose is nearest p_rand (R_goal wins). By
+//     default (KrrtSettings::predictedCandidates) they are instead propagated in the order of
+//     their kinematically predicted end pose until one is valid
 //  8: ConfidenceIndex (Alg. 2): re-propagate that control from n states sampled from U_E_near;
 //     c = valid / n (c = 1 without evaluation when U_E_near has no spread). With path
 //     confidence (KrrtSettings::pathConfidence) the trials are instead the surviving trial
@@ -71,9 +73,12 @@ struct KrrtSettings {
   /// Plan validation (an extension of Alg. 4 line 13): when E_new reaches R_goal, the path from
   /// the root is replayed open-loop from this many initial states sampled from U_E_init (as
   /// `kpmp execute` does) and accepted as the solution only if at least `validationSuccess` of
-  /// the replays stay valid and end graspable; otherwise the node stays in the tree (out of nearest-neighbour selection) and the
-  /// search goes on. Per-edge confidence compounds along a path (and the edges near the target
-  /// share one true target pose); this bounds the whole plan's success instead. 0 = off (the paper).
+  /// the replays stay valid and end graspable. Otherwise the replays' failures are attributed
+  /// to the path's edges, and the edge where most failed, with every node below it, leaves
+  /// nearest-neighbour selection (the nodes stay in the tree): the search must find another way
+  /// past that edge instead of rebuilding goal paths through it from nearby nodes. Per-edge
+  /// confidence compounds along a path (and the edges near the target share one true target
+  /// pose); this bounds the whole plan's success instead. 0 = off (the paper).
   int validationTrials = 0;
   double validationSuccess = 0.5;
   /// Path confidence (an extension of Alg. 2-3): the root draws n trial states from U_E_init
@@ -93,6 +98,16 @@ struct KrrtSettings {
   /// for its parent's target sigma, which Alg. 3 never lowers) is evaluated at once.
   /// Only the counters differ: rejections count evaluated nodes. false = the eager order.
   bool lazyConfidence = true;
+  /// Line 7 in predicted order (an extension of the paper's direct control sampling, which
+  /// propagates all k and keeps the valid one ending nearest p_rand): the k controls are ranked
+  /// by forward kinematics of q + u t (R_goal-steered ones that pass through R_goal first, then
+  /// by predicted end distance to p_rand) and propagated in that order, a batch of one per
+  /// worker, until one is valid; that one is chosen. Most candidates that the paper's rule
+  /// would keep are also the predicted nearest, and an iteration then propagates 1-2 controls
+  /// instead of k (about 40 % fewer propagations per iteration on the shipped scenes). The
+  /// choice may differ from the paper's when contact bends a motion away from its prediction.
+  /// false = the paper's rule.
+  bool predictedCandidates = true;
 };
 
 class KRRT : public ompl::base::Planner {
@@ -114,6 +129,9 @@ class KRRT : public ompl::base::Planner {
     /// parent's until they do; `iteration` is the one that made the node (its trial streams).
     bool pending = false;
     bool rejected = false;  ///< failed its lazy evaluation: out of the tree (kept for ownership)
+    /// Below the weakest edge of a path that failed plan validation (KRRT::pruneBelowWeakestEdge).
+    bool pruned = false;
+    bool outOfSelection = false;  ///< removed from nearest-neighbour selection (for any reason)
     std::uint64_t iteration = 0;
   };
 
@@ -139,6 +157,8 @@ class KRRT : public ompl::base::Planner {
   std::uint64_t noValidControl() const { return noValidControl_; }
   /// Goal-reaching paths rejected: plan validation, or (path confidence) too few trials graspable.
   std::uint64_t rejectedPlans() const { return rejectedPlans_; }
+  /// Nodes taken out of selection below the weakest edges of paths that failed plan validation.
+  std::uint64_t prunedNodes() const { return prunedNodes_; }
   double bestGoalDistance() const { return bestGoalDistance_; }
 
   // Steps of Alg. 4, public for tests.
@@ -148,6 +168,9 @@ class KRRT : public ompl::base::Planner {
     int steps = 0;
     ControlOutcome outcome;
     double distance = 0.0;  ///< TCP pose distance of the end state to p_rand
+    /// Whether this iteration propagated it (with predicted candidates, those ranked after the
+    /// first valid one are not; their outcome and distance are stale).
+    bool propagated = false;
   };
   /// `maxTcpSpeed` (m/s) caps the speed of the p_rand-steered candidates (push samples), as
   /// steeredControl does.
@@ -200,10 +223,17 @@ class KRRT : public ompl::base::Planner {
     std::vector<WorldState> particles;
     std::vector<Pose> particleTargets;
   };
+  /// Line 7 with KrrtSettings::predictedCandidates: ranks the drawn candidates by prediction
+  /// and propagates them in that order until one is valid (`propagate(j, worker)` runs one).
+  int searchInPredictedOrder(const Node& near, const Pose& pRand, const Vec3& targetSigma,
+                             const std::function<void(std::size_t, int)>& propagate);
   bool evaluateEdge(const Node& parent, const std::vector<double>& u, int steps, std::uint64_t iteration,
                     Evaluation& out);
   /// Line 13 for an evaluated node (path confidence and plan validation included).
   void checkGoal(Node& node, std::uint64_t iteration);
+  /// After `goal`'s path failed plan validation: the path's edge at which most replays failed,
+  /// and every node below it, leave nearest-neighbour selection (with the goal node itself).
+  void pruneBelowWeakestEdge(Node& goal);
   double goalDistanceOf(const Node& node) const;
   void freeMemory();
 
@@ -222,6 +252,7 @@ class KRRT : public ompl::base::Planner {
   std::vector<WorldState> trialNear_, trialNew_;
   std::vector<char> trialValid_;
   std::vector<char> validationOk_;
+  std::vector<int> validationFailedAt_;  ///< per replay: the path index it failed at, or -1
   std::vector<WorldState> validationStates_;  ///< two per worker
 
   std::uint64_t iterations_ = 0;
@@ -229,6 +260,7 @@ class KRRT : public ompl::base::Planner {
   std::uint64_t noValidControl_ = 0;
   std::uint64_t rejectedPlans_ = 0;
   std::uint64_t lazilyRejected_ = 0;
+  std::uint64_t prunedNodes_ = 0;
   double bestGoalDistance_ = 0.0;
 };
 

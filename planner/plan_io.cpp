@@ -96,6 +96,7 @@ json configJson(const RunConfig& c) {
                    {"push_bias", p.pushBias}, {"validation_trials", p.validationTrials},
                    {"validation_success", p.validationSuccess},
                    {"path_confidence", p.pathConfidence},
+                   {"predicted_candidates", p.predictedCandidates},
                    {"seed", p.seed}, {"threads", p.threads}}}};
 }
 void readConfig(const json& j, RunConfig& c) {
@@ -138,6 +139,7 @@ void readConfig(const json& j, RunConfig& c) {
   q.validationTrials = p.value("validation_trials", q.validationTrials);
   q.validationSuccess = p.value("validation_success", q.validationSuccess);
   q.pathConfidence = p.value("path_confidence", 0);
+  q.predictedCandidates = p.value("predicted_candidates", 0);  // before it existed: all k propagated
   q.seed = p.at("seed").get<std::uint64_t>();
   q.threads = p.at("threads").get<int>();
 }

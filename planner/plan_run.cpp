@@ -155,6 +155,7 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
     s.validationTrials = run.planner.validationTrials;
     s.validationSuccess = run.planner.validationSuccess;
     s.pathConfidence = run.planner.pathConfidence != 0;
+    s.predictedCandidates = run.planner.predictedCandidates != 0;
     s.lazyConfidence = options.lazyConfidence;
     krrt = std::make_shared<KRRT>(si, context, s);
     krrt->progress = options.progress;

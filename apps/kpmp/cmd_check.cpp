@@ -195,7 +195,9 @@ void printRun(const RunConfig& run, std::ostream& out) {
                                                      : std::string("off")) << "\n"
       << "    confidence trials: "
       << (p.pathConfidence ? "carried along the path (c = survivors / n)" : "drawn per edge from U_E (the paper)")
-      << "\n";
+      << "\n"
+      << "    control search: "
+      << (p.predictedCandidates ? "in predicted order until one is valid" : "all k propagated (the paper)") << "\n";
 }
 
 bool isSweepFile(const std::string& path) {

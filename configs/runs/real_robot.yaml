@@ -23,5 +23,6 @@ planner:
   validation_trials: 0           # open-loop replays a goal path must pass (extension; 0 = the paper)
   validation_success: 0.5        # fraction of those replays that must succeed
   path_confidence: 0             # 1: trials carried along the path, c = survivors / n (0 = the paper)
+  predicted_candidates: 1        # 1: the k controls propagated nearest-predicted first until one is valid (0 = the paper: all k)
   seed: 1
   threads: 2

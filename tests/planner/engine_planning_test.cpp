@@ -67,6 +67,8 @@ TEST_CASE("KRRT plans scenario1 in every engine, and the plan replays and execut
   const Shipped& s = scenario1();
   RunConfig run = s.run;
   run.planner.pathConfidence = 0;  // the paper's per-edge trials (path confidence: below)
+  // The paper's control search (all k propagated); the other scenes run the default, predicted order.
+  run.planner.predictedCandidates = 0;
   // Seed 1 solves scenario1 in Bullet in 224 iterations and in ODE in 695 (~5 s each at 1 thread).
   run.planner.seed = 1;
   run.planner.maxIterations = 1500;
@@ -86,6 +88,7 @@ TEST_CASE("KRRT with path confidence plans scenario1 in ODE, and the plan succee
   const Shipped& s = scenario1();
   RunConfig run = s.run;
   run.planner.pathConfidence = 1;
+  run.planner.predictedCandidates = 0;
   run.planner.robustnessThreshold = 0.6;
   // Seed 1 solves it in 1134 iterations (bench/results/planner_table_path: 9.7 s at 1 thread).
   run.planner.seed = 1;

@@ -112,6 +112,7 @@ TEST_CASE("direct control sampling keeps the valid candidate ending nearest p_ra
   RunConfig run = makeRun(scene);
   KrrtSettings settings;
   settings.controlSamples = 12;
+  settings.predictedCandidates = false;  // the paper's rule: all k propagated
   KrrtHarness h(run, makeKnowledge(*scene), mockRegistry(), 2, settings);
   const Pose pRand(Vec3(0.6, -0.2, 0.7), Quat::Identity());
   for (std::uint64_t it = 0; it < 5; ++it) {
@@ -128,6 +129,57 @@ TEST_CASE("direct control sampling keeps the valid candidate ending nearest p_ra
   }
 }
 
+TEST_CASE("predicted candidates: the first valid control in predicted order is chosen, later ones never run",
+          "[krrt]") {
+  auto scene = makeBlockedScene();
+  RunConfig run = makeRun(scene);
+  KrrtSettings settings;
+  settings.controlSamples = 12;
+  settings.goalSteeredControls = 0;  // no R_goal ranking: the order is the predicted distance alone
+  for (int threads : {1, 3}) {
+    KrrtHarness h(run, makeKnowledge(*scene), mockRegistry(), threads, settings);
+    const WorldState& start = h.krrt->root()->state->world;
+    int skippedInvalid = 0, unpropagated = 0;
+    for (std::uint64_t it = 0; it < 40; ++it) {
+      // p_rand around and through the blocker, so that the nearest predicted ends collide.
+      const Pose pRand(Vec3(0.45 + 0.01 * static_cast<double>(it % 8), -0.1 + 0.05 * static_cast<double>(it % 5), 0.45),
+                       Quat::Identity());
+      const int chosen = h.krrt->searchControls(*h.krrt->root(), pRand, it);
+      const auto& c = h.krrt->candidates();
+      // The test's own prediction: forward kinematics of q + u t at the control's last step.
+      std::vector<std::pair<double, int>> order;
+      for (int j = 0; j < 12; ++j) {
+        WorldState probe = start;
+        for (std::size_t i = 0; i < probe.q.size(); ++i)
+          probe.q[i] += c[static_cast<std::size_t>(j)].u[i] * run.physics.timeStep * c[static_cast<std::size_t>(j)].steps;
+        order.push_back({poseDistance(h.context->endEffector(probe), pRand, run.planner.rotationWeight), j});
+      }
+      std::stable_sort(order.begin(), order.end(),
+                       [](const auto& a, const auto& b) { return a.first < b.first; });
+      std::size_t rank = 0;
+      while (rank < order.size() && order[rank].second != chosen) {
+        const auto& x = c[static_cast<std::size_t>(order[rank].second)];
+        REQUIRE(x.propagated);
+        CHECK(x.outcome.validity != Validity::Valid);
+        ++skippedInvalid;
+        ++rank;
+      }
+      if (chosen < 0) continue;
+      REQUIRE(rank < order.size());
+      CHECK(c[static_cast<std::size_t>(chosen)].outcome.validity == Validity::Valid);
+      // Past the chosen one's batch of `threads` candidates, nothing was propagated.
+      const std::size_t batchEnd = (rank / static_cast<std::size_t>(threads) + 1) * static_cast<std::size_t>(threads);
+      for (std::size_t r = batchEnd; r < order.size(); ++r) {
+        CHECK_FALSE(c[static_cast<std::size_t>(order[r].second)].propagated);
+        ++unpropagated;
+      }
+    }
+    // The scene exercised both paths: collisions ranked first, and work saved.
+    CHECK(skippedInvalid > 0);
+    CHECK(unpropagated > 0);
+  }
+}
+
 namespace {
 Plan planMock(RunConfig run, int threads, std::uint64_t seed) {
   PlanOptions options;
@@ -137,14 +189,19 @@ Plan planMock(RunConfig run, int threads, std::uint64_t seed) {
   return planRun(run, makeKnowledge(*run.scene), options);
 }
 
-void requireSamePlan(const Plan& a, const Plan& b) {
+/// Same search and plan. With predicted candidates a batch propagates one candidate per worker, so
+/// the work counters (propagations, steps, per-step rejections) include the extra candidates of
+/// the last batch and grow with the thread count; `sameWork` compares them too.
+void requireSamePlan(const Plan& a, const Plan& b, bool sameWork = true) {
   REQUIRE(a.stats.solved == b.stats.solved);
   REQUIRE(a.stats.iterations == b.stats.iterations);
   REQUIRE(a.stats.treeSize == b.stats.treeSize);
-  REQUIRE(a.stats.propagations == b.stats.propagations);
-  REQUIRE(a.stats.steps == b.stats.steps);
+  if (sameWork) {
+    REQUIRE(a.stats.propagations == b.stats.propagations);
+    REQUIRE(a.stats.steps == b.stats.steps);
+    REQUIRE(a.stats.rejections == b.stats.rejections);
+  }
   REQUIRE(a.stats.rejectedByConfidence == b.stats.rejectedByConfidence);
-  REQUIRE(a.stats.rejections == b.stats.rejections);
   REQUIRE(a.stats.bestGoalDistance == b.stats.bestGoalDistance);
   REQUIRE(a.edges.size() == b.edges.size());
   for (std::size_t i = 0; i < a.edges.size(); ++i) {
@@ -163,14 +220,21 @@ TEST_CASE("KRRT plans do not depend on the thread count", "[krrt][determinism]")
   const Plan one = planMock(run, 1, 11);
   const Plan two = planMock(run, 2, 11);
   const Plan three = planMock(run, 3, 11);
-  requireSamePlan(one, two);
-  requireSamePlan(one, three);
+  requireSamePlan(one, two, false);
+  requireSamePlan(one, three, false);
   CHECK(one.stats.treeSize > 1);
+  // The paper's search (all k candidates propagated) is as independent of it.
+  run.planner.predictedCandidates = 0;
+  const Plan allOne = planMock(run, 1, 11);
+  const Plan allThree = planMock(run, 3, 11);
+  requireSamePlan(allOne, allThree);
+  CHECK(allOne.stats.propagations > one.stats.propagations);
+  run.planner.predictedCandidates = 1;
   // Path confidence: the carried trials are propagated on the pool too.
   run.planner.pathConfidence = 1;
   const Plan pathOne = planMock(run, 1, 11);
   const Plan pathTwo = planMock(run, 2, 11);
-  requireSamePlan(pathOne, pathTwo);
+  requireSamePlan(pathOne, pathTwo, false);
   CHECK(pathOne.stats.treeSize > 1);
   CHECK(pathOne.stats.rejectedPlans == pathTwo.stats.rejectedPlans);
   // It is on: path confidences are survivor counts over n and never rise along the plan.
@@ -282,6 +346,49 @@ Plan planValidated(double validationSuccess) {
   return planRun(run, makeKnowledge(*run.scene), options);
 }
 }  // namespace
+
+TEST_CASE("a path failing plan validation takes its weakest edge's subtree out of selection",
+          "[krrt][validation]") {
+  auto scene = makeFreeScene();
+  RunConfig run = makeRun(scene);
+  KrrtSettings settings;
+  settings.robustnessThreshold = 0.0;
+  settings.validationTrials = 20;
+  settings.validationSuccess = 0.9;  // about half the replays fail at the first edge: none passes
+  settings.maxIterations = 1500;
+  settings.seed = 3;
+  KrrtHarness h(run, makeKnowledge(*scene), halfFailingRegistry(), 2, settings);
+  h.krrt->solve(ompl::base::plannerNonTerminatingCondition());
+  REQUIRE_FALSE(h.pdef->hasSolution());
+  REQUIRE(h.krrt->rejectedPlans() > 0);
+  REQUIRE(h.krrt->prunedNodes() > 0);
+  std::size_t tops = 0, prunedGoals = 0;
+  const auto& goal = h.context->goal();
+  const BodyId target = h.context->checker().target();
+  for (const KRRT::Node* n : h.krrt->nodes()) {
+    if (!n->parent) {
+      CHECK_FALSE(n->pruned);  // the root stays
+      continue;
+    }
+    // Pruning is closed under descent: a child of a pruned node is pruned.
+    if (n->parent->pruned) CHECK(n->pruned);
+    if (n->pruned && !n->parent->pruned) ++tops;
+    if (n->pruned) {
+      CHECK(n->outOfSelection);
+      // Out of selection: the nearest node to its own pose is another one.
+      CHECK(h.krrt->nearest(n->state->ee) != n);
+      if (goal.contains(n->state->ee, n->state->world.bodies[static_cast<std::size_t>(target)].pose,
+                        h.context->targetSigma(n->region), n->state->world.fingers))
+        ++prunedGoals;
+    }
+  }
+  // Every rejected goal path took at least its goal node, and the failures (at the first edge,
+  // where the shove happens) put the cut at the top of the path: whole branches left.
+  CHECK(prunedGoals >= 1);
+  CHECK(tops >= 1);
+  CHECK(tops <= h.krrt->rejectedPlans());
+  CHECK(h.krrt->prunedNodes() > h.krrt->rejectedPlans());
+}
 
 namespace {
 /// Trials fail when the target sits at y above a threshold in [0, 6 mm] that varies with the

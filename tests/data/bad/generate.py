@@ -179,6 +179,9 @@ case('goal_bias_out_of_range.yaml', 'goal bias 2, outside [0, 1]', R,
 case('path_confidence_not_a_flag.yaml', 'path confidence 2, not 0 or 1', R,
      [('seed:', 0, ['  path_confidence: 2', '  seed: 1'])], 'planner.path_confidence',
      expect_at=lambda L: idx(L, 'path_confidence:'))
+case('predicted_candidates_not_a_flag.yaml', 'predicted candidates -1, not 0 or 1', R,
+     [('seed:', 0, ['  predicted_candidates: -1', '  seed: 1'])], 'planner.predicted_candidates',
+     expect_at=lambda L: idx(L, 'predicted_candidates:'))
 case('zero_threads.yaml', 'zero worker threads', R, [('threads:', 0, '  threads: 0')], 'planner.threads')
 case('nonpositive_time_step.yaml', 'a physics time step of 0', R,
      [('physics:', 0, 'physics: {time_step: 0}')], 'physics.time_step')
