@@ -66,8 +66,6 @@ class GoalRegion {
   /// does not change with yaw when they stand upright).
   double widestHalfWidth(const Pose& target, const Vec3& axis, double yawSpread) const;
   double opening() const { return opening_; }
-  /// Pad extent (m) along the approach axis (TCP z), from the first finger's collision box.
-  double fingerLength() const { return fingerLength_; }
   double heldFingerPosition() const { return heldFinger_; }
   const GoalConfig& config() const { return config_; }
 

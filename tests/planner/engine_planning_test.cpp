@@ -128,19 +128,18 @@ struct SceneCase {
 
 TEST_CASE("KRRT plans the other shipped scenes in both engines, and the plans execute under uncertainty",
           "[engine][krrt][scenes]") {
-  // Seeds and iteration counts from bench/results/planner_table_2threads (the defaults, R = 0.6;
-  // iteration counts do not depend on the thread count): for each scene and engine the solved
-  // seed with the fewest iterations, budget about 10 % above them. These plans succeed in 11, 13,
-  // 12, 10 and 5 of these 20 executions (execution seed 1); the bounds sit below that and well
-  // above a non-robust plan's near zero. scenario2 is solved in 3 of 10 seeds per engine, and its
-  // plans succeed less often (13 % over the table's ODE plans); in Bullet its fastest seed needs
-  // 3628 iterations (48 s), too long for the suite.
+  // Seeds and iteration counts from bench/results/planner_table_predicted (the defaults, R = 0.6,
+  // predicted candidates; iteration counts do not depend on the thread count): for each scene and
+  // engine the solved seed with the fewest iterations, budget about 10 % above them. These plans
+  // succeed in 11, 13, 16 and 7 of these 20 executions (execution seed 1); the bounds sit below
+  // that and well above a non-robust plan's near zero. scenario2's fastest seeds need 6811
+  // iterations in ODE (23 s) and 2157 in Bullet (25 s), and its plans succeed in few executions
+  // (4-14 % over the table's plans); it is covered with plan validation below.
   const SceneCase c = GENERATE(values<SceneCase>({
-      {"scenario3.yaml", "ode", 9, 200, 8},      // 174 iterations
-      {"scenario3.yaml", "bullet", 9, 200, 8},   // 165
-      {"real_robot.yaml", "ode", 5, 1450, 8},    // 1296
-      {"real_robot.yaml", "bullet", 4, 1800, 8}, // 1600
-      {"scenario2.yaml", "ode", 2, 1600, 3},     // 1463
+      {"scenario3.yaml", "ode", 9, 200, 8},       // 174 iterations
+      {"scenario3.yaml", "bullet", 9, 200, 8},    // 174
+      {"real_robot.yaml", "ode", 7, 2200, 8},     // 2017
+      {"real_robot.yaml", "bullet", 8, 900, 5},   // 813
   }));
   if (!builtinEngines().has(c.engine)) return;
   const Shipped s = load(c.run);
