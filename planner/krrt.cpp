@@ -73,7 +73,7 @@ void KRRT::clear() {
   ob::Planner::clear();
   freeMemory();
   if (nn_) nn_->clear();
-  iterations_ = rejectedByConfidence_ = noValidControl_ = rejectedPlans_ = lazilyRejected_ = prunedNodes_ = 0;
+  iterations_ = rejectedByConfidence_ = noValidControl_ = rejectedPlans_ = lazilyRejected_ = 0;
 }
 
 KRRT::Node* KRRT::addNode(Node* parent, const WorldState& state, std::vector<double> u, int steps,
@@ -131,7 +131,6 @@ KRRT::Node* KRRT::selectNear(const Pose& p) {
     n->rejected = true;
     ++rejectedByConfidence_;
     ++lazilyRejected_;
-    n->outOfSelection = true;
     // A node that stayed in the structure would be selected and evaluated again forever.
     if (!nn_->remove(n)) throw Error("KRRT: a node failing its confidence index could not leave the tree");
   }
@@ -165,40 +164,13 @@ void KRRT::checkGoal(Node& node, std::uint64_t iteration) {
   // inside R_goal, stop after one step and would be chosen as near-copies of it.
   if (!node.particles.empty() && graspableFraction(node) <= settings_.robustnessThreshold) {
     ++rejectedPlans_;
-    node.outOfSelection = true;
     nn_->remove(&node);
   } else if (settings_.validationTrials <= 0 || validatePlan(node, iteration) >= settings_.validationSuccess) {
     solution_ = &node;
   } else {
+    // Its children would start inside R_goal and fail validation the same way.
     ++rejectedPlans_;
-    pruneBelowWeakestEdge(node);
-  }
-}
-
-void KRRT::pruneBelowWeakestEdge(Node& goal) {
-  std::vector<Node*> path;
-  for (Node* n = &goal; n->parent; n = n->parent) path.insert(path.begin(), n);
-  // The edge at which most replays failed (a replay that stayed valid but did not end graspable
-  // counts against the last edge); ties go to the earliest.
-  std::vector<int> failures(path.size(), 0);
-  for (int e : validationFailedAt_)
-    if (e >= 0) ++failures[std::min(static_cast<std::size_t>(e), path.size() - 1)];
-  std::size_t weakest = path.size() - 1;
-  for (std::size_t e = 0; e < path.size(); ++e)
-    if (failures[e] > failures[weakest] || (failures[e] == failures[weakest] && e < weakest)) weakest = e;
-  // The nodes below that edge (parents precede children in nodes_) leave selection: expanding
-  // them would only rebuild paths through it. The goal node goes in any case; its children
-  // would start inside R_goal and fail validation the same way.
-  Node* top = path[weakest];
-  top->pruned = true;
-  for (Node* n : nodes_)
-    if (n != top && n->parent && n->parent->pruned && !n->pruned) n->pruned = true;
-  goal.pruned = true;
-  for (Node* n : nodes_) {
-    if (!n->pruned || n->rejected || n->outOfSelection) continue;
-    n->outOfSelection = true;
-    nn_->remove(n);
-    ++prunedNodes_;
+    nn_->remove(&node);
   }
 }
 
@@ -450,7 +422,6 @@ double KRRT::validatePlan(const Node& goal, std::uint64_t iteration) {
   const BodyId target = context_.checker().target();
   const auto m = static_cast<std::size_t>(settings_.validationTrials);
   validationOk_.assign(m, 0);
-  validationFailedAt_.assign(m, -1);
   validationStates_.resize(static_cast<std::size_t>(2 * context_.pool().size()));
   context_.pool().parallelFor(m, [&](std::size_t t, int worker) {
     const double t0 = nowSeconds();
@@ -461,22 +432,18 @@ double KRRT::validatePlan(const Node& goal, std::uint64_t iteration) {
     context_.uncertainty().sampleState(root.state->world, root.region, rng, a);
     const Pose reference = a.bodies[static_cast<std::size_t>(target)].pose;
     bool ok = true;
-    for (std::size_t e = 0; e < path.size(); ++e) {
-      const Node* n = path[e];
+    for (const Node* n : path) {
       const ControlOutcome o = propagateControl(context_.pool().world(worker), context_.checker(), a, n->u,
                                                 n->steps, reference, nullptr, b, counters);
       std::swap(a, b);
       if (o.validity != Validity::Valid) {
         ok = false;
-        validationFailedAt_[t] = static_cast<int>(e);
         break;
       }
     }
-    if (ok) {
+    if (ok)
       ok = context_.goal().graspable(context_.endEffector(a), a.bodies[static_cast<std::size_t>(target)].pose,
                                      a.fingers);
-      if (!ok) validationFailedAt_[t] = static_cast<int>(path.size());
-    }
     validationOk_[t] = ok ? 1 : 0;
     counters.busySeconds += nowSeconds() - t0;
   });

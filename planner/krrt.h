@@ -73,10 +73,8 @@ struct KrrtSettings {
   /// Plan validation (an extension of Alg. 4 line 13): when E_new reaches R_goal, the path from
   /// the root is replayed open-loop from this many initial states sampled from U_E_init (as
   /// `kpmp execute` does) and accepted as the solution only if at least `validationSuccess` of
-  /// the replays stay valid and end graspable. Otherwise the replays' failures are attributed
-  /// to the path's edges, and the edge where most failed, with every node below it, leaves
-  /// nearest-neighbour selection (the nodes stay in the tree): the search must find another way
-  /// past that edge instead of rebuilding goal paths through it from nearby nodes. Per-edge
+  /// the replays stay valid and end graspable; otherwise the node stays in the tree (out of
+  /// nearest-neighbour selection) and the search goes on. Per-edge
   /// confidence compounds along a path (and the edges near the target share one true target
   /// pose); this bounds the whole plan's success instead. 0 = off (the paper).
   int validationTrials = 0;
@@ -129,9 +127,6 @@ class KRRT : public ompl::base::Planner {
     /// parent's until they do; `iteration` is the one that made the node (its trial streams).
     bool pending = false;
     bool rejected = false;  ///< failed its lazy evaluation: out of the tree (kept for ownership)
-    /// Below the weakest edge of a path that failed plan validation (KRRT::pruneBelowWeakestEdge).
-    bool pruned = false;
-    bool outOfSelection = false;  ///< removed from nearest-neighbour selection (for any reason)
     std::uint64_t iteration = 0;
   };
 
@@ -157,8 +152,6 @@ class KRRT : public ompl::base::Planner {
   std::uint64_t noValidControl() const { return noValidControl_; }
   /// Goal-reaching paths rejected: plan validation, or (path confidence) too few trials graspable.
   std::uint64_t rejectedPlans() const { return rejectedPlans_; }
-  /// Nodes taken out of selection below the weakest edges of paths that failed plan validation.
-  std::uint64_t prunedNodes() const { return prunedNodes_; }
   double bestGoalDistance() const { return bestGoalDistance_; }
 
   // Steps of Alg. 4, public for tests.
@@ -231,9 +224,6 @@ class KRRT : public ompl::base::Planner {
                     Evaluation& out);
   /// Line 13 for an evaluated node (path confidence and plan validation included).
   void checkGoal(Node& node, std::uint64_t iteration);
-  /// After `goal`'s path failed plan validation: the path's edge at which most replays failed,
-  /// and every node below it, leave nearest-neighbour selection (with the goal node itself).
-  void pruneBelowWeakestEdge(Node& goal);
   double goalDistanceOf(const Node& node) const;
   void freeMemory();
 
@@ -252,7 +242,6 @@ class KRRT : public ompl::base::Planner {
   std::vector<WorldState> trialNear_, trialNew_;
   std::vector<char> trialValid_;
   std::vector<char> validationOk_;
-  std::vector<int> validationFailedAt_;  ///< per replay: the path index it failed at, or -1
   std::vector<WorldState> validationStates_;  ///< two per worker
 
   std::uint64_t iterations_ = 0;
@@ -260,7 +249,6 @@ class KRRT : public ompl::base::Planner {
   std::uint64_t noValidControl_ = 0;
   std::uint64_t rejectedPlans_ = 0;
   std::uint64_t lazilyRejected_ = 0;
-  std::uint64_t prunedNodes_ = 0;
   double bestGoalDistance_ = 0.0;
 };
 

@@ -33,12 +33,13 @@ const Shipped& scenario1() {
 /// Plans `run` in `engine` (2 threads) and requires a solution whose edges are all above R, whose
 /// nominal replay is valid and bit-identical to the plan; returns the successes of 20 perturbed
 /// executions in the planning engine (execution seed 1).
-int planReplayExecute(const Shipped& s, const RunConfig& run, const std::string& engine) {
+int planReplayExecute(const Shipped& s, const RunConfig& run, const std::string& engine, Plan* planned = nullptr) {
   PlanOptions options;
   options.engines = builtinEngines();
   options.engine = engine;
   options.threads = 2;
   const Plan plan = planRun(run, s.km, options);
+  if (planned) *planned = plan;
   INFO(run.sourcePath << " in " << engine << ", seed " << plan.seed << ": iterations " << plan.stats.iterations
                       << " tree " << plan.stats.treeSize << " best goal distance " << plan.stats.bestGoalDistance);
   REQUIRE(plan.stats.solved);
@@ -149,6 +150,43 @@ TEST_CASE("KRRT plans the other shipped scenes in both engines, and the plans ex
   run.planner.maxTime = 300;
   const int successes = planReplayExecute(s, run, c.engine);
   INFO("perturbed successes " << successes << "/20");
+  CHECK(successes >= c.minSuccesses);
+}
+
+TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that passes its replays", "[engine][krrt][validation]") {
+  // Seeds and iteration counts from bench/results/planner_table_validated (the defaults with
+  // validation_trials 20, validation_success 0.6): scenario3, seed 4, is solved in ODE after 2
+  // and in Bullet after 1 goal-reaching path failed validation (each rejected goal node leaves
+  // selection). The executions draw their own initial states
+  // (execution seed 1), not the validation's replays: these plans succeed in 10 (ODE) and 12
+  // (Bullet) of these 20, and in 104/200 = 52 % and 143/200 = 71.5 % of 200 executions (a plan
+  // that passes 12 of 20 replays after others failed is partly chosen by the replays' luck).
+  // Without validation, the same seed's first plan executed 4/20 in Bullet
+  // (bench/results/planner_table_predicted).
+  struct ValidatedCase {
+    const char* run;
+    const char* engine;
+    std::uint64_t seed;
+    std::uint64_t iterations;
+    bool rejects;  ///< whether some goal-reaching path failed validation first
+    int minSuccesses;  ///< of 20 perturbed executions in the planning engine
+  };
+  const ValidatedCase c = GENERATE(values<ValidatedCase>({
+      {"scenario3.yaml", "ode", 4, 320, true, 8},      // 281 iterations
+      {"scenario3.yaml", "bullet", 4, 270, true, 11},  // 236
+  }));
+  if (!builtinEngines().has(c.engine)) return;
+  const Shipped s = load(c.run);
+  RunConfig run = s.run;
+  run.planner.seed = c.seed;
+  run.planner.maxIterations = c.iterations;
+  run.planner.maxTime = 300;
+  run.planner.validationTrials = 20;
+  run.planner.validationSuccess = 0.6;
+  Plan plan;
+  const int successes = planReplayExecute(s, run, c.engine, &plan);
+  INFO("perturbed successes " << successes << "/20, rejected plans " << plan.stats.rejectedPlans);
+  CHECK((plan.stats.rejectedPlans > 0) == c.rejects);
   CHECK(successes >= c.minSuccesses);
 }
 

@@ -347,49 +347,6 @@ Plan planValidated(double validationSuccess) {
 }
 }  // namespace
 
-TEST_CASE("a path failing plan validation takes its weakest edge's subtree out of selection",
-          "[krrt][validation]") {
-  auto scene = makeFreeScene();
-  RunConfig run = makeRun(scene);
-  KrrtSettings settings;
-  settings.robustnessThreshold = 0.0;
-  settings.validationTrials = 20;
-  settings.validationSuccess = 0.9;  // about half the replays fail at the first edge: none passes
-  settings.maxIterations = 1500;
-  settings.seed = 3;
-  KrrtHarness h(run, makeKnowledge(*scene), halfFailingRegistry(), 2, settings);
-  h.krrt->solve(ompl::base::plannerNonTerminatingCondition());
-  REQUIRE_FALSE(h.pdef->hasSolution());
-  REQUIRE(h.krrt->rejectedPlans() > 0);
-  REQUIRE(h.krrt->prunedNodes() > 0);
-  std::size_t tops = 0, prunedGoals = 0;
-  const auto& goal = h.context->goal();
-  const BodyId target = h.context->checker().target();
-  for (const KRRT::Node* n : h.krrt->nodes()) {
-    if (!n->parent) {
-      CHECK_FALSE(n->pruned);  // the root stays
-      continue;
-    }
-    // Pruning is closed under descent: a child of a pruned node is pruned.
-    if (n->parent->pruned) CHECK(n->pruned);
-    if (n->pruned && !n->parent->pruned) ++tops;
-    if (n->pruned) {
-      CHECK(n->outOfSelection);
-      // Out of selection: the nearest node to its own pose is another one.
-      CHECK(h.krrt->nearest(n->state->ee) != n);
-      if (goal.contains(n->state->ee, n->state->world.bodies[static_cast<std::size_t>(target)].pose,
-                        h.context->targetSigma(n->region), n->state->world.fingers))
-        ++prunedGoals;
-    }
-  }
-  // Every rejected goal path took at least its goal node, and the failures (at the first edge,
-  // where the shove happens) put the cut at the top of the path: whole branches left.
-  CHECK(prunedGoals >= 1);
-  CHECK(tops >= 1);
-  CHECK(tops <= h.krrt->rejectedPlans());
-  CHECK(h.krrt->prunedNodes() > h.krrt->rejectedPlans());
-}
-
 namespace {
 /// Trials fail when the target sits at y above a threshold in [0, 6 mm] that varies with the
 /// arm's first joint, so c depends on the control, its duration and the start state, not only
