@@ -30,6 +30,14 @@ const Shipped& scenario1() {
   return s;
 }
 
+/// `run` with a seed and an iteration budget (deterministic, unlike a time limit).
+RunConfig budgeted(RunConfig run, std::uint64_t seed, std::uint64_t iterations) {
+  run.planner.seed = seed;
+  run.planner.maxIterations = iterations;
+  run.planner.maxTime = 300;
+  return run;
+}
+
 /// Plans `run` in `engine` (2 threads) and requires a solution whose edges are all above R, whose
 /// nominal replay is valid and bit-identical to the plan; returns the successes of 20 perturbed
 /// executions in the planning engine (execution seed 1).
@@ -144,22 +152,19 @@ TEST_CASE("KRRT plans the other shipped scenes in both engines, and the plans ex
   }));
   if (!builtinEngines().has(c.engine)) return;
   const Shipped s = load(c.run);
-  RunConfig run = s.run;
-  run.planner.seed = c.seed;
-  run.planner.maxIterations = c.iterations;
-  run.planner.maxTime = 300;
+  RunConfig run = budgeted(s.run, c.seed, c.iterations);
   const int successes = planReplayExecute(s, run, c.engine);
   INFO("perturbed successes " << successes << "/20");
   CHECK(successes >= c.minSuccesses);
 }
 
-TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that passes its replays", "[engine][krrt][validation]") {
+TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that passes its replays",
+          "[engine][krrt][validation]") {
   // Seeds and iteration counts from bench/results/planner_table_validated (the defaults with
   // validation_trials 20, validation_success 0.6): scenario3, seed 4, is solved in ODE after 2
   // and in Bullet after 1 goal-reaching path failed validation (each rejected goal node leaves
-  // selection). The executions draw their own initial states
-  // (execution seed 1), not the validation's replays: these plans succeed in 10 (ODE) and 12
-  // (Bullet) of these 20, and in 104/200 = 52 % and 143/200 = 71.5 % of 200 executions (a plan
+  // selection). The executions draw their own initial states (execution seed 1), not the
+  // validation's replays: these plans succeed in 10 (ODE) and 12 (Bullet) of these 20, and in 104/200 = 52 % and 143/200 = 71.5 % of 200 executions (a plan
   // that passes 12 of 20 replays after others failed is partly chosen by the replays' luck).
   // Without validation, the same seed's first plan executed 4/20 in Bullet
   // (bench/results/planner_table_predicted).
@@ -177,10 +182,7 @@ TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that 
   }));
   if (!builtinEngines().has(c.engine)) return;
   const Shipped s = load(c.run);
-  RunConfig run = s.run;
-  run.planner.seed = c.seed;
-  run.planner.maxIterations = c.iterations;
-  run.planner.maxTime = 300;
+  RunConfig run = budgeted(s.run, c.seed, c.iterations);
   run.planner.validationTrials = 20;
   run.planner.validationSuccess = 0.6;
   Plan plan;
