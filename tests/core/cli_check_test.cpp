@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <initializer_list>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -95,29 +96,30 @@ TEST_CASE("kpmp check reports every bad file in one run, not just the first", "[
   CHECK(r.output.find(std::to_string(manifest.size()) + " bad") != std::string::npos);
 }
 
-TEST_CASE("kpmp check exits 0 on the shipped scenes and prints their summary", "[cli]") {
-  const auto files = yamlFiles(sourceDir() + "/configs/scenes");
+namespace {
+/// `kpmp check` on every YAML file of a shipped folder: exit 0 and each of `parts` in the output.
+void checkShipped(const std::string& folder, std::initializer_list<const char*> parts) {
+  const auto files = yamlFiles(sourceDir() + "/" + folder);
   REQUIRE_FALSE(files.empty());
   const Result r = runCheck(files);
   INFO(r.output);
   CHECK(r.exitCode == 0);
-  for (const char* part :
-       {"scene 'scenario1'", "scene 'scenario2'", "scene 'scenario3'", "scene 'real_robot'",
-        "target", "manipulatable", "fixed", "lwr_joint_7", "[-170, 170]", "[-120, 120]",
-        "gripper_tcp", "end-effector frame 'gripper_tcp', initial pose xyz", "class TallThinObject",
-        "cylinder r 0.025 h 0.150 m"})
-    CHECK(r.output.find(part) != std::string::npos);
+  for (const char* part : parts) CHECK(r.output.find(part) != std::string::npos);
+}
+}  // namespace
+
+TEST_CASE("kpmp check exits 0 on the shipped scenes and prints their summary", "[cli]") {
+  checkShipped("configs/scenes",
+               {"scene 'scenario1'", "scene 'scenario2'", "scene 'scenario3'", "scene 'real_robot'",
+                "target", "manipulatable", "fixed", "lwr_joint_7", "[-170, 170]", "[-120, 120]",
+                "gripper_tcp", "end-effector frame 'gripper_tcp', initial pose xyz",
+                "class TallThinObject", "cylinder r 0.025 h 0.150 m"});
 }
 
 TEST_CASE("kpmp check exits 0 on the shipped run files and prints the run parameters", "[cli]") {
-  const auto files = yamlFiles(sourceDir() + "/configs/runs");
-  REQUIRE_FALSE(files.empty());
-  const Result r = runCheck(files);
-  INFO(r.output);
-  CHECK(r.exitCode == 0);
-  for (const char* part : {"run OK", "engine ode", "planner krrt", "bias B 0.3", "R_threshold 0.6",
-                           "duration [5, 40] steps", "time step 0.005 s"})
-    CHECK(r.output.find(part) != std::string::npos);
+  checkShipped("configs/runs",
+               {"run OK", "engine ode", "planner krrt", "bias B 0.3", "R_threshold 0.6",
+                "duration [5, 40] steps", "time step 0.005 s"});
 }
 
 TEST_CASE("kpmp check on a missing file is bad input", "[cli]") {
@@ -128,15 +130,10 @@ TEST_CASE("kpmp check on a missing file is bad input", "[cli]") {
 }
 
 TEST_CASE("kpmp check exits 0 on the shipped sweep files and prints their size", "[cli][sweep]") {
-  const auto files = yamlFiles(sourceDir() + "/configs/bench");
-  REQUIRE_FALSE(files.empty());
-  const Result r = runCheck(files);
-  INFO(r.output);
-  CHECK(r.exitCode == 0);
-  for (const char* part : {"paper.yaml: sweep OK", "sweep 'paper': 1560 runs",
-                           "3 run files x 2 engines x 1 planners x 20 seeds x 7 bias", "time limit 400 s",
-                           "20 executions per plan"})
-    CHECK(r.output.find(part) != std::string::npos);
+  checkShipped("configs/bench",
+               {"paper.yaml: sweep OK", "sweep 'paper': 1560 runs",
+                "3 run files x 2 engines x 1 planners x 20 seeds x 7 bias", "time limit 400 s",
+                "20 executions per plan"});
 }
 
 TEST_CASE("kpmp check on a sweep finds what kpmp bench would reject in the middle of it", "[cli][sweep]") {
