@@ -260,9 +260,9 @@ int KRRT::searchInPredictedOrder(const Node& near, const Pose& pRand, const Vec3
   order.reserve(static_cast<std::size_t>(k));
   WorldState probe;
   probe.fingers = from.fingers;
+  probe.q = from.q;  // sized once; at() overwrites every joint
   for (int j = 0; j < k; ++j) {
     const Candidate& c = candidates_[static_cast<std::size_t>(j)];
-    probe.q = from.q;
     auto at = [&](int step) {
       for (std::size_t i = 0; i < probe.q.size(); ++i) probe.q[i] = from.q[i] + c.u[i] * dt * step;
       return context_.endEffector(probe);
