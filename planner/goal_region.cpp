@@ -141,6 +141,13 @@ bool GoalRegion::feasible(const Pose& target, const Vec3& targetSigma) const {
   return false;
 }
 
+Pose GoalRegion::centre(const Pose& target, const Quat& orientation, const Vec3& targetSigma) const {
+  const double k = config_.uncertaintySigmas;
+  const double sigmaXY = std::max(targetSigma.x(), targetSigma.y());
+  const Vec3 approach = orientation.toRotationMatrix().col(2);
+  return Pose(target.position + 0.5 * k * sigmaXY * approach, orientation);
+}
+
 GoalRegion::Evaluation GoalRegion::evaluate(const Pose& tcp, const Pose& target, const Vec3& targetSigma,
                                             const std::vector<double>& fingers) const {
   Evaluation e;

@@ -55,6 +55,13 @@ class GoalRegion {
   /// within position_tolerance, k-sigma margin) because the planner cannot see the true pose.
   bool graspable(const Pose& tcp, const Pose& target, const std::vector<double>& fingers) const;
 
+  /// The TCP pose R_goal holds with the most margin for a side grasp of orientation
+  /// `orientation`: on the approach axis through the target centre, midway between the depth
+  /// limits (k sigma - position_tolerance past the centre, and position_tolerance), i.e.
+  /// k sigma_xy / 2 past the centre. Steering at the centre itself would aim at the depth limit
+  /// once k sigma reaches the tolerance, and a k sigma above it puts the centre outside R_goal.
+  Pose centre(const Pose& target, const Quat& orientation, const Vec3& targetSigma) const;
+
   /// Whether R_goal can contain any pose for this target pose and uncertainty: a side grasp
   /// centred on the target satisfies it. False means the k-sigma target cannot fit the opening.
   bool feasible(const Pose& target, const Vec3& targetSigma) const;

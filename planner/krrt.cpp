@@ -202,7 +202,8 @@ int KRRT::searchControls(const Node& near, const Pose& pRand, std::uint64_t iter
     if (j < settings_.steeredControls) {
       c.u = steeredControl(w.q, finger, pRand, duration, maxTcpSpeed);
     } else if (j < settings_.steeredControls + settings_.goalSteeredControls) {
-      const Pose goal = nearestGoalPose(near.state->ee, w.bodies[static_cast<std::size_t>(context_.checker().target())].pose);
+      const Pose goal = nearestGoalPose(near.state->ee, w.bodies[static_cast<std::size_t>(context_.checker().target())].pose,
+                                        context_.targetSigma(near.region));
       c.u = steeredControl(w.q, finger, goal, duration);
     }
   }
@@ -300,14 +301,14 @@ int KRRT::searchInPredictedOrder(const Node& near, const Pose& pRand, const Vec3
   return -1;
 }
 
-Pose KRRT::nearestGoalPose(const Pose& tcp, const Pose& target) const {
+Pose KRRT::nearestGoalPose(const Pose& tcp, const Pose& target, const Vec3& targetSigma) const {
   const Mat3 r = tcp.rotation();
   const Vec3 approach = r.col(2);
   const double heading = std::atan2(approach.y(), approach.x());
   const Quat a = RegionBiasedPoseSampler::preGraspOrientation(heading, false);
   const Quat b = RegionBiasedPoseSampler::preGraspOrientation(heading, true);
   const bool flip = rotationAngle(tcp.orientation, b) < rotationAngle(tcp.orientation, a);
-  return Pose(target.position, flip ? b : a);
+  return context_.goal().centre(target, flip ? b : a, targetSigma);
 }
 
 std::vector<double> KRRT::steeredControl(const std::vector<double>& q, double finger, const Pose& goal,
@@ -514,7 +515,8 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
       const Pose& t = context_.startTargetPose();
       const Vec3 toTarget = t.position - context_.scene().robot.basePose.position;
       const double heading = std::atan2(toTarget.y(), toTarget.x()) + rng.uniform(-0.5, 0.5) * 3.14159265358979323846;
-      pRand = Pose(t.position, RegionBiasedPoseSampler::preGraspOrientation(heading, rng.uniform01() < 0.5));
+      pRand = context_.goal().centre(t, RegionBiasedPoseSampler::preGraspOrientation(heading, rng.uniform01() < 0.5),
+                                     context_.targetSigma(nodes_.front()->region));
     } else if (settings_.pushBias > 0.0 && !pushSampler_.empty() && rng.uniform01() < settings_.pushBias) {
       pRand = pushSampler_.sample(rng);
       // Below the contact-velocity limit (validity), with a margin for the arm's tracking lag.

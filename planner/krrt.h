@@ -172,8 +172,9 @@ class KRRT : public ompl::base::Planner {
   /// Fraction of settings_.validationTrials open-loop replays of the root-to-`goal` path that
   /// stay valid and end graspable (streams (seed, iteration, t)).
   double validatePlan(const Node& goal, std::uint64_t iteration);
-  /// The R_goal centre pose nearest a TCP pose (same heading and finger order, side grasp).
-  Pose nearestGoalPose(const Pose& tcp, const Pose& target) const;
+  /// The R_goal centre pose (GoalRegion::centre) nearest a TCP pose: the side grasp with the
+  /// same heading and finger order, for a target with uncertainty `targetSigma`.
+  Pose nearestGoalPose(const Pose& tcp, const Pose& target, const Vec3& targetSigma) const;
   /// The steered control: joint velocities (within the limits) moving the TCP from its pose at
   /// `q` towards `goal` in `duration` s (damped least squares; the error is capped per call).
   /// `maxTcpSpeed` caps the speed of a point 10 cm from the TCP (translation plus lever-arm rotation).

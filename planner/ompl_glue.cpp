@@ -232,7 +232,8 @@ void GraspGoal::sampleGoal(ob::State* st) const {
   const Pose& target = context_.startTargetPose();
   const Vec3 toTarget = target.position - context_.scene().robot.basePose.position;
   const double heading = std::atan2(toTarget.y(), toTarget.x()) + rng_.uniform(-0.5 * kPi, 0.5 * kPi);
-  s->ee = Pose(target.position, RegionBiasedPoseSampler::preGraspOrientation(heading, rng_.uniform01() < 0.5));
+  s->ee = context_.goal().centre(
+      target, RegionBiasedPoseSampler::preGraspOrientation(heading, rng_.uniform01() < 0.5), targetSigma_);
   s->stamp = 0;
 }
 

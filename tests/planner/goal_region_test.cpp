@@ -111,6 +111,32 @@ TEST_CASE("R_goal keeps a k-sigma displaced target between the pads along the ap
   CHECK(f.goal.contains(f.tcp(Vec3(0.005, 0, 0)), f.target, wide, f.open));
 }
 
+TEST_CASE("R_goal's centre lies midway between its depth limits, in R_goal when the target centre is not",
+          "[goal]") {
+  Fixture f;
+  const Quat side = RegionBiasedPoseSampler::preGraspOrientation(0.0, false);  // approach +x
+  // 1.2 cm sigma: R_goal spans 4 mm to 2 cm past the target centre; its centre is 1.2 cm past.
+  const Vec3 wide(0.012, 0.012, 0.05);
+  const Pose c = f.goal.centre(f.target, side, wide);
+  CHECK(c.position.x() - f.target.position.x() == Approx(0.012));
+  CHECK(c.position.y() == Approx(f.target.position.y()));
+  CHECK(c.position.z() == Approx(f.target.position.z()));
+  CHECK(c.orientation.isApprox(side));
+  CHECK(f.goal.contains(c, f.target, wide, f.open));
+  CHECK_FALSE(f.goal.contains(f.tcp(Vec3::Zero()), f.target, wide, f.open));
+  // Equal margins: 7.9 mm either way along the approach stays inside, 8.1 mm does not.
+  for (double d : {-0.0079, 0.0079}) CHECK(f.goal.contains(f.tcp(Vec3(0.012 + d, 0, 0)), f.target, wide, f.open));
+  for (double d : {-0.0081, 0.0081})
+    CHECK_FALSE(f.goal.contains(f.tcp(Vec3(0.012 + d, 0, 0)), f.target, wide, f.open));
+  // Known pose (sigma 0): the centre is the target centre; a turned grasp shifts along its own axis.
+  CHECK(f.goal.centre(f.target, side, Vec3::Zero()).position.isApprox(f.target.position));
+  const Quat turned = RegionBiasedPoseSampler::preGraspOrientation(0.5 * M_PI, true);  // approach +y
+  const Pose t = f.goal.centre(f.target, turned, f.sigma);
+  CHECK(t.position.y() - f.target.position.y() == Approx(0.01));
+  CHECK(t.position.x() == Approx(f.target.position.x()));
+  CHECK(f.goal.contains(t, f.target, f.sigma, f.open));
+}
+
 TEST_CASE("R_goal's aperture takes a box target at its widest within k sigma_yaw", "[goal]") {
   auto scene = makeFreeScene();
   scene->objects[0].shape = Shape::box(Vec3(0.04, 0.03, 0.10));
