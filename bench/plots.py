@@ -284,6 +284,42 @@ def figure_engines(plt, rows, engines_exec, out, md):
     fig.colorbar(im, ax=axes[0].tolist(), shrink=0.8, label="execution success")
     save(fig, os.path.join(out, "transfer_matrix.png"))
     plt.close(fig)
+    failure_table(krrt, scenes, engines, engines_exec, md)
+
+
+def exec_failures(r, engine):
+    # exec_<engine>_failures: "reason:count" joined by ';' (absent in sweeps recorded before it).
+    out = {}
+    for item in (r.get("exec_%s_failures" % engine) or "").split(";"):
+        reason, _, count = item.rpartition(":")
+        if reason:
+            out[reason] = out.get(reason, 0) + int(count)
+    return out
+
+
+def failure_table(krrt, scenes, engines, engines_exec, md):
+    # Why the executions of the transfer matrix failed, per cell: the validity reason of each
+    # failed trial (the first invalid state, or goal_not_reached).
+    if not any(("exec_%s_failures" % e) in r for r in krrt[:1] for e in engines_exec):
+        return
+    md.append("## Why executions failed (KRRT plans; failed trials by reason)\n")
+    md.append("| scene | plan engine | executed in | failed / trials | reasons |")
+    md.append("|---|---|---|---|---|")
+    for scene in scenes:
+        for pe in engines:
+            sel = [r for r in krrt if r["engine"] == pe and scene_of(r) == scene and r["solved"] == "1"]
+            for xe in engines_exec:
+                k = sum(exec_tally(r, xe)[0] for r in sel)
+                n = sum(exec_tally(r, xe)[1] for r in sel)
+                if n == 0:
+                    continue
+                total = {}
+                for r in sel:
+                    for reason, c in exec_failures(r, xe).items():
+                        total[reason] = total.get(reason, 0) + c
+                reasons = ", ".join("%s %d" % (x, c) for x, c in sorted(total.items(), key=lambda t: (-t[1], t[0])))
+                md.append("| %s | %s | %s | %d/%d | %s |" % (scene, pe, xe, n - k, n, reasons or "-"))
+    md.append("")
 
 
 def figure_baselines(plt, rows, out, md):

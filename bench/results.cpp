@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 namespace kpmp::bench {
@@ -106,6 +107,54 @@ std::string readAll(const std::string& path) {
 
 }  // namespace
 
+namespace {
+// exec_<engine>_trials | _successes | _failures; the suffix is matched from the end, so an
+// engine name may itself contain '_'.
+struct ExecutionColumn {
+  enum Field { Trials, Successes, Failures } field;
+  std::string engine;
+};
+
+std::optional<ExecutionColumn> executionColumn(const std::string& col) {
+  if (col.rfind("exec_", 0) != 0) return std::nullopt;
+  const std::pair<const char*, ExecutionColumn::Field> suffixes[] = {
+      {"_trials", ExecutionColumn::Trials},
+      {"_successes", ExecutionColumn::Successes},
+      {"_failures", ExecutionColumn::Failures}};
+  for (const auto& [suffix, field] : suffixes) {
+    const std::size_t n = std::strlen(suffix);
+    if (col.size() > 5 + n && col.compare(col.size() - n, n, suffix) == 0)
+      return ExecutionColumn{field, col.substr(5, col.size() - 5 - n)};
+  }
+  return std::nullopt;
+}
+
+std::string formatFailures(const std::map<std::string, int>& failures) {
+  std::string v;
+  for (const auto& [reason, count] : failures) {
+    if (count <= 0) continue;
+    if (!v.empty()) v += ';';
+    v += reason + ':' + std::to_string(count);
+  }
+  return v;
+}
+
+bool parseFailures(const std::string& text, std::map<std::string, int>& out) {
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    const std::size_t end = std::min(text.find(';', begin), text.size());
+    const std::string item = text.substr(begin, end - begin);
+    const std::size_t colon = item.rfind(':');
+    if (colon == std::string::npos || colon == 0) return false;
+    int count = 0;
+    if (!parseNumber(item.substr(colon + 1), count) || count < 0) return false;
+    out[item.substr(0, colon)] = count;
+    begin = end + 1;
+  }
+  return true;
+}
+}  // namespace
+
 std::vector<std::string> csvHeader(const std::vector<std::string>& executionEngines) {
   std::vector<std::string> h = kLead;
   for (const auto& p : sweepParameters()) h.push_back(p.name);
@@ -113,6 +162,7 @@ std::vector<std::string> csvHeader(const std::vector<std::string>& executionEngi
   for (const auto& e : executionEngines) {
     h.push_back("exec_" + e + "_trials");
     h.push_back("exec_" + e + "_successes");
+    h.push_back("exec_" + e + "_failures");
   }
   h.insert(h.end(), kTrail.begin(), kTrail.end());
   return h;
@@ -182,15 +232,17 @@ std::string formatCsvRow(const RunResult& r, const std::vector<std::string>& hea
     else if (findSweepParameter(col)) {
       auto it = r.parameters.find(col);
       if (it != r.parameters.end()) v = formatNumber(it->second);
-    } else if (col.rfind("exec_", 0) == 0) {
-      // exec_<engine>_trials | exec_<engine>_successes; engine names contain no '_'-suffix clash
-      // because the suffix is matched from the end.
-      const bool trials = col.size() > 7 && col.compare(col.size() - 7, 7, "_trials") == 0;
-      const std::string engine =
-          trials ? col.substr(5, col.size() - 5 - 7) : col.substr(5, col.size() - 5 - 10);
-      auto it = r.execution.find(engine);
-      if (it != r.execution.end())
-        v = std::to_string(trials ? it->second.trials : it->second.successes);
+    } else if (const auto ec = executionColumn(col)) {
+      auto it = r.execution.find(ec->engine);
+      if (it != r.execution.end()) {
+        const ExecutionTally& t = it->second;
+        if (ec->field == ExecutionColumn::Trials)
+          v = std::to_string(t.trials);
+        else if (ec->field == ExecutionColumn::Successes)
+          v = std::to_string(t.successes);
+        else
+          v = formatFailures(t.failures);
+      }
     }
     if (!first) line += ',';
     first = false;
@@ -313,13 +365,13 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
             ok = parseNumber(v, x);
             r.parameters[col] = x;
           }
-        } else if (col.rfind("exec_", 0) == 0 && !v.empty()) {
-          const bool trials = col.size() > 7 && col.compare(col.size() - 7, 7, "_trials") == 0;
-          const std::string engine =
-              trials ? col.substr(5, col.size() - 5 - 7) : col.substr(5, col.size() - 5 - 10);
-          int n = 0;
-          ok = parseNumber(v, n);
-          (trials ? exec[engine].trials : exec[engine].successes) = n;
+        } else if (const auto ec = executionColumn(col); ec && !v.empty()) {
+          ExecutionTally& t = exec[ec->engine];
+          if (ec->field == ExecutionColumn::Failures) {
+            if (!parseFailures(v, t.failures)) bad("reason:count pairs joined by ';'");
+          } else {
+            ok = parseNumber(v, ec->field == ExecutionColumn::Trials ? t.trials : t.successes);
+          }
         }
         if (!ok) bad("a number");
       }

@@ -19,6 +19,8 @@ namespace kpmp::bench {
 struct ExecutionTally {
   int trials = 0;
   int successes = 0;
+  /// Why the other trials failed: Validity name (goal_not_reached included) -> count.
+  std::map<std::string, int> failures;
 };
 
 /// Outcome of one run, as recorded. Times in seconds. Counters are 0 when the planner did not
@@ -65,6 +67,8 @@ struct RunResult {
 };
 
 /// The CSV column names for a sweep whose runs execute in `executionEngines` (sorted), in order.
+/// Per execution engine E: exec_E_trials, exec_E_successes and exec_E_failures, the failure
+/// counts as "reason:count" joined by ';' in reason order (empty when every trial succeeded).
 std::vector<std::string> csvHeader(const std::vector<std::string>& executionEngines);
 
 /// One CSV line (no newline) for `result` under `header`. Newlines in text become spaces.

@@ -103,10 +103,6 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// Execution perturbations come from their own seed stream, the same for every execution engine,
-// so the transfer matrix compares engines on identical perturbed starts.
-constexpr std::uint64_t kExecutionSeedOffset = 1000003;
-
 }  // namespace
 
 RunContext::RunContext(EngineRegistry engines) : engines_(std::move(engines)) {}
@@ -195,10 +191,10 @@ RunResult RunContext::run(const RunSpec& spec) {
         ex.engine = engine;
         ex.trials = spec.execution.trials;
         if (spec.execution.sigma >= 0) ex.sigma = spec.execution.sigma;
-        ex.seed = spec.seed + kExecutionSeedOffset;
+        ex.seed = spec.seed + kBenchExecutionSeedOffset;
         ex.threads = std::max(1, config.planner.threads);
         const auto report = executePlan(plan, config, loaded.km, ex);
-        r.execution[engine] = ExecutionTally{report.trials, report.successes};
+        r.execution[engine] = ExecutionTally{report.trials, report.successes, report.failures};
       }
     }
   } catch (const Error& e) {

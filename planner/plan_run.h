@@ -142,6 +142,11 @@ struct PlanOptions {
 /// is not found in time is returned with stats.solved == false and no edges, not thrown.
 Plan planRun(const RunConfig& run, const ManipulationKnowledge& km, const PlanOptions& options);
 
+/// `kpmp bench` executes a plan made with seed s from execution seed s + this: a stream of its
+/// own, the same for every execution engine, so the transfer matrix compares engines on identical
+/// perturbed starts (and a test can replay a recorded row's executions).
+inline constexpr std::uint64_t kBenchExecutionSeedOffset = 1000003;
+
 struct ExecutionOptions {
   EngineRegistry engines;
   std::optional<std::string> engine;  ///< default: the plan's engine

@@ -43,7 +43,8 @@ RunResult sampleResult(std::size_t index, const std::string& id) {
   r.goalDistance = 0.0;
   r.planControls = 9;
   r.planDuration = 2.125;
-  r.execution = {{"ode", {20, 17}}, {"bullet", {20, 11}}};
+  r.execution = {{"ode", {20, 17, {{"robot_hit_target", 2}, {"goal_not_reached", 1}}}},
+                 {"bullet", {20, 11, {{"contact_too_fast", 9}}}}};
   r.wallTime = 2.0;
   r.error = "";
   return r;
@@ -79,8 +80,39 @@ TEST_CASE("a CSV row reads back to the same result", "[bench][csv]") {
   CHECK(b.planDuration == 2.125);
   CHECK(b.execution.at("ode").successes == 17);
   CHECK(b.execution.at("bullet").trials == 20);
+  CHECK(b.execution.at("ode").failures == r.execution.at("ode").failures);
+  CHECK(b.execution.at("bullet").failures == r.execution.at("bullet").failures);
   CHECK(b.error == "needs \"quotes\", commas, and a newline");
   CHECK(b.executionSuccessRate() == Approx(28.0 / 40.0));
+}
+
+TEST_CASE("execution failure reasons are one column per engine, reason:count joined by ';'", "[bench][csv]") {
+  const auto header = csvHeader(kEngines);
+  const auto col = std::find(header.begin(), header.end(), "exec_ode_failures");
+  REQUIRE(col != header.end());
+  CHECK(*(col - 1) == "exec_ode_successes");
+  const auto row = formatCsvRow(sampleResult(0, "x"), header);
+  CHECK(row.find("goal_not_reached:1;robot_hit_target:2") != std::string::npos);
+  CHECK(row.find("contact_too_fast:9") != std::string::npos);
+  // A malformed list is an error naming the line and the column.
+  TempDir dir;
+  const auto path = dir.file("results.csv");
+  {
+    CsvAppender csv(path, header);
+    csv.append(sampleResult(0, "x"));
+  }
+  std::string text = readText(path);
+  const auto at = text.find("contact_too_fast:9");
+  REQUIRE(at != std::string::npos);
+  text.replace(at, 18, "contact_too_fast=9");
+  writeText(path, text);
+  try {
+    readResultsCsv({path});
+    FAIL("a malformed failure list was accepted");
+  } catch (const Error& e) {
+    CHECK(e.diagnostics().front().line == 2);
+    CHECK(e.diagnostics().front().key == "exec_bullet_failures");
+  }
 }
 
 TEST_CASE("resume reads finished ids and survives a torn last line", "[bench][csv]") {
