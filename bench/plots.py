@@ -302,9 +302,7 @@ def failure_table(krrt, scenes, engines, engines_exec, md):
     # failed trial (the first invalid state, or goal_not_reached).
     if not any(("exec_%s_failures" % e) in r for r in krrt[:1] for e in engines_exec):
         return
-    md.append("## Why executions failed (KRRT plans; failed trials by reason)\n")
-    md.append("| scene | plan engine | executed in | failed / trials | reasons |")
-    md.append("|---|---|---|---|---|")
+    lines = []
     for scene in scenes:
         for pe in engines:
             sel = [r for r in krrt if r["engine"] == pe and scene_of(r) == scene and r["solved"] == "1"]
@@ -318,7 +316,13 @@ def failure_table(krrt, scenes, engines, engines_exec, md):
                     for reason, c in exec_failures(r, xe).items():
                         total[reason] = total.get(reason, 0) + c
                 reasons = ", ".join("%s %d" % (x, c) for x, c in sorted(total.items(), key=lambda t: (-t[1], t[0])))
-                md.append("| %s | %s | %s | %d/%d | %s |" % (scene, pe, xe, n - k, n, reasons or "-"))
+                lines.append("| %s | %s | %s | %d/%d | %s |" % (scene, pe, xe, n - k, n, reasons or "-"))
+    if not lines:
+        return
+    md.append("## Why executions failed (KRRT plans; failed trials by reason)\n")
+    md.append("| scene | plan engine | executed in | failed / trials | reasons |")
+    md.append("|---|---|---|---|---|")
+    md.extend(lines)
     md.append("")
 
 

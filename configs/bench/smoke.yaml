@@ -23,10 +23,11 @@ experiments:
   - name: baselines
     planners: [rrt]
   # One run with the default budget-sized search, so CI also covers executing a solved plan in
-  # both engines (seed 3 solves scenario1 in ODE in under 700 iterations).
+  # both engines (seed 1 solves scenario1 in ODE in 904 iterations; smoke_check.cmake fails if
+  # it stops solving).
   - name: execution
     engines: [ode]
-    seeds: [3]
+    seeds: [1]
     time_limit: 60
     set: {max_iterations: 1500, confidence_samples: 10, control_samples: 10, bias: 0.3,
           robustness_threshold: 0.6}
