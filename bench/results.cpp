@@ -105,9 +105,6 @@ std::string readAll(const std::string& path) {
   return ss.str();
 }
 
-}  // namespace
-
-namespace {
 // exec_<engine>_trials | _successes | _failures; the suffix is matched from the end, so an
 // engine name may itself contain '_'.
 struct ExecutionColumn {

@@ -86,7 +86,7 @@ TEST_CASE("a CSV row reads back to the same result", "[bench][csv]") {
   CHECK(b.executionSuccessRate() == Approx(28.0 / 40.0));
 }
 
-TEST_CASE("execution failure reasons are one column per engine, reason:count joined by ';'", "[bench][csv]") {
+TEST_CASE("execution failure reasons are one column per engine of reason:count pairs", "[bench][csv]") {
   const auto header = csvHeader(kEngines);
   const auto col = std::find(header.begin(), header.end(), "exec_ode_failures");
   REQUIRE(col != header.end());
