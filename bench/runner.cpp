@@ -270,8 +270,13 @@ void logLine(std::ostream* log, std::size_t done, std::size_t total, const RunRe
     line.setf(std::ios::fixed);
     line.precision(2);
     line << " in " << r.planningTime << " s";
-    for (const auto& [engine, t] : r.execution)
+    for (const auto& [engine, t] : r.execution) {
       line << ", exec " << engine << " " << t.successes << "/" << t.trials;
+      // The commonest failure reason says at a glance why a plan does not transfer.
+      const auto top = std::max_element(t.failures.begin(), t.failures.end(),
+                                        [](const auto& a, const auto& b) { return a.second < b.second; });
+      if (top != t.failures.end() && top->second > 0) line << " (" << top->first << " " << top->second << ")";
+    }
   } else if (!r.error.empty()) {
     line << " (" << r.error << ")";
   }
