@@ -410,8 +410,8 @@ TEST_CASE("plan validation rejects goal-reaching paths whose replays fail too of
   const Plan strict = planValidated(0.9);
   CHECK_FALSE(strict.stats.solved);
   CHECK(strict.stats.rejectedPlans > 0);
-  // 4 of 20 are: a goal-reaching path soon passes. (Not always the first: a final approach that
-  // grazes the target's box in some replays fails more than half of them.)
+  // 4 of 20 are: a goal-reaching path soon passes. (Not always the first: 5 paths were rejected,
+  // presumably final approaches that graze the target's box in some replays; not checked.)
   const Plan lenient = planValidated(0.2);
   CHECK(lenient.stats.solved);
   CHECK(lenient.stats.rejectedPlans < strict.stats.rejectedPlans / 2);  // measured 5 against 26
