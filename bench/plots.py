@@ -300,7 +300,8 @@ def exec_failures(r, engine):
 def failure_table(krrt, scenes, engines, engines_exec, md):
     # Why the executions of the transfer matrix failed, per cell: the validity reason of each
     # failed trial (the first invalid state, or goal_not_reached).
-    if not any(("exec_%s_failures" % e) in r for r in krrt[:1] for e in engines_exec):
+    # Sweeps recorded before the failures column have none: no table rather than a table of "-".
+    if not krrt or not any(("exec_%s_failures" % e) in krrt[0] for e in engines_exec):
         return
     lines = []
     for scene in scenes:

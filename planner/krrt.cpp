@@ -189,6 +189,7 @@ int KRRT::searchControls(const Node& near, const Pose& pRand, std::uint64_t iter
   const auto& limits = context_.controlLimits();
   candidates_.resize(static_cast<std::size_t>(k));
   candidateStates_.resize(static_cast<std::size_t>(k));
+  const Vec3 targetSigma = context_.targetSigma(near.region);
   // Draw every candidate's control up front from its own stream: independent of thread count.
   for (int j = 0; j < k; ++j) {
     Rng rng(streamSeed(settings_.seed, iteration, static_cast<std::uint64_t>(j), kTagCandidate));
@@ -202,12 +203,12 @@ int KRRT::searchControls(const Node& near, const Pose& pRand, std::uint64_t iter
     if (j < settings_.steeredControls) {
       c.u = steeredControl(w.q, finger, pRand, duration, maxTcpSpeed);
     } else if (j < settings_.steeredControls + settings_.goalSteeredControls) {
-      const Pose goal = nearestGoalPose(near.state->ee, w.bodies[static_cast<std::size_t>(context_.checker().target())].pose,
-                                        context_.targetSigma(near.region));
+      const Pose goal =
+          nearestGoalPose(near.state->ee, w.bodies[static_cast<std::size_t>(context_.checker().target())].pose, targetSigma);
       c.u = steeredControl(w.q, finger, goal, duration);
     }
   }
-  GoalStop stop{&context_.goal(), context_.targetSigma(near.region)};
+  GoalStop stop{&context_.goal(), targetSigma};
   const Pose reference = context_.startTargetPose();
   const double w = context_.run().planner.rotationWeight;
   auto propagate = [&](std::size_t j, int worker) {
