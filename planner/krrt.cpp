@@ -38,7 +38,7 @@ KRRT::KRRT(const oc::SpaceInformationPtr& si, PlanningContext& context, KrrtSett
       settings_(settings),
       sampler_(context.scene(), context.knowledge().targetRegion, settings.bias),
       pushSampler_(context.scene(), context.knowledge()) {
-  specs_.approximateSolutions = false;
+  specs_.approximateSolutions = true;
   specs_.directed = true;
 }
 
@@ -164,12 +164,14 @@ void KRRT::checkGoal(Node& node, std::uint64_t iteration) {
   // inside R_goal, stop after one step and would be chosen as near-copies of it.
   if (!node.particles.empty() && graspableFraction(node) <= settings_.robustnessThreshold) {
     ++rejectedPlans_;
+    node.goalRejected = true;
     nn_->remove(&node);
   } else if (settings_.validationTrials <= 0 || validatePlan(node, iteration) >= settings_.validationSuccess) {
     solution_ = &node;
   } else {
     // Its children would start inside R_goal and fail validation the same way.
     ++rejectedPlans_;
+    node.goalRejected = true;
     nn_->remove(&node);
   }
 }
@@ -454,10 +456,26 @@ double KRRT::validatePlan(const Node& goal, std::uint64_t iteration) {
   return static_cast<double>(ok) / static_cast<double>(m);
 }
 
-std::vector<const KRRT::Node*> KRRT::solutionNodes() const {
-  std::vector<const Node*> path;
-  for (const Node* n = solution_; n; n = n->parent) path.insert(path.begin(), n);
+namespace {
+template <typename NodeT>
+std::vector<const NodeT*> rootPath(const NodeT* end) {
+  std::vector<const NodeT*> path;
+  for (const NodeT* n = end; n; n = n->parent) path.push_back(n);
+  std::reverse(path.begin(), path.end());
   return path;
+}
+}  // namespace
+
+std::vector<const KRRT::Node*> KRRT::solutionNodes() const { return rootPath(solution_); }
+
+std::vector<const KRRT::Node*> KRRT::approximateNodes() const {
+  if (solution_) return solutionNodes();
+  // Pending nodes have not passed their confidence index; the others below are out of the tree.
+  const Node* best = nullptr;
+  for (const Node* n : nodes_)
+    if (!n->pending && !n->rejected && !n->goalRejected && (!best || n->goalDistance < best->goalDistance)) best = n;
+  if (!best || !best->parent) return {};
+  return rootPath(best);
 }
 
 ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
@@ -565,14 +583,17 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
   }
   report();
 
-  if (!solution_) return ob::PlannerStatus::TIMEOUT;
+  // Without a solution, the path to the node nearest R_goal is OMPL's approximate solution.
+  const std::vector<const Node*> nodes = approximateNodes();
+  if (nodes.empty()) return ob::PlannerStatus::TIMEOUT;
   auto path = std::make_shared<oc::PathControl>(si_);
-  for (const Node* n : solutionNodes()) {
+  for (const Node* n : nodes) {
     if (n->parent) path->append(n->state, n->control, n->steps * siC_->getPropagationStepSize());
     else path->append(n->state);
   }
-  pdef_->addSolutionPath(path, false, 0.0, getName());
-  return ob::PlannerStatus::EXACT_SOLUTION;
+  const bool exact = solution_ != nullptr;
+  pdef_->addSolutionPath(path, !exact, exact ? 0.0 : nodes.back()->goalDistance, getName());
+  return exact ? ob::PlannerStatus::EXACT_SOLUTION : ob::PlannerStatus::APPROXIMATE_SOLUTION;
 }
 
 void KRRT::getPlannerData(ob::PlannerData& data) const {

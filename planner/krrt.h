@@ -127,6 +127,9 @@ class KRRT : public ompl::base::Planner {
     /// parent's until they do; `iteration` is the one that made the node (its trial streams).
     bool pending = false;
     bool rejected = false;  ///< failed its lazy evaluation: out of the tree (kept for ownership)
+    /// Reached R_goal but failed plan validation or path confidence's graspable check: out of
+    /// nearest-neighbour selection, and never the end of an approximate path.
+    bool goalRejected = false;
     std::uint64_t iteration = 0;
   };
 
@@ -144,6 +147,10 @@ class KRRT : public ompl::base::Planner {
 
   /// Root-to-goal nodes of the last solution (empty if none). Valid until clear().
   std::vector<const Node*> solutionNodes() const;
+  /// Without a solution: root-to-node nodes of the approximate solution, the path to the
+  /// evaluated node nearest R_goal (goal distance), the first such node on ties; empty if that
+  /// is the root. With a solution: solutionNodes(). Valid until clear().
+  std::vector<const Node*> approximateNodes() const;
   std::uint64_t iterations() const { return iterations_; }
   /// Nodes in the tree (the root, evaluated nodes and, with lazy confidence, nodes not yet
   /// evaluated); nodes that failed a lazy evaluation are not counted.

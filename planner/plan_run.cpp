@@ -216,8 +216,9 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
     plan.stats.noValidControl = krrt->noValidControl();
     plan.stats.bestGoalDistance = krrt->bestGoalDistance();
     plan.stats.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
-    if (plan.stats.solved) {
-      for (const KRRT::Node* n : krrt->solutionNodes()) {
+    plan.stats.approximate = status == ob::PlannerStatus::APPROXIMATE_SOLUTION;
+    if (plan.stats.solved || plan.stats.approximate) {
+      for (const KRRT::Node* n : krrt->approximateNodes()) {
         if (!n->parent) continue;
         PlanEdge e;
         e.control = n->u;
@@ -238,7 +239,7 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
     plan.stats.solved = pdef->hasExactSolution();
     plan.stats.approximate = !plan.stats.solved && pdef->hasApproximateSolution();
     plan.stats.bestGoalDistance = pdef->getSolutionDifference();
-    if (plan.stats.solved) {
+    if (plan.stats.solved || plan.stats.approximate) {
       auto* path = pdef->getSolutionPath()->as<oc::PathControl>();
       const unsigned dof = static_cast<unsigned>(context.controlLimits().size());
       for (std::size_t i = 0; i < path->getControlCount(); ++i) {

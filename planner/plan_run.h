@@ -73,7 +73,9 @@ struct PlanEdge {
 
 struct PlanStatistics {
   bool solved = false;
-  bool approximate = false;          ///< baselines: OMPL returned an approximate solution
+  /// Not solved, and `edges` hold the path to the tree node nearest R_goal (OMPL's approximate
+  /// solution; bestGoalDistance is how far it ends from R_goal for KRRT).
+  bool approximate = false;
   double planningTime = 0.0;         ///< s, wall clock of the solve
   std::uint64_t iterations = 0;      ///< KRRT: Alg. 4 loop iterations; baselines: 0 (unknown)
   /// Vertices (KRRT: including nodes whose confidence index was never evaluated, see
@@ -110,7 +112,8 @@ struct Plan {
   PlanStatistics stats;
   WorldState start;         ///< nominal initial state
   std::vector<ObjectPoseEstimate> startObjects;  ///< initial estimates (scene sigma)
-  std::vector<PlanEdge> edges;  ///< start -> goal; empty when not solved
+  /// start -> goal when solved; start -> the node nearest R_goal when approximate; else empty.
+  std::vector<PlanEdge> edges;
 };
 
 /// Periodic progress while planning (roughly every `progressInterval` seconds, from the

@@ -27,12 +27,17 @@ struct ExecuteArgs {
   std::uint64_t seed = 1;
   int threads = 2;
   bool nominal = false;
+  bool approximate = false;
 };
 
 int runExecute(const ExecuteArgs& args) {
   const Plan plan = readPlanJson(args.plan);
-  if (!plan.stats.solved || plan.edges.empty())
-    throw Error(Diagnostic{args.plan, 0, 0, "solved", "the plan file holds no solution to execute"});
+  if (plan.edges.empty())
+    throw Error(Diagnostic{args.plan, 0, 0, "edges", "the plan file holds no solution to execute"});
+  if (!plan.stats.solved && !args.approximate)
+    throw Error(Diagnostic{args.plan, 0, 0, "solved",
+                           "the plan is approximate (not solved: it ends short of R_goal); pass --approximate to "
+                           "replay it anyway"});
   const std::string runPath = args.run.empty() ? plan.runPath : args.run;
   if (runPath.empty()) throw Error(Diagnostic{args.plan, 0, 0, "run.path", "no run file recorded; pass --run"});
   const RunConfig run = loadRun(runPath);
@@ -46,8 +51,8 @@ int runExecute(const ExecuteArgs& args) {
   options.threads = args.threads;
   options.includeNominal = args.nominal;
   const ExecutionReport r = executePlan(plan, run, km, options);
-  std::printf("plan %s (planned in %s, %zu edges) executed %d times in %s", args.plan.c_str(), plan.engine.c_str(),
-              plan.edges.size(), r.trials, r.engine.c_str());
+  std::printf("%splan %s (planned in %s, %zu edges) executed %d times in %s", plan.stats.solved ? "" : "approximate ",
+              args.plan.c_str(), plan.engine.c_str(), plan.edges.size(), r.trials, r.engine.c_str());
   if (options.sigma) std::printf(" with sigma %.4g", *options.sigma);
   else std::printf(" with the scene's uncertainty");
   std::printf("\nsuccess: %d/%d = %.1f %% (95%% CI %.1f %% - %.1f %%)\n", r.successes, r.trials, 100.0 * r.successRate,
@@ -83,6 +88,8 @@ CommandRunner addExecuteCommand(CLI::App& app) {
   sub->add_option("--seed", args->seed, "Seed of the perturbations");
   sub->add_option("--threads", args->threads, "Worker threads")->check(CLI::PositiveNumber);
   sub->add_flag("--nominal", args->nominal, "Make trial 0 the unperturbed start");
+  sub->add_flag("--approximate", args->approximate,
+                "Replay an approximate (unsolved) plan too: shows where and why its path fails");
   return [args] { return runExecute(*args); };
 }
 

@@ -99,18 +99,18 @@ int runPlan(const PlanArgs& args) {
     std::printf(", %llu goal-reaching paths rejected (no more than R of the trials graspable)",
                 static_cast<unsigned long long>(s.rejectedPlans));
   std::printf("\n");
-  if (s.solved) {
+  if (!s.solved) std::printf("best goal distance reached: %.3f\n", s.bestGoalDistance);
+  if (!plan.edges.empty()) {
     const double dt = plan.config.physics.timeStep;
     int steps = 0;
     for (const auto& e : plan.edges) steps += e.steps;
-    std::printf("plan: %zu edges, %.2f s of motion\n", plan.edges.size(), steps * dt);
+    std::printf("%s: %zu edges, %.2f s of motion\n", s.solved ? "plan" : "approximate plan (to the node nearest R_goal)",
+                plan.edges.size(), steps * dt);
     for (std::size_t i = 0; i < plan.edges.size(); ++i) {
       const auto& e = plan.edges[i];
       std::printf("  edge %2zu: %3d steps, confidence %.2f, TCP (%.3f, %.3f, %.3f)\n", i, e.steps, e.confidence,
                   e.endEffector.position.x(), e.endEffector.position.y(), e.endEffector.position.z());
     }
-  } else {
-    std::printf("best goal distance reached: %.3f\n", s.bestGoalDistance);
   }
   if (args.profile) printProfile(plan);
   if (!args.out.empty()) {

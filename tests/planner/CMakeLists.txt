@@ -28,5 +28,9 @@ if(TARGET kpmp)
   if(TARGET kpmp::engines)
     add_test(NAME planner_cli_plan_not_solved
       COMMAND sh -c "$<TARGET_FILE:kpmp> plan ${PROJECT_SOURCE_DIR}/configs/runs/scenario1.yaml --iterations 3 --quiet; test $? -eq 3")
+    # An unsolved run writes its approximate path; execute replays it only when asked to.
+    set(_approx ${CMAKE_CURRENT_BINARY_DIR}/approximate_plan.json)
+    add_test(NAME planner_cli_execute_approximate_only_when_asked
+      COMMAND sh -c "$<TARGET_FILE:kpmp> plan ${PROJECT_SOURCE_DIR}/configs/runs/scenario1.yaml --iterations 20 --threads 1 --quiet --out ${_approx}; test $? -eq 3 || exit 1; $<TARGET_FILE:kpmp> execute ${_approx} --trials 2; test $? -eq 2 || exit 1; $<TARGET_FILE:kpmp> execute ${_approx} --trials 2 --approximate | grep -q 'approximate plan'")
   endif()
 endif()

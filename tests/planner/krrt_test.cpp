@@ -272,6 +272,28 @@ TEST_CASE("KRRT reaches R_goal in the mock world on the free scene", "[krrt]") {
   }
 }
 
+TEST_CASE("an unsolved KRRT run returns the path to the node nearest R_goal as an approximate plan", "[krrt]") {
+  auto scene = makeBlockedScene();
+  RunConfig run = makeRun(scene);
+  run.planner.maxIterations = 60;
+  const Plan plan = planMock(run, 2, 5);
+  REQUIRE_FALSE(plan.stats.solved);
+  CHECK(plan.stats.approximate);
+  REQUIRE_FALSE(plan.edges.empty());
+  CHECK(plan.stats.bestGoalDistance > 0.0);
+  for (const auto& e : plan.edges) CHECK(e.confidence > run.planner.robustnessThreshold);
+  // Its nominal replay is valid at every state and ends where the planner's node is, short of R_goal.
+  ExecutionOptions exec;
+  exec.engines = mockRegistry();
+  exec.trials = 1;
+  exec.includeNominal = true;
+  const ExecutionReport nominal = executePlan(plan, run, makeKnowledge(*scene), exec);
+  CHECK(nominal.results[0].outcome == Validity::GoalNotReached);
+  CHECK(nominal.results[0].finalStateHash == plan.edges.back().stateHash);
+  // And it does not depend on the thread count either.
+  requireSamePlan(plan, planMock(run, 1, 5), /*sameWork=*/false);
+}
+
 TEST_CASE("planRun rejects bad input", "[krrt]") {
   auto scene = makeFreeScene();
   RunConfig run = makeRun(scene);
