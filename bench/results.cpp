@@ -451,25 +451,4 @@ void CsvAppender::append(const RunResult& result) {
   if (::fsync(fd_) != 0) sysError(path_, "fsync failed");
 }
 
-void writeFileAtomically(const std::string& path, const std::string& text) {
-  const fs::path target(path);
-  const fs::path tmp = target.parent_path() /
-                       ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()));
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) sysError(tmp.string(), "cannot create");
-  try {
-    writeAll(fd, text, tmp.string());
-    if (::fsync(fd) != 0) sysError(tmp.string(), "fsync failed");
-  } catch (...) {
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw;
-  }
-  ::close(fd);
-  if (::rename(tmp.c_str(), target.c_str()) != 0) {
-    ::unlink(tmp.c_str());
-    sysError(path, "cannot rename into place");
-  }
-}
-
 }  // namespace kpmp::bench

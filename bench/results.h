@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "bench/sweep.h"
+#include "core/output_file.h"
 
 namespace kpmp::bench {
 
@@ -105,9 +106,6 @@ class CsvAppender {
   std::vector<std::string> header_;
   int fd_ = -1;
 };
-
-/// Writes `text` to `path` atomically: a temporary file in the same directory, fsync, rename.
-void writeFileAtomically(const std::string& path, const std::string& text);
 
 /// Ids of rows in `rows`, for --resume.
 std::set<std::string> finishedIds(const std::vector<RunResult>& rows);

@@ -13,6 +13,7 @@ kpmp_add_library(kpmp_core kpmp::core
     body_table.cpp
     robot_collision.cpp
     engine_registry.cpp
+    output_file.cpp
   PUBLIC_LIBS
     Eigen3::Eigen
   PRIVATE_LIBS

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <mutex>
@@ -146,6 +147,8 @@ Shape toShape(const urdf::Geometry& g, const std::string& link, const std::strin
 }  // namespace
 
 std::shared_ptr<const RobotModel> RobotModel::loadUrdf(const std::string& path) {
+  std::error_code dirEc;
+  if (std::filesystem::is_directory(path, dirEc)) fail(path, "'" + path + "' is a directory, not a URDF file");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot open URDF file '" + path + "'");
   std::ostringstream text;

@@ -204,11 +204,38 @@ RunConfig loadRun(const std::string& path, const std::vector<std::string>& avail
   return loadRunImpl(path, &availableEngines);
 }
 
+int yamlKeyLine(const std::string& path, const std::string& dottedKey) {
+  try {
+    YAML::Node node = YAML::LoadFile(path);
+    std::size_t start = 0;
+    int line = 0;
+    while (start <= dottedKey.size()) {
+      const std::size_t dot = std::min(dottedKey.find('.', start), dottedKey.size());
+      const std::string part = dottedKey.substr(start, dot - start);
+      if (!node.IsMap()) return 0;
+      YAML::Node next;
+      for (auto it = node.begin(); it != node.end(); ++it) {
+        if (it->first.IsScalar() && it->first.Scalar() == part) {
+          line = it->first.Mark().line + 1;
+          next = it->second;
+          break;
+        }
+      }
+      if (!next) return 0;
+      node = next;
+      start = dot + 1;
+    }
+    return line;
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+
 bool isRunFile(const std::string& path) {
   try {
     const YAML::Node doc = YAML::LoadFile(path);
     return doc.IsMap() && doc["scene"];
-  } catch (const YAML::Exception&) {
+  } catch (const std::exception&) {  // YAML errors, and reading a directory
     return false;
   }
 }
@@ -312,8 +339,8 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
     add("planner.predicted_candidates",
         "must be 0 (propagate all k controls, the paper) or 1 (in predicted order until one is valid), got " +
             std::to_string(p.predictedCandidates));
-  if (p.threads < 1)
-    add("planner.threads", "needs at least 1 thread, got " + std::to_string(p.threads));
+  if (p.threads < 1 || p.threads > kMaxThreads)
+    add("planner.threads", "must be from 1 to " + std::to_string(kMaxThreads) + ", got " + std::to_string(p.threads));
   return out;
 }
 

@@ -32,6 +32,10 @@ struct ValidityConfig {
   double fallHeight = 0.02;               ///< m, an object this far below the table top fell
 };
 
+/// Upper bound of planner.threads (and of --threads, --jobs): a worker owns a world clone, and
+/// far more threads than cores only costs memory and start-up time.
+constexpr int kMaxThreads = 256;
+
 /// KRRT and baseline parameters; names in comments are the paper's.
 struct PlannerConfig {
   std::string type = "krrt";          ///< krrt | rrt | kpiece | sst | est | pdst
@@ -84,5 +88,9 @@ bool isRunFile(const std::string& path);
 
 /// Semantic checks of the planner/physics parameters (ranges), as diagnostics without a line.
 std::vector<Diagnostic> validateRunParameters(const RunConfig& run);
+
+/// The 1-based line of a dotted key ("goal.uncertainty_sigmas") in a YAML file, or 0 if the file
+/// cannot be read or lacks the key: for problems found after loading (e.g. an empty R_goal).
+int yamlKeyLine(const std::string& path, const std::string& dottedKey);
 
 }  // namespace kpmp

@@ -415,6 +415,11 @@ bool MapReader::pose(const std::string& key, Pose& out, Need need) {
 }
 
 YAML::Node loadDocument(Reader& reader, const std::string& path) {
+  std::error_code dirEc;
+  if (fs::is_directory(path, dirEc)) {
+    reader.error(Location{}, "", "'" + path + "' is a directory, not a YAML file");
+    return YAML::Node();
+  }
   std::ifstream in(path);
   if (!in) {
     std::error_code ec;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace kpmp {
 namespace {
@@ -139,6 +140,53 @@ bool GoalRegion::feasible(const Pose& target, const Vec3& targetSigma) const {
     if (contains(Pose(target.position + depth * z, Quat(r)), target, targetSigma, fingers)) return true;
   }
   return false;
+}
+
+std::vector<Diagnostic> goalRegionProblems(const RunConfig& run, const GoalRegion& goal, const Pose& target,
+                                           const Vec3& targetSigma) {
+  if (goal.feasible(target, targetSigma)) return {};
+  const double sigmaXY = std::max(targetSigma.x(), targetSigma.y());
+  const double ksigma = run.goal.uncertaintySigmas * sigmaXY;
+  const double half = goal.targetHalfWidth(target, Vec3::UnitY());
+  char buffer[512];
+  Diagnostic d;
+  if (!goal.feasible(target, Vec3::Zero())) {
+    std::snprintf(buffer, sizeof buffer,
+                  "R_goal is empty: the target does not fit between the open pads even without uncertainty "
+                  "(the gap is %.4f m; the target is %.4f m wide across the closing axis at best); widen "
+                  "robot.gripper_opening",
+                  goal.opening(), 2.0 * half);
+    d.file = run.scenePath;
+    d.key = "robot.gripper_opening";
+  } else if (ksigma > 2.0 * run.goal.positionTolerance) {
+    std::snprintf(buffer, sizeof buffer,
+                  "R_goal is empty: %.1f sigma (%.4f m) of target uncertainty exceeds twice "
+                  "goal.position_tolerance (%.4f m), so no TCP depth keeps a displaced target "
+                  "between the pads; raise goal.position_tolerance or lower goal.uncertainty_sigmas",
+                  run.goal.uncertaintySigmas, ksigma, run.goal.positionTolerance);
+    d.file = run.sourcePath;
+    d.key = "goal.uncertainty_sigmas";
+  } else {
+    std::snprintf(buffer, sizeof buffer,
+                  "R_goal is empty: the target's half width %.4f m + %.1f sigma (%.4f m, sigma %.4f m from "
+                  "the scene's uncertainty) exceeds half the gripper opening (%.4f m); lower "
+                  "goal.uncertainty_sigmas, or widen robot.gripper_opening in the scene",
+                  half, run.goal.uncertaintySigmas, ksigma, sigmaXY, 0.5 * goal.opening());
+    d.file = run.sourcePath;
+    d.key = "goal.uncertainty_sigmas";
+  }
+  d.message = buffer;
+  d.line = d.file.empty() ? 0 : yamlKeyLine(d.file, d.key);
+  return {d};
+}
+
+std::vector<Diagnostic> goalRegionProblems(const RunConfig& run) {
+  const SceneDescription& scene = *run.scene;
+  const GoalRegion goal(run.scene, run.goal, run.planner.rotationWeight);
+  const Pose& target = scene.objects[static_cast<std::size_t>(scene.targetIndex())].pose;
+  return goalRegionProblems(run, goal, target,
+                            Vec3(scene.uncertainty.positionSigma, scene.uncertainty.positionSigma,
+                                 scene.uncertainty.yawSigma));
 }
 
 Pose GoalRegion::centre(const Pose& target, const Quat& orientation, const Vec3& targetSigma) const {

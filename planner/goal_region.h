@@ -16,6 +16,7 @@
 // Thread-safe: const after construction.
 #pragma once
 
+#include "core/error.h"
 #include "core/run_config.h"
 #include "core/scene.h"
 #include "core/world_state.h"
@@ -86,5 +87,16 @@ class GoalRegion {
   double fingerLength_ = 0.0;      ///< m, pad extent along the approach axis (TCP z)
   double fingerHalfHeight_ = 0.0;  ///< m, pad half extent along TCP x
 };
+
+/// Why R_goal is empty for `target` at its pose with uncertainty `targetSigma` under `run`'s goal
+/// block and scene, each problem naming the key to change (the scene's robot.gripper_opening when
+/// the bare target does not fit the opening, else the run's goal.uncertainty_sigmas) with its
+/// file and line; empty when R_goal holds a pose. `kpmp plan` stops on these, `kpmp check`
+/// reports them first.
+std::vector<Diagnostic> goalRegionProblems(const RunConfig& run, const GoalRegion& goal, const Pose& target,
+                                           const Vec3& targetSigma);
+/// The same at the scene's initial target pose and the scene's pose uncertainty (the target lies
+/// in its own target region, so K_m gives it that uncertainty).
+std::vector<Diagnostic> goalRegionProblems(const RunConfig& run);
 
 }  // namespace kpmp

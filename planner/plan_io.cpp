@@ -10,13 +10,22 @@
 // with 17 significant digits, so a plan reads back bit-identically.
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <unistd.h>
 
+#include "core/output_file.h"
 #include "planner/plan_run.h"
 
 namespace kpmp {
+
+namespace {
+// An edge longer than this many steps is not one the planner makes (control_duration is in the
+// tens); the bound keeps a corrupted file from replaying for hours.
+constexpr long long kMaxPlanEdgeSteps = 1000000;
+}  // namespace
 namespace {
 using nlohmann::json;
 
@@ -203,65 +212,91 @@ void writePlanJson(const Plan& plan, const std::string& path) {
   }
   j["edges"] = edges;
 
-  const std::string temp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error("cannot write plan file '" + temp + "'");
-    out << j.dump(1) << '\n';
-    out.flush();
-    if (!out) {
-      std::remove(temp.c_str());
-      throw Error("cannot write plan file '" + temp + "'");
-    }
-  }
-  if (std::rename(temp.c_str(), path.c_str()) != 0) {
-    std::remove(temp.c_str());
-    throw Error("cannot move plan file into place at '" + path + "'");
-  }
+  writeFileAtomically(path, j.dump(1) + "\n", "plan file");
 }
 
 Plan readPlanJson(const std::string& path) {
+  std::error_code dirEc;
+  if (std::filesystem::is_directory(path, dirEc))
+    throw Error(Diagnostic{path, 0, 0, "", "is a directory, not a plan file"});
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(Diagnostic{path, 0, 0, "", "cannot open plan file"});
   Plan plan;
+  // The key being read, so a wrong type or a missing field is reported where it is.
+  std::string where;
   try {
     const json j = json::parse(in);
     if (j.value("format", "") != "kpmp-plan")
       throw Error(Diagnostic{path, 0, 0, "format", "not a kpmp plan file"});
+    where = "format_version";
     plan.formatVersion = j.at("format_version").get<int>();
     if (plan.formatVersion != Plan::kFormatVersion)
       throw Error(Diagnostic{path, 0, 0, "format_version",
                              "unsupported plan format version " + std::to_string(plan.formatVersion) +
                                  " (this kpmp reads " + std::to_string(Plan::kFormatVersion) + ")"});
+    where = "run";
     plan.runPath = j.at("run").at("path").get<std::string>();
     plan.runHash = j.at("run").at("hash").get<std::string>();
+    where = "scene";
     plan.scenePath = j.at("scene").at("path").get<std::string>();
     plan.sceneHash = j.at("scene").at("hash").get<std::string>();
+    where = "engine";
     plan.engine = j.at("engine").get<std::string>();
+    where = "seed";
     plan.seed = j.at("seed").get<std::uint64_t>();
+    where = "planner";
     plan.plannerType = j.at("planner").get<std::string>();
+    where = "config";
     readConfig(j.at("config"), plan.config);
     plan.config.sourcePath = plan.runPath;
     plan.config.scenePath = plan.scenePath;
+    where = "statistics";
     readStats(j.at("statistics"), plan.stats);
+    where = "start";
     plan.start = worldState(j.at("start"));
+    where = "start_objects";
     for (const auto& o : j.at("start_objects")) plan.startObjects.push_back(estimate(o));
     for (const auto& e : j.at("edges")) {
+      where = "edges[" + std::to_string(plan.edges.size()) + "]";
       PlanEdge edge;
       edge.control = e.at("control").get<std::vector<double>>();
-      edge.steps = e.at("steps").get<int>();
+      if (edge.control.size() != plan.start.q.size())
+        throw Error(Diagnostic{path, 0, 0, where + ".control",
+                               "has " + std::to_string(edge.control.size()) + " joint velocities, the start state " +
+                                   std::to_string(plan.start.q.size()) + " joints"});
+      for (double u : edge.control)
+        if (!std::isfinite(u)) throw Error(Diagnostic{path, 0, 0, where + ".control", "is not finite"});
+      const json& steps = e.at("steps");
+      if (!steps.is_number_integer() || steps.get<long long>() < 1 || steps.get<long long>() > kMaxPlanEdgeSteps)
+        throw Error(Diagnostic{path, 0, 0, where + ".steps",
+                               "must be an integer from 1 to " + std::to_string(kMaxPlanEdgeSteps) + ", got " +
+                                   steps.dump()});
+      edge.steps = steps.get<int>();
       edge.confidence = e.at("confidence").get<double>();
       edge.endEffector = pose(e.at("end_effector"));
       edge.q = e.at("q").get<std::vector<double>>();
-      edge.stateHash = std::stoull(e.at("state_hash").get<std::string>(), nullptr, 16);
+      const std::string hash = e.at("state_hash").get<std::string>();
+      if (hash.empty() || hash.size() > 16 || hash.find_first_not_of("0123456789abcdefABCDEF") != std::string::npos)
+        throw Error(Diagnostic{path, 0, 0, where + ".state_hash", "must be up to 16 hex digits, got '" + hash + "'"});
+      edge.stateHash = std::stoull(hash, nullptr, 16);
       for (const auto& o : e.at("objects")) edge.objects.push_back(estimate(o));
       plan.edges.push_back(std::move(edge));
     }
   } catch (const json::exception& e) {
-    throw Error(Diagnostic{path, 0, 0, "", std::string("malformed plan file: ") + e.what()});
+    throw Error(Diagnostic{path, 0, 0, where, std::string("malformed plan file: ") + e.what()});
   } catch (const std::invalid_argument& e) {
-    throw Error(Diagnostic{path, 0, 0, "", std::string("malformed plan file: ") + e.what()});
+    throw Error(Diagnostic{path, 0, 0, where, std::string("malformed plan file: ") + e.what()});
   }
+  // The recorded parameters drive the replay (time step, tolerances): the run file's ranges hold.
+  std::vector<Diagnostic> problems;
+  // (The knowledge files are the run file's business: execute reasons with the run it is given.)
+  for (Diagnostic d : validateRunParameters(plan.config)) {
+    if (d.key.rfind("knowledge.", 0) == 0) continue;
+    d.file = path;
+    d.key = "config." + d.key;
+    problems.push_back(std::move(d));
+  }
+  if (!problems.empty()) throw Error(std::move(problems));
   return plan;
 }
 

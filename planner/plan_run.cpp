@@ -99,26 +99,8 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
       start, run.scene->uncertainty.positionSigma, run.scene->uncertainty.yawSigma);
   plan.startObjects = context.estimates(start, initialRegion);
   const Vec3 sigma0 = context.targetSigma(initialRegion);
-  if (!context.goal().feasible(context.startTargetPose(), sigma0)) {
-    const double half = context.goal().targetHalfWidth(context.startTargetPose(), Vec3::UnitY());
-    const double ksigma = run.goal.uncertaintySigmas * std::max(sigma0.x(), sigma0.y());
-    char buffer[512];
-    if (ksigma > 2.0 * run.goal.positionTolerance) {
-      std::snprintf(buffer, sizeof buffer,
-                    "R_goal is empty: %.1f sigma (%.4f m) of target uncertainty exceeds twice "
-                    "goal.position_tolerance (%.4f m), so no TCP depth keeps a displaced target "
-                    "between the pads; raise goal.position_tolerance or lower goal.uncertainty_sigmas",
-                    run.goal.uncertaintySigmas, ksigma, run.goal.positionTolerance);
-      throw Error(Diagnostic{run.sourcePath, 0, 0, "goal.uncertainty_sigmas", buffer});
-    }
-    std::snprintf(buffer, sizeof buffer,
-                  "R_goal is empty: the target's half width %.4f m + %.1f sigma (%.4f m) exceeds half the "
-                  "gripper opening (%.4f m); widen robot.gripper_opening in the scene or lower "
-                  "goal.uncertainty_sigmas in the run",
-                  half, run.goal.uncertaintySigmas, run.goal.uncertaintySigmas * std::max(sigma0.x(), sigma0.y()),
-                  0.5 * context.goal().opening());
-    throw Error(Diagnostic{run.sourcePath, 0, 0, "goal.uncertainty_sigmas", buffer});
-  }
+  if (auto problems = goalRegionProblems(run, context.goal(), context.startTargetPose(), sigma0); !problems.empty())
+    throw Error(std::move(problems));
 
   auto si = omplglue::makeSpaceInformation(context, run.planner.seed);
   const int k = std::max(1, run.planner.controlSamples);

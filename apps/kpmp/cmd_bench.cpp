@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "apps/kpmp/commands.h"
+#include "apps/kpmp/option_checks.h"
 #include "bench/runner.h"
 #include "bench/sweep.h"
 #include "core/error.h"
@@ -43,7 +44,7 @@ CommandRunner addBenchCommand(CLI::App& app) {
   sub->add_option("sweep", a->sweep, "sweep file (BENCH.yaml)")->required();
   sub->add_option("--out", a->out, "output directory (default: bench-<sweep name>)");
   sub->add_option("-j,--jobs", a->jobs, "runs in parallel, each in its own process")
-      ->check(CLI::Range(1, 256));
+      ->check(integerIn(1, kMaxThreads));
   sub->add_flag("--resume", a->resume,
                 "continue an interrupted sweep: skip runs already in the CSV");
   sub->add_option(

@@ -16,6 +16,9 @@
 #include "apps/kpmp/commands.h"
 #include "core/body_table.h"
 #include "core/error.h"
+#ifdef KPMP_CLI_PLAN
+#include "planner/goal_region.h"
+#endif
 #include "core/run_config.h"
 #include "core/scene.h"
 #include "engines/builtin.h"
@@ -204,7 +207,7 @@ bool isSweepFile(const std::string& path) {
   try {
     const YAML::Node doc = YAML::LoadFile(path);
     return doc.IsMap() && doc["runs"] && !doc["scene"];
-  } catch (const YAML::Exception&) {
+  } catch (const std::exception&) {  // YAML errors, and reading a directory
     return false;
   }
 }
@@ -306,6 +309,10 @@ CommandRunner addCheckCommand(CLI::App& app) {
 #endif
         } else if (isRunFile(file)) {
           const RunConfig run = loadRun(file, engines);
+#ifdef KPMP_CLI_PLAN
+          // What `kpmp plan` would stop on before planning: an R_goal that holds no pose.
+          if (auto problems = goalRegionProblems(run); !problems.empty()) throw Error(std::move(problems));
+#endif
           if (!*quiet) {
             std::cout << file << ": run OK\n";
             printRun(run, std::cout);

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "apps/kpmp/commands.h"
+#include "apps/kpmp/option_checks.h"
 #include "core/error.h"
 #include "core/run_config.h"
 #include "engines/builtin.h"
@@ -31,7 +32,11 @@ struct ExecuteArgs {
 };
 
 int runExecute(const ExecuteArgs& args) {
+  if (!args.engine.empty()) requireEngine(args.engine);
   const Plan plan = readPlanJson(args.plan);
+  if (args.engine.empty() && !builtinEngines().has(plan.engine))
+    throw Error(Diagnostic{args.plan, 0, 0, "engine",
+                           "the planning engine '" + plan.engine + "' is not compiled into this build; pass --engine"});
   if (plan.edges.empty())
     throw Error(Diagnostic{args.plan, 0, 0, "edges", "the plan file holds no solution to execute"});
   if (!plan.stats.solved && !args.approximate)
@@ -83,10 +88,11 @@ CommandRunner addExecuteCommand(CLI::App& app) {
   sub->add_option("plan", args->plan, "Plan file written by kpmp plan --out")->required();
   sub->add_option("--run", args->run, "Run file (default: the one recorded in the plan)");
   sub->add_option("--engine", args->engine, "Engine to execute in (default: the planning engine)");
-  sub->add_option("--trials", args->trials, "Number of perturbed executions")->check(CLI::PositiveNumber);
-  sub->add_option("--sigma", args->sigma, "Std. dev. of x, y (m) and yaw (rad) instead of the scene's");
-  sub->add_option("--seed", args->seed, "Seed of the perturbations");
-  sub->add_option("--threads", args->threads, "Worker threads")->check(CLI::PositiveNumber);
+  sub->add_option("--trials", args->trials, "Number of perturbed executions")->check(integerIn(1, 1000000));
+  sub->add_option("--sigma", args->sigma, "Std. dev. of x, y (m) and yaw (rad) instead of the scene's (<= 1)")
+      ->check(nonNegativeFinite(1.0));
+  sub->add_option("--seed", args->seed, "Seed of the perturbations")->check(unsignedInteger());
+  sub->add_option("--threads", args->threads, "Worker threads")->check(integerIn(1, kMaxThreads));
   sub->add_flag("--nominal", args->nominal, "Make trial 0 the unperturbed start");
   sub->add_flag("--approximate", args->approximate,
                 "Replay an approximate (unsolved) plan too: shows where and why its path fails");

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "apps/kpmp/commands.h"
+#include "apps/kpmp/option_checks.h"
 #include "core/error.h"
 #include "core/run_config.h"
 #include "knowledge/reasoner.h"
@@ -134,7 +135,7 @@ CommandRunner addKnowledgeCommand(CLI::App& app) {
   cmd->add_option("run", *runPath, "Run file (configs/runs/*.yaml)")->required();
   cmd->add_flag("--json", *json, "Print K_m as JSON");
   cmd->add_option("--rule-time-limit", *timeLimit, "Seconds each rule call may take")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveFinite(3600));
   return [runPath, json, timeLimit]() {
     const RunConfig run = loadRun(*runPath);
     ReasonerOptions options;

@@ -9,7 +9,9 @@
 #include <string>
 
 #include "apps/kpmp/commands.h"
+#include "apps/kpmp/option_checks.h"
 #include "core/error.h"
+#include "core/output_file.h"
 #include "core/run_config.h"
 #include "engines/builtin.h"
 #include "knowledge/reasoner.h"
@@ -31,6 +33,9 @@ struct PlanArgs {
   bool profile = false;
   bool quiet = false;
   bool eagerConfidence = false;
+  // 0 is a valid seed and a valid budget (until T_max): "given" is whether the flag was passed.
+  const CLI::Option* seedOption = nullptr;
+  const CLI::Option* iterationsOption = nullptr;
 };
 
 void printProfile(const Plan& plan) {
@@ -54,18 +59,22 @@ void printProfile(const Plan& plan) {
 }
 
 int runPlan(const PlanArgs& args) {
+  // Before anything slow: a plan that cannot be written, or an engine that is not there, would
+  // only show up after the whole planning time.
+  if (!args.out.empty()) requireWritableFile(args.out, "--out");
+  if (!args.engine.empty()) requireEngine(args.engine);
   const RunConfig run = loadRun(args.run);
   const ManipulationKnowledge km = reason(run);
   PlanOptions options;
   options.engines = builtinEngines();
   if (!args.engine.empty()) options.engine = args.engine;
-  if (args.seed) options.seed = args.seed;
+  if (args.seedOption && args.seedOption->count() > 0) options.seed = args.seed;
   if (args.time > 0) options.maxTime = args.time;
   if (args.threads > 0) options.threads = args.threads;
   options.lazyConfidence = !args.eagerConfidence;
   RunConfig effective = run;
   if (!args.planner.empty()) effective.planner.type = args.planner;
-  if (args.iterations) effective.planner.maxIterations = args.iterations;
+  if (args.iterationsOption && args.iterationsOption->count() > 0) effective.planner.maxIterations = args.iterations;
   const std::string engine = options.engine ? *options.engine : run.engine;
   std::printf("planning %s: scene %s, engine %s, planner %s, seed %llu, T_max %.0f s, %d thread(s)\n",
               run.sourcePath.c_str(), run.scene->name.c_str(), engine.c_str(), effective.planner.type.c_str(),
@@ -127,12 +136,17 @@ CommandRunner addPlanCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("plan", "Plan the grasp approach of a run file (KRRT or a baseline)");
   sub->add_option("run", args->run, "Run file (configs/runs/*.yaml)")->required();
   sub->add_option("--engine", args->engine, "Physics engine (overrides the run file)");
-  sub->add_option("--seed", args->seed, "Random seed (overrides planner.seed)");
-  sub->add_option("--time", args->time, "Time limit T_max in s (overrides planner.max_time)");
-  sub->add_option("--iterations", args->iterations, "Iteration budget (overrides planner.max_iterations)");
+  args->seedOption =
+      sub->add_option("--seed", args->seed, "Random seed (overrides planner.seed)")->check(unsignedInteger());
+  sub->add_option("--time", args->time, "Time limit T_max in s (overrides planner.max_time)")
+      ->check(positiveFinite(1e7));
+  args->iterationsOption =
+      sub->add_option("--iterations", args->iterations, "Iteration budget (overrides planner.max_iterations; 0 = until T_max)")
+          ->check(unsignedInteger());
   sub->add_option("--planner", args->planner, "krrt | rrt | kpiece | sst | est | pdst (overrides planner.type)");
   sub->add_option("--out", args->out, "Write the plan file (JSON) here");
-  sub->add_option("--threads", args->threads, "Worker threads (overrides planner.threads)");
+  sub->add_option("--threads", args->threads, "Worker threads (overrides planner.threads)")
+      ->check(integerIn(1, kMaxThreads));
   sub->add_flag("--profile", args->profile, "Print where the planning time went");
   sub->add_flag("--quiet", args->quiet, "No progress lines");
   sub->add_flag("--eager-confidence", args->eagerConfidence,

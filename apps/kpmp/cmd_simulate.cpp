@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "apps/kpmp/commands.h"
+#include "apps/kpmp/option_checks.h"
 #include "core/error.h"
 #include "core/run_config.h"
 #include "engines/builtin.h"
@@ -69,6 +70,11 @@ std::vector<double> parseControl(const std::string& spec, const RobotModel& robo
       throw controlError("value of '" + name + "' is not a finite number: '" + value + "'");
     if (seen[static_cast<std::size_t>(index)])
       throw controlError("joint '" + name + "' given twice");
+    // Beyond the URDF limit the motors cannot follow it, and a huge value blows the step up.
+    const double limit = robot.joints()[static_cast<std::size_t>(robot.armJoints()[static_cast<std::size_t>(index)])].limits.velocity;
+    if (limit > 0.0 && std::abs(v) > limit)
+      throw controlError("value of '" + name + "' (" + value + " rad/s) exceeds the joint's URDF velocity limit " +
+                         std::to_string(limit) + " rad/s");
     seen[static_cast<std::size_t>(index)] = true;
     u[static_cast<std::size_t>(index)] = v;
     if (comma == spec.size()) break;
@@ -84,6 +90,7 @@ struct SimulateOptions {
 };
 
 int simulate(const SimulateOptions& o) {
+  if (!o.engine.empty()) requireEngine(o.engine);
   const RunConfig run = loadRun(o.runFile);
   const std::string engine = o.engine.empty() ? run.engine : o.engine;
   const SceneDescription& scene = *run.scene;
@@ -153,7 +160,8 @@ CommandRunner addSimulateCommand(CLI::App& app) {
   sub->add_option("run", options->runFile, "run file (configs/runs/*.yaml)")->required();
   sub->add_option("--engine", options->engine,
                   "physics engine, overriding the run file's (ode, bullet)");
-  sub->add_option("--seconds", options->seconds, "simulated time in s (default 2)");
+  sub->add_option("--seconds", options->seconds, "simulated time in s (default 2, at most 3600)")
+      ->check(positiveFinite(3600));
   sub->add_option(
       "--control", options->control,
       "joint velocities in rad/s, e.g. \"j1=0.3,j2=-0.2\" (jN = N-th arm joint, or URDF joint "

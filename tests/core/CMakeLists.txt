@@ -8,6 +8,7 @@ kpmp_add_test(core_tests
     types_test.cpp
     world_state_test.cpp
     robot_collision_test.cpp
+    output_file_test.cpp
     ${KPMP_CORE_CONFIG_TESTS}
   LIBS
     kpmp::core

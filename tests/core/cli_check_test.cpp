@@ -163,3 +163,50 @@ TEST_CASE("kpmp check on a sweep finds what kpmp bench would reject in the middl
   CHECK(r.output.find("planner.bias") != std::string::npos);
   fs::remove_all(dir);
 }
+
+TEST_CASE("kpmp check reports an empty R_goal at the key to change, as kpmp plan would", "[cli]") {
+  const fs::path dir = fs::temp_directory_path() / ("kpmp_check_goal_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string configs = sourceDir() + "/configs";
+  auto writeFile = [&](const std::string& name, const std::string& text) {
+    const std::string path = (dir / name).string();
+    std::ofstream(path) << text;
+    return path;
+  };
+  auto runFile = [&](const std::string& name, const std::string& scene, const std::string& goal) {
+    return writeFile(name, "scene: " + scene + "\nengine: ode\nknowledge: {ontology: " + configs +
+                               "/knowledge/kpmp.owl, rules: " + configs + "/knowledge/reasoning.pl}\n" + goal +
+                               "planner: {type: krrt, max_time: 60, bias: 0.3, robustness_threshold: 0.6,\n"
+                               "          confidence_samples: 10, control_samples: 10, control_duration: [5, 40],\n"
+                               "          seed: 1, threads: 2}\n");
+  };
+  // 3 sigma of 1 cm beside a 2.5 cm radius is more than half the 10 cm opening: the run's sigmas.
+  const std::string wide = runFile("sigmas.yaml", configs + "/scenes/scenario1.yaml",
+                                   "goal: {position_tolerance: 0.02,\n       uncertainty_sigmas: 3}\n");
+  Result r = runCheck({wide});
+  INFO(r.output);
+  CHECK(r.exitCode == 2);
+  CHECK(r.output.find(wide + ":5:") != std::string::npos);
+  CHECK(r.output.find("goal.uncertainty_sigmas: R_goal is empty") != std::string::npos);
+  // A 4 cm opening for a 5 cm target: no sigma helps, the scene's opening is to blame.
+  std::ifstream in(configs + "/scenes/scenario1.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string scene = text.str();
+  const std::size_t at = scene.find("gripper_opening: 0.10");
+  REQUIRE(at != std::string::npos);
+  scene.replace(at, std::string("gripper_opening: 0.10").size(), "gripper_opening: 0.04");
+  const std::size_t urdf = scene.find("../robots/");
+  REQUIRE(urdf != std::string::npos);
+  scene.replace(urdf, std::string("../robots/").size(), configs + "/robots/");
+  const std::string narrowScene = writeFile("narrow.yaml", scene);
+  int line = 1;
+  for (std::size_t i = 0; i < scene.find("gripper_opening: 0.04"); ++i) line += scene[i] == '\n';
+  const std::string narrow = runFile("narrow_run.yaml", narrowScene, "");
+  r = runCheck({narrow});
+  INFO(r.output);
+  CHECK(r.exitCode == 2);
+  CHECK(r.output.find(narrowScene + ":" + std::to_string(line) + ":") != std::string::npos);
+  CHECK(r.output.find("robot.gripper_opening: R_goal is empty") != std::string::npos);
+  fs::remove_all(dir);
+}

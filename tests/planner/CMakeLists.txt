@@ -28,6 +28,14 @@ if(TARGET kpmp)
   if(TARGET kpmp::engines)
     add_test(NAME planner_cli_plan_not_solved
       COMMAND sh -c "$<TARGET_FILE:kpmp> plan ${PROJECT_SOURCE_DIR}/configs/runs/scenario1.yaml --iterations 3 --quiet; test $? -eq 3")
+    # Bad flags are bad input (exit 2) before any planning, never a silent fallback to the run file.
+    set(_run ${PROJECT_SOURCE_DIR}/configs/runs/scenario1.yaml)
+    foreach(_flags "--time -1" "--time nan" "--threads 0" "--threads 100000" "--seed -1" "--iterations -1"
+                   "--engine physx" "--out /nonexistent_dir/plan.json" "--out /dev/null" "--out ${CMAKE_CURRENT_BINARY_DIR}")
+      string(MAKE_C_IDENTIFIER "${_flags}" _name)
+      add_test(NAME planner_cli_plan_rejects${_name}
+        COMMAND sh -c "$<TARGET_FILE:kpmp> plan ${_run} --iterations 50 --quiet ${_flags}; test $? -eq 2")
+    endforeach()
     # An unsolved run writes its approximate path; execute replays it only when asked to.
     set(_approx ${CMAKE_CURRENT_BINARY_DIR}/approximate_plan.json)
     add_test(NAME planner_cli_execute_approximate_only_when_asked

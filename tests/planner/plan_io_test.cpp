@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -115,6 +116,55 @@ TEST_CASE("malformed plan files are rejected with the file named", "[planio]") {
   CHECK_THROWS_AS(readPlanJson(path), Error);
   CHECK_THROWS_AS(readPlanJson(tempPath("does_not_exist.json")), Error);
   std::remove(path.c_str());
+}
+
+TEST_CASE("a plan file with a bad edge or bad recorded parameters is rejected at the key", "[planio]") {
+  auto scene = makeFreeScene();
+  RunConfig run = makeRun(scene);
+  run.planner.maxIterations = 3000;
+  PlanOptions options;
+  options.engines = mockRegistry();
+  const Plan plan = planRun(run, makeKnowledge(*scene), options);
+  REQUIRE(plan.stats.solved);
+  const std::string good = tempPath("edited_good.json"), bad = tempPath("edited.json");
+  writePlanJson(plan, good);
+  nlohmann::json original;
+  std::ifstream(good) >> original;
+  struct Edit {
+    const char* key;  ///< the diagnostic's key
+    std::function<void(nlohmann::json&)> apply;
+  };
+  const std::vector<Edit> edits = {
+      {"edges[0].steps", [](nlohmann::json& j) { j["edges"][0]["steps"] = 0; }},
+      {"edges[0].steps", [](nlohmann::json& j) { j["edges"][0]["steps"] = 3.5; }},
+      {"edges[0].steps", [](nlohmann::json& j) { j["edges"][0]["steps"] = 1000000000000LL; }},
+      {"edges[0].control", [](nlohmann::json& j) { j["edges"][0]["control"].erase(0); }},
+      {"edges[0].state_hash", [](nlohmann::json& j) { j["edges"][0]["state_hash"] = "zz"; }},
+      {"edges[0]", [](nlohmann::json& j) { j["edges"][0]["control"][0] = "fast"; }},
+      {"config.physics.time_step", [](nlohmann::json& j) { j["config"]["physics"]["time_step"] = -0.005; }},
+      {"config.validity.contact_velocity_threshold",
+       [](nlohmann::json& j) { j["config"]["validity"]["contact_velocity_threshold"] = -1; }},
+      {"format_version", [](nlohmann::json& j) { j["format_version"] = "one"; }},
+  };
+  for (const Edit& e : edits) {
+    nlohmann::json j = original;
+    e.apply(j);
+    std::ofstream(bad) << j.dump();
+    INFO(e.key);
+    try {
+      readPlanJson(bad);
+      FAIL("accepted an edited plan: " << e.key);
+    } catch (const Error& error) {
+      REQUIRE_FALSE(error.diagnostics().empty());
+      const Diagnostic& d = error.diagnostics().front();
+      INFO(d.format());
+      CHECK(d.file == bad);
+      CHECK(d.key == e.key);
+    }
+  }
+  CHECK_NOTHROW(readPlanJson(good));
+  std::remove(good.c_str());
+  std::remove(bad.c_str());
 }
 
 TEST_CASE("Wilson interval matches known values", "[planio]") {

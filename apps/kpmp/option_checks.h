@@ -1,0 +1,82 @@
+// Validators for command-line values, so a bad flag is exit 2 with a message naming it instead
+// of a silent fallback. CLI11's own PositiveNumber/Range accept inf and nan in places, wrap
+// negative numbers into unsigned ones, and print DBL_MAX in their messages.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+#include "core/error.h"
+#include "engines/builtin.h"
+
+namespace kpmp::cli {
+
+/// Throws Error naming `--engine` unless `name` is an engine compiled into this build.
+inline void requireEngine(const std::string& name) {
+  const EngineRegistry engines = builtinEngines();
+  if (engines.has(name)) return;
+  std::string known;
+  for (const auto& n : engines.names()) known += (known.empty() ? "" : ", ") + n;
+  throw Error(Diagnostic{"command line", 0, 0, "--engine",
+                         "unknown or not compiled engine '" + name + "' (this build has: " + known + ")"});
+}
+
+/// A finite number in (0, max].
+inline CLI::Validator positiveFinite(double max) {
+  return CLI::Validator(
+      [max](std::string& s) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (s.empty() || *end != '\0' || !std::isfinite(v) || v <= 0.0 || v > max)
+          return "must be a number > 0 and <= " + CLI::detail::to_string(max) + ", got '" + s + "'";
+        return {};
+      },
+      "(0, " + CLI::detail::to_string(max) + "]");
+}
+
+/// A finite number in [0, max].
+inline CLI::Validator nonNegativeFinite(double max) {
+  return CLI::Validator(
+      [max](std::string& s) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (s.empty() || *end != '\0' || !std::isfinite(v) || v < 0.0 || v > max)
+          return "must be a number >= 0 and <= " + CLI::detail::to_string(max) + ", got '" + s + "'";
+        return {};
+      },
+      "[0, " + CLI::detail::to_string(max) + "]");
+}
+
+/// Decimal digits only, fitting 64 bits (no sign: "-1" would otherwise wrap to 2^64 - 1).
+inline CLI::Validator unsignedInteger() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos)
+          return "must be a non-negative integer, got '" + s + "'";
+        errno = 0;
+        (void)std::strtoull(s.c_str(), nullptr, 10);
+        if (errno == ERANGE) return "must fit in 64 bits, got '" + s + "'";
+        return {};
+      },
+      "UINT64");
+}
+
+/// An integer in [lo, hi].
+inline CLI::Validator integerIn(long lo, long hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& s) -> std::string {
+        char* end = nullptr;
+        errno = 0;
+        const long v = std::strtol(s.c_str(), &end, 10);
+        if (s.empty() || *end != '\0' || errno == ERANGE || v < lo || v > hi)
+          return "must be an integer from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got '" + s + "'";
+        return {};
+      },
+      "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+}
+
+}  // namespace kpmp::cli

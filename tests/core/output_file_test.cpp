@@ -1,0 +1,54 @@
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <functional>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/output_file.h"
+
+using namespace kpmp;
+namespace fs = std::filesystem;
+
+namespace {
+std::string readAll(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string keyOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.diagnostics().front().key;
+  }
+  return "(no error)";
+}
+}  // namespace
+
+TEST_CASE("an output file is replaced whole, and never over a directory or a device", "[output]") {
+  const fs::path dir = fs::temp_directory_path() / ("kpmp_output_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string file = (dir / "out.json").string();
+  writeFileAtomically(file, "first");
+  writeFileAtomically(file, "second");
+  CHECK(readAll(file) == "second");
+  std::size_t entries = 0;
+  for (const auto& e : fs::directory_iterator(dir)) entries += e.is_regular_file() ? 1 : 0;
+  CHECK(entries == 1);  // no temporary left behind
+  // Refused before anything is written, naming the option that gave the path.
+  CHECK(keyOf([&] { requireWritableFile(dir.string(), "--out"); }) == "--out");
+  CHECK(keyOf([&] { requireWritableFile((dir / "missing" / "x.json").string(), "--out"); }) == "--out");
+  CHECK(keyOf([&] { writeFileAtomically("/dev/null", "x", "--out"); }) == "--out");
+  CHECK(fs::is_character_file("/dev/null"));  // still the device
+  const fs::path link = dir / "link.json";
+  fs::create_symlink(file, link);
+  CHECK(keyOf([&] { requireWritableFile(link.string(), "--out"); }) == "--out");
+  CHECK(keyOf([&] { requireWritableFile(file, "--out"); }) == "(no error)");
+  fs::remove_all(dir);
+}
