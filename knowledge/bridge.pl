@@ -141,7 +141,34 @@ fail_with(File, Line, Fmt, Args) :-
 kpmp_init :-
     open_string("", In),
     set_stream(In, alias(user_input)),
-    set_prolog_flag(debug_on_error, false).
+    % Rules that write to user_output explicitly would land in kpmp's stdout (which may be JSON).
+    set_stream(user_error, alias(user_output)),
+    set_prolog_flag(debug_on_error, false),
+    at_halt(halt_guard).
+
+%   Rules run inside kpmp: halt/0,1 there would end kpmp with the rule's status and no message.
+%   While a rules file loads or runs, halt is cancelled (it then fails) and reported afterwards.
+:- dynamic halt_requested/0.
+
+halt_guard :-
+    (   nb_current(kpmp_guard_halt, true)
+    ->  assertz(halt_requested),
+        cancel_halt('a kpmp rules file called halt')
+    ;   true
+    ).
+
+%   guarded(+Rules, :Goal): Goal with halt cancelled; succeeds or fails as Goal does, and throws
+%   kpmp_failed if Goal tried to halt.
+guarded(Rules, Goal) :-
+    retractall(halt_requested),
+    setup_call_cleanup(nb_setval(kpmp_guard_halt, true),
+                       ( catch(Goal, E, true) -> Ok = true ; Ok = false ),
+                       nb_setval(kpmp_guard_halt, false)),
+    (   halt_requested
+    ->  fail_with(Rules, 0, "the rules called halt/0,1; a rules file may not end kpmp", [])
+    ;   nonvar(E) -> throw(E)
+    ;   Ok == true
+    ).
 
 %!  kpmp_reason(+Request, -Result) is det.
 %
@@ -182,7 +209,7 @@ reason(request(Ontology, Individuals, SceneFile, Rules, TimeLimit, Facts, Target
     maplist(check_classes(Source, Ontology, FromScene), Pairs),
     memberchk(TargetName-TargetIri-_, Pairs),
     check_target(Source, TargetName, TargetIri),
-    load_rules(Rules, Module),
+    load_rules(Rules, TimeLimit, Module),
     rule_call(Rules, Module, TimeLimit, compute_target_region(TargetIri, TRgn)),
     check_region(Rules, compute_target_region, TRgn),
     rule_call(Rules, Module, TimeLimit, objects_in_target_region(TRgn, InIris)),
@@ -225,7 +252,7 @@ declared_class(Iri) :-
 
 %   A fresh module per call, so a rule removed from the file is gone, and predicates of an
 %   earlier rules file cannot answer for this one.
-load_rules(Rules, Module) :-
+load_rules(Rules, TimeLimit, Module) :-
     (   exists_file(Rules) -> true ; fail_with(Rules, 0, "file not found", []) ),
     flag(kpmp_rules_module, N, N + 1),
     format(atom(Module), 'kpmp_rules_~d', [N]),
@@ -233,11 +260,17 @@ load_rules(Rules, Module) :-
     % non-module file into a second module, and would skip a file it considers loaded. The
     % name keeps the file's directory, so relative use_module/1 directives in it still work.
     format(atom(SourceId), '~w#~d', [Rules, N]),
-    with_capture(Rules,
-                 setup_call_cleanup(
-                     open(Rules, read, In, [encoding(utf8)]),
-                     load_files(Module:SourceId, [stream(In), if(true), redefine_module(true)]),
-                     close(In))),
+    % Its directives run now: the rule time limit and the halt guard cover them too.
+    catch(guarded(Rules,
+                  with_capture(Rules,
+                               call_with_time_limit(
+                                   TimeLimit,
+                                   setup_call_cleanup(
+                                       open(Rules, read, In, [encoding(utf8)]),
+                                       load_files(Module:SourceId, [stream(In), if(true), redefine_module(true)]),
+                                       close(In))))),
+          time_limit_exceeded,
+          fail_with(Rules, 0, "loading the rules file (its directives) did not finish within ~w s", [TimeLimit])),
     forall(required_rule(Name/Arity),
            (   functor(Head, Name, Arity),
                predicate_property(Module:Head, defined)
@@ -456,7 +489,7 @@ short_iri(Iri, Short) :-
 rule_call(Rules, Module, TimeLimit, Goal) :-
     goal_text(Goal, Text),
     % A rule's prints go to stderr, never into kpmp's stdout (which may be JSON).
-    catch(with_output_to(string(Out), call_with_time_limit(TimeLimit, once(Module:Goal))),
+    catch(guarded(Rules, with_output_to(string(Out), call_with_time_limit(TimeLimit, once(Module:Goal)))),
           E, true),
     !,
     (   var(E), Out \== "" -> format(user_error, "~w", [Out]) ; true ),
@@ -485,24 +518,35 @@ arg_text(A, T) :- format(atom(T), '~q', [A]).
 check_region(Rules, Pred, Region) :-
     (   valid_region(Region) -> true
     ;   fail_with(Rules, 0,
-                  "~w returned ~q, not region(Rule, box(CX, CY, CZ, HX, HY, HZ)) with halves >= 0",
+                  "~w returned ~q, not region(Rule, box(CX, CY, CZ, HX, HY, HZ)) with finite numbers (m), |value| <= 1000, halves >= 0",
                   [Pred, Region])
     ).
 
 valid_region(region(Rule, box(CX, CY, CZ, HX, HY, HZ))) :-
     atom(Rule),
-    maplist(number, [CX, CY, CZ, HX, HY, HZ]),
+    maplist(sane_length, [CX, CY, CZ, HX, HY, HZ]),
     maplist([H]>>(H >= 0), [HX, HY, HZ]).
+
+%   A finite number of metres no larger than a building: inf, nan and 1e308 are rule bugs.
+sane_length(X) :-
+    number(X),
+    (   float(X) -> float_class(X, C), memberchk(C, [zero, subnormal, normal]) ; true ),
+    abs(X) =< 1000.
 
 in_region_names(Rules, Pairs, Iris, Names) :-
     maplist(iri_name(Rules, Pairs), Iris, Names0),
     exclude(==(''), Names0, Names).
 
-%   The table or an individual outside the scene may be reported by a user's rule; only scene
-%   objects reach the planner.
+%   A user's rule may report the table or the robot (individuals of the scene that are not
+%   objects); only scene objects reach the planner. Anything else is a rule bug: a member that
+%   is not an IRI, or an IRI that names nothing in the scene or the individuals file.
 iri_name(_, Pairs, Iri, Name) :-
     memberchk(Name-Iri-_, Pairs), !.
-iri_name(_, _, _, '').
+iri_name(Rules, _, Iri, '') :-
+    (   atom(Iri), rdf(Iri, rdf:type, _)
+    ->  true
+    ;   fail_with(Rules, 0, "objects_in_target_region/2 returned ~q, which is not an individual of the scene", [Iri])
+    ).
 
 object_knowledge(Rules, Module, TimeLimit, Name-Iri-_, object(Name, ClassName, Regions)) :-
     rule_call(Rules, Module, TimeLimit, object_class(Iri, Class)),

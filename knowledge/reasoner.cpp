@@ -332,7 +332,9 @@ ManipulationKnowledge reason(const SceneDescription& scene, const KnowledgeConfi
                     atomTerm(scene.objects[target].name)});
     PlTerm_var result;
     if (!PlCall("kpmp_bridge", "kpmp_reason", PlTermv(request, result)))
-      throw Error("knowledge: the Prolog bridge failed on " + config.rules);
+      // kpmp_reason/2 catches every error, so only abort/0 (or a crash of Prolog) ends here.
+      throw Error(Diagnostic{config.rules, 0, 0, "knowledge.rules",
+                             "the rules aborted the reasoning (abort/0 or a fatal Prolog error)"});
     if (isFunctor(result, "kpmp_failed", 3)) throwFailure(result, sceneLabel(scene), config, scene);
 
     ManipulationKnowledge km;

@@ -3,6 +3,10 @@
 // every error a user can cause naming the file at fault.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
+#include <cstdio>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -456,9 +460,64 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
     const Diagnostic d = expectError(*scene, shippedConfig());
     CHECK_THAT(d.message, Catch::Contains("ShapedObject"));
   }
+  SECTION("halt in a rule or a directive is an error, not the end of kpmp") {
+    for (const auto& [from, to] :
+         {std::pair<std::string, std::string>{"    gripper(G),\n", "    gripper(G), halt(0),\n"},
+          {"tall_thin_ratio(1.5).", "tall_thin_ratio(1.5).\n:- halt."}}) {
+      const std::string path = editedRules(dir, from, to);
+      const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
+      CHECK(d.file == path);
+      CHECK_THAT(d.message, Catch::Contains("halt"));
+    }
+  }
+  SECTION("a directive that never ends is stopped by the time limit") {
+    const std::string path = editedRules(dir, "tall_thin_ratio(1.5).", "tall_thin_ratio(1.5).\n:- repeat, fail.");
+    ReasonerOptions options;
+    options.ruleTimeLimit = 0.3;
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""}, options);
+    CHECK(d.file == path);
+  }
+  SECTION("a region with infinite or absurd extents is rejected") {
+    const std::string path =
+        editedRules(dir,
+                    "compute_target_region(Target, region(target_box_gripper_reach, box(X, Y, Z, "
+                    "HX, HY, HZ))) :-",
+                    "compute_target_region(_, region(r, box(0, 0, 0, H, H, H))) :- H is inf, !.\n"
+                    "compute_target_region(Target, region(target_box_gripper_reach, box(X, Y, Z, HX, HY, HZ))) :-");
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
+    CHECK(d.file == path);
+    CHECK_THAT(d.message, Catch::Contains("finite"));
+  }
+  SECTION("objects_in_target_region naming something that is not in the scene") {
+    const std::string path = editedRules(dir, "objects_in_target_region(region(_, Box), Objects) :-",
+                                         "objects_in_target_region(_, [ghost, 42]) :- !.\n"
+                                         "objects_in_target_region(region(_, Box), Objects) :-");
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
+    CHECK(d.file == path);
+    CHECK_THAT(d.message, Catch::Contains("ghost") && Catch::Contains("not an individual"));
+  }
   // Whatever failed before, the engine still answers the next call.
   const ManipulationKnowledge km = reason(*clutteredScene(), shippedConfig());
   CHECK(km.inTargetRegion("target"));
+}
+
+TEST_CASE("text a rule writes to user_output goes to stderr, never into kpmp's stdout", "[knowledge]") {
+  const std::string dir = scratchDir("user_output");
+  const std::string path = editedRules(dir, "    gripper(G),\n", "    gripper(G), format(user_output, \"from a rule~n\", []),\n");
+  // stdout is a pipe to this test's own process in CTest: redirect it to a file around the call.
+  const std::string captured = dir + "/stdout.txt";
+  std::fflush(stdout);
+  const int saved = ::dup(1);
+  FILE* file = std::fopen(captured.c_str(), "w");
+  REQUIRE(file);
+  ::dup2(::fileno(file), 1);
+  const ManipulationKnowledge km = reason(*clutteredScene(), KnowledgeConfig{kOntology, path, ""});
+  std::fflush(stdout);
+  ::dup2(saved, 1);
+  ::close(saved);
+  std::fclose(file);
+  CHECK(km.inTargetRegion("target"));
+  CHECK(readFile(captured).find("from a rule") == std::string::npos);
 }
 
 TEST_CASE("the shipped example individuals file carries a manipulation constraint",
