@@ -8,6 +8,7 @@
 #include <mutex>
 #include <sstream>
 
+#include <Eigen/Eigenvalues>
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -16,13 +17,30 @@
 namespace kpmp {
 namespace {
 
-[[noreturn]] void fail(const std::string& file, const std::string& message) {
+[[noreturn]] void fail(const std::string& file, const std::string& message, int line = 0) {
   Diagnostic d;
   d.file = file;
+  d.line = line;
   d.key = "urdf";
   d.message = message;
   throw Error(std::move(d));
 }
+
+// urdfdom keeps no line numbers: the line of `<tag ... name="NAME"` in the text, or 0.
+int elementLine(const std::string& xml, const std::string& tag, const std::string& name) {
+  for (std::size_t at = xml.find("<" + tag); at != std::string::npos; at = xml.find("<" + tag, at + 1)) {
+    const std::size_t end = xml.find('>', at);
+    const std::string element = xml.substr(at, end == std::string::npos ? std::string::npos : end - at);
+    if (element.find("name=\"" + name + "\"") != std::string::npos ||
+        element.find("name='" + name + "'") != std::string::npos)
+      return 1 + static_cast<int>(std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+  }
+  return 0;
+}
+
+// Joint offsets beyond this (m) are a typo or garbage, not a robot: the engines lose all
+// precision at such distances.
+constexpr double kMaxJointOffset = 100.0;
 
 // urdfdom reports why it rejected a file only through console_bridge. While we parse, collect
 // those messages so the Error can carry them; on success, pass warnings on to whoever was
@@ -204,7 +222,13 @@ std::shared_ptr<const RobotModel> RobotModel::fromUrdfString(const std::string& 
       joint.childLink = static_cast<int>(model->links_.size());
       joint.origin = toPose(uj.parent_to_joint_origin_transform);
       if (!finitePose(joint.origin))
-        fail(sourceName, "joint '" + uj.name + "': origin has a non-finite number");
+        fail(sourceName, "joint '" + uj.name + "': origin has a non-finite number", elementLine(xml, "joint", uj.name));
+      if (joint.origin.position.cwiseAbs().maxCoeff() > kMaxJointOffset) {
+        std::ostringstream m;
+        m << "joint '" << uj.name << "': origin xyz (" << joint.origin.position.transpose()
+          << ") m is beyond " << kMaxJointOffset << " m from its parent link";
+        fail(sourceName, m.str(), elementLine(xml, "joint", uj.name));
+      }
       joint.axis = Vec3(uj.axis.x, uj.axis.y, uj.axis.z);
       if (joint.type != JointType::Fixed) {
         const double n = joint.axis.norm();
@@ -251,7 +275,18 @@ std::shared_ptr<const RobotModel> RobotModel::fromUrdfString(const std::string& 
         fail(sourceName, "link '" + ul.name + "': mass must be finite and not negative, got " +
                              std::to_string(inertial.mass));
       if (!inertial.inertia.allFinite() || !finitePose(inertial.origin))
-        fail(sourceName, "link '" + ul.name + "': inertial has a non-finite number");
+        fail(sourceName, "link '" + ul.name + "': inertial has a non-finite number", elementLine(xml, "link", ul.name));
+      if (inertial.mass > 0.0) {
+        // A physical inertia tensor is positive semi-definite; engines reject or explode on others.
+        const Eigen::SelfAdjointEigenSolver<Mat3> eig(inertial.inertia);
+        const Vec3 moments = eig.eigenvalues();
+        if (moments.minCoeff() < -1e-9 * std::max(1.0, moments.cwiseAbs().maxCoeff()))
+          fail(sourceName,
+               "link '" + ul.name + "': inertia is not positive semi-definite (principal moments " +
+                   std::to_string(moments.x()) + ", " + std::to_string(moments.y()) + ", " +
+                   std::to_string(moments.z()) + " kg m^2)",
+               elementLine(xml, "link", ul.name));
+      }
       // A zero-mass inertial is how URDF writes "this link is a massless frame".
       if (inertial.mass > 0.0) link.inertial = inertial;
     }
@@ -265,6 +300,23 @@ std::shared_ptr<const RobotModel> RobotModel::fromUrdfString(const std::string& 
       link.collisions.push_back(cs);
     }
     model->links_.push_back(std::move(link));
+  }
+  // A link moved by a joint needs mass (its own, or that of links fixed to it): the engines
+  // cannot integrate a massless moving body (ODE refuses it, Bullet moves it arbitrarily).
+  std::vector<double> groupMass(model->links_.size(), 0.0);
+  for (std::size_t i = model->links_.size(); i-- > 0;) {
+    const Link& l = model->links_[i];
+    groupMass[i] += l.inertial ? l.inertial->mass : 0.0;
+    if (l.parentJoint < 0) continue;
+    const Joint& j = model->joints_[static_cast<std::size_t>(l.parentJoint)];
+    if (j.type == JointType::Fixed) {
+      groupMass[static_cast<std::size_t>(j.parentLink)] += groupMass[i];
+    } else if (!(groupMass[i] > 0.0)) {
+      fail(sourceName,
+           "link '" + l.name + "' is moved by joint '" + j.name +
+               "' but has no mass (nor has any link fixed to it); give it an <inertial> with mass > 0",
+           elementLine(xml, "link", l.name));
+    }
   }
   return model;
 }

@@ -432,3 +432,31 @@ TEST_CASE("A small URDF parses: primitives, inertial frame, sphere", "[robot]") 
   const Pose p = m->linkPose(1, Pose(), {1.0});
   CHECK(near(p * arm.collisions[0].origin.position, Vec3(0, 0, 0.4)));
 }
+
+TEST_CASE("URDFs no engine can simulate are rejected at the link or joint's line", "[robot]") {
+  // A two-link arm; each case breaks one thing.
+  auto urdf = [](const std::string& childInertial, const std::string& origin) {
+    return "<robot name='r'>\n"
+           "  <link name='base'><inertial><mass value='1'/><inertia ixx='1' iyy='1' izz='1' ixy='0' ixz='0' iyz='0'/></inertial></link>\n"
+           "  <joint name='j1' type='revolute'>\n"
+           "    <parent link='base'/><child link='arm'/><origin xyz='" + origin + "'/><axis xyz='0 0 1'/>\n"
+           "    <limit lower='-1' upper='1' velocity='1' effort='1'/>\n"
+           "  </joint>\n"
+           "  <link name='arm'>" + childInertial + "</link>\n"
+           "</robot>\n";
+  };
+  const std::string good = "<inertial><mass value='1'/><inertia ixx='0.1' iyy='0.1' izz='0.1' ixy='0' ixz='0' iyz='0'/></inertial>";
+  CHECK_NOTHROW(kpmp::RobotModel::fromUrdfString(urdf(good, "0 0 0.1"), "r.urdf"));
+  auto lineOf = [](const std::string& xml) {
+    try {
+      kpmp::RobotModel::fromUrdfString(xml, "r.urdf");
+    } catch (const kpmp::Error& e) {
+      return e.diagnostics().front().line;
+    }
+    return -1;
+  };
+  CHECK(lineOf(urdf("", "0 0 0.1")) == 7);  // a moving link without mass
+  CHECK(lineOf(urdf("<inertial><mass value='1'/><inertia ixx='-1' iyy='0.1' izz='0.1' ixy='0' ixz='0' iyz='0'/></inertial>",
+                    "0 0 0.1")) == 7);      // an inertia that is not positive semi-definite
+  CHECK(lineOf(urdf(good, "0 0 1e300")) == 3);  // a joint offset far beyond any robot
+}
