@@ -14,6 +14,7 @@
 #include <ctime>
 #include <deque>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -285,6 +286,54 @@ void logLine(std::ostream* log, std::size_t done, std::size_t total, const RunRe
 
 }  // namespace
 
+namespace {
+// A resumed sweep must be the one that wrote the rows: a row whose id the sweep still has but
+// whose recorded engine, planner, seed, time limit or overridden parameters differ would be
+// skipped as done and mixed into the tables as if it were this sweep's run.
+void requireSameRuns(const std::vector<RunResult>& rows, const std::vector<RunSpec>& specs,
+                     const std::string& csvPath, std::ostream* log) {
+  std::map<std::string, const RunSpec*> byId;
+  for (const auto& s : specs) byId[s.id] = &s;
+  std::set<std::string> seen;
+  std::size_t unknown = 0, duplicates = 0;
+  std::vector<Diagnostic> problems;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const RunResult& r = rows[i];
+    const int line = static_cast<int>(i) + 2;  // after the header
+    if (!seen.insert(r.id).second) ++duplicates;
+    const auto it = byId.find(r.id);
+    if (it == byId.end()) {
+      ++unknown;
+      continue;
+    }
+    const RunSpec& s = *it->second;
+    std::string why;
+    auto differs = [](double a, double b) { return std::abs(a - b) > 1e-9 * std::max({1.0, std::abs(a), std::abs(b)}); };
+    if (r.engine != s.engine) why = "engine " + r.engine + " (the sweep: " + s.engine + ")";
+    else if (r.planner != s.planner) why = "planner " + r.planner + " (the sweep: " + s.planner + ")";
+    else if (r.seed != s.seed) why = "seed " + std::to_string(r.seed);
+    else if (s.timeLimit > 0 && differs(r.timeLimit, s.timeLimit))
+      why = "time_limit " + std::to_string(r.timeLimit) + " (the sweep: " + std::to_string(s.timeLimit) + ")";
+    else
+      for (const auto& [name, value] : s.parameters) {
+        const auto p = r.parameters.find(name);
+        if (p != r.parameters.end() && differs(p->second, value)) {
+          why = name + " " + std::to_string(p->second) + " (the sweep: " + std::to_string(value) + ")";
+          break;
+        }
+      }
+    if (!why.empty() && problems.size() < 5)
+      problems.push_back(Diagnostic{csvPath, line, 0, "--resume",
+                                    "run " + r.id + " was recorded with " + why +
+                                        "; the sweep file changed since: use a new --out"});
+  }
+  if (!problems.empty()) throw Error(std::move(problems));
+  if (log && (unknown || duplicates))
+    *log << "resume: " << csvPath << " has " << unknown << " rows of runs this sweep does not have and "
+         << duplicates << " repeated rows; they stay in the CSV" << std::endl;
+}
+}  // namespace
+
 SweepOutcome runSweep(const SweepSpec& sweep, const SweepOptions& options, RunContext& context) {
   SweepOutcome outcome;
   fs::create_directories(options.outDir);
@@ -298,7 +347,9 @@ SweepOutcome runSweep(const SweepSpec& sweep, const SweepOptions& options, RunCo
       throw Error(Diagnostic{
           outcome.csvPath, 0, 0, "--resume",
           "results already exist; pass --resume to continue this sweep or choose another --out"});
-    done = finishedIds(readResultsCsv({outcome.csvPath}).rows);
+    const std::vector<RunResult> rows = readResultsCsv({outcome.csvPath}).rows;
+    done = finishedIds(rows);
+    requireSameRuns(rows, sweep.expand(), outcome.csvPath, options.log);
   }
   CsvAppender csv(outcome.csvPath, header);
 

@@ -142,8 +142,46 @@ bool GoalRegion::feasible(const Pose& target, const Vec3& targetSigma) const {
   return false;
 }
 
+namespace {
+// An upper bound of how far the end effector can get from the robot's root: the joint offsets
+// along the root-to-TCP chain add up (rotations keep their lengths), plus prismatic travel.
+double reachBound(const RobotModel& robot, const std::string& endEffector) {
+  int link = robot.findLink(endEffector);
+  double reach = 0.0;
+  while (link > 0) {
+    const Link& l = robot.links()[static_cast<std::size_t>(link)];
+    if (l.parentJoint < 0) break;
+    const Joint& j = robot.joints()[static_cast<std::size_t>(l.parentJoint)];
+    reach += j.origin.position.norm();
+    if (j.type == JointType::Prismatic)
+      reach += std::max(std::abs(j.limits.lower), std::abs(j.limits.upper));
+    link = j.parentLink;
+  }
+  return reach;
+}
+}  // namespace
+
 std::vector<Diagnostic> goalRegionProblems(const RunConfig& run, const GoalRegion& goal, const Pose& target,
                                            const Vec3& targetSigma) {
+  const SceneDescription& scene = *run.scene;
+  // Far beyond the arm's reach no search can succeed: say so instead of running to T_max.
+  const double reach = reachBound(*scene.robotModel, scene.robot.endEffector);
+  const double distance = (target.position - scene.robot.basePose.position).norm();
+  const double slack = run.goal.positionTolerance + run.goal.uncertaintySigmas * std::max(targetSigma.x(), targetSigma.y());
+  if (reach > 0.0 && distance > reach + slack) {
+    const int t = scene.targetIndex();
+    char buffer[320];
+    std::snprintf(buffer, sizeof buffer,
+                  "the target is %.3f m from the robot's base, beyond the arm's reach (at most %.3f m from its "
+                  "root to '%s', the sum of the URDF's joint offsets): no pre-grasp pose is reachable",
+                  distance, reach, scene.robot.endEffector.c_str());
+    Diagnostic d;
+    d.file = run.scenePath;
+    d.line = scene.objects[static_cast<std::size_t>(t)].sourceLine;
+    d.key = "objects[" + std::to_string(t) + "].pose";
+    d.message = buffer;
+    return {d};
+  }
   if (goal.feasible(target, targetSigma)) return {};
   const double sigmaXY = std::max(targetSigma.x(), targetSigma.y());
   const double ksigma = run.goal.uncertaintySigmas * sigmaXY;

@@ -125,7 +125,11 @@ void BulletWorld::buildObjects() {
     // Bullet multiplies the coefficients of a pair: sqrt on each gives the geometric mean.
     info.m_friction = std::sqrt(friction);
     info.m_restitution = std::sqrt(restitution);
-    info.m_rollingFriction = 0.0;
+    // Bullet lets a round shape resting on its curved side roll off by itself (a lying cylinder
+    // gains ~0.1 m in 5 s on a level table; ODE keeps it still): a little rolling resistance
+    // (m, the lever of the normal force) stops it. Boxes never roll, and no contact of a round
+    // shape on its flat face turns about a horizontal axis unless it tips.
+    info.m_rollingFriction = shape.type == ShapeType::Box ? 0.0 : kRollingFriction;
     info.m_spinningFriction = 0.0;
     info.m_linearDamping = 0.0;
     info.m_angularDamping = 0.0;

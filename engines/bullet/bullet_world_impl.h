@@ -37,6 +37,8 @@ inline Pose fromBt(const btTransform& t) { return Pose(fromBt(t.getOrigin()), fr
 /// Collision margin of every convex shape (m). Bullet's default 0.04 m is larger than the objects;
 /// box and cylinder shapes keep their full extents (the margin is taken from inside).
 constexpr double kCollisionMargin = 0.001;
+// m, rolling resistance of the round shapes (bullet_build.cpp, buildObjects).
+constexpr double kRollingFriction = 0.001;
 
 /// A manifold point counts as a reported contact when the surfaces meet or overlap (distance <= 0,
 /// m), the meaning ODE's contacts have. Bullet also keeps speculative points with a gap, up to its

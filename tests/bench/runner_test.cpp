@@ -94,6 +94,29 @@ TEST_CASE("a failing run is recorded, not thrown, and resume skips finished runs
   CHECK(ids(rows).size() == 6);
 }
 
+TEST_CASE("resume refuses rows that a different sweep recorded under the same ids", "[bench][runner]") {
+  BrokenSweep s;
+  RunContext context(builtinEngines());
+  auto options = s.options("out");
+  runSweep(s.sweep, options, context);
+  // The same runs with another time limit and bias: their ids do not change, their results would.
+  writeText(s.dir.file("sweep.yaml"),
+            "name: t\nruns: [runs/broken.yaml]\nengines: [ode]\nplanners: [krrt, rrt]\nseeds: 3\n"
+            "time_limit: 99\nexecution: {trials: 2}\n");
+  options.resume = true;
+  try {
+    runSweep(loadSweep(s.dir.file("sweep.yaml")), options, context);
+    FAIL("resumed over rows of another time limit");
+  } catch (const Error& e) {
+    const Diagnostic& d = e.diagnostics().front();
+    CHECK(d.key == "--resume");
+    CHECK(d.line == 2);
+    CHECK(d.message.find("time_limit") != std::string::npos);
+  }
+  // The original sweep still resumes (nothing left to run).
+  CHECK(runSweep(s.sweep, options, context).skipped == 6);
+}
+
 TEST_CASE("worker processes give the same rows as in-process runs", "[bench][runner]") {
   const char* cli = std::getenv("KPMP_CLI");
   if (!cli) {

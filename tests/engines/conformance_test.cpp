@@ -121,6 +121,33 @@ TEST_CASE("objects resting on the table drift less than the tolerance in 2 s", "
   }
 }
 
+TEST_CASE("round objects lying on their curved side stay put on a level table", "[engines][rest]") {
+  // Bullet rolled a lying cylinder away by itself (0.1 m in 5 s, speeding up) before round
+  // shapes got rolling resistance; ODE never did.
+  const std::string engine = GENERATE(from_range(engineNames()));
+  INFO("engine " << engine);
+  const EngineTolerances tol = test::tolerancesFor(engine);
+  auto lying = [](const std::string& name, const Quat& q, double y) {
+    ObjectDescription o = test::cylinderOnTable(name, BodyRole::Manipulatable, 0.03, 0.12, 0.7, y);
+    o.pose = Pose(Vec3(0.7, y, test::kTableTop + 0.03), q);
+    return o;
+  };
+  ObjectDescription ball = test::cylinderOnTable("ball", BodyRole::Manipulatable, 0.03, 0.12, 0.55, 0.3);
+  ball.shape = Shape::sphere(0.03);
+  ball.pose.position.z() = test::kTableTop + 0.03;
+  auto world = makeWorld(engine, test::makeTestScene({lying("along_y", Quat(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitX())), 0.2),
+                                                      lying("along_x", Quat(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitY())), -0.2),
+                                                      ball}));
+  const auto s0 = world->state();
+  run(*world, stepsFor(*world, 5.0));
+  const auto s1 = world->state();
+  for (const char* name : {"along_y", "along_x", "ball"}) {
+    const BodyId id = idOf(*world, name);
+    INFO("object " << name);
+    CHECK((s1.bodies[id].pose.position - s0.bodies[id].pose.position).norm() < tol.restingDrift);
+  }
+}
+
 TEST_CASE("an object pushed over the table's edge falls off it", "[engines][rest]") {
   const std::string engine = GENERATE(from_range(engineNames()));
   INFO("engine " << engine);

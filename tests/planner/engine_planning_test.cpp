@@ -148,17 +148,21 @@ TEST_CASE("KRRT plans every shipped scene in both engines, and the plans execute
   // lower (its summary in bench/README.md). scenario3 has none at R = 0.6 (at most 6/20) and is
   // covered twice: its fastest seed at R = 0.6, and at R = 0.9, where its plans succeed in most.
   // scenario2 is covered by its fastest seed in ODE at R = 0.6 (its Bullet plans succeed in 0-1
-  // of 20).
+  // of 20), and at R = 0.9 by its faster solved seed of two in ODE, whose plan succeeds in most. The scenario3 Bullet rows were re-measured with `kpmp plan --iterations` after
+  // round shapes got rolling resistance in Bullet (engines/bullet), which changed its plans:
+  // the fastest solved seed of 1-6 at R = 0.6, and at R = 0.9 seed 6 (seeds 1, 2, 5 unsolved at
+  // 3000 iterations, seed 4 succeeded in 4/20).
   const SceneCase c = GENERATE(values<SceneCase>({
       {"scenario1.yaml", "ode", 0.6, 1, 1000, 15},      // 904 iterations, 15/20
       {"scenario1.yaml", "bullet", 0.6, 4, 1240, 16},   // 1121, 16/20
       {"real_robot.yaml", "ode", 0.6, 3, 2300, 11},     // 2096, 11/20
       {"real_robot.yaml", "bullet", 0.6, 1, 920, 11},   // 830, 11/20
       {"scenario3.yaml", "ode", 0.6, 3, 600, 5},        // 541, 5/20
-      {"scenario3.yaml", "bullet", 0.6, 1, 400, 4},     // 362, 4/20
+      {"scenario3.yaml", "bullet", 0.6, 3, 150, 7},     // 129, 7/20 (re-measured with rolling resistance)
       {"scenario3.yaml", "ode", 0.9, 1, 7570, 14},      // 6878, 14/20
-      {"scenario3.yaml", "bullet", 0.9, 3, 2480, 13},   // 2257, 13/20
+      {"scenario3.yaml", "bullet", 0.9, 6, 400, 19},    // 360, 19/20 (re-measured with rolling resistance)
       {"scenario2.yaml", "ode", 0.6, 2, 3340, 7},       // 3036, 7/20
+      {"scenario2.yaml", "ode", 0.9, 8, 5200, 19},      // 4732, 19/20
   }));
   if (!builtinEngines().has(c.engine)) return;
   const Shipped s = load(c.run);
@@ -174,9 +178,10 @@ TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that 
   // The defaults with validation_trials 20, validation_success 0.6, scenario3, seed 4 (measured
   // at commit 0384114 with `kpmp plan --iterations`): in ODE 4 goal-reaching paths fail
   // validation before one passes (844 iterations; each rejected goal node leaves selection); in
-  // Bullet the first one passes (149 iterations). The executions draw their own initial states
-  // (execution seed 1), not the validation's replays: these plans succeed in 9 (ODE) and 11
-  // (Bullet) of these 20. A plan that passes 12 of 20 replays after others failed is partly
+  // Bullet 3 fail first (960 iterations; re-measured after round shapes got rolling resistance
+  // in Bullet: no seed of 1-8 had its first goal path pass within 1000 iterations). The
+  // executions draw their own initial states (execution seed 1), not the validation's replays:
+  // these plans succeed in 9 (ODE) and 11 (Bullet) of these 20. A plan that passes 12 of 20 replays after others failed is partly
   // chosen by the replays' luck (bench/results/planner_table_validated: 58-66 % of executions
   // succeed in the planning engine on scenario1 and scenario3).
   struct ValidatedCase {
@@ -189,7 +194,7 @@ TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that 
   };
   const ValidatedCase c = GENERATE(values<ValidatedCase>({
       {"scenario3.yaml", "ode", 4, 930, true, 7},      // 844 iterations
-      {"scenario3.yaml", "bullet", 4, 170, false, 9},  // 149
+      {"scenario3.yaml", "bullet", 4, 1060, true, 11},  // 960
   }));
   if (!builtinEngines().has(c.engine)) return;
   const Shipped s = load(c.run);

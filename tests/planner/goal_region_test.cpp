@@ -171,3 +171,22 @@ TEST_CASE("R_goal's aperture takes a box target at its widest within k sigma_yaw
     CHECK(goal.targetHalfWidth(end, across) < 0.023);
   }
 }
+
+TEST_CASE("an empty R_goal is reported at the key to change: reach, opening or sigmas", "[goal]") {
+  auto scene = makeFreeScene();
+  CHECK(goalRegionProblems(makeRun(scene)).empty());
+  const int t = scene->targetIndex();
+  auto edited = [&](auto change) {
+    auto s = std::make_shared<SceneDescription>(*scene);
+    change(*s);
+    const auto problems = goalRegionProblems(makeRun(s));
+    return problems.empty() ? std::string("(none)") : problems.front().key;
+  };
+  // Far beyond the sum of the arm's joint offsets from its base.
+  CHECK(edited([&](SceneDescription& s) { s.objects[static_cast<std::size_t>(t)].pose.position.x() += 3.0; }) ==
+        "objects[" + std::to_string(t) + "].pose");
+  // An opening narrower than the target itself.
+  CHECK(edited([](SceneDescription& s) { s.robot.gripperOpening = 0.03; }) == "robot.gripper_opening");
+  // 2 sigma of 2 cm beside the 2.5 cm radius: more than half the opening.
+  CHECK(edited([](SceneDescription& s) { s.uncertainty.positionSigma = 0.02; }) == "goal.uncertainty_sigmas");
+}
