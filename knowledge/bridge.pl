@@ -197,6 +197,7 @@ reason(request(Ontology, Individuals, SceneFile, Rules, TimeLimit, Facts, Target
     ->  forall(member(F, Facts), assert_fact(F, scene)),
         Source = SceneFile
     ;   load_rdf_file(Individuals, individuals),
+        check_literals(Individuals),
         % A file that describes only the objects still gets the robot (and table) of the scene.
         (   rdfs_individual_of(_, kpmp:'Robot') -> true
         ;   forall(member(F, Facts), ( functor(F, robot, _) -> assert_fact(F, scene) ; true ))
@@ -225,7 +226,7 @@ reason(request(Ontology, Individuals, SceneFile, Rules, TimeLimit, Facts, Target
                   *******************************************/
 
 load_rdf_file(File, Graph) :-
-    (   exists_file(File) -> true ; fail_with(File, 0, "file not found", []) ),
+    require_regular_file(File),
     % The RDF/XML parser recovers from malformed XML silently (a truncated file still loads);
     % a strict XML parse first turns the first XML error into a message with its line.
     with_capture(File, load_structure(File, _, [dialect(xmlns), max_errors(0)])),
@@ -234,6 +235,35 @@ load_rdf_file(File, Graph) :-
     (   N > 0 -> true
     ;   fail_with(File, 0, "no RDF triples found (is it an OWL file in RDF/XML?)", [])
     ).
+
+require_regular_file(File) :-
+    (   exists_file(File) -> true
+    ;   exists_directory(File) -> fail_with(File, 0, "is a directory, not a file", [])
+    ;   access_file(File, exist) -> fail_with(File, 0, "is not a regular file (a device or a pipe?)", [])
+    ;   fail_with(File, 0, "file not found", [])
+    ).
+
+%   Literals of the individuals file must fit their property's declared numeric range: a typo or
+%   a NaN there is that file's error, reported with its line, not a rule's failure later.
+check_literals(File) :-
+    forall(( rdf(S, P, literal(L), individuals:Line),
+             rdf(P, rdfs:range, Range),
+             numeric_range(Range, Kind) ),
+           check_literal(File, Line, S, P, L, Kind)).
+
+numeric_range(R, integer) :- rdf_equal(R, xsd:integer), !.
+numeric_range(R, real) :- ( rdf_equal(R, xsd:double) ; rdf_equal(R, xsd:float) ; rdf_equal(R, xsd:decimal) ), !.
+
+check_literal(File, Line, S, P, L, Kind) :-
+    (   L = type(_, Lex) -> true ; L = lang(_, Lex) -> true ; Lex = L ),
+    (   atom_number(Lex, N), finite_of_kind(Kind, N)
+    ->  true
+    ;   short_iri(S, SS), short_iri(P, PS),
+        fail_with(File, Line, "~w of ~w is \"~w\", not a finite ~w", [PS, SS, Lex, Kind])
+    ).
+
+finite_of_kind(integer, N) :- integer(N).
+finite_of_kind(real, N) :- number(N), ( float(N) -> float_class(N, C), memberchk(C, [zero, subnormal, normal]) ; true ).
 
 check_ontology(Ontology) :-
     forall(required_class(C),
@@ -253,7 +283,7 @@ declared_class(Iri) :-
 %   A fresh module per call, so a rule removed from the file is gone, and predicates of an
 %   earlier rules file cannot answer for this one.
 load_rules(Rules, TimeLimit, Module) :-
-    (   exists_file(Rules) -> true ; fail_with(Rules, 0, "file not found", []) ),
+    require_regular_file(Rules),
     flag(kpmp_rules_module, N, N + 1),
     format(atom(Module), 'kpmp_rules_~d', [N]),
     % Loaded from a stream under a new source name each call: SWI-Prolog refuses to load one

@@ -19,6 +19,9 @@
 #ifdef KPMP_CLI_PLAN
 #include "planner/goal_region.h"
 #endif
+#ifdef KPMP_CLI_KNOWLEDGE
+#include "knowledge/reasoner.h"
+#endif
 #include "core/run_config.h"
 #include "core/scene.h"
 #include "engines/builtin.h"
@@ -312,6 +315,10 @@ CommandRunner addCheckCommand(CLI::App& app) {
 #ifdef KPMP_CLI_PLAN
           // What `kpmp plan` would stop on before planning: an R_goal that holds no pose.
           if (auto problems = goalRegionProblems(run); !problems.empty()) throw Error(std::move(problems));
+#endif
+#ifdef KPMP_CLI_KNOWLEDGE
+          // And the reasoning: ontology, individuals and rules errors (`kpmp knowledge` shows K_m).
+          (void)reason(run);
 #endif
           if (!*quiet) {
             std::cout << file << ": run OK\n";

@@ -534,6 +534,32 @@ TEST_CASE("the shipped example individuals file carries a manipulation constrain
   CHECK(km.find("wall")->regions.empty());
 }
 
+TEST_CASE("a literal of the individuals file that is not a number is reported at its line",
+          "[knowledge][errors]") {
+  const std::string dir = scratchDir("literals");
+  std::string owl = readFile(kSource + "/configs/knowledge/scenario1_individuals.owl");
+  const std::string good = "<kpmp:hasLength rdf:datatype=\"&xsd;double\">0.15</kpmp:hasLength>";
+  const auto at = owl.find(good);
+  REQUIRE(at != std::string::npos);
+  owl.replace(at, good.size(), "<kpmp:hasLength rdf:datatype=\"&xsd;double\">long</kpmp:hasLength>");
+  const std::string path = writeFile(dir, "individuals.owl", owl);
+  const auto line = 1 + std::count(owl.begin(), owl.begin() + static_cast<std::ptrdiff_t>(at), '\n');
+  RunConfig run = loadRun(kSource + "/configs/runs/scenario1.yaml");
+  run.knowledge.individuals = path;
+  try {
+    reason(run);
+    FAIL("a non-numeric length was accepted");
+  } catch (const Error& e) {
+    const Diagnostic& d = e.diagnostics().front();
+    CHECK(d.file == path);
+    // The RDF parser records the line of the individual's element, which holds the literal.
+    CHECK(d.line > 0);
+    CHECK(d.line <= line);
+    CHECK(line - d.line < 10);
+    CHECK_THAT(d.message, Catch::Contains("hasLength") && Catch::Contains("long"));
+  }
+}
+
 TEST_CASE("kpmp knowledge prints K_m as JSON and exits 2 on bad knowledge", "[knowledge][cli]") {
   const char* env = std::getenv("KPMP_CLI");
   const std::string cli = env && *env ? env : std::string(KPMP_BINARY_DIR) + "/apps/kpmp/kpmp";
