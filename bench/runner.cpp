@@ -114,7 +114,10 @@ const RunContext::Loaded& RunContext::load(const std::string& runFile) {
   auto loaded = std::make_unique<Loaded>();
   try {
     loaded->config = loadRun(runFile);
-    loaded->km = reason(loaded->config);
+    // Only kpmp bench runs sweeps: like every command, it must not hang on bad rules.
+    ReasonerOptions reasoning;
+    reasoning.exitOnOverrun = true;
+    loaded->km = reason(loaded->config, reasoning);
   } catch (const Error& e) {
     loaded->error = describe(e);
   } catch (const std::exception& e) {

@@ -6,9 +6,13 @@
 #include <SWI-cpp2.h>
 
 #include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
 #include <cstdlib>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -307,6 +311,48 @@ GripperGeometry gripperGeometry(const RobotModel& robot) {
   return g;
 }
 
+namespace {
+std::string seconds(double s) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.1f", s);
+  return buffer;
+}
+
+/// ReasonerOptions::exitOnOverrun: ends the process with the diagnostic unless destroyed within
+/// `seconds` (0 = disarmed).
+class OverrunWatchdog {
+ public:
+  OverrunWatchdog(double seconds, Diagnostic diagnostic) {
+    if (!(seconds > 0.0)) return;
+    thread_ = std::thread([this, seconds, d = std::move(diagnostic)] {
+      std::unique_lock<std::mutex> lock(mutex_);
+      if (!done_.wait_for(lock, std::chrono::duration<double>(seconds), [this] { return finished_; })) {
+        std::fprintf(stderr, "error: %s\n", d.format().c_str());
+        std::fflush(stderr);
+        std::_Exit(kExitBadInput);
+      }
+    });
+  }
+  ~OverrunWatchdog() {
+    if (!thread_.joinable()) return;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      finished_ = true;
+    }
+    done_.notify_all();
+    thread_.join();
+  }
+  OverrunWatchdog(const OverrunWatchdog&) = delete;
+  OverrunWatchdog& operator=(const OverrunWatchdog&) = delete;
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable done_;
+  bool finished_ = false;
+  std::thread thread_;
+};
+}  // namespace
+
 ManipulationKnowledge reason(const SceneDescription& scene, const KnowledgeConfig& config,
                              const ReasonerOptions& options) {
   if (!scene.robotModel)
@@ -321,6 +367,13 @@ ManipulationKnowledge reason(const SceneDescription& scene, const KnowledgeConfi
   const int target = scene.targetIndex();
 
   std::lock_guard<std::mutex> lock(engineMutex());
+  // Loading the rules, and per object two rule calls, besides the target region's two.
+  const double budget = options.ruleTimeLimit * (3.0 + 2.0 * static_cast<double>(scene.objects.size())) + 5.0;
+  OverrunWatchdog watchdog(options.exitOnOverrun ? budget : 0.0,
+                           Diagnostic{config.rules, 0, 0, "knowledge.rules",
+                                      "the reasoning did not finish within " + seconds(budget) +
+                                          " s: a rule, a directive or a file it loads escaped the rule time limit "
+                                          "(or the ontology or individuals file never finished parsing)"});
   ensureEngine();
   ThreadEngine threadEngine;
   PlFrame frame;  // every term ref of this call is released on return

@@ -31,6 +31,13 @@ struct ReasonerOptions {
   /// s, wall-clock limit on each rule call; a rule still running then is an error (a rule that
   /// loops forever must not hang the planner).
   double ruleTimeLimit = 10.0;
+  /// For command-line processes: if the whole call outlives its budget (ruleTimeLimit for each
+  /// rule call and for loading the rules file, plus 5 s), print the error and end the process
+  /// with exit code 2. Prolog code can escape the per-call limit (a blocking foreign call, a
+  /// rule that catches the time-out, directives of a file the rules load, an XML entity bomb in
+  /// an OWL file), and a command must never hang on bad input. A library caller that cannot
+  /// afford to lose its process leaves it off and gets the per-call limit only.
+  bool exitOnOverrun = false;
 };
 
 /// Runs the reasoning process for `scene` with the files of `config`.

@@ -318,7 +318,9 @@ CommandRunner addCheckCommand(CLI::App& app) {
 #endif
 #ifdef KPMP_CLI_KNOWLEDGE
           // And the reasoning: ontology, individuals and rules errors (`kpmp knowledge` shows K_m).
-          (void)reason(run);
+          ReasonerOptions reasoning;
+          reasoning.exitOnOverrun = true;  // a command never hangs on bad rules
+          (void)reason(run, reasoning);
 #endif
           if (!*quiet) {
             std::cout << file << ": run OK\n";

@@ -46,7 +46,9 @@ int runExecute(const ExecuteArgs& args) {
   const std::string runPath = args.run.empty() ? plan.runPath : args.run;
   if (runPath.empty()) throw Error(Diagnostic{args.plan, 0, 0, "run.path", "no run file recorded; pass --run"});
   const RunConfig run = loadRun(runPath);
-  const ManipulationKnowledge km = reason(run);
+  ReasonerOptions reasoning;
+  reasoning.exitOnOverrun = true;  // a command never hangs on bad rules
+  const ManipulationKnowledge km = reason(run, reasoning);
   ExecutionOptions options;
   options.engines = builtinEngines();
   if (!args.engine.empty()) options.engine = args.engine;

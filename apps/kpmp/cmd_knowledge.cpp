@@ -140,6 +140,7 @@ CommandRunner addKnowledgeCommand(CLI::App& app) {
     const RunConfig run = loadRun(*runPath);
     ReasonerOptions options;
     options.ruleTimeLimit = *timeLimit;
+    options.exitOnOverrun = true;  // a command never hangs on bad rules
     const ManipulationKnowledge km = reason(run, options);
     if (*json)
       std::cout << toJson(run, km).dump(2) << "\n";

@@ -64,7 +64,9 @@ int runPlan(const PlanArgs& args) {
   if (!args.out.empty()) requireWritableFile(args.out, "--out");
   if (!args.engine.empty()) requireEngine(args.engine);
   const RunConfig run = loadRun(args.run);
-  const ManipulationKnowledge km = reason(run);
+  ReasonerOptions reasoning;
+  reasoning.exitOnOverrun = true;  // a command never hangs on bad rules
+  const ManipulationKnowledge km = reason(run, reasoning);
   PlanOptions options;
   options.engines = builtinEngines();
   if (!args.engine.empty()) options.engine = args.engine;

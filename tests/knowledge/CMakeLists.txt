@@ -14,3 +14,11 @@ add_test(NAME knowledge_rules_plunit
   COMMAND ${SWIPL_EXECUTABLE} -q --no-packs -g run_tests -t halt
           ${CMAKE_CURRENT_SOURCE_DIR}/reasoning.plt
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# A rules file that escapes the per-call time limit (a blocking directive) still cannot hang a
+# command: the reasoning's overall budget ends it with exit code 2.
+if(TARGET kpmp)
+  add_test(NAME knowledge_cli_rules_escaping_the_time_limit_end_with_exit_2
+    COMMAND sh -c "out=`$<TARGET_FILE:kpmp> knowledge ${PROJECT_SOURCE_DIR}/tests/data/rules/sleeping_directive.yaml --rule-time-limit 0.5 2>&1`; rc=$?; echo \"$out\"; test $rc -eq 2 && echo \"$out\" | grep -q 'did not finish within'")
+  set_tests_properties(knowledge_cli_rules_escaping_the_time_limit_end_with_exit_2 PROPERTIES TIMEOUT 90)
+endif()

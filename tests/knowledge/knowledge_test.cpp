@@ -65,6 +65,13 @@ std::string editedRules(const std::string& dir, const std::string& from, const s
   return writeFile(dir, name, rules);
 }
 
+/// The shipped rules with `clause` (ending in "!.") answering compute_target_region/2 first.
+std::string targetRegionAnsweredBy(const std::string& dir, const std::string& clause) {
+  const std::string head =
+      "compute_target_region(Target, region(target_box_gripper_reach, box(X, Y, Z, HX, HY, HZ))) :-";
+  return editedRules(dir, head, clause + "\n" + head);
+}
+
 ObjectDescription makeObject(const std::string& name, BodyRole role, const Shape& shape,
                              const Vec3& xy, double tableTop, double mass = 0.3) {
   ObjectDescription o;
@@ -435,12 +442,7 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
     CHECK_NOTHROW(reason(*scene, KnowledgeConfig{kOntology, path, ""}));
   }
   SECTION("a rule returning a malformed region") {
-    const std::string path =
-        editedRules(dir,
-                    "compute_target_region(Target, region(target_box_gripper_reach, box(X, Y, Z, "
-                    "HX, HY, HZ))) :-",
-                    "compute_target_region(_, nonsense) :- !.\ncompute_target_region(Target, "
-                    "region(target_box_gripper_reach, box(X, Y, Z, HX, HY, HZ))) :-");
+    const std::string path = targetRegionAnsweredBy(dir, "compute_target_region(_, nonsense) :- !.");
     const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
     CHECK(d.file == path);
     CHECK_THAT(d.message, Catch::Contains("nonsense"));
@@ -479,11 +481,7 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
   }
   SECTION("a region with infinite or absurd extents is rejected") {
     const std::string path =
-        editedRules(dir,
-                    "compute_target_region(Target, region(target_box_gripper_reach, box(X, Y, Z, "
-                    "HX, HY, HZ))) :-",
-                    "compute_target_region(_, region(r, box(0, 0, 0, H, H, H))) :- H is inf, !.\n"
-                    "compute_target_region(Target, region(target_box_gripper_reach, box(X, Y, Z, HX, HY, HZ))) :-");
+        targetRegionAnsweredBy(dir, "compute_target_region(_, region(r, box(0, 0, 0, H, H, H))) :- H is inf, !.");
     const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
     CHECK(d.file == path);
     CHECK_THAT(d.message, Catch::Contains("finite"));

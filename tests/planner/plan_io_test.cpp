@@ -19,20 +19,26 @@ std::string tempPath(const std::string& name) {
   return std::string(KPMP_BINARY_DIR) + "/planner_test_" + name;
 }
 
+/// A plan that reaches R_goal in the mock world's free scene.
+Plan solvedFreePlan(int threads = 1) {
+  auto scene = makeFreeScene();
+  RunConfig run = makeRun(scene);
+  run.planner.maxIterations = 3000;
+  PlanOptions options;
+  options.engines = mockRegistry();
+  options.threads = threads;
+  Plan plan = planRun(run, makeKnowledge(*scene), options);
+  REQUIRE(plan.stats.solved);
+  return plan;
+}
+
 bool samePose(const Pose& a, const Pose& b) {
   return a.position == b.position && a.orientation.coeffs() == b.orientation.coeffs();
 }
 }  // namespace
 
 TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
-  auto scene = makeFreeScene();
-  RunConfig run = makeRun(scene);
-  run.planner.maxIterations = 3000;
-  PlanOptions options;
-  options.engines = mockRegistry();
-  options.threads = 2;
-  const Plan plan = planRun(run, makeKnowledge(*scene), options);
-  REQUIRE(plan.stats.solved);
+  const Plan plan = solvedFreePlan(2);
   const std::string path = tempPath("roundtrip.json");
   Plan written = plan;  // non-default extension keys, to see them come back
   written.config.planner.pathConfidence = 1;
@@ -119,13 +125,7 @@ TEST_CASE("malformed plan files are rejected with the file named", "[planio]") {
 }
 
 TEST_CASE("a plan file with a bad edge or bad recorded parameters is rejected at the key", "[planio]") {
-  auto scene = makeFreeScene();
-  RunConfig run = makeRun(scene);
-  run.planner.maxIterations = 3000;
-  PlanOptions options;
-  options.engines = mockRegistry();
-  const Plan plan = planRun(run, makeKnowledge(*scene), options);
-  REQUIRE(plan.stats.solved);
+  const Plan plan = solvedFreePlan();
   const std::string good = tempPath("edited_good.json"), bad = tempPath("edited.json");
   writePlanJson(plan, good);
   nlohmann::json original;
