@@ -433,7 +433,15 @@ YAML::Node loadDocument(Reader& reader, const std::string& path) {
   std::stringstream text;
   text << in.rdbuf();
   try {
-    YAML::Node doc = YAML::Load(text.str());
+    // A second document (after a `---` line) would be ignored silently: refuse it instead.
+    const std::vector<YAML::Node> docs = YAML::LoadAll(text.str());
+    if (docs.size() > 1) {
+      reader.error(toLocation(docs[1].Mark()), "",
+                   "the file holds " + std::to_string(docs.size()) +
+                       " YAML documents (separated by ---); kpmp reads exactly one");
+      return YAML::Node();
+    }
+    YAML::Node doc = docs.empty() ? YAML::Node() : docs.front();
     if (!doc.IsDefined() || doc.IsNull()) {
       reader.error(Location{1, 1}, "", "the file is empty; expected a mapping of keys to values");
       return YAML::Node();

@@ -191,6 +191,9 @@ case('unknown_planner_type.yaml', "planner type 'krtt' (did you mean 'krrt'?)", 
      [('type: krrt', 0, '  type: krtt')], 'planner.type')
 case('unknown_engine.yaml', "engine 'odee' is not compiled in (did you mean 'ode'?)", R,
      [('engine:', 0, 'engine: odee')], 'engine')
+case('two_documents.yaml', 'a second YAML document after ---, which would be ignored', S,
+     [('uncertainty:', 0, ['uncertainty: {position_sigma: 0.01, yaw_sigma: 0.05}', '---', 'name: second'])],
+     'YAML documents', expect_at=lambda L: idx(L, 'name: second'))
 case('run_unknown_key.yaml', "a typo in a planner key: 'thread'", R,
      [('threads:', 0, '  thread: 2')], 'planner.thread')
 
