@@ -206,6 +206,7 @@ reason(request(Ontology, Individuals, SceneFile, Rules, TimeLimit, Facts, Target
     ),
     maplist(resolve_object(Source, Individuals), ObjectFacts, Pairs),
     check_no_extra_objects(Individuals, Pairs),
+    check_roles(Individuals, ObjectFacts, Pairs),
     (   Individuals == '' -> FromScene = true ; FromScene = false ),
     maplist(check_classes(Source, Ontology, FromScene), Pairs),
     memberchk(TargetName-TargetIri-_, Pairs),
@@ -473,6 +474,32 @@ check_no_extra_objects(Individuals, Pairs) :-
                          "individual ~w is a kpmp:ManipulatableObject but no object of the scene",
                          [I])
            )).
+
+%   An individuals file describes the scene's objects, and the physics takes their roles from the
+%   scene: each individual must have the scene's role class (FixedObject, ManipulatableObject,
+%   TargetObject, the last a subclass of the second) and none that contradicts it. Otherwise the
+%   planner would give a fixed object manipulation regions and uncertainty, or drop a movable one
+%   from the uncertain set.
+check_roles('', _, _) :- !.
+check_roles(File, ObjectFacts, Pairs) :-
+    forall(( member(F, ObjectFacts), arg(1, F, Name), arg(2, F, Role),
+             memberchk(Name-Iri-_, Pairs) ),
+           check_role(File, Name, Iri, Role)).
+
+check_role(File, Name, Iri, Role) :-
+    kpmp(Role, Want),
+    (   rdfs_individual_of(Iri, Want) -> true
+    ;   fail_with(File, 0, "the individual ~w of scene object '~w' is not a kpmp:~w, its role in the scene",
+                  [Iri, Name, Role])
+    ),
+    forall(( role_conflict(Role, Other), kpmp(Other, OC), rdfs_individual_of(Iri, OC) ),
+           fail_with(File, 0, "the individual ~w of scene object '~w' is a kpmp:~w, but the scene makes it a ~w",
+                     [Iri, Name, Other, Role])).
+
+role_conflict('FixedObject', 'ManipulatableObject').
+role_conflict('ManipulatableObject', 'FixedObject').
+role_conflict('ManipulatableObject', 'TargetObject').
+role_conflict('TargetObject', 'FixedObject').
 
 %   Every class an object is asserted to be must be a class of the ontology, and a class given in
 %   the scene file (objects[i].class) a shape class.

@@ -558,6 +558,30 @@ TEST_CASE("a literal of the individuals file that is not a number is reported at
   }
 }
 
+TEST_CASE("an individual whose role contradicts the scene's is rejected in the individuals file",
+          "[knowledge][errors]") {
+  const std::string dir = scratchDir("roles");
+  std::string owl = readFile(kSource + "/configs/knowledge/scenario1_individuals.owl");
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"<kpmp:FixedObject rdf:about=\"#wall\">",
+                                                                     "<kpmp:ManipulatableObject rdf:about=\"#wall\">"},
+                                 {"</kpmp:FixedObject>", "</kpmp:ManipulatableObject>"}}) {
+    const auto at = owl.find(from);
+    REQUIRE(at != std::string::npos);
+    owl.replace(at, from.size(), to);
+  }
+  const std::string path = writeFile(dir, "individuals.owl", owl);
+  RunConfig run = loadRun(kSource + "/configs/runs/scenario1.yaml");
+  run.knowledge.individuals = path;
+  try {
+    reason(run);
+    FAIL("a fixed wall described as manipulatable was accepted");
+  } catch (const Error& e) {
+    const Diagnostic& d = e.diagnostics().front();
+    CHECK(d.file == path);
+    CHECK_THAT(d.message, Catch::Contains("'wall'") && Catch::Contains("FixedObject"));
+  }
+}
+
 TEST_CASE("kpmp knowledge prints K_m as JSON and exits 2 on bad knowledge", "[knowledge][cli]") {
   const char* env = std::getenv("KPMP_CLI");
   const std::string cli = env && *env ? env : std::string(KPMP_BINARY_DIR) + "/apps/kpmp/kpmp";
