@@ -238,7 +238,8 @@ load_rdf_file(File, Graph) :-
     ).
 
 require_regular_file(File) :-
-    (   exists_file(File) -> true
+    (   exists_file(File)
+    ->  (   size_file(File, 0) -> fail_with(File, 0, "the file is empty", []) ; true )
     ;   exists_directory(File) -> fail_with(File, 0, "is a directory, not a file", [])
     ;   access_file(File, exist) -> fail_with(File, 0, "is not a regular file (a device or a pipe?)", [])
     ;   fail_with(File, 0, "file not found", [])
