@@ -384,6 +384,16 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
     CHECK(d.key == "knowledge.ontology");
     CHECK(d.line > 0);
   }
+  SECTION("an empty ontology or rules file is named as empty") {
+    const std::string path = writeFile(dir, "empty.owl", "");
+    Diagnostic d = expectError(*scene, KnowledgeConfig{path, kRules, ""});
+    CHECK(d.file == path);
+    CHECK_THAT(d.message, Catch::Contains("empty"));
+    const std::string rules = writeFile(dir, "empty.pl", "");
+    d = expectError(*scene, KnowledgeConfig{kOntology, rules, ""});
+    CHECK(d.file == rules);
+    CHECK_THAT(d.message, Catch::Contains("empty"));
+  }
   SECTION("a file that is not RDF at all") {
     const std::string path = writeFile(dir, "plain.owl", "this is not an ontology\n");
     const Diagnostic d = expectError(*scene, KnowledgeConfig{path, kRules, ""});
