@@ -25,31 +25,25 @@ inline void requireEngine(const std::string& name) {
                          "unknown or not compiled engine '" + name + "' (this build has: " + known + ")"});
 }
 
+/// A finite number in [lo, hi], or (lo, hi] when `openBelow`.
+inline CLI::Validator finiteIn(double lo, double hi, bool openBelow) {
+  const std::string range = (openBelow ? "(" : "[") + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]";
+  return CLI::Validator(
+      [=](std::string& s) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        const bool aboveLow = openBelow ? v > lo : v >= lo;
+        if (s.empty() || *end != '\0' || !std::isfinite(v) || !aboveLow || v > hi)
+          return "must be a number " + std::string(openBelow ? "> " : ">= ") + CLI::detail::to_string(lo) +
+                 " and <= " + CLI::detail::to_string(hi) + ", got '" + s + "'";
+        return {};
+      },
+      range);
+}
 /// A finite number in (0, max].
-inline CLI::Validator positiveFinite(double max) {
-  return CLI::Validator(
-      [max](std::string& s) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(s.c_str(), &end);
-        if (s.empty() || *end != '\0' || !std::isfinite(v) || v <= 0.0 || v > max)
-          return "must be a number > 0 and <= " + CLI::detail::to_string(max) + ", got '" + s + "'";
-        return {};
-      },
-      "(0, " + CLI::detail::to_string(max) + "]");
-}
-
+inline CLI::Validator positiveFinite(double max) { return finiteIn(0.0, max, true); }
 /// A finite number in [0, max].
-inline CLI::Validator nonNegativeFinite(double max) {
-  return CLI::Validator(
-      [max](std::string& s) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(s.c_str(), &end);
-        if (s.empty() || *end != '\0' || !std::isfinite(v) || v < 0.0 || v > max)
-          return "must be a number >= 0 and <= " + CLI::detail::to_string(max) + ", got '" + s + "'";
-        return {};
-      },
-      "[0, " + CLI::detail::to_string(max) + "]");
-}
+inline CLI::Validator nonNegativeFinite(double max) { return finiteIn(0.0, max, false); }
 
 /// Decimal digits only, fitting 64 bits (no sign: "-1" would otherwise wrap to 2^64 - 1).
 inline CLI::Validator unsignedInteger() {
