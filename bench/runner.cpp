@@ -114,9 +114,8 @@ const RunContext::Loaded& RunContext::load(const std::string& runFile) {
   auto loaded = std::make_unique<Loaded>();
   try {
     loaded->config = loadRun(runFile);
-    // Only kpmp bench runs sweeps: like every command, it must not hang on bad rules.
     ReasonerOptions reasoning;
-    reasoning.exitOnOverrun = true;
+    reasoning.exitOnOverrun = exitOnReasoningOverrun;
     loaded->km = reason(loaded->config, reasoning);
   } catch (const Error& e) {
     loaded->error = describe(e);

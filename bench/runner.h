@@ -35,6 +35,12 @@ class RunContext {
   /// status "error" with the message, not thrown: one bad configuration must not stop a sweep.
   RunResult run(const RunSpec& spec);
 
+  /// Worker processes (`kpmp bench --worker`) set this: a reasoning that outlives its budget
+  /// then ends the worker (ReasonerOptions::exitOnOverrun), which the parent records as a
+  /// "crash" row, instead of hanging the sweep. In the sweep's own process it stays off, so a
+  /// sweep run with --jobs 1 keeps the per-rule time limit only.
+  bool exitOnReasoningOverrun = false;
+
  private:
   struct Loaded {
     RunConfig config;

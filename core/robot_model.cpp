@@ -26,8 +26,26 @@ namespace {
   throw Error(std::move(d));
 }
 
+// `xml` with comments and <transmission> blocks blanked out (newlines kept), so a joint named in
+// a transmission or a commented-out element is not taken for the element itself.
+std::string elementsOnly(std::string xml) {
+  auto blank = [&xml](const std::string& open, const std::string& close) {
+    for (std::size_t at = xml.find(open); at != std::string::npos; at = xml.find(open, at)) {
+      std::size_t end = xml.find(close, at);
+      end = end == std::string::npos ? xml.size() : end + close.size();
+      for (std::size_t i = at; i < end; ++i)
+        if (xml[i] != '\n') xml[i] = ' ';
+      at = end;
+    }
+  };
+  blank("<!--", "-->");
+  blank("<transmission", "</transmission>");
+  return xml;
+}
+
 // urdfdom keeps no line numbers: the line of `<tag ... name="NAME"` in the text, or 0.
-int elementLine(const std::string& xml, const std::string& tag, const std::string& name) {
+int elementLine(const std::string& raw, const std::string& tag, const std::string& name) {
+  const std::string xml = elementsOnly(raw);
   for (std::size_t at = xml.find("<" + tag); at != std::string::npos; at = xml.find("<" + tag, at + 1)) {
     const std::size_t end = xml.find('>', at);
     const std::string element = xml.substr(at, end == std::string::npos ? std::string::npos : end - at);
@@ -280,12 +298,14 @@ std::shared_ptr<const RobotModel> RobotModel::fromUrdfString(const std::string& 
         // A physical inertia tensor is positive semi-definite; engines reject or explode on others.
         const Eigen::SelfAdjointEigenSolver<Mat3> eig(inertial.inertia);
         const Vec3 moments = eig.eigenvalues();
-        if (moments.minCoeff() < -1e-9 * std::max(1.0, moments.cwiseAbs().maxCoeff()))
-          fail(sourceName,
-               "link '" + ul.name + "': inertia is not positive semi-definite (principal moments " +
-                   std::to_string(moments.x()) + ", " + std::to_string(moments.y()) + ", " +
-                   std::to_string(moments.z()) + " kg m^2)",
-               elementLine(xml, "link", ul.name));
+        // Relative tolerance: exported URDFs round their tensors to a few digits, which can
+        // leave a principal moment of a thin link slightly negative.
+        if (moments.minCoeff() < -1e-4 * std::max(moments.cwiseAbs().maxCoeff(), 1e-12)) {
+          std::ostringstream m;
+          m << "link '" << ul.name << "': inertia is not positive semi-definite (principal moments "
+            << moments.x() << ", " << moments.y() << ", " << moments.z() << " kg m^2)";
+          fail(sourceName, m.str(), elementLine(xml, "link", ul.name));
+        }
       }
       // A zero-mass inertial is how URDF writes "this link is a massless frame".
       if (inertial.mass > 0.0) link.inertial = inertial;

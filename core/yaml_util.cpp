@@ -434,7 +434,9 @@ YAML::Node loadDocument(Reader& reader, const std::string& path) {
   text << in.rdbuf();
   try {
     // A second document (after a `---` line) would be ignored silently: refuse it instead.
-    const std::vector<YAML::Node> docs = YAML::LoadAll(text.str());
+    std::vector<YAML::Node> docs = YAML::LoadAll(text.str());
+    // A trailing `---` (or one followed only by comments) opens an empty document: not a second one.
+    while (docs.size() > 1 && (!docs.back().IsDefined() || docs.back().IsNull())) docs.pop_back();
     if (docs.size() > 1) {
       reader.error(toLocation(docs[1].Mark()), "",
                    "the file holds " + std::to_string(docs.size()) +

@@ -293,16 +293,17 @@ load_rules(Rules, TimeLimit, Module) :-
     % name keeps the file's directory, so relative use_module/1 directives in it still work.
     format(atom(SourceId), '~w#~d', [Rules, N]),
     % Its directives run now: the rule time limit and the halt guard cover them too.
-    catch(guarded(Rules,
-                  with_capture(Rules,
-                               call_with_time_limit(
+    guarded(Rules,
+            with_capture(Rules,
+                         catch(call_with_time_limit(
                                    TimeLimit,
                                    setup_call_cleanup(
                                        open(Rules, read, In, [encoding(utf8)]),
                                        load_files(Module:SourceId, [stream(In), if(true), redefine_module(true)]),
-                                       close(In))))),
-          time_limit_exceeded,
-          fail_with(Rules, 0, "loading the rules file (its directives) did not finish within ~w s", [TimeLimit])),
+                                       close(In))),
+                               time_limit_exceeded,
+                               fail_with(Rules, 0, "loading the rules file (its directives) did not finish within ~w s",
+                                         [TimeLimit])))),
     forall(required_rule(Name/Arity),
            (   functor(Head, Name, Arity),
                predicate_property(Module:Head, defined)

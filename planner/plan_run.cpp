@@ -200,7 +200,11 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
     plan.stats.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
     plan.stats.approximate = status == ob::PlannerStatus::APPROXIMATE_SOLUTION;
     if (plan.stats.solved || plan.stats.approximate) {
-      for (const KRRT::Node* n : krrt->approximateNodes()) {
+      const std::vector<const KRRT::Node*> nodes = krrt->approximateNodes();
+      // A goal-reaching node that failed validation counted 0 in the search's best distance;
+      // an unsolved plan reports where its own path ends instead.
+      if (plan.stats.approximate && !nodes.empty()) plan.stats.bestGoalDistance = nodes.back()->goalDistance;
+      for (const KRRT::Node* n : nodes) {
         if (!n->parent) continue;
         PlanEdge e;
         e.control = n->u;

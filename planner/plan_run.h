@@ -93,7 +93,9 @@ struct PlanStatistics {
   double restoreSeconds = 0.0;       ///< s, summed over threads, spent in setState
   double validitySeconds = 0.0;      ///< s, summed over threads, in the validity checker
   double cpuSeconds = 0.0;           ///< s, summed busy time of all workers (for the profile)
-  double bestGoalDistance = 0.0;     ///< m + w*rad, best (evaluated) tree node to the goal pose
+  /// m + w*rad: the best (evaluated) tree node's distance to R_goal; for an approximate KRRT plan,
+  /// that of the node its path ends at.
+  double bestGoalDistance = 0.0;
   std::map<std::string, std::uint64_t> rejections;  ///< Validity name -> per-step rejections
 };
 
@@ -142,7 +144,8 @@ struct PlanOptions {
 
 /// Plans the run's grasp approach with run.planner.type. Throws Error for bad input (unknown
 /// engine or planner type, K_m naming objects the scene lacks, invalid start state). A plan that
-/// is not found in time is returned with stats.solved == false and no edges, not thrown.
+/// is not found in time is returned with stats.solved == false, not thrown: with the approximate
+/// path as its edges (stats.approximate), or no edges when the search never left the start.
 Plan planRun(const RunConfig& run, const ManipulationKnowledge& km, const PlanOptions& options);
 
 /// `kpmp bench` executes a plan made with seed s from execution seed s + this: a stream of its

@@ -87,6 +87,7 @@ CommandRunner addBenchCommand(CLI::App& app) {
 
     if (!a->worker.empty()) {
       if (a->workerOut.empty()) throw Error("--worker needs --worker-out");
+      context.exitOnReasoningOverrun = true;  // the parent records a dead worker as a crash
       bench::runWorker(sweep, a->worker, a->workerOut, context);
       return kExitOk;
     }

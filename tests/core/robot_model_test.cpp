@@ -459,4 +459,8 @@ TEST_CASE("URDFs no engine can simulate are rejected at the link or joint's line
   CHECK(lineOf(urdf("<inertial><mass value='1'/><inertia ixx='-1' iyy='0.1' izz='0.1' ixy='0' ixz='0' iyz='0'/></inertial>",
                     "0 0 0.1")) == 7);      // an inertia that is not positive semi-definite
   CHECK(lineOf(urdf(good, "0 0 1e300")) == 3);  // a joint offset far beyond any robot
+  // An exported tensor rounded to 5 digits (a thin rod turned 45 deg): its smallest principal
+  // moment comes out at -1e-7, rounding, not a bad inertia.
+  CHECK(lineOf(urdf("<inertial><mass value='1'/><inertia ixx='0.00294' iyy='0.0010416' izz='0.0010416' ixy='0' ixz='0' iyz='0.0010417'/></inertial>",
+                    "0 0 0.1")) == -1);
 }

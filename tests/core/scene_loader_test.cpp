@@ -312,6 +312,23 @@ TEST_CASE("a missing relative path says how it was resolved", "[config]") {
   CHECK(hasDiagnostic(ds, "knowledge.rules", "does not exist"));
 }
 
+TEST_CASE("document markers are accepted around the one document; a second document is not", "[config]") {
+  TempDir dir;
+  std::ifstream in(sourceDir() + "/configs/scenes/scenario1.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string scene = text.str();
+  const std::string urdfFixed = [&] {
+    std::string s = scene;
+    const auto at = s.find("../robots/");
+    REQUIRE(at != std::string::npos);
+    return s.replace(at, std::string("../robots/").size(), sourceDir() + "/configs/robots/");
+  }();
+  CHECK(diagnosticsOf(dir.write("framed.yaml", "---\n" + urdfFixed + "...\n")).empty());
+  CHECK(diagnosticsOf(dir.write("trailing.yaml", urdfFixed + "---\n# nothing after it\n")).empty());
+  CHECK_FALSE(diagnosticsOf(dir.write("two.yaml", urdfFixed + "---\nname: second\n")).empty());
+}
+
 TEST_CASE("run files are told apart from scene files by their scene key", "[config]") {
   CHECK(isRunFile(sourceDir() + "/configs/runs/scenario1.yaml"));
   CHECK_FALSE(isRunFile(sourceDir() + "/configs/scenes/scenario1.yaml"));

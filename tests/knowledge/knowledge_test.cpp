@@ -488,6 +488,7 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
     options.ruleTimeLimit = 0.3;
     const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""}, options);
     CHECK(d.file == path);
+    CHECK_THAT(d.message, Catch::Contains("loading the rules file") && Catch::Contains("did not finish"));
   }
   SECTION("a region with infinite or absurd extents is rejected") {
     const std::string path =
