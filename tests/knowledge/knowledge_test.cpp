@@ -111,6 +111,20 @@ double regionTop(const ManipulationRegion& r) {
 }
 
 // Runs reason() expecting an Error; returns its first diagnostic.
+const std::string kExampleIndividuals = kSource + "/configs/knowledge/scenario1_individuals.owl";
+
+/// The shipped example individuals file with each (from, to) replaced once, written to `dir`.
+std::string editedIndividuals(const std::string& dir,
+                              const std::vector<std::pair<std::string, std::string>>& edits) {
+  std::string owl = readFile(kExampleIndividuals);
+  for (const auto& [from, to] : edits) {
+    const auto at = owl.find(from);
+    REQUIRE(at != std::string::npos);
+    owl.replace(at, from.size(), to);
+  }
+  return writeFile(dir, "individuals.owl", owl);
+}
+
 Diagnostic expectError(const SceneDescription& scene, const KnowledgeConfig& config,
                        const ReasonerOptions& options = {}) {
   try {
@@ -545,52 +559,31 @@ TEST_CASE("the shipped example individuals file carries a manipulation constrain
 
 TEST_CASE("a literal of the individuals file that is not a number is reported at its line",
           "[knowledge][errors]") {
-  const std::string dir = scratchDir("literals");
-  std::string owl = readFile(kSource + "/configs/knowledge/scenario1_individuals.owl");
   const std::string good = "<kpmp:hasLength rdf:datatype=\"&xsd;double\">0.15</kpmp:hasLength>";
-  const auto at = owl.find(good);
-  REQUIRE(at != std::string::npos);
-  owl.replace(at, good.size(), "<kpmp:hasLength rdf:datatype=\"&xsd;double\">long</kpmp:hasLength>");
-  const std::string path = writeFile(dir, "individuals.owl", owl);
-  const auto line = 1 + std::count(owl.begin(), owl.begin() + static_cast<std::ptrdiff_t>(at), '\n');
-  RunConfig run = loadRun(kSource + "/configs/runs/scenario1.yaml");
-  run.knowledge.individuals = path;
-  try {
-    reason(run);
-    FAIL("a non-numeric length was accepted");
-  } catch (const Error& e) {
-    const Diagnostic& d = e.diagnostics().front();
-    CHECK(d.file == path);
-    // The RDF parser records the line of the individual's element, which holds the literal.
-    CHECK(d.line > 0);
-    CHECK(d.line <= line);
-    CHECK(line - d.line < 10);
-    CHECK_THAT(d.message, Catch::Contains("hasLength") && Catch::Contains("long"));
-  }
+  const std::string owl = readFile(kExampleIndividuals);
+  const auto line = 1 + std::count(owl.begin(), owl.begin() + static_cast<std::ptrdiff_t>(owl.find(good)), '\n');
+  const std::string path = editedIndividuals(
+      scratchDir("literals"), {{good, "<kpmp:hasLength rdf:datatype=\"&xsd;double\">long</kpmp:hasLength>"}});
+  const Diagnostic d = expectError(*loadRun(kSource + "/configs/runs/scenario1.yaml").scene,
+                                   KnowledgeConfig{kOntology, kRules, path});
+  CHECK(d.file == path);
+  // The RDF parser records the line of the individual's element, which holds the literal.
+  CHECK(d.line > 0);
+  CHECK(d.line <= line);
+  CHECK(line - d.line < 10);
+  CHECK_THAT(d.message, Catch::Contains("hasLength") && Catch::Contains("long"));
 }
 
 TEST_CASE("an individual whose role contradicts the scene's is rejected in the individuals file",
           "[knowledge][errors]") {
-  const std::string dir = scratchDir("roles");
-  std::string owl = readFile(kSource + "/configs/knowledge/scenario1_individuals.owl");
-  for (const auto& [from, to] : {std::pair<std::string, std::string>{"<kpmp:FixedObject rdf:about=\"#wall\">",
-                                                                     "<kpmp:ManipulatableObject rdf:about=\"#wall\">"},
-                                 {"</kpmp:FixedObject>", "</kpmp:ManipulatableObject>"}}) {
-    const auto at = owl.find(from);
-    REQUIRE(at != std::string::npos);
-    owl.replace(at, from.size(), to);
-  }
-  const std::string path = writeFile(dir, "individuals.owl", owl);
-  RunConfig run = loadRun(kSource + "/configs/runs/scenario1.yaml");
-  run.knowledge.individuals = path;
-  try {
-    reason(run);
-    FAIL("a fixed wall described as manipulatable was accepted");
-  } catch (const Error& e) {
-    const Diagnostic& d = e.diagnostics().front();
-    CHECK(d.file == path);
-    CHECK_THAT(d.message, Catch::Contains("'wall'") && Catch::Contains("FixedObject"));
-  }
+  const std::string path =
+      editedIndividuals(scratchDir("roles"), {{"<kpmp:FixedObject rdf:about=\"#wall\">",
+                                               "<kpmp:ManipulatableObject rdf:about=\"#wall\">"},
+                                              {"</kpmp:FixedObject>", "</kpmp:ManipulatableObject>"}});
+  const Diagnostic d = expectError(*loadRun(kSource + "/configs/runs/scenario1.yaml").scene,
+                                   KnowledgeConfig{kOntology, kRules, path});
+  CHECK(d.file == path);
+  CHECK_THAT(d.message, Catch::Contains("'wall'") && Catch::Contains("FixedObject"));
 }
 
 TEST_CASE("kpmp knowledge prints K_m as JSON and exits 2 on bad knowledge", "[knowledge][cli]") {
