@@ -207,6 +207,7 @@ reason(request(Ontology, Individuals, SceneFile, Rules, TimeLimit, Facts, Target
     maplist(resolve_object(Source, Individuals), ObjectFacts, Pairs),
     check_no_extra_objects(Individuals, Pairs),
     check_roles(Individuals, ObjectFacts, Pairs),
+    check_geometry(Individuals, SceneFile, ObjectFacts, Pairs),
     (   Individuals == '' -> FromScene = true ; FromScene = false ),
     maplist(check_classes(Source, Ontology, FromScene), Pairs),
     memberchk(TargetName-TargetIri-_, Pairs),
@@ -497,6 +498,81 @@ check_role(File, Name, Iri, Role) :-
     forall(( role_conflict(Role, Other), kpmp(Other, OC), rdfs_individual_of(Iri, OC) ),
            fail_with(File, 0, "the individual ~w of scene object '~w' is a kpmp:~w, but the scene makes it a ~w",
                      [Iri, Name, Other, Role])).
+
+%   The rules compute K_m from the individuals' shape and pose, the physics simulates the scene's:
+%   the two must describe the same object, or the manipulation regions and the target region's
+%   members belong to another geometry and the plan is silently wrong. Values the file gives must
+%   agree with the scene's within a millimetre (sizes), a centimetre (position) and 0.05 rad
+%   (orientation); values it leaves out are the rules' business.
+check_geometry('', _, _, _) :- !.
+check_geometry(File, SceneFile, ObjectFacts, Pairs) :-
+    forall(( member(F, ObjectFacts), arg(1, F, Name), arg(4, F, Shape), arg(5, F, Pose), arg(8, F, SLine),
+             memberchk(Name-Iri-_, Pairs) ),
+           ( check_shape_type(File, SceneFile, SLine, Name, Iri, Shape),
+             shape_values(Shape, Sizes),
+             forall(member(P-V, Sizes), check_value(File, SceneFile, SLine, Name, Iri, P, V, 0.001)),
+             Pose = pose(X, Y, Z, QX, QY, QZ, QW),
+             forall(member(P-V, [hasPositionX-X, hasPositionY-Y, hasPositionZ-Z]),
+                    check_value(File, SceneFile, SLine, Name, Iri, P, V, 0.01)),
+             check_orientation(File, SceneFile, SLine, Name, Iri, [QX, QY, QZ, QW]) )).
+
+scene_ref(SceneFile, SLine, Ref) :-
+    (   SceneFile \== '', SLine > 0
+    ->  format(atom(Ref), " (~w:~w)", [SceneFile, SLine])
+    ;   SceneFile \== '' -> format(atom(Ref), " (~w)", [SceneFile])
+    ;   Ref = ''
+    ).
+
+shape_values(box(SX, SY, SZ), [hasSizeX-SX, hasSizeY-SY, hasSizeZ-SZ]).
+shape_values(cylinder(R, L), [hasRadius-R, hasLength-L]).
+shape_values(capsule(R, L), [hasRadius-R, hasLength-L]).
+shape_values(sphere(R), [hasRadius-R]).
+
+check_shape_type(File, SceneFile, SLine, Name, Iri, Shape) :-
+    functor(Shape, Want, _),
+    kpmp(hasShapeType, P),
+    (   rdf(Iri, P, literal(L), individuals:Line),
+        literal_text(literal(L), Text),
+        \+ atom_string(Want, Text)
+    ->  scene_ref(SceneFile, SLine, Ref),
+        fail_with(File, Line, "kpmp:hasShapeType of ~w is \"~w\", but scene object '~w'~w is a ~w",
+                  [Iri, Text, Name, Ref, Want])
+    ;   true
+    ).
+
+check_value(File, SceneFile, SLine, Name, Iri, Prop, Want, Tolerance) :-
+    kpmp(Prop, P),
+    forall(( rdf(Iri, P, literal(L), individuals:Line),
+             literal_text(literal(L), Text),
+             atom_number(Text, Got),
+             abs(Got - Want) > Tolerance ),
+           ( scene_ref(SceneFile, SLine, Ref),
+             fail_with(File, Line, "kpmp:~w of ~w is ~w, but scene object '~w'~w has ~w (they must agree within ~w)",
+                       [Prop, Iri, Got, Name, Ref, Want, Tolerance]) )).
+
+check_orientation(File, SceneFile, SLine, Name, Iri, Want) :-
+    Props = [hasOrientationX, hasOrientationY, hasOrientationZ, hasOrientationW],
+    (   maplist(orientation_literal(Iri), Props, Got, Lines)
+    ->  foldl([A, B, S0, S]>>(S is S0 + A * B), Got, Want, 0.0, Dot),
+        foldl([A, S0, S]>>(S is S0 + A * A), Got, 0.0, N2),
+        (   N2 > 0.0,
+            Angle is 2 * acos(min(1.0, abs(Dot) / sqrt(N2))),
+            Angle =< 0.05
+        ->  true
+        ;   Lines = [Line | _],
+            format(string(W), "~w", [Want]), format(string(G), "~w", [Got]),
+            scene_ref(SceneFile, SLine, Ref),
+            fail_with(File, Line, "the orientation (x, y, z, w) ~w of ~w is not scene object '~w''s ~w~w within 0.05 rad",
+                      [G, Iri, Name, W, Ref])
+        )
+    ;   true
+    ).
+
+orientation_literal(Iri, Prop, Value, Line) :-
+    kpmp(Prop, P),
+    rdf(Iri, P, literal(L), individuals:Line), !,
+    literal_text(literal(L), Text),
+    atom_number(Text, Value).
 
 role_conflict('FixedObject', 'ManipulatableObject').
 role_conflict('ManipulatableObject', 'FixedObject').

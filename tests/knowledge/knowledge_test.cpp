@@ -586,6 +586,39 @@ TEST_CASE("an individual whose role contradicts the scene's is rejected in the i
   CHECK_THAT(d.message, Catch::Contains("'wall'") && Catch::Contains("FixedObject"));
 }
 
+TEST_CASE("an individual whose shape or pose disagrees with its scene object is rejected at its line",
+          "[knowledge][errors]") {
+  // The rules would compute K_m for another geometry than the one the physics simulates.
+  const auto scene = loadRun(kSource + "/configs/runs/scenario1.yaml").scene;
+  const std::string dir = scratchDir("geometry");
+  const std::string radius = "<kpmp:hasRadius rdf:datatype=\"&xsd;double\">0.025</kpmp:hasRadius>";
+  {
+    const Diagnostic d = expectError(
+        *scene, KnowledgeConfig{kOntology, kRules,
+                                editedIndividuals(dir, {{radius, "<kpmp:hasRadius rdf:datatype=\"&xsd;double\">0.05</kpmp:hasRadius>"}})});
+    CHECK(d.line > 0);
+    CHECK_THAT(d.message, Catch::Contains("hasRadius") && Catch::Contains("'target'") && Catch::Contains("0.025") &&
+                              Catch::Contains("scenario1.yaml:"));
+  }
+  {
+    const Diagnostic d = expectError(
+        *scene, KnowledgeConfig{kOntology, kRules,
+                                editedIndividuals(dir, {{"<kpmp:hasPositionX rdf:datatype=\"&xsd;double\">0.72</kpmp:hasPositionX>",
+                                                         "<kpmp:hasPositionX rdf:datatype=\"&xsd;double\">0.62</kpmp:hasPositionX>"}})});
+    CHECK_THAT(d.message, Catch::Contains("hasPositionX") && Catch::Contains("'target'"));
+  }
+  {
+    const Diagnostic d = expectError(
+        *scene, KnowledgeConfig{kOntology, kRules,
+                                editedIndividuals(dir, {{"<kpmp:hasShapeType>cylinder</kpmp:hasShapeType>",
+                                                         "<kpmp:hasShapeType>box</kpmp:hasShapeType>"}})});
+    CHECK_THAT(d.message, Catch::Contains("hasShapeType") && Catch::Contains("is a cylinder"));
+  }
+  // Within the tolerances (a millimetre, a centimetre) the file's own values are used.
+  CHECK_NOTHROW(reason(*scene, KnowledgeConfig{kOntology, kRules,
+                                               editedIndividuals(dir, {{radius, "<kpmp:hasRadius rdf:datatype=\"&xsd;double\">0.0255</kpmp:hasRadius>"}})}));
+}
+
 TEST_CASE("kpmp knowledge prints K_m as JSON and exits 2 on bad knowledge", "[knowledge][cli]") {
   const char* env = std::getenv("KPMP_CLI");
   const std::string cli = env && *env ? env : std::string(KPMP_BINARY_DIR) + "/apps/kpmp/kpmp";
