@@ -15,6 +15,7 @@
 #include <deque>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -296,6 +297,25 @@ void requireSameRuns(const std::vector<RunResult>& rows, const std::vector<RunSp
                      const std::string& csvPath, std::ostream* log) {
   std::map<std::string, const RunSpec*> byId;
   for (const auto& s : specs) byId[s.id] = &s;
+  // A row records every parameter its run used, the run file's included: compare them all, so a
+  // value edited in the run file, or an override dropped from the sweep, is seen too.
+  std::map<std::string, std::optional<RunConfig>> runFiles;
+  auto resolved = [&](const RunSpec& s) -> std::optional<RunConfig> {
+    auto it = runFiles.find(s.runFile);
+    if (it == runFiles.end()) {
+      std::optional<RunConfig> run;
+      try {
+        run = loadRun(s.runFile);
+      } catch (const Error&) {
+        // Its runs will record the load error; the overrides are still compared below.
+      }
+      it = runFiles.emplace(s.runFile, std::move(run)).first;
+    }
+    if (!it->second) return std::nullopt;
+    RunConfig run = *it->second;
+    applyRunSpec(s, run);
+    return run;
+  };
   std::set<std::string> seen;
   std::size_t unknown = 0, duplicates = 0;
   std::vector<Diagnostic> problems;
@@ -316,7 +336,7 @@ void requireSameRuns(const std::vector<RunResult>& rows, const std::vector<RunSp
     else if (r.seed != s.seed) why = "seed " + std::to_string(r.seed);
     else if (s.timeLimit > 0 && differs(r.timeLimit, s.timeLimit))
       why = "time_limit " + std::to_string(r.timeLimit) + " (the sweep: " + std::to_string(s.timeLimit) + ")";
-    else
+    else {
       for (const auto& [name, value] : s.parameters) {
         const auto p = r.parameters.find(name);
         if (p != r.parameters.end() && differs(p->second, value)) {
@@ -324,10 +344,23 @@ void requireSameRuns(const std::vector<RunResult>& rows, const std::vector<RunSp
           break;
         }
       }
+      const std::optional<RunConfig> run = why.empty() ? resolved(s) : std::nullopt;
+      if (run) {
+        if (r.status != "crash" && r.timeLimit > 0 && differs(r.timeLimit, run->planner.maxTime))
+          why = "time_limit " + std::to_string(r.timeLimit) + " (now " + std::to_string(run->planner.maxTime) + ")";
+        for (const auto& [name, value] : effectiveParameters(*run)) {
+          if (!why.empty()) break;
+          const auto p = r.parameters.find(name);
+          if (p != r.parameters.end() && differs(p->second, value))
+            why = name + " " + std::to_string(p->second) + " (now " + std::to_string(value) +
+                  ", from the sweep or its run file " + s.runFile + ")";
+        }
+      }
+    }
     if (!why.empty() && problems.size() < 5)
       problems.push_back(Diagnostic{csvPath, line, 0, "--resume",
                                     "run " + r.id + " was recorded with " + why +
-                                        "; the sweep file changed since: use a new --out"});
+                                        "; the sweep or its run file changed since: use a new --out"});
   }
   if (!problems.empty()) throw Error(std::move(problems));
   if (log && (unknown || duplicates))

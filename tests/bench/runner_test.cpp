@@ -117,6 +117,34 @@ TEST_CASE("resume refuses rows that a different sweep recorded under the same id
   CHECK(runSweep(s.sweep, options, context).skipped == 6);
 }
 
+TEST_CASE("resume refuses rows whose run used a value the sweep no longer sets", "[bench][runner]") {
+  // The override dropped from the sweep leaves no trace in the new run specs; the rows' recorded
+  // parameters (the run file's included) still show the run would differ.
+  TempDir dir;
+  const std::string runs = std::string(KPMP_SOURCE_DIR) + "/configs/runs/scenario1.yaml";
+  const std::string head = "name: t\nruns: [" + runs + "]\nengines: [ode]\nplanners: [krrt]\nseeds: 1\n"
+                           "time_limit: 10\nexecution: {trials: 0}\n";
+  writeText(dir.file("sweep.yaml"), head + "set: {threads: 1, max_iterations: 3, robustness_threshold: 0.9}\n");
+  RunContext context(builtinEngines());
+  SweepOptions options;
+  options.outDir = dir.file("out");
+  REQUIRE(runSweep(loadSweep(dir.file("sweep.yaml")), options, context).ran == 1);
+  writeText(dir.file("sweep.yaml"), head + "set: {threads: 1, max_iterations: 3}\n");
+  options.resume = true;
+  try {
+    runSweep(loadSweep(dir.file("sweep.yaml")), options, context);
+    FAIL("resumed over a row planned at another robustness threshold");
+  } catch (const Error& e) {
+    const Diagnostic& d = e.diagnostics().front();
+    CHECK(d.key == "--resume");
+    CHECK(d.line == 2);
+    CHECK(d.message.find("robustness_threshold") != std::string::npos);
+  }
+  // Setting it again, the run is the same one and counts as done.
+  writeText(dir.file("sweep.yaml"), head + "set: {threads: 1, max_iterations: 3, robustness_threshold: 0.9}\n");
+  CHECK(runSweep(loadSweep(dir.file("sweep.yaml")), options, context).skipped == 1);
+}
+
 TEST_CASE("worker processes give the same rows as in-process runs", "[bench][runner]") {
   const char* cli = std::getenv("KPMP_CLI");
   if (!cli) {
