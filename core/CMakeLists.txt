@@ -14,6 +14,7 @@ kpmp_add_library(kpmp_core kpmp::core
     robot_collision.cpp
     engine_registry.cpp
     output_file.cpp
+    input_file.cpp
   PUBLIC_LIBS
     Eigen3::Eigen
   PRIVATE_LIBS

@@ -13,6 +13,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "core/error.h"
+#include "core/input_file.h"
 
 namespace kpmp {
 namespace {
@@ -185,6 +186,8 @@ Shape toShape(const urdf::Geometry& g, const std::string& link, const std::strin
 std::shared_ptr<const RobotModel> RobotModel::loadUrdf(const std::string& path) {
   std::error_code dirEc;
   if (std::filesystem::is_directory(path, dirEc)) fail(path, "'" + path + "' is a directory, not a URDF file");
+  if (const std::string problem = inputFileProblem(path); !problem.empty() && problem != "does not exist")
+    fail(path, "URDF file '" + path + "' " + problem);
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot open URDF file '" + path + "'");
   std::ostringstream text;

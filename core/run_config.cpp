@@ -22,6 +22,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/input_file.h"
 #include "core/yaml_util.h"
 
 namespace kpmp {
@@ -205,6 +206,7 @@ RunConfig loadRun(const std::string& path, const std::vector<std::string>& avail
 }
 
 int yamlKeyLine(const std::string& path, const std::string& dottedKey) {
+  if (!inputFileProblem(path).empty()) return 0;
   try {
     YAML::Node node = YAML::LoadFile(path);
     std::size_t start = 0;
@@ -232,6 +234,7 @@ int yamlKeyLine(const std::string& path, const std::string& dottedKey) {
 }
 
 bool isRunFile(const std::string& path) {
+  if (!inputFileProblem(path).empty()) return false;
   try {
     const YAML::Node doc = YAML::LoadFile(path);
     return doc.IsMap() && doc["scene"];
@@ -267,6 +270,8 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
   if (ph.solverIterations < 1)
     add("physics.solver_iterations",
         "must be at least 1, got " + std::to_string(ph.solverIterations));
+  else if (ph.solverIterations > 10000)
+    add("physics.solver_iterations", "at most 10000, got " + std::to_string(ph.solverIterations));
   positive("physics.max_speed", ph.maxSpeed, "m/s");
   positive("physics.motor_gain", ph.motorGain, "dimensionless");
 
@@ -296,12 +301,18 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
   positive("planner.max_time", p.maxTime, "s");
   unitInterval("planner.bias", p.bias);
   unitInterval("planner.robustness_threshold", p.robustnessThreshold);
+  // Upper bounds as for a sweep's set/vary (bench/sweep.cpp): beyond them a run cannot finish
+  // (each confidence sample and control is a simulation) or its buffers cannot be allocated.
   if (p.confidenceSamples < 1)
     add("planner.confidence_samples",
         "the confidence index needs at least 1 sample, got " + std::to_string(p.confidenceSamples));
+  else if (p.confidenceSamples > 1000)
+    add("planner.confidence_samples", "at most 1000 samples, got " + std::to_string(p.confidenceSamples));
   if (p.controlSamples < 1)
     add("planner.control_samples", "direct control sampling needs at least 1 control, got " +
                                        std::to_string(p.controlSamples));
+  else if (p.controlSamples > 1000)
+    add("planner.control_samples", "at most 1000 controls, got " + std::to_string(p.controlSamples));
   const auto [dmin, dmax] = p.controlDuration;
   if (dmin < 1)
     add("planner.control_duration",
@@ -309,6 +320,12 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
   else if (dmin > dmax)
     add("planner.control_duration", "reversed duration range [" + std::to_string(dmin) + ", " +
                                         std::to_string(dmax) + "]; expected [min, max]");
+  // One control is simulated to its end before T_max is looked at again: keep it short.
+  else if (std::isfinite(ph.timeStep) && ph.timeStep > 0.0 && dmax * ph.timeStep > kMaxControlSeconds)
+    add("planner.control_duration", "a control of " + std::to_string(dmax) + " steps lasts " +
+                                        fmt(dmax * ph.timeStep) + " s; at most " + fmt(kMaxControlSeconds) +
+                                        " s (" + std::to_string(static_cast<long long>(kMaxControlSeconds / ph.timeStep)) +
+                                        " steps of physics.time_step)");
   if (!(std::isfinite(p.velocityScale) && p.velocityScale > 0.0 && p.velocityScale <= 1.0))
     add("planner.velocity_scale", "must lie in (0, 1], got " + fmt(p.velocityScale));
   if (!(std::isfinite(p.rotationWeight) && p.rotationWeight >= 0.0))
@@ -330,6 +347,8 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
   if (p.validationTrials < 0)
     add("planner.validation_trials", "must be >= 0 (0 = no plan validation), got " +
                                          std::to_string(p.validationTrials));
+  else if (p.validationTrials > 10000)
+    add("planner.validation_trials", "at most 10000 replays, got " + std::to_string(p.validationTrials));
   unitInterval("planner.validation_success", p.validationSuccess);
   if (p.pathConfidence != 0 && p.pathConfidence != 1)
     add("planner.path_confidence",

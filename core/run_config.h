@@ -36,6 +36,10 @@ struct ValidityConfig {
 /// far more threads than cores only costs memory and start-up time.
 constexpr int kMaxThreads = 256;
 
+/// s of motion one control may last (planner.control_duration's maximum x physics.time_step): a
+/// control is simulated to its end before the time limit is checked again.
+constexpr double kMaxControlSeconds = 60.0;
+
 /// KRRT and baseline parameters; names in comments are the paper's.
 struct PlannerConfig {
   std::string type = "krrt";          ///< krrt | rrt | kpiece | sst | est | pdst

@@ -185,6 +185,11 @@ class Checker {
       if (o.role != BodyRole::Fixed && !broken(key + ".mass") &&
           !(std::isfinite(o.mass) && o.mass > 0.0))
         add(key + ".mass", "mass of '" + o.name + "' must be positive (kg), got " + fmt(o.mass));
+      // Far outside what an arm pushes on a table the engines' solvers break down (ODE aborts on
+      // 1e-9 kg or 1e300 kg against the arm's links), so such a value is refused as a unit slip.
+      else if (o.role != BodyRole::Fixed && !broken(key + ".mass") && (o.mass < kMinObjectMass || o.mass > kMaxObjectMass))
+        add(key + ".mass", "mass of '" + o.name + "' is " + fmt(o.mass) + " kg; kpmp simulates objects of " +
+                               fmt(kMinObjectMass) + " to " + fmt(kMaxObjectMass) + " kg");
       if (!broken(key + ".friction") && !(std::isfinite(o.friction) && o.friction >= 0.0))
         add(key + ".friction",
             "friction of '" + o.name + "' must be a finite number >= 0, got " + fmt(o.friction));

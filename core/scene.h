@@ -20,6 +20,10 @@ enum class BodyRole { Robot, Table, Fixed, Manipulatable, Target };
 
 const char* toString(BodyRole role);
 
+/// kg, the masses a movable object may have (validate() refuses others).
+constexpr double kMinObjectMass = 1e-3;
+constexpr double kMaxObjectMass = 1e3;
+
 struct ObjectDescription {
   std::string name;
   BodyRole role = BodyRole::Manipulatable;  ///< Fixed, Manipulatable or Target

@@ -9,6 +9,8 @@
 #include <limits>
 #include <sstream>
 
+#include "core/input_file.h"
+
 namespace kpmp::detail {
 
 namespace fs = std::filesystem;
@@ -386,13 +388,13 @@ bool MapReader::existingFile(const std::string& key, std::string& out, Need need
     return false;
   }
   const std::string resolved = reader_.resolvePath(given);
-  std::error_code ec;
-  const bool exists = fs::exists(resolved, ec);
-  if (!exists || fs::is_directory(resolved, ec)) {
+  const std::string problem = inputFileProblem(resolved);
+  if (!problem.empty()) {
     std::string message = "'" + given + "'";
     if (given != resolved) message += " resolved to '" + resolved + "'";
-    message += exists ? " is a directory, not a file" : " does not exist";
-    if (fs::path(given).is_relative()) message += " (relative paths start at this file's folder)";
+    message += " " + problem;
+    if (problem == "does not exist" && fs::path(given).is_relative())
+      message += " (relative paths start at this file's folder)";
     reader_.error(keyLocation(key), keyPath(key), message);
     return false;
   }
@@ -418,6 +420,10 @@ YAML::Node loadDocument(Reader& reader, const std::string& path) {
   std::error_code dirEc;
   if (fs::is_directory(path, dirEc)) {
     reader.error(Location{}, "", "'" + path + "' is a directory, not a YAML file");
+    return YAML::Node();
+  }
+  if (const std::string problem = inputFileProblem(path); !problem.empty() && problem != "does not exist") {
+    reader.error(Location{}, "", "'" + path + "' " + problem);
     return YAML::Node();
   }
   std::ifstream in(path);

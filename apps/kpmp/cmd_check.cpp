@@ -16,6 +16,7 @@
 #include "apps/kpmp/commands.h"
 #include "core/body_table.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #ifdef KPMP_CLI_PLAN
 #include "planner/goal_region.h"
 #endif
@@ -207,6 +208,7 @@ void printRun(const RunConfig& run, std::ostream& out) {
 }
 
 bool isSweepFile(const std::string& path) {
+  if (!inputFileProblem(path).empty()) return false;
   try {
     const YAML::Node doc = YAML::LoadFile(path);
     return doc.IsMap() && doc["runs"] && !doc["scene"];

@@ -13,9 +13,11 @@
 #include <string>
 #include <vector>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/run_config.h"
 #include "core/scene.h"
 
@@ -627,4 +629,31 @@ TEST_CASE("in every shipped scene the direct pre-grasp pose is blocked by a mani
     // obstacles.
     CHECK_FALSE(hitsFixed);
   }
+}
+
+TEST_CASE("a pipe or a device given as an input file is refused, not read", "[config]") {
+  // Reading a FIFO blocks until a writer comes, /dev/zero never ends: both must fail at once.
+  TempDir dir;
+  const std::string fifo = (dir.path / "scene.fifo").string();
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  CHECK(inputFileProblem(fifo).find("not a regular file") != std::string::npos);
+  CHECK(inputFileProblem("/dev/zero").find("not a regular file") != std::string::npos);
+  CHECK(inputFileProblem((dir.path / "missing.yaml").string()) == "does not exist");
+  CHECK(inputFileProblem(dir.path.string()).find("directory") != std::string::npos);
+  CHECK(inputFileProblem(dir.write("ok.yaml", "a: 1\n")).empty());
+
+  for (const std::string& path : {fifo, std::string("/dev/zero")}) {
+    const auto ds = diagnosticsOf(path);
+    INFO(describe(ds));
+    REQUIRE(ds.size() == 1);
+    CHECK(ds.front().message.find("not a regular file") != std::string::npos);
+  }
+  // Named by a run file's scene key: reported there, with the key's line.
+  const std::string run = dir.write(
+      "run.yaml", "scene: scene.fifo\nengine: ode\nknowledge: {ontology: " + std::string(KPMP_SOURCE_DIR) +
+                      "/configs/knowledge/kpmp.owl, rules: " + std::string(KPMP_SOURCE_DIR) +
+                      "/configs/knowledge/reasoning.pl}\n");
+  const auto ds = diagnosticsOf(run);
+  INFO(describe(ds));
+  CHECK(hasDiagnostic(ds, "scene", "not a regular file"));
 }

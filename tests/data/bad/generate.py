@@ -108,6 +108,10 @@ case('wrong_type_table.yaml', 'the table given as a list instead of a mapping', 
       ('friction: 0.5', 0, None)], 'table', expect_at=lambda L: idx(L, 'table:'))
 case('nan_value.yaml', 'a NaN coordinate', S,
      [('pose: {xyz: [0.57', 0, '    pose: {xyz: [0.57, .nan, 0.45]}')], 'objects[1].pose.xyz[1]')
+case('tiny_mass.yaml', 'a blocker of 1e-9 kg (ODE aborts on it)', S,
+     [('mass: 0.3', 0, '    mass: 1.0e-9')], 'objects[1].mass')
+case('huge_mass.yaml', 'a blocker of 1e300 kg', S,
+     [('mass: 0.3', 0, '    mass: 1.0e300')], 'objects[1].mass')
 case('infinite_value.yaml', 'an infinite friction coefficient', S,
      [('friction: 0.6', 0, '    friction: .inf')], 'objects[0].friction')
 case('joint_out_of_limits.yaml', 'initial joint 4 at 2.5 rad, beyond its 120 deg limit', S,
@@ -164,6 +168,13 @@ case('threshold_out_of_range.yaml', 'R_threshold = -0.1, outside [0, 1]', R,
      [('robustness_threshold:', 0, '  robustness_threshold: -0.1')], 'planner.robustness_threshold')
 case('reversed_duration.yaml', 'control duration [40, 5]', R,
      [('control_duration:', 0, '  control_duration: [40, 5]')], 'planner.control_duration')
+case('endless_duration.yaml', 'controls of up to 2e6 steps (10000 s of motion each)', R,
+     [('control_duration:', 0, '  control_duration: [1000000, 2000000]')], 'planner.control_duration')
+case('huge_confidence_samples.yaml', 'two billion confidence samples', R,
+     [('confidence_samples:', 0, '  confidence_samples: 2000000000')], 'planner.confidence_samples')
+case('huge_validation_trials.yaml', 'two billion validation replays', R,
+     [('seed:', 0, ['  validation_trials: 2000000000', '  seed: 1'])], 'planner.validation_trials',
+     expect_at=lambda L: idx(L, 'validation_trials:'))
 case('empty_duration.yaml', 'an empty control duration range', R,
      [('control_duration:', 0, '  control_duration: []')], 'planner.control_duration')
 case('zero_samples.yaml', 'zero confidence samples', R,
