@@ -441,7 +441,13 @@ resolve_object(_, '', Fact, Name-Iri-Line) :- !,
 resolve_object(Source, _, Fact, Name-Iri-0) :-
     arg(1, Fact, Name),
     (   named_individual(Name, Iri)
-    ->  true
+    ->  (   kpmp(hasName, P),
+            findall(I, ( rdf(I, P, Lit), literal_text(Lit, Text), atom_string(Name, Text) ), Named),
+            sort(Named, [A, B | _])
+        ->  fail_with(Source, 0, "individuals ~w and ~w both have kpmp:hasName \"~w\"; each scene object needs exactly one",
+                      [A, B, Name])
+        ;   true
+        )
     ;   fail_with(Source, 0,
                   "no individual for scene object '~w' (give it kpmp:hasName \"~w\")",
                   [Name, Name])

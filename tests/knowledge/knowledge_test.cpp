@@ -619,6 +619,15 @@ TEST_CASE("an individual whose shape or pose disagrees with its scene object is 
                                                editedIndividuals(dir, {{radius, "<kpmp:hasRadius rdf:datatype=\"&xsd;double\">0.0255</kpmp:hasRadius>"}})}));
 }
 
+TEST_CASE("two individuals with the name of one scene object are rejected", "[knowledge][errors]") {
+  const std::string path = editedIndividuals(scratchDir("two_names"), {{"<kpmp:hasName>wall</kpmp:hasName>",
+                                                                        "<kpmp:hasName>blocker</kpmp:hasName>"}});
+  const Diagnostic d = expectError(*loadRun(kSource + "/configs/runs/scenario1.yaml").scene,
+                                   KnowledgeConfig{kOntology, kRules, path});
+  CHECK(d.file == path);
+  CHECK_THAT(d.message, Catch::Contains("#box7") && Catch::Contains("#wall") && Catch::Contains("\"blocker\""));
+}
+
 TEST_CASE("kpmp knowledge prints K_m as JSON and exits 2 on bad knowledge", "[knowledge][cli]") {
   const char* env = std::getenv("KPMP_CLI");
   const std::string cli = env && *env ? env : std::string(KPMP_BINARY_DIR) + "/apps/kpmp/kpmp";
