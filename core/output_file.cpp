@@ -46,6 +46,18 @@ void requireWritableFile(const std::string& path, const std::string& what) {
     fail(path, what, "directory '" + dir.string() + "' is not writable: " + std::strerror(errno));
 }
 
+void requireNotAnInput(const std::string& path, const std::string& what, const std::vector<InputFile>& inputs) {
+  std::error_code ec;
+  if (path.empty() || !fs::exists(path, ec)) return;
+  for (const InputFile& input : inputs) {
+    if (input.path.empty()) continue;
+    std::error_code sameEc;
+    if (fs::equivalent(path, input.path, sameEc))
+      fail(path, what,
+           "is " + input.what + " (" + input.path + "), an input of this command; writing here would replace it");
+  }
+}
+
 void writeFileAtomically(const std::string& path, const std::string& text, const std::string& what) {
   requireWritableFile(path, what);
   const fs::path target(path);

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace kpmp {
 
@@ -10,6 +11,17 @@ namespace kpmp {
 /// regular file. The rename would replace a device or a symlink's target with a regular file,
 /// and a directory cannot be replaced at all, so those are refused.
 void requireWritableFile(const std::string& path, const std::string& what);
+
+/// An input file of a command: what it is ("the run file") and its path ("" = none).
+struct InputFile {
+  std::string what;
+  std::string path;
+};
+
+/// Throws Error (file = `path`, key = `what`) when `path` is the same file as one of `inputs`
+/// (std::filesystem::equivalent: through symlinks, hard links and other spellings of the path), so
+/// an output never replaces a file the command reads. A `path` that does not exist is no input.
+void requireNotAnInput(const std::string& path, const std::string& what, const std::vector<InputFile>& inputs);
 
 /// Writes `text` to `path` atomically: a temporary file in the same directory, fsync, rename.
 /// A reader sees the old file or the new one, never a torn one. Checks requireWritableFile first.

@@ -15,11 +15,18 @@ ExecutionReport executePlan(const Plan& plan, const RunConfig& runIn, const Mani
   if (options.trials < 1) throw Error("execute: --trials must be >= 1");
   if (options.sigma && !(*options.sigma >= 0.0)) throw Error("execute: --sigma must be >= 0");
   const std::string scenePath = runIn.scene->sourcePath;
+  // The plan file named in errors about its content ("plan" for one made in memory).
+  const std::string planFile = plan.sourcePath.empty() ? "plan" : plan.sourcePath;
+  // No hash would silently skip the check below: a plan for another scene would replay.
+  if (plan.sceneHash.empty() && !scenePath.empty())
+    throw Error(Diagnostic{planFile, 0, 0, "scene.hash",
+                           "the plan records no scene hash, so it cannot be checked against the scene " + scenePath +
+                               "; re-plan"});
   if (!plan.sceneHash.empty() && !scenePath.empty()) {
     const std::string now = fileHash(scenePath);
     if (now != plan.sceneHash)
       throw Error(Diagnostic{scenePath, 0, 0, "",
-                             "scene file changed since the plan was made (hash " + now + ", plan has " +
+                             "scene file changed since the plan " + planFile + " was made (hash " + now + ", plan has " +
                                  plan.sceneHash + "); re-plan"});
   }
   // The plan's resolved parameters (time step, tolerances) with the run's scene.
@@ -37,10 +44,12 @@ ExecutionReport executePlan(const Plan& plan, const RunConfig& runIn, const Mani
   const UncertaintyRegion region =
       context.uncertainty().initialRegion(context.startState(), positionSigma, yawSigma);
   const BodyId target = context.checker().target();
-  for (const auto& e : plan.edges)
-    if (e.control.size() != context.controlLimits().size())
-      throw Error("plan edge control has " + std::to_string(e.control.size()) + " joints, the robot " +
-                  std::to_string(context.controlLimits().size()));
+  for (std::size_t i = 0; i < plan.edges.size(); ++i)
+    if (plan.edges[i].control.size() != context.controlLimits().size())
+      throw Error(Diagnostic{planFile, 0, 0, "edges[" + std::to_string(i) + "].control",
+                             "has " + std::to_string(plan.edges[i].control.size()) +
+                                 " joint velocities, the robot of the scene " + std::to_string(context.controlLimits().size()) +
+                                 " arm joints"});
 
   ExecutionReport report;
   report.engine = engine;

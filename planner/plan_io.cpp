@@ -10,6 +10,8 @@
 // with 17 significant digits, so a plan reads back bit-identically.
 #include <nlohmann/json.hpp>
 
+#include <climits>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -28,6 +30,46 @@ constexpr long long kMaxPlanEdgeSteps = 1000000;
 }  // namespace
 namespace {
 using nlohmann::json;
+
+/// A bad value at `key` (the full dotted key), turned into a Diagnostic naming the plan file by
+/// readPlanJson.
+struct BadField {
+  std::string key;
+  std::string message;
+};
+
+/// The integer at `j`, range-checked as the number the file holds: JSON integers are 64-bit
+/// (signed or unsigned) and anything larger is a double, so a value that does not fit is
+/// reported with its real value instead of wrapping into range (get<int> truncates modulo 2^32).
+long long integerIn(const json& j, const std::string& key, long long lo, long long hi) {
+  auto fail = [&] {
+    throw BadField{key, "must be an integer from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " +
+                            j.dump()};
+  };
+  if (j.is_number_unsigned()) {
+    const std::uint64_t u = j.get<std::uint64_t>();
+    if (hi < 0 || u > static_cast<std::uint64_t>(hi) || static_cast<long long>(u) < lo) fail();
+    return static_cast<long long>(u);
+  }
+  if (!j.is_number_integer()) fail();
+  const long long v = j.get<long long>();
+  if (v < lo || v > hi) fail();
+  return v;
+}
+int intIn(const json& j, const std::string& key, int lo = INT_MIN, int hi = INT_MAX) {
+  return static_cast<int>(integerIn(j, key, lo, hi));
+}
+/// A non-negative integer of up to 64 bits (a negative one would wrap to 2^64 - |v|).
+std::uint64_t unsignedInteger(const json& j, const std::string& key) {
+  if (j.is_number_unsigned()) return j.get<std::uint64_t>();
+  if (j.is_number_integer() && j.get<long long>() >= 0) return static_cast<std::uint64_t>(j.get<long long>());
+  throw BadField{key, "must be an integer from 0 to 18446744073709551615, got " + j.dump()};
+}
+/// An optional int key (absent in files written before the key existed): `fallback` then.
+int optionalInt(const json& parent, const char* name, const std::string& key, int fallback, int lo, int hi) {
+  const auto it = parent.find(name);
+  return it == parent.end() ? fallback : intIn(*it, key, lo, hi);
+}
 
 json toJson(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 Vec3 vec3(const json& j) { return Vec3(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()); }
@@ -112,7 +154,7 @@ void readConfig(const json& j, RunConfig& c) {
   c.engine = j.at("engine").get<std::string>();
   const json& ph = j.at("physics");
   c.physics.timeStep = ph.at("time_step").get<double>();
-  c.physics.solverIterations = ph.at("solver_iterations").get<int>();
+  c.physics.solverIterations = intIn(ph.at("solver_iterations"), "config.physics.solver_iterations", 1);
   c.physics.maxSpeed = ph.at("max_speed").get<double>();
   c.physics.motorGain = ph.at("motor_gain").get<double>();
   const json& k = j.at("knowledge");
@@ -131,26 +173,34 @@ void readConfig(const json& j, RunConfig& c) {
   auto& q = c.planner;
   q.type = p.at("type").get<std::string>();
   q.maxTime = p.at("max_time").get<double>();
-  q.maxIterations = p.at("max_iterations").get<std::uint64_t>();
+  q.maxIterations = unsignedInteger(p.at("max_iterations"), "config.planner.max_iterations");
   q.bias = p.at("bias").get<double>();
   q.robustnessThreshold = p.at("robustness_threshold").get<double>();
-  q.confidenceSamples = p.at("confidence_samples").get<int>();
-  q.controlSamples = p.at("control_samples").get<int>();
-  q.controlDuration = {{p.at("control_duration").at(0).get<int>(), p.at("control_duration").at(1).get<int>()}};
+  q.confidenceSamples = intIn(p.at("confidence_samples"), "config.planner.confidence_samples", 1);
+  q.controlSamples = intIn(p.at("control_samples"), "config.planner.control_samples", 1);
+  const json& duration = p.at("control_duration");
+  if (!duration.is_array() || duration.size() != 2)
+    throw BadField{"config.planner.control_duration", "must be [min, max] steps, got " + duration.dump()};
+  q.controlDuration = {{intIn(duration[0], "config.planner.control_duration[0]", 1),
+                        intIn(duration[1], "config.planner.control_duration[1]", 1)}};
   q.velocityScale = p.at("velocity_scale").get<double>();
   q.rotationWeight = p.at("rotation_weight").get<double>();
   // Absent in format-1 files written before these keys existed: those plans used the defaults
   // of the time (the current ones, except push sampling, which did not exist).
-  q.steeredControls = p.value("steered_controls", q.steeredControls);
-  q.goalSteeredControls = p.value("goal_steered_controls", q.goalSteeredControls);
+  q.steeredControls =
+      optionalInt(p, "steered_controls", "config.planner.steered_controls", q.steeredControls, 0, INT_MAX);
+  q.goalSteeredControls =
+      optionalInt(p, "goal_steered_controls", "config.planner.goal_steered_controls", q.goalSteeredControls, 0, INT_MAX);
   q.goalBias = p.value("goal_bias", q.goalBias);
   q.pushBias = p.value("push_bias", 0.0);  // before push sampling existed
-  q.validationTrials = p.value("validation_trials", q.validationTrials);
+  q.validationTrials =
+      optionalInt(p, "validation_trials", "config.planner.validation_trials", q.validationTrials, 0, INT_MAX);
   q.validationSuccess = p.value("validation_success", q.validationSuccess);
-  q.pathConfidence = p.value("path_confidence", 0);
-  q.predictedCandidates = p.value("predicted_candidates", 0);  // before it existed: all k propagated
-  q.seed = p.at("seed").get<std::uint64_t>();
-  q.threads = p.at("threads").get<int>();
+  q.pathConfidence = optionalInt(p, "path_confidence", "config.planner.path_confidence", 0, 0, 1);
+  // Before it existed: all k propagated.
+  q.predictedCandidates = optionalInt(p, "predicted_candidates", "config.planner.predicted_candidates", 0, 0, 1);
+  q.seed = unsignedInteger(p.at("seed"), "config.planner.seed");
+  q.threads = intIn(p.at("threads"), "config.planner.threads", 1, kMaxThreads);
 }
 
 json statsJson(const PlanStatistics& s) {
@@ -167,20 +217,25 @@ void readStats(const json& j, PlanStatistics& s) {
   s.solved = j.at("solved").get<bool>();
   s.approximate = j.at("approximate").get<bool>();
   s.planningTime = j.at("planning_time").get<double>();
-  s.iterations = j.at("iterations").get<std::uint64_t>();
-  s.treeSize = j.at("tree_size").get<std::uint64_t>();
-  s.propagations = j.at("propagations").get<std::uint64_t>();
-  s.steps = j.at("steps").get<std::uint64_t>();
-  s.validityChecks = j.at("validity_checks").get<std::uint64_t>();
-  s.rejectedByConfidence = j.at("rejected_by_confidence").get<std::uint64_t>();
-  s.rejectedPlans = j.value("rejected_plans", std::uint64_t{0});
-  s.noValidControl = j.at("no_valid_control").get<std::uint64_t>();
+  s.iterations = unsignedInteger(j.at("iterations"), "statistics.iterations");
+  s.treeSize = unsignedInteger(j.at("tree_size"), "statistics.tree_size");
+  s.propagations = unsignedInteger(j.at("propagations"), "statistics.propagations");
+  s.steps = unsignedInteger(j.at("steps"), "statistics.steps");
+  s.validityChecks = unsignedInteger(j.at("validity_checks"), "statistics.validity_checks");
+  s.rejectedByConfidence = unsignedInteger(j.at("rejected_by_confidence"), "statistics.rejected_by_confidence");
+  const auto rejected = j.find("rejected_plans");  // absent before plan validation existed
+  s.rejectedPlans = rejected == j.end() ? 0 : unsignedInteger(*rejected, "statistics.rejected_plans");
+  s.noValidControl = unsignedInteger(j.at("no_valid_control"), "statistics.no_valid_control");
   s.engineStepSeconds = j.at("engine_step_seconds").get<double>();
   s.restoreSeconds = j.at("restore_seconds").get<double>();
   s.validitySeconds = j.at("validity_seconds").get<double>();
   s.cpuSeconds = j.at("cpu_seconds").get<double>();
   s.bestGoalDistance = j.at("best_goal_distance").get<double>();
-  s.rejections = j.at("rejections").get<std::map<std::string, std::uint64_t>>();
+  const json& rejections = j.at("rejections");
+  if (!rejections.is_object())
+    throw BadField{"statistics.rejections", "must be an object of validity name: count, got " + rejections.dump()};
+  for (const auto& [name, n] : rejections.items())
+    s.rejections[name] = unsignedInteger(n, "statistics.rejections." + name);
 }
 
 }  // namespace
@@ -222,6 +277,8 @@ Plan readPlanJson(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(Diagnostic{path, 0, 0, "", "cannot open plan file"});
   Plan plan;
+  plan.sourcePath = path;
+  bool solvedAtTop = false;
   // The key being read, so a wrong type or a missing field is reported where it is.
   std::string where;
   try {
@@ -229,21 +286,29 @@ Plan readPlanJson(const std::string& path) {
     if (j.value("format", "") != "kpmp-plan")
       throw Error(Diagnostic{path, 0, 0, "format", "not a kpmp plan file"});
     where = "format_version";
-    plan.formatVersion = j.at("format_version").get<int>();
+    plan.formatVersion = intIn(j.at("format_version"), "format_version");
     if (plan.formatVersion != Plan::kFormatVersion)
       throw Error(Diagnostic{path, 0, 0, "format_version",
                              "unsupported plan format version " + std::to_string(plan.formatVersion) +
                                  " (this kpmp reads " + std::to_string(Plan::kFormatVersion) + ")"});
-    where = "run";
+    where = "run.path";
     plan.runPath = j.at("run").at("path").get<std::string>();
+    where = "run.hash";
     plan.runHash = j.at("run").at("hash").get<std::string>();
-    where = "scene";
+    where = "scene.path";
     plan.scenePath = j.at("scene").at("path").get<std::string>();
+    where = "scene.hash";
     plan.sceneHash = j.at("scene").at("hash").get<std::string>();
+    // The hash is what lets execute refuse a plan made for another or an edited scene: without
+    // one the check could not be made, so a plan without it is not one kpmp plan writes.
+    if (plan.sceneHash.size() != 16 || plan.sceneHash.find_first_not_of("0123456789abcdefABCDEF") != std::string::npos)
+      throw BadField{"scene.hash", "must be the 16 hex digits of the scene file's hash (kpmp plan writes it; execute "
+                                   "checks the scene against it), got '" + plan.sceneHash + "'"};
+    for (char& ch : plan.sceneHash) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
     where = "engine";
     plan.engine = j.at("engine").get<std::string>();
     where = "seed";
-    plan.seed = j.at("seed").get<std::uint64_t>();
+    plan.seed = unsignedInteger(j.at("seed"), "seed");
     where = "planner";
     plan.plannerType = j.at("planner").get<std::string>();
     where = "config";
@@ -252,6 +317,8 @@ Plan readPlanJson(const std::string& path) {
     plan.config.scenePath = plan.scenePath;
     where = "statistics";
     readStats(j.at("statistics"), plan.stats);
+    where = "solved";
+    solvedAtTop = j.at("solved").get<bool>();
     where = "start";
     plan.start = worldState(j.at("start"));
     where = "start_objects";
@@ -266,12 +333,7 @@ Plan readPlanJson(const std::string& path) {
                                    std::to_string(plan.start.q.size()) + " joints"});
       for (double u : edge.control)
         if (!std::isfinite(u)) throw Error(Diagnostic{path, 0, 0, where + ".control", "is not finite"});
-      const json& steps = e.at("steps");
-      if (!steps.is_number_integer() || steps.get<long long>() < 1 || steps.get<long long>() > kMaxPlanEdgeSteps)
-        throw Error(Diagnostic{path, 0, 0, where + ".steps",
-                               "must be an integer from 1 to " + std::to_string(kMaxPlanEdgeSteps) + ", got " +
-                                   steps.dump()});
-      edge.steps = steps.get<int>();
+      edge.steps = static_cast<int>(integerIn(e.at("steps"), where + ".steps", 1, kMaxPlanEdgeSteps));
       edge.confidence = e.at("confidence").get<double>();
       edge.endEffector = pose(e.at("end_effector"));
       edge.q = e.at("q").get<std::vector<double>>();
@@ -282,13 +344,35 @@ Plan readPlanJson(const std::string& path) {
       for (const auto& o : e.at("objects")) edge.objects.push_back(estimate(o));
       plan.edges.push_back(std::move(edge));
     }
+  } catch (const BadField& e) {
+    throw Error(Diagnostic{path, 0, 0, e.key, e.message});
   } catch (const json::exception& e) {
     throw Error(Diagnostic{path, 0, 0, where, std::string("malformed plan file: ") + e.what()});
   } catch (const std::invalid_argument& e) {
     throw Error(Diagnostic{path, 0, 0, where, std::string("malformed plan file: ") + e.what()});
   }
-  // The recorded parameters drive the replay (time step, tolerances): the run file's ranges hold.
   std::vector<Diagnostic> problems;
+  // kpmp plan records the engine, seed and planner it planned with (command-line overrides
+  // included) both at the top and in "config", and "solved" both at the top and in "statistics":
+  // a file where they differ was edited, and which of the two the replay should trust is unknown.
+  auto contradiction = [&](const std::string& key, const std::string& value, const std::string& other,
+                           const std::string& otherValue) {
+    problems.push_back(Diagnostic{path, 0, 0, key,
+                                  "is " + value + " but " + other + " is " + otherValue +
+                                      "; kpmp plan writes the same value in both (an edited plan file?)"});
+  };
+  if (plan.config.engine != plan.engine)
+    contradiction("config.engine", "'" + plan.config.engine + "'", "engine", "'" + plan.engine + "'");
+  if (plan.config.planner.type != plan.plannerType)
+    contradiction("config.planner.type", "'" + plan.config.planner.type + "'", "planner", "'" + plan.plannerType + "'");
+  if (plan.config.planner.seed != plan.seed)
+    contradiction("config.planner.seed", std::to_string(plan.config.planner.seed), "seed", std::to_string(plan.seed));
+  if (plan.stats.solved != solvedAtTop)
+    contradiction("statistics.solved", plan.stats.solved ? "true" : "false", "solved", solvedAtTop ? "true" : "false");
+  if (plan.stats.solved && plan.stats.approximate)
+    problems.push_back(Diagnostic{path, 0, 0, "statistics.approximate",
+                                  "is true but statistics.solved is true too; a plan is solved or approximate"});
+  // The recorded parameters drive the replay (time step, tolerances): the run file's ranges hold.
   // (The knowledge files are the run file's business: execute reasons with the run it is given.)
   for (Diagnostic d : validateRunParameters(plan.config)) {
     if (d.key.rfind("knowledge.", 0) == 0) continue;

@@ -103,6 +103,9 @@ struct PlanStatistics {
 struct Plan {
   static constexpr int kFormatVersion = 1;
   int formatVersion = kFormatVersion;
+  /// The file readPlanJson read it from ("" for a plan made in memory); not written. Names the
+  /// plan file in the errors executePlan reports about the plan's content.
+  std::string sourcePath;
   std::string runPath;      ///< absolute
   std::string runHash;      ///< FNV-1a of the run file bytes, 16 hex digits ("" if none)
   std::string scenePath;    ///< absolute
@@ -188,8 +191,9 @@ struct ExecutionReport {
 /// Replays the plan open-loop `trials` times from initial states whose uncertain objects (K_m's
 /// objects in the target region) have x, y, yaw sampled around the scene poses. Success = every
 /// state along the replay valid and the final TCP pose in the goal region for the true target
-/// pose. Throws Error when the run's scene file no longer matches the plan's hash, or for an
-/// unknown engine.
+/// pose. Throws Error when the run's scene file no longer matches the plan's hash (or the run has
+/// a scene file and the plan no hash to check it against), when the plan's controls do not fit
+/// the robot, or for an unknown engine.
 ExecutionReport executePlan(const Plan& plan, const RunConfig& run,
                             const ManipulationKnowledge& km, const ExecutionOptions& options);
 
@@ -199,8 +203,10 @@ std::pair<double, double> wilsonInterval(int successes, int trials);
 /// Writes the plan as JSON atomically (a temporary file in the same directory, then rename).
 /// Throws Error when the file cannot be written.
 void writePlanJson(const Plan& plan, const std::string& path);
-/// Reads a plan file; throws Error naming the file for unreadable or malformed content and for
-/// an unsupported format version. Plan::config.scene is not loaded (paths only).
+/// Reads a plan file; throws Error naming the file and key for unreadable or malformed content,
+/// an unsupported format version, a missing or non-hex scene hash, integers out of range (never
+/// wrapped), and keys that contradict each other (engine, planner, seed, solved are recorded
+/// twice). Plan::config.scene is not loaded (paths only); Plan::sourcePath is `path`.
 Plan readPlanJson(const std::string& path);
 
 /// FNV-1a over a file's bytes, as 16 hex digits; throws Error if the file cannot be read.

@@ -64,6 +64,14 @@ int runPlan(const PlanArgs& args) {
   if (!args.out.empty()) requireWritableFile(args.out, "--out");
   if (!args.engine.empty()) requireEngine(args.engine);
   const RunConfig run = loadRun(args.run);
+  if (!args.out.empty())
+    requireNotAnInput(args.out, "--out",
+                      {{"the run file", run.sourcePath},
+                       {"the scene file", run.scene ? run.scene->sourcePath : run.scenePath},
+                       {"the robot's URDF", run.scene ? run.scene->robot.urdfPath : ""},
+                       {"the ontology file", run.knowledge.ontology},
+                       {"the rules file", run.knowledge.rules},
+                       {"the individuals file", run.knowledge.individuals}});
   ReasonerOptions reasoning;
   reasoning.exitOnOverrun = true;  // a command never hangs on bad rules
   const ManipulationKnowledge km = reason(run, reasoning);

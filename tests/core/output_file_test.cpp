@@ -52,3 +52,30 @@ TEST_CASE("an output file is replaced whole, and never over a directory or a dev
   CHECK(keyOf([&] { requireWritableFile(file, "--out"); }) == "(no error)");
   fs::remove_all(dir);
 }
+
+TEST_CASE("an output that is one of the command's input files is refused", "[output]") {
+  const fs::path dir = fs::temp_directory_path() / ("kpmp_output_inputs_" + std::to_string(::getpid()));
+  fs::create_directories(dir / "sub");
+  const std::string input = (dir / "run.yaml").string();
+  std::ofstream(input) << "scene: x\n";
+  const std::vector<InputFile> inputs = {{"the run file", input}, {"the scene file", ""}};
+  // The same file under another spelling, through a symlinked directory, or as a hard link.
+  CHECK(keyOf([&] { requireNotAnInput(input, "--out", inputs); }) == "--out");
+  CHECK(keyOf([&] { requireNotAnInput((dir / "sub" / ".." / "run.yaml").string(), "--out", inputs); }) == "--out");
+  fs::create_directory_symlink(dir, dir / "alias");
+  CHECK(keyOf([&] { requireNotAnInput((dir / "alias" / "run.yaml").string(), "--out", inputs); }) == "--out");
+  fs::create_hard_link(input, dir / "hard.yaml");
+  CHECK(keyOf([&] { requireNotAnInput((dir / "hard.yaml").string(), "--out", inputs); }) == "--out");
+  try {
+    requireNotAnInput(input, "--out", inputs);
+  } catch (const Error& e) {
+    CHECK(e.diagnostics().front().file == input);
+    CHECK(e.diagnostics().front().message.find("the run file") != std::string::npos);
+  }
+  // Another file, or one that does not exist yet, is fine.
+  std::ofstream((dir / "other.json").string()) << "{}";
+  CHECK(keyOf([&] { requireNotAnInput((dir / "other.json").string(), "--out", inputs); }) == "(no error)");
+  CHECK(keyOf([&] { requireNotAnInput((dir / "new.json").string(), "--out", inputs); }) == "(no error)");
+  CHECK(readAll(input) == "scene: x\n");
+  fs::remove_all(dir);
+}

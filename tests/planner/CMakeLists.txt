@@ -36,6 +36,14 @@ if(TARGET kpmp)
       add_test(NAME planner_cli_plan_rejects${_name}
         COMMAND sh -c "$<TARGET_FILE:kpmp> plan ${_run} --iterations 50 --quiet ${_flags}; test $? -eq 2")
     endforeach()
+    # --out naming one of the plan's own inputs is refused before planning (script says how).
+    add_test(NAME planner_cli_plan_refuses_out_that_is_an_input
+      COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_out_is_input.sh $<TARGET_FILE:kpmp> ${PROJECT_SOURCE_DIR}
+              ${CMAKE_CURRENT_BINARY_DIR}/out_is_input)
+    # A plan file with an empty or non-hex scene hash is refused, not replayed unchecked.
+    add_test(NAME planner_cli_execute_refuses_plan_without_scene_hash
+      COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_plan_without_scene_hash.sh $<TARGET_FILE:kpmp> ${PROJECT_SOURCE_DIR}
+              ${CMAKE_CURRENT_BINARY_DIR}/plan_without_scene_hash)
     # An unsolved run writes its approximate path; execute replays it only when asked to.
     set(_approx ${CMAKE_CURRENT_BINARY_DIR}/approximate_plan.json)
     add_test(NAME planner_cli_execute_approximate_only_when_asked

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <string>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -19,9 +20,12 @@ std::string tempPath(const std::string& name) {
   return std::string(KPMP_BINARY_DIR) + "/planner_test_" + name;
 }
 
-/// A plan that reaches R_goal in the mock world's free scene.
+/// A plan that reaches R_goal in the mock world's free scene. The scene has a (stand-in) file,
+/// so the plan records a scene hash as a plan made from a scene file does.
 Plan solvedFreePlan(int threads = 1) {
   auto scene = makeFreeScene();
+  scene->sourcePath = tempPath("scene.yaml");
+  std::ofstream(scene->sourcePath) << "# stands in for the scene file\n";
   RunConfig run = makeRun(scene);
   run.planner.maxIterations = 3000;
   PlanOptions options;
@@ -174,4 +178,121 @@ TEST_CASE("Wilson interval matches known values", "[planio]") {
   const auto [lo0, hi0] = wilsonInterval(0, 20);
   CHECK(lo0 == 0.0);
   CHECK(hi0 == Approx(0.1611).margin(5e-4));
+}
+
+namespace {
+/// Writes `plan` with `edit` applied to its JSON and expects readPlanJson to refuse it at `key`
+/// with a message containing `text`.
+void expectRefused(const Plan& plan, const std::string& key, const std::string& text,
+                   const std::function<void(nlohmann::json&)>& edit) {
+  const std::string path = tempPath("refused.json");
+  writePlanJson(plan, path);
+  nlohmann::json j;
+  std::ifstream(path) >> j;
+  edit(j);
+  std::ofstream(path) << j.dump();
+  INFO(key << " / " << text);
+  try {
+    readPlanJson(path);
+    FAIL("accepted an edited plan: " << key);
+  } catch (const Error& error) {
+    REQUIRE_FALSE(error.diagnostics().empty());
+    const Diagnostic& d = error.diagnostics().front();
+    INFO(d.format());
+    CHECK(d.file == path);
+    CHECK(d.key == key);
+    CHECK(d.message.find(text) != std::string::npos);
+  }
+  std::remove(path.c_str());
+}
+}  // namespace
+
+TEST_CASE("a plan file without a valid scene hash is refused at scene.hash", "[planio]") {
+  const Plan plan = solvedFreePlan();
+  REQUIRE(plan.sceneHash.size() == 16);
+  expectRefused(plan, "scene.hash", "16 hex digits", [](nlohmann::json& j) { j["scene"]["hash"] = ""; });
+  expectRefused(plan, "scene.hash", "16 hex digits", [](nlohmann::json& j) { j["scene"]["hash"] = "not-a-hash-at-al"; });
+  expectRefused(plan, "scene.hash", "16 hex digits", [](nlohmann::json& j) { j["scene"]["hash"] = "abc"; });
+  expectRefused(plan, "scene.hash", "", [](nlohmann::json& j) { j["scene"].erase("hash"); });
+  expectRefused(plan, "scene.hash", "", [](nlohmann::json& j) { j["scene"]["hash"] = 7; });
+  // Upper-case hex is the same hash.
+  const std::string path = tempPath("upper_hash.json");
+  writePlanJson(plan, path);
+  nlohmann::json j;
+  std::ifstream(path) >> j;
+  std::string upper = j["scene"]["hash"];
+  for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  j["scene"]["hash"] = upper;
+  std::ofstream(path) << j.dump();
+  CHECK(readPlanJson(path).sceneHash == plan.sceneHash);
+  std::remove(path.c_str());
+}
+
+TEST_CASE("integers of a plan file that do not fit are refused with their real value, never wrapped", "[planio]") {
+  const Plan plan = solvedFreePlan();
+  const long long two32 = 4294967296LL, two40 = 1099511627776LL;
+  // 2^32 + 50 used to be read as 50, 2^40 as 0.
+  expectRefused(plan, "config.physics.solver_iterations", "got 4294967346",
+                [&](nlohmann::json& j) { j["config"]["physics"]["solver_iterations"] = two32 + 50; });
+  expectRefused(plan, "config.physics.solver_iterations", "got 1099511627776",
+                [&](nlohmann::json& j) { j["config"]["physics"]["solver_iterations"] = two40; });
+  expectRefused(plan, "config.planner.control_duration[0]", "got 4294967301", [&](nlohmann::json& j) {
+    j["config"]["planner"]["control_duration"] = {two32 + 5, two32 + 40};
+  });
+  expectRefused(plan, "config.planner.control_duration[1]", "got 4294967336", [&](nlohmann::json& j) {
+    j["config"]["planner"]["control_duration"][1] = two32 + 40;
+  });
+  expectRefused(plan, "config.planner.control_duration", "[min, max]",
+                [&](nlohmann::json& j) { j["config"]["planner"]["control_duration"] = {5}; });
+  for (const char* key : {"confidence_samples", "control_samples", "threads", "steered_controls",
+                          "goal_steered_controls", "validation_trials", "path_confidence", "predicted_candidates"})
+    expectRefused(plan, std::string("config.planner.") + key, "got 1099511627776",
+                  [&](nlohmann::json& j) { j["config"]["planner"][key] = two40; });
+  expectRefused(plan, "config.planner.threads", "got 2.5", [&](nlohmann::json& j) { j["config"]["planner"]["threads"] = 2.5; });
+  // 64-bit fields: a negative value would wrap to 2^64 - 1, 2^64 does not fit.
+  expectRefused(plan, "config.planner.max_iterations", "got -1",
+                [&](nlohmann::json& j) { j["config"]["planner"]["max_iterations"] = -1; });
+  expectRefused(plan, "config.planner.seed", "got -1", [&](nlohmann::json& j) { j["config"]["planner"]["seed"] = -1; });
+  expectRefused(plan, "seed", "got 1.8446744073709552e+19",
+                [&](nlohmann::json& j) { j["seed"] = nlohmann::json::parse("18446744073709551616"); });
+  expectRefused(plan, "format_version", "got 4294967297", [&](nlohmann::json& j) { j["format_version"] = two32 + 1; });
+  expectRefused(plan, "edges[0].steps", "got 1099511627776", [&](nlohmann::json& j) { j["edges"][0]["steps"] = two40; });
+  expectRefused(plan, "edges[0].steps", "got 1.5e+300",
+                [&](nlohmann::json& j) { j["edges"][0]["steps"] = nlohmann::json::parse("1.5e300"); });
+  for (const char* key : {"iterations", "tree_size", "propagations", "steps", "validity_checks",
+                          "rejected_by_confidence", "rejected_plans", "no_valid_control"})
+    expectRefused(plan, std::string("statistics.") + key, "got -3", [&](nlohmann::json& j) { j["statistics"][key] = -3; });
+  expectRefused(plan, "statistics.rejections.robot_hit_fixed", "got -1",
+                [&](nlohmann::json& j) { j["statistics"]["rejections"]["robot_hit_fixed"] = -1; });
+}
+
+TEST_CASE("a plan file whose recorded-twice keys contradict each other is refused at the key", "[planio]") {
+  const Plan plan = solvedFreePlan();
+  REQUIRE(plan.stats.solved);
+  expectRefused(plan, "config.engine", "'bullet'", [](nlohmann::json& j) { j["engine"] = "bullet"; });
+  expectRefused(plan, "config.engine", "'ode'", [](nlohmann::json& j) { j["config"]["engine"] = "ode"; });
+  expectRefused(plan, "config.planner.type", "'rrt'", [](nlohmann::json& j) { j["planner"] = "rrt"; });
+  expectRefused(plan, "config.planner.seed", "but seed is 99", [](nlohmann::json& j) { j["seed"] = 99; });
+  expectRefused(plan, "statistics.solved", "but solved is false", [](nlohmann::json& j) { j["solved"] = false; });
+  expectRefused(plan, "statistics.solved", "but solved is true",
+                [](nlohmann::json& j) { j["statistics"]["solved"] = false; });
+  expectRefused(plan, "statistics.approximate", "solved", [](nlohmann::json& j) { j["statistics"]["approximate"] = true; });
+  // What planRun writes with the engine and seed overridden (kpmp plan --engine, --seed) agrees.
+  auto scene = makeFreeScene();
+  scene->sourcePath = tempPath("scene.yaml");
+  RunConfig run = makeRun(scene);
+  run.engine = "not-this-one";
+  run.planner.maxIterations = 20;
+  PlanOptions options;
+  options.engines = mockRegistry();
+  options.engine = "mock";
+  options.seed = 12345;
+  const Plan overridden = planRun(run, makeKnowledge(*scene), options);
+  const std::string path = tempPath("overridden.json");
+  writePlanJson(overridden, path);
+  const Plan back = readPlanJson(path);
+  CHECK(back.engine == "mock");
+  CHECK(back.seed == 12345);
+  CHECK(back.sourcePath == path);
+  std::remove(path.c_str());
 }
