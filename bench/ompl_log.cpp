@@ -71,6 +71,15 @@ std::vector<std::string> splitVaried(const std::string& varied) {
 
 }  // namespace
 
+std::string omplExperimentName(const std::string& sweepName, const std::string& experiment,
+                               const std::string& run, const std::string& engine,
+                               const std::string& id) {
+  const auto varied = variedSegment(id);
+  std::string name = sweepName + "." + experiment + "." + run + "." + engine;
+  if (!varied.empty()) name += "." + varied;
+  return name;
+}
+
 std::vector<OmplExperiment> buildExperiments(const std::string& sweepName,
                                              const std::vector<RunResult>& results,
                                              const std::string& host, const std::string& cpu,
@@ -78,10 +87,8 @@ std::vector<OmplExperiment> buildExperiments(const std::string& sweepName,
   // experiment name -> planner -> results
   std::map<std::string, std::map<std::string, std::vector<const RunResult*>>> groups;
   for (const auto& r : results) {
-    const auto varied = variedSegment(r.id);
-    std::string name = sweepName + "." + r.experiment + "." + r.run + "." + r.engine;
-    if (!varied.empty()) name += "." + varied;
-    groups[name][r.planner].push_back(&r);
+    groups[omplExperimentName(sweepName, r.experiment, r.run, r.engine, r.id)][r.planner].push_back(
+        &r);
   }
 
   std::vector<OmplExperiment> out;
@@ -724,9 +731,11 @@ void convertLogsToDatabase(const std::vector<std::string>& logPaths, const std::
   }
   fs::rename(tmp, target, ec);
   if (ec) {
+    // The message first: removing the temporary file resets `ec`.
+    std::string why = ec.message();
+    if (fs::is_directory(target, ec)) why = "it is a directory";
     fs::remove(tmp, ec);
-    throw Error(
-        Diagnostic{dbPath, 0, 0, "", "cannot move the database into place: " + ec.message()});
+    throw Error(Diagnostic{dbPath, 0, 0, "", "cannot move the database into place: " + why});
   }
 }
 

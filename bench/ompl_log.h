@@ -43,6 +43,12 @@ struct OmplExperiment {
 /// enum of every log).
 const std::vector<std::string>& plannerStatusNames();
 
+/// The OMPL experiment a run belongs to: "<sweep>.<experiment>.<run>.<engine>[.<varied>]", where
+/// <varied> is the id's "name=value,..." segment. Every planner of that configuration shares it.
+std::string omplExperimentName(const std::string& sweepName, const std::string& experiment,
+                               const std::string& run, const std::string& engine,
+                               const std::string& id);
+
 /// Groups results into experiments (sorted by name; runs within a planner by seed, so the output
 /// does not depend on the order runs finished). `sweepName` prefixes every experiment name.
 /// `startTime` (ISO 8601) is written as every log's start time.

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -214,6 +215,40 @@ RunResult RunContext::run(const RunSpec& spec) {
   return r;
 }
 
+void requireOutputDirectory(const std::string& outDir, bool mustExist, int jobs) {
+  std::error_code ec;
+  const fs::path dir(outDir);
+  auto fail = [](const fs::path& path, const std::string& why) {
+    return Error(Diagnostic{path.string(), 0, 0, "--out", why});
+  };
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) throw fail(dir, "exists and is not a directory");
+  } else if (mustExist) {
+    throw fail(dir, "--report-only needs an existing results directory");
+  } else {
+    fs::create_directories(dir, ec);
+    if (ec) throw fail(dir, "cannot create the directory: " + ec.message());
+  }
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw fail(dir, std::string("is not writable: ") + std::strerror(errno));
+  // The reports write logs/*.log; worker processes leave their rows and output in work/.
+  std::vector<fs::path> subdirs = {dir / "logs"};
+  if (jobs > 1 && !mustExist) subdirs.push_back(dir / "work");
+  for (const auto& sub : subdirs) {
+    const bool present = fs::exists(fs::symlink_status(sub, ec));
+    if (present && !fs::is_directory(sub, ec))
+      throw fail(sub,
+                 std::string(fs::exists(sub, ec) ? "is not a directory" : "is a dangling link") +
+                     ", but the sweep writes its '" + sub.filename().string() +
+                     "' directory here: remove it or choose another --out");
+  }
+  const fs::path db = dir / "benchmark.db";
+  if (fs::is_directory(db, ec))
+    throw fail(db,
+               "is a directory, but the reports write the Planner Arena database to this "
+               "file; remove it or choose another --out");
+}
+
 std::string csvPathFor(const std::string& outDir, const Shard& shard) {
   if (shard.isWhole()) return (fs::path(outDir) / "results.csv").string();
   return (fs::path(outDir) / ("results.shard-" + std::to_string(shard.index) + "-of-" +
@@ -371,7 +406,7 @@ void requireSameRuns(const std::vector<RunResult>& rows, const std::vector<RunSp
 
 SweepOutcome runSweep(const SweepSpec& sweep, const SweepOptions& options, RunContext& context) {
   SweepOutcome outcome;
-  fs::create_directories(options.outDir);
+  requireOutputDirectory(options.outDir, false, options.jobs);
   outcome.csvPath = csvPathFor(options.outDir, options.shard);
   const auto header = csvHeader(sweep.executionEngines());
 
@@ -427,7 +462,10 @@ SweepOutcome runSweep(const SweepSpec& sweep, const SweepOptions& options, RunCo
 
   if (options.workerArgv.empty()) throw Error("runSweep: jobs > 1 needs the worker command line");
   const fs::path work = fs::path(options.outDir) / "work";
-  fs::create_directories(work);
+  fs::create_directories(work, ec);
+  if (ec)
+    throw Error(Diagnostic{work.string(), 0, 0, "--out",
+                           "cannot create the workers' directory: " + ec.message()});
   std::vector<std::string> base = options.workerArgv;
   // "/proc/self/exe" names this binary; resolve it here, before the exec replaces "self".
   if (base[0] == "/proc/self/exe") base[0] = selfExe(base[0]);
@@ -544,6 +582,7 @@ ReportOptions defaultReportOptions() {
 ReportOutcome writeReports(const SweepSpec& sweep, const std::string& outDir,
                            const ReportOptions& options) {
   ReportOutcome outcome;
+  requireOutputDirectory(outDir, true, 1);
   std::vector<std::string> csvs;
   for (const auto& entry : fs::directory_iterator(outDir)) {
     const auto name = entry.path().filename().string();
@@ -564,7 +603,13 @@ ReportOutcome writeReports(const SweepSpec& sweep, const std::string& outDir,
   outcome.rows = rows.size();
 
   const fs::path logDir = fs::path(outDir) / "logs";
-  fs::create_directories(logDir);
+  {
+    std::error_code ec;
+    fs::create_directories(logDir, ec);
+    if (ec)
+      throw Error(Diagnostic{logDir.string(), 0, 0, "--out",
+                             "cannot create the log directory: " + ec.message()});
+  }
   std::set<std::string> written;
   for (const auto& e : buildExperiments(sweep.name, rows, hostName(), cpuInfo(), isoNow())) {
     const auto path = (logDir / logFileName(e)).string();

@@ -74,6 +74,13 @@ struct SweepOutcome {
   std::string csvPath;
 };
 
+/// Checked before any run, so a sweep does not die after its runs on an output it cannot write:
+/// `outDir` must be a writable directory (created when missing, unless `mustExist`: --report-only
+/// reads it), and what the sweep writes inside it must not be in the way: logs/ and, when
+/// `jobs` > 1, work/ must be directories if they exist, benchmark.db must not be a directory.
+/// Throws Error naming the offending path (key "--out").
+void requireOutputDirectory(const std::string& outDir, bool mustExist, int jobs);
+
 /// The CSV a shard appends to: <out>/results.csv, or <out>/results.shard-<i>-of-<N>.csv.
 std::string csvPathFor(const std::string& outDir, const Shard& shard);
 

@@ -5,11 +5,15 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
+
+#include "bench/ompl_log.h"
+#include "core/yaml_document.h"
 
 namespace kpmp::bench {
 
@@ -80,21 +84,34 @@ class Parser {
     d.message = message;
     diags_.push_back(std::move(d));
   }
-  void errorAt(int line, const std::string& key, const std::string& message) {
-    diags_.push_back(Diagnostic{file_, line, 0, key, message});
+  void errorAt(int line, int column, const std::string& key, const std::string& message) {
+    diags_.push_back(Diagnostic{file_, line, column, key, message});
   }
   bool failed() const { return !diags_.empty(); }
   std::vector<Diagnostic>& diagnostics() { return diags_; }
 
-  // Flags keys outside `allowed`.
+  // The entries of `map` whose keys are usable: a list or mapping used as a key and a repeated
+  // key are reported (as in scene and run files) and left out.
+  std::vector<YamlMapEntry> entries(const YAML::Node& map, const std::string& prefix) {
+    std::vector<YamlMapEntry> out;
+    for (auto& e : yamlMapEntries(map)) {
+      if (!e.plain || e.duplicate) {
+        errorAt(e.line, e.column, e.plain ? join(prefix, e.name) : prefix, e.problem());
+        continue;
+      }
+      out.push_back(std::move(e));
+    }
+    return out;
+  }
+
+  // Flags keys outside `allowed`, repeated keys and keys that are not plain names.
   void checkKeys(const YAML::Node& map, const std::string& prefix,
                  const std::set<std::string>& allowed) {
-    for (const auto& kv : map) {
-      const auto key = kv.first.as<std::string>();
-      if (!allowed.count(key)) {
+    for (const auto& e : entries(map, prefix)) {
+      if (!allowed.count(e.name)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        error(kv.first, join(prefix, key), "unknown key (expected one of: " + list + ")");
+        error(e.key, join(prefix, e.name), "unknown key (expected one of: " + list + ")");
       }
     }
   }
@@ -121,16 +138,48 @@ class Parser {
     return true;
   }
 
-  bool integer(const YAML::Node& node, const std::string& key, long long minValue, long long& out) {
+  bool integer(const YAML::Node& node, const std::string& key, long long minValue, long long& out,
+               long long maxValue = 9000000000000000LL) {
     double v = 0;
     if (!number(node, key, v)) return false;
-    if (v != std::floor(v) || v < static_cast<double>(minValue) || v > 9.0e15) {
+    if (v != std::floor(v) || v < static_cast<double>(minValue)) {
       error(node, key,
             "expected a whole number >= " + std::to_string(minValue) + ", got '" + node.Scalar() +
                 "'");
       return false;
     }
+    if (v > static_cast<double>(maxValue)) {
+      error(node, key,
+            "must be at most " + std::to_string(maxValue) + ", got '" + node.Scalar() + "'");
+      return false;
+    }
     out = static_cast<long long>(v);
+    return true;
+  }
+
+  // A sweep or experiment name: it starts every run id (a CSV field, one line per run), every
+  // OMPL experiment name (which OMPL's log reader ends at a blank) and every log file name.
+  bool name(const YAML::Node& node, const std::string& key, std::string& out) {
+    if (!string(node, key, out)) return false;
+    for (const char c : out) {
+      const auto u = static_cast<unsigned char>(c);
+      if (u < 0x20 || u == 0x7f) {
+        char code[8];
+        std::snprintf(code, sizeof code, "0x%02x", u);
+        const char* what = c == '\n'   ? ", a newline"
+                           : c == '\r' ? ", a carriage return"
+                           : c == '\t' ? ", a tab"
+                                       : "";
+        error(node, key,
+              std::string("must not contain control characters (found ") + code + what +
+                  "): a results.csv row holds one line");
+        return false;
+      }
+    }
+    if (out.find_first_of("/ \t") != std::string::npos) {
+      error(node, key, "must not contain '/' or blanks: '" + out + "'");
+      return false;
+    }
     return true;
   }
 
@@ -210,10 +259,8 @@ class SweepReader {
                "'experiments')");
     if (!root["name"])
       p_.error(root, "name", "missing key");
-    else if (p_.string(root["name"], "name", spec.name) &&
-             spec.name.find_first_of("/ \t") != std::string::npos)
-      // The name starts every OMPL experiment name, which OMPL's log reader ends at a blank.
-      p_.error(root["name"], "name", "must not contain '/' or blanks: '" + spec.name + "'");
+    else
+      p_.name(root["name"], "name", spec.name);
     if (root["description"]) {
       if (!root["description"].IsScalar())
         p_.error(root["description"], "description", "expected a string");
@@ -246,12 +293,8 @@ class SweepReader {
         std::string name;
         if (!node["name"])
           p_.error(node, key + ".name", "missing key");
-        else if (p_.string(node["name"], key + ".name", name)) {
-          if (name.find_first_of("/ \t") != std::string::npos)
-            p_.error(node["name"], key + ".name", "must not contain '/' or blanks: '" + name + "'");
-          else if (!names.insert(name).second)
-            p_.error(node["name"], key + ".name", "duplicate experiment name '" + name + "'");
-        }
+        else if (p_.name(node["name"], key + ".name", name) && !names.insert(name).second)
+          p_.error(node["name"], key + ".name", "duplicate experiment name '" + name + "'");
         Defaults mine = defaults;
         readCommon(node, key, mine, defaults);
         spec.experiments.push_back(finish(name, node, key, mine, root));
@@ -326,6 +369,11 @@ class SweepReader {
       if (p_.number(n, key, t)) {
         if (t <= 0)
           p_.error(n, key, "must be > 0 s, got " + n.Scalar());
+        else if (t > kMaxTimeLimit)
+          // As `kpmp plan --time`.
+          p_.error(n, key,
+                   "must be at most " + std::to_string(static_cast<long long>(kMaxTimeLimit)) +
+                       " s, got " + n.Scalar());
         else
           out.timeLimit = t;
       }
@@ -335,10 +383,10 @@ class SweepReader {
       if (!n.IsMap()) {
         p_.error(n, key, "expected a map of parameter: value");
       } else {
-        for (const auto& kv : n) {
-          const auto name = kv.first.as<std::string>();
+        for (const auto& kv : p_.entries(n, key)) {
+          const auto& name = kv.name;
           double v = 0;
-          if (!parameterValue(kv.first, kv.second, Parser::join(key, name), name, v)) continue;
+          if (!parameterValue(kv.key, kv.value, Parser::join(key, name), name, v)) continue;
           auto it = std::find_if(out.set.begin(), out.set.end(),
                                  [&](const auto& e) { return e.first == name; });
           if (it != out.set.end())
@@ -389,7 +437,7 @@ class SweepReader {
     p_.checkKeys(n, key, {"trials", "engines", "sigma"});
     if (const auto t = n["trials"]) {
       long long trials = 0;
-      if (p_.integer(t, key + ".trials", 0, trials))
+      if (p_.integer(t, key + ".trials", 0, trials, kMaxExecutionTrials))
         out.execution.trials = static_cast<int>(trials);
     }
     if (const auto e = n["engines"])
@@ -461,8 +509,9 @@ class SweepReader {
       if (!v.IsMap() || v.size() == 0) {
         p_.error(v, key, "expected a map of parameter: [values]");
       } else {
-        for (const auto& kv : v) {
-          const auto pname = kv.first.as<std::string>();
+        for (const auto& entry : p_.entries(v, key)) {
+          const auto& pname = entry.name;
+          const std::pair<YAML::Node, YAML::Node> kv(entry.key, entry.value);
           const auto pkey = Parser::join(key, pname);
           std::vector<double> values;
           if (!kv.second.IsSequence() || kv.second.size() == 0) {
@@ -528,18 +577,33 @@ class SweepReader {
 
 SweepSpec parseSweep(const std::string& yaml, const std::string& sourceName,
                      const std::vector<std::string>& knownEngines) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::Exception& ex) {
-    throw Error(Diagnostic{sourceName, ex.mark.line + 1, ex.mark.column + 1, "", ex.msg});
-  }
+  std::vector<Diagnostic> problems;
+  const YAML::Node root = parseSingleYamlDocument(yaml, sourceName, problems);
+  if (!problems.empty()) throw Error(std::move(problems));
   fs::path base = fs::path(sourceName).parent_path();
   if (base.empty()) base = fs::current_path();
   SweepReader reader(sourceName, fs::absolute(base), knownEngines);
   auto spec = reader.read(root);
   spec.sourcePath = sourceName;
-  spec.expand();  // duplicate ids are a file error, found at load time
+  const auto runs = spec.expand();  // duplicate ids are a file error, found at load time
+  // Log file names replace unsafe characters by '_': two configurations whose names differ only
+  // there ("a,b" and "a_b") would write one log, the second silently replacing the first.
+  std::map<std::string, std::pair<std::string, const RunSpec*>> logs;
+  for (const auto& r : runs) {
+    OmplExperiment e;
+    e.name = omplExperimentName(spec.name, r.experiment, r.runName, r.engine, r.id);
+    const auto [it, fresh] = logs.emplace(logFileName(e), std::make_pair(e.name, &r));
+    if (!fresh && it->second.first != e.name) {
+      int line = 0;
+      for (const auto& x : spec.experiments)
+        if (x.name == r.experiment) line = x.line;
+      throw Error(Diagnostic{sourceName, line, 0, "experiments",
+                             "runs " + it->second.second->id + " and " + r.id +
+                                 " would share the OMPL log " + it->first +
+                                 " (names differ only in characters log file names replace "
+                                 "by '_'); rename one experiment"});
+    }
+  }
   return spec;
 }
 

@@ -3,17 +3,23 @@
 // expansion only; nothing here plans or simulates, so it is testable without any engine.
 //
 // File format (every key is checked; unknown keys, wrong types and meaningless values are errors
-// naming file, line and key):
+// naming file, line and key). As in scene and run files (core/yaml_document.h), the file holds one
+// YAML document (a trailing `---` is fine, a second document is an error), every key is a plain
+// name (not a list or mapping) and no key appears twice in one mapping.
 //
-//   name: paper                      # experiment family; prefixes every OMPL log
+//   name: paper                      # experiment family; prefixes every OMPL log. Sweep and
+//                                    # experiment names: no '/', blanks or control characters
+//                                    # (a CSV row is one line), and no two configurations whose
+//                                    # log file names (unsafe characters -> '_') coincide
 //   description: ...                 # optional; shown in summary.md (say how a sweep was cut)
 //   runs: [../runs/scenario1.yaml]   # run files, relative to this file; each names its scene
 //   engines: [ode, bullet]           # engines to PLAN in
 //   planners: [krrt]                 # krrt | rrt | kpiece | sst | est | pdst
 //   seeds: 20                        # seeds 1..20, or an explicit list [3, 7, 11]
-//   time_limit: 400                  # s per planning run (overrides planner.max_time)
+//   time_limit: 400                  # s per planning run (overrides planner.max_time), <= 1e7
 //   set: {threads: 1}                # parameter values for every run
-//   execution: {trials: 20, engines: [ode, bullet]}   # optional sigma: 0.02 (m and rad)
+//   execution: {trials: 20, engines: [ode, bullet]}   # optional sigma: 0.02 (m and rad);
+//                                    # trials 0..100000 per engine
 //   experiments:                     # each inherits the keys above and may override them
 //     - name: bias
 //       vary: {bias: [0, 0.25, 0.5]} # cartesian product over every varied parameter
@@ -32,6 +38,11 @@
 #include "core/error.h"
 
 namespace kpmp::bench {
+
+/// Largest time_limit (s), as `kpmp plan --time`.
+constexpr double kMaxTimeLimit = 1e7;
+/// Largest execution.trials (replays per engine and plan).
+constexpr long long kMaxExecutionTrials = 100000;
 
 /// One parameter a sweep may set or vary, with its legal range (inclusive).
 struct SweepParameter {

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/input_file.h"
+#include "core/yaml_document.h"
 
 namespace kpmp::detail {
 
@@ -211,21 +212,16 @@ MapReader::MapReader(Reader& reader, const YAML::Node& node, std::string path,
     return;
   }
   ok_ = true;
-  std::map<std::string, Location> seen;
-  for (auto it = node.begin(); it != node.end(); ++it) {
-    // Copies: the iterator's pair is a temporary, references into it would dangle.
-    const YAML::Node k = it->first;
-    const YAML::Node value = it->second;
-    const Location at = toLocation(k.Mark());
-    if (!k.IsScalar()) {
-      reader_.error(at, path_, "keys must be plain names, got " + describeNode(k));
+  for (const YamlMapEntry& e : yamlMapEntries(node)) {
+    const Location at{e.line, e.column};
+    if (!e.plain) {
+      reader_.error(at, path_, e.problem());
       continue;
     }
-    const std::string name = k.Scalar();
-    const std::string full = joinKey(path_, name);
-    if (std::find(knownKeys.begin(), knownKeys.end(), name) == knownKeys.end()) {
-      std::string message = "unknown key '" + name + "'";
-      const std::string suggestion = closestMatch(name, knownKeys);
+    const std::string full = joinKey(path_, e.name);
+    if (std::find(knownKeys.begin(), knownKeys.end(), e.name) == knownKeys.end()) {
+      std::string message = "unknown key '" + e.name + "'";
+      const std::string suggestion = closestMatch(e.name, knownKeys);
       if (!suggestion.empty())
         message += "; did you mean '" + suggestion + "'?";
       else {
@@ -236,15 +232,12 @@ MapReader::MapReader(Reader& reader, const YAML::Node& node, std::string path,
       reader_.error(at, full, message);
       continue;
     }
-    auto [previous, fresh] = seen.emplace(name, at);
-    if (!fresh) {
-      reader_.error(at, full,
-                    "duplicate key '" + name + "' (first given at line " +
-                        std::to_string(previous->second.line) + ")");
+    if (e.duplicate) {
+      reader_.error(at, full, e.problem());
       continue;
     }
     reader_.remember(full, at);
-    entries_.push_back({name, k, value});
+    entries_.push_back({e.name, e.key, e.value});
   }
 }
 
@@ -438,27 +431,10 @@ YAML::Node loadDocument(Reader& reader, const std::string& path) {
   }
   std::stringstream text;
   text << in.rdbuf();
-  try {
-    // A second document (after a `---` line) would be ignored silently: refuse it instead.
-    std::vector<YAML::Node> docs = YAML::LoadAll(text.str());
-    // A trailing `---` (or one followed only by comments) opens an empty document: not a second one.
-    while (docs.size() > 1 && (!docs.back().IsDefined() || docs.back().IsNull())) docs.pop_back();
-    if (docs.size() > 1) {
-      reader.error(toLocation(docs[1].Mark()), "",
-                   "the file holds " + std::to_string(docs.size()) +
-                       " YAML documents (separated by ---); kpmp reads exactly one");
-      return YAML::Node();
-    }
-    YAML::Node doc = docs.empty() ? YAML::Node() : docs.front();
-    if (!doc.IsDefined() || doc.IsNull()) {
-      reader.error(Location{1, 1}, "", "the file is empty; expected a mapping of keys to values");
-      return YAML::Node();
-    }
-    return doc;
-  } catch (const YAML::Exception& e) {
-    reader.error(toLocation(e.mark), "", "YAML syntax error: " + e.msg);
-    return YAML::Node();
-  }
+  std::vector<Diagnostic> problems;
+  YAML::Node doc = parseSingleYamlDocument(text.str(), reader.file(), problems);
+  for (auto& d : problems) reader.add(std::move(d));
+  return doc;
 }
 
 }  // namespace kpmp::detail

@@ -1,6 +1,7 @@
 // Private helpers of the scene and run loaders (not installed, not used above core/): read a YAML
 // document key by key, collecting every problem as a Diagnostic with file, line, column and the
-// dotted key path instead of stopping at the first one.
+// dotted key path instead of stopping at the first one. The one-document and key checks they
+// share with the sweep loader are in core/yaml_document.h.
 #pragma once
 
 #include <yaml-cpp/yaml.h>

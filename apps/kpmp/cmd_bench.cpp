@@ -2,9 +2,6 @@
 // run a benchmark sweep, appending one CSV row per finished run, then rebuild the OMPL logs, the
 // Planner Arena database, the plots and summary.md from the CSV(s) in DIR.
 #include <CLI/CLI.hpp>
-#include <cstring>
-#include <cerrno>
-#include <unistd.h>
 
 #include <filesystem>
 #include <iostream>
@@ -20,26 +17,6 @@
 #include "engines/builtin.h"
 
 namespace kpmp::cli {
-
-namespace {
-/// --out must be a directory that exists (--report-only reads it) or can be made, and be writable.
-void requireOutputDirectory(const std::string& out, bool mustExist) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::path dir(out);
-  if (fs::exists(dir, ec)) {
-    if (!fs::is_directory(dir, ec))
-      throw Error(Diagnostic{out, 0, 0, "--out", "exists and is not a directory"});
-  } else if (mustExist) {
-    throw Error(Diagnostic{out, 0, 0, "--out", "--report-only needs an existing results directory"});
-  } else {
-    fs::create_directories(dir, ec);
-    if (ec) throw Error(Diagnostic{out, 0, 0, "--out", "cannot create the directory: " + ec.message()});
-  }
-  if (::access(dir.c_str(), W_OK) != 0)
-    throw Error(Diagnostic{out, 0, 0, "--out", std::string("is not writable: ") + std::strerror(errno)});
-}
-}  // namespace
 
 namespace {
 
@@ -94,7 +71,7 @@ CommandRunner addBenchCommand(CLI::App& app) {
 
     const std::string out = a->out.empty() ? "bench-" + sweep.name : a->out;
     // Checked before any run: a sweep that cannot write its results would fail after the first.
-    requireOutputDirectory(out, a->reportOnly);
+    bench::requireOutputDirectory(out, a->reportOnly, a->jobs);
     if (!a->reportOnly) {
       bench::SweepOptions options;
       options.outDir = out;

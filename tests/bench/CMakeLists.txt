@@ -21,6 +21,15 @@ if(TARGET kpmp::bench)
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/out_is_a_file "")
   add_test(NAME bench_cli_out_must_be_a_directory
     COMMAND sh -c "$<TARGET_FILE:kpmp> bench ${PROJECT_SOURCE_DIR}/configs/bench/smoke.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/out_is_a_file; test $? -eq 2 || exit 1; $<TARGET_FILE:kpmp> bench ${PROJECT_SOURCE_DIR}/configs/bench/smoke.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/no_such_results --report-only; test $? -eq 2")
+  # --out whose logs/ (or, with --jobs 2, work/) is a file, or whose benchmark.db is a
+  # directory: exit 2 naming it, before any run (no results.csv is written).
+  set(_bad_out ${CMAKE_CURRENT_BINARY_DIR}/out_entries_in_the_way)
+  file(REMOVE_RECURSE ${_bad_out})
+  file(WRITE ${_bad_out}/logs_file/logs "")
+  file(WRITE ${_bad_out}/work_file/work "")
+  file(MAKE_DIRECTORY ${_bad_out}/db_dir/benchmark.db)
+  add_test(NAME bench_cli_out_entries_in_the_way
+    COMMAND sh -c "for d in logs_file work_file db_dir; do $<TARGET_FILE:kpmp> bench ${PROJECT_SOURCE_DIR}/configs/bench/smoke.yaml --jobs 2 --out ${_bad_out}/$d 2>${_bad_out}/$d.err; test $? -eq 2 || exit 1; grep -q \"${_bad_out}/$d/\" ${_bad_out}/$d.err || exit 1; test ! -e ${_bad_out}/$d/results.csv || exit 1; done")
 endif()
 
 if(TARGET planner_bench)

@@ -161,3 +161,20 @@ TEST_CASE("a malformed log is an error naming its line", "[bench][ompl][sqlite]"
   }
   CHECK_FALSE(std::filesystem::exists(dir.file("bad.db")));
 }
+
+TEST_CASE("a database path that is a directory gives a real reason", "[bench][ompl][sqlite]") {
+  TempDir dir;
+  const auto exps = buildExperiments("p", {result("krrt", "", 1, true, 3)}, "h", "c\n", "t");
+  writeText(dir.file("p.log"), formatOmplLog(exps.at(0)));
+  std::filesystem::create_directories(dir.file("benchmark.db/inside"));
+  try {
+    convertLogsToDatabase({dir.file("p.log")}, dir.file("benchmark.db"));
+    FAIL("replaced a directory by the database");
+  } catch (const Error& e) {
+    const Diagnostic& d = e.diagnostics().front();
+    CHECK(d.file == dir.file("benchmark.db"));
+    CHECK(d.message.find("is a directory") != std::string::npos);
+    CHECK(d.message.find("Success") == std::string::npos);
+  }
+  CHECK(std::filesystem::is_directory(dir.file("benchmark.db/inside")));
+}

@@ -202,3 +202,60 @@ TEST_CASE("shards write separate CSVs that the reports merge", "[bench][runner]"
   sqlite3_finalize(st);
   sqlite3_close(db);
 }
+
+TEST_CASE("an output directory whose logs or work entry is a file is refused before any run",
+          "[bench][runner]") {
+  BrokenSweep s;
+  RunContext context(builtinEngines());
+  auto options = s.options("out");
+  SECTION("logs is a file") {
+    writeText(s.dir.file("out/logs"), "");
+    try {
+      runSweep(s.sweep, options, context);
+      FAIL("ran with out/logs a file");
+    } catch (const Error& e) {
+      const Diagnostic& d = e.diagnostics().front();
+      CHECK(d.file == s.dir.file("out/logs"));
+      CHECK(d.key == "--out");
+      CHECK(d.message.find("not a directory") != std::string::npos);
+    }
+    CHECK_FALSE(std::filesystem::exists(s.dir.file("out/results.csv")));
+    CHECK_THROWS_AS(writeReports(s.sweep, s.dir.file("out"), ReportOptions{}), Error);
+  }
+  SECTION("work is a file and workers would need it") {
+    writeText(s.dir.file("out/work"), "");
+    options.jobs = 2;
+    options.workerArgv = {"/bin/false"};
+    try {
+      runSweep(s.sweep, options, context);
+      FAIL("ran with out/work a file");
+    } catch (const Error& e) {
+      CHECK(e.diagnostics().front().file == s.dir.file("out/work"));
+      CHECK(e.diagnostics().front().key == "--out");
+    }
+    CHECK_FALSE(std::filesystem::exists(s.dir.file("out/results.csv")));
+    // In-process runs and --report-only do not use work/.
+    CHECK_NOTHROW(requireOutputDirectory(s.dir.file("out"), false, 1));
+    CHECK_NOTHROW(requireOutputDirectory(s.dir.file("out"), true, 2));
+  }
+  SECTION("a missing directory is created, an existing empty one accepted") {
+    CHECK_NOTHROW(requireOutputDirectory(s.dir.file("new/deeper"), false, 2));
+    CHECK(std::filesystem::is_directory(s.dir.file("new/deeper")));
+    CHECK_THROWS_AS(requireOutputDirectory(s.dir.file("absent"), true, 1), Error);
+  }
+}
+
+TEST_CASE("a benchmark.db that is a directory is refused before any run", "[bench][runner]") {
+  BrokenSweep s;
+  RunContext context(builtinEngines());
+  std::filesystem::create_directories(s.dir.file("out/benchmark.db"));
+  try {
+    runSweep(s.sweep, s.options("out"), context);
+    FAIL("ran with out/benchmark.db a directory");
+  } catch (const Error& e) {
+    const Diagnostic& d = e.diagnostics().front();
+    CHECK(d.file == s.dir.file("out/benchmark.db"));
+    CHECK(d.message.find("is a directory") != std::string::npos);
+  }
+  CHECK_FALSE(std::filesystem::exists(s.dir.file("out/results.csv")));
+}

@@ -243,3 +243,159 @@ TEST_CASE("shipped sweep files load", "[bench][sweep]") {
   CHECK(paper.expand().size() == 3 * 2 * 20 * (7 + 3 + 3));
   CHECK(paper.executionEngines() == std::vector<std::string>{"bullet", "ode"});
 }
+
+namespace {
+// Five lines every sweep below starts with.
+const std::string kMinimal =
+    "name: x\nruns: [runs/alpha.yaml]\nengines: [ode]\nplanners: [krrt]\nseeds: 1\n";
+
+const Diagnostic* findDiagnostic(const std::vector<Diagnostic>& ds, const std::string& key,
+                                 int line) {
+  for (const auto& d : ds)
+    if (d.key == key && d.line == line) return &d;
+  return nullptr;
+}
+}  // namespace
+
+TEST_CASE("a sweep key that is a list or a mapping is an error at its line, not an internal error",
+          "[bench][sweep]") {
+  Fixture f;
+  SECTION("at the top level") {
+    const auto ds = f.errors(kMinimal + "? [a, b]\n: 1\n");
+    const Diagnostic* d = findDiagnostic(ds, "", 6);
+    REQUIRE(d);
+    CHECK(d->message.find("keys must be plain names") != std::string::npos);
+    CHECK(d->file == f.dir.file("sweep.yaml"));
+  }
+  SECTION("inside vary") {
+    const auto ds = f.errors(kMinimal +
+                             "experiments:\n  - name: a\n"
+                             "    vary: {? [bias] : [0.1]}\n");
+    const Diagnostic* d = findDiagnostic(ds, "experiments[0].vary", 8);
+    REQUIRE(d);
+    CHECK(d->message.find("keys must be plain names, got a list") != std::string::npos);
+  }
+  SECTION("inside set") {
+    const auto ds = f.errors(kMinimal + "experiments:\n  - name: a\n    set: {? {x: 1} : 1}\n");
+    const Diagnostic* d = findDiagnostic(ds, "experiments[0].set", 8);
+    REQUIRE(d);
+    CHECK(d->message.find("got a mapping") != std::string::npos);
+  }
+  SECTION("inside execution and an experiment") {
+    const auto ds = f.errors(kMinimal +
+                             "execution: {? [trials] : 1}\nexperiments:\n  - name: a\n"
+                             "    ? [b]\n    : 2\n");
+    CHECK(findDiagnostic(ds, "execution", 6));
+    CHECK(findDiagnostic(ds, "experiments[0]", 9));
+  }
+}
+
+TEST_CASE("duplicate keys in a sweep file are errors naming both lines", "[bench][sweep]") {
+  Fixture f;
+  SECTION("a top-level key") {
+    const auto ds = f.errors(kMinimal + "time_limit: 2\nset: {threads: 1}\ntime_limit: 5\n");
+    const Diagnostic* d = findDiagnostic(ds, "time_limit", 8);
+    REQUIRE(d);
+    CHECK(d->message == "duplicate key 'time_limit' (first given at line 6)");
+  }
+  SECTION("a parameter set twice in one map") {
+    const auto ds = f.errors(kMinimal +
+                             "experiments:\n  - name: a\n"
+                             "    set: {bias: 0.3, bias: 0.9}\n");
+    const Diagnostic* d = findDiagnostic(ds, "experiments[0].set.bias", 8);
+    REQUIRE(d);
+    CHECK(d->message.find("duplicate key 'bias'") != std::string::npos);
+  }
+  SECTION("a varied parameter, an execution key and an experiment key") {
+    const auto ds = f.errors(kMinimal +
+                             "execution: {trials: 1, trials: 2}\n"
+                             "experiments:\n  - name: a\n    vary: {bias: [0.1], bias: [0.2]}\n"
+                             "    name: b\n");
+    CHECK(findDiagnostic(ds, "execution.trials", 6));
+    CHECK(findDiagnostic(ds, "experiments[0].vary.bias", 9));
+    CHECK(findDiagnostic(ds, "experiments[0].name", 10));
+  }
+  SECTION("the same key in two different maps is fine") {
+    CHECK_NOTHROW(f.parse(kMinimal + "set: {bias: 0.3}\nexperiments:\n  - name: a\n"
+                                     "    set: {bias: 0.9}\n"));
+  }
+}
+
+TEST_CASE("a second YAML document in a sweep file is refused as in scene files", "[bench][sweep]") {
+  Fixture f;
+  const auto ds = f.errors(kMinimal + "---\nname: other\n");
+  REQUIRE(ds.size() == 1);
+  CHECK(ds.front().line == 7);
+  CHECK(ds.front().message.find("2 YAML documents") != std::string::npos);
+  // A trailing `---`, alone or followed by comments, opens no second document.
+  CHECK_NOTHROW(f.parse(kMinimal + "---\n"));
+  CHECK_NOTHROW(f.parse(kMinimal + "---\n# nothing more\n"));
+  // An empty file names its problem.
+  const auto empty = f.errors("");
+  REQUIRE(empty.size() == 1);
+  CHECK(empty.front().message.find("empty") != std::string::npos);
+}
+
+TEST_CASE("sweep and experiment names with control characters are refused", "[bench][sweep]") {
+  Fixture f;
+  const std::string rest = "runs: [runs/alpha.yaml]\nengines: [ode]\nplanners: [krrt]\nseeds: 1\n";
+  SECTION("a newline in an experiment name would split its results.csv row") {
+    const auto ds = f.errors(kMinimal + "experiments:\n  - name: \"a\\nb\"\n");
+    const Diagnostic* d = findDiagnostic(ds, "experiments[0].name", 7);
+    REQUIRE(d);
+    CHECK(d->message.find("control characters") != std::string::npos);
+    CHECK(d->message.find("newline") != std::string::npos);
+  }
+  SECTION("in the sweep name: newline, carriage return, escape, delete") {
+    for (const std::string c : {"\\n", "\\r", "\\e", "\\x7f", "\\0"}) {
+      INFO(c);
+      const auto ds = f.errors("name: \"t" + c + "x\"\n" + rest);
+      CHECK(findDiagnostic(ds, "name", 1));
+    }
+  }
+  SECTION("CSV metacharacters are quoted, not refused") {
+    CHECK_NOTHROW(f.parse(kMinimal + "experiments:\n  - name: \"a,b\\\"c\"\n"));
+  }
+}
+
+TEST_CASE("experiment names that would share one OMPL log file are refused", "[bench][sweep]") {
+  Fixture f;
+  // logFileName() turns ',' into '_': both experiments would write x.a_b.alpha.ode.log.
+  const auto ds = f.errors(kMinimal + "experiments:\n  - name: a_b\n  - name: \"a,b\"\n");
+  REQUIRE(ds.size() == 1);
+  CHECK(ds.front().line == 8);
+  CHECK(ds.front().message.find("x.a_b.alpha.ode.log") != std::string::npos);
+  // Two planners of one configuration share their log by design.
+  CHECK_NOTHROW(
+      f.parse("name: x\nruns: [runs/alpha.yaml]\nengines: [ode]\nplanners: [krrt, rrt]\n"
+              "seeds: 2\nexperiments:\n  - name: a_b\n    vary: {bias: [0.1, 0.2]}\n"));
+}
+
+TEST_CASE("execution trials and time_limit are range-checked, not wrapped or unbounded",
+          "[bench][sweep]") {
+  Fixture f;
+  SECTION("trials beyond an int") {
+    for (const std::string n : {"100000000000", "4294967297", "100001"}) {
+      INFO(n);
+      const auto ds = f.errors(kMinimal + "execution: {trials: " + n + "}\n");
+      const Diagnostic* d = findDiagnostic(ds, "execution.trials", 6);
+      REQUIRE(d);
+      CHECK(d->message.find(n) != std::string::npos);
+      CHECK(d->message.find("100000") != std::string::npos);
+    }
+  }
+  SECTION("the largest trials count is accepted") {
+    const auto sweep = f.parse(kMinimal + "execution: {trials: 100000}\n");
+    CHECK(sweep.experiments.at(0).execution.trials == 100000);
+  }
+  SECTION("time_limit is capped as kpmp plan --time is") {
+    const auto ds = f.errors(kMinimal + "time_limit: 1e308\n");
+    const Diagnostic* d = findDiagnostic(ds, "time_limit", 6);
+    REQUIRE(d);
+    CHECK(d->message.find("1e308") != std::string::npos);
+    CHECK(d->message.find("10000000") != std::string::npos);
+    CHECK(f.parse(kMinimal + "time_limit: 1e7\n").experiments.at(0).timeLimit == 1e7);
+    CHECK(findDiagnostic(f.errors(kMinimal + "experiments:\n  - name: a\n    time_limit: 2e7\n"),
+                         "experiments[0].time_limit", 8));
+  }
+}
