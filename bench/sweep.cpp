@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "bench/ompl_log.h"
+#include "core/input_file.h"
 #include "core/yaml_document.h"
 
 namespace kpmp::bench {
@@ -608,6 +609,8 @@ SweepSpec parseSweep(const std::string& yaml, const std::string& sourceName,
 }
 
 SweepSpec loadSweep(const std::string& path, const std::vector<std::string>& knownEngines) {
+  if (const std::string problem = inputFileProblem(path); !problem.empty())
+    throw Error(Diagnostic{path, 0, 0, "", problem == "does not exist" ? "sweep file not found" : problem});
   std::ifstream in(path);
   if (!in) throw Error(Diagnostic{path, 0, 0, "", "cannot open sweep file"});
   std::stringstream text;

@@ -18,6 +18,7 @@
 #include <fstream>
 #include <unistd.h>
 
+#include "core/input_file.h"
 #include "core/output_file.h"
 #include "planner/plan_run.h"
 
@@ -274,6 +275,8 @@ Plan readPlanJson(const std::string& path) {
   std::error_code dirEc;
   if (std::filesystem::is_directory(path, dirEc))
     throw Error(Diagnostic{path, 0, 0, "", "is a directory, not a plan file"});
+  if (const std::string problem = inputFileProblem(path); !problem.empty() && problem != "does not exist")
+    throw Error(Diagnostic{path, 0, 0, "", problem});
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(Diagnostic{path, 0, 0, "", "cannot open plan file"});
   Plan plan;

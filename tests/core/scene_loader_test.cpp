@@ -314,7 +314,7 @@ TEST_CASE("a missing relative path says how it was resolved", "[config]") {
   CHECK(hasDiagnostic(ds, "knowledge.rules", "does not exist"));
 }
 
-TEST_CASE("document markers are accepted around the one document; a second document is not", "[config]") {
+TEST_CASE("document markers are accepted around the one document but a second document is not", "[config]") {
   TempDir dir;
   std::ifstream in(sourceDir() + "/configs/scenes/scenario1.yaml");
   std::stringstream text;
