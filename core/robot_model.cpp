@@ -278,8 +278,21 @@ std::shared_ptr<const RobotModel> RobotModel::fromUrdfString(const std::string& 
         fail(sourceName,
              "joint '" + uj.name + "' has a negative or non-finite velocity or effort limit");
       link.parentJoint = static_cast<int>(model->joints_.size());
-      if (joint.type == JointType::Revolute || joint.type == JointType::Continuous)
+      if (joint.type == JointType::Revolute || joint.type == JointType::Continuous) {
+        // Prismatic joints are the gripper's fingers: one with the arm continuing below it would
+        // be held open as a finger and drop out of the control space.
+        for (int l = joint.parentLink; l >= 0 && model->links_[static_cast<std::size_t>(l)].parentJoint >= 0;) {
+          const Joint& above = model->joints_[static_cast<std::size_t>(model->links_[static_cast<std::size_t>(l)].parentJoint)];
+          if (above.type == JointType::Prismatic)
+            fail(sourceName,
+                 "joint '" + above.name + "' is prismatic but the arm joint '" + uj.name +
+                     "' follows it; kpmp takes prismatic joints as the gripper's fingers, so the arm's joints must be "
+                     "revolute or continuous",
+                 elementLine(xml, "joint", above.name));
+          l = above.parentLink;
+        }
         model->armJoints_.push_back(link.parentJoint);
+      }
       else if (joint.type == JointType::Prismatic)
         model->fingerJoints_.push_back(link.parentJoint);
       model->joints_.push_back(std::move(joint));

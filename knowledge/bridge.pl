@@ -375,8 +375,8 @@ assert_fact(robot(Name, Pose, gripper(A, MaxA, FL, FW, FT), Joints, Links), G) :
                link(R, hasJoint, J, G),
                add(J, hasName, JN, G),
                add(J, hasIndex, Index, G),
-               add(J, hasLowerLimit, Lo, G),
-               add(J, hasUpperLimit, Up, G),
+               ( Lo == none -> true ; add(J, hasLowerLimit, Lo, G) ),  % none: continuous
+               ( Up == none -> true ; add(J, hasUpperLimit, Up, G) ),
                add(J, hasVelocityLimit, Vel, G),
                add(J, hasEffortLimit, Eff, G)
            )),

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
@@ -71,6 +72,8 @@ PlTerm shapeTerm(const Shape& s) {
 
 // `none` marks a value the model does not give; the rules then report what they miss.
 PlTerm optionalFloat(double v) { return v > 0.0 ? floatTerm(v) : atomTerm("none"); }
+// A continuous joint has no position limits (+-infinity), which an xsd:double literal cannot hold.
+PlTerm finiteOrNone(double v) { return std::isfinite(v) ? floatTerm(v) : atomTerm("none"); }
 
 const char* roleClass(BodyRole role, const std::string& object) {
   switch (role) {
@@ -100,7 +103,7 @@ PlTerm robotFact(const SceneDescription& scene) {
       const Joint& j = robot.joints()[indices[i]];
       joints.push_back(
           compound("joint", {atomTerm(j.name), atomTerm(cls), PlTerm_integer(static_cast<long>(i)),
-                             floatTerm(j.limits.lower), floatTerm(j.limits.upper),
+                             finiteOrNone(j.limits.lower), finiteOrNone(j.limits.upper),
                              floatTerm(j.limits.velocity), floatTerm(j.limits.effort)}));
     }
   };

@@ -464,3 +464,37 @@ TEST_CASE("URDFs no engine can simulate are rejected at the link or joint's line
   CHECK(lineOf(urdf("<inertial><mass value='1'/><inertia ixx='0.00294' iyy='0.0010416' izz='0.0010416' ixy='0' ixz='0' iyz='0.0010417'/></inertial>",
                     "0 0 0.1")) == -1);
 }
+
+TEST_CASE("a prismatic joint with arm joints below it is rejected at its line, continuous joints load",
+          "[robot][errors]") {
+  // Prismatic joints are the fingers; an arm continuing below one would lose a control joint.
+  auto urdf = [](const std::string& first, const std::string& second) {
+    const std::string inertial =
+        "<inertial><mass value='1'/><inertia ixx='0.1' iyy='0.1' izz='0.1' ixy='0' ixz='0' iyz='0'/></inertial>";
+    return "<robot name='r'>\n"
+           "  <link name='base'>" + inertial + "</link>\n"
+           "  <joint name='j1' type='" + first + "'>\n"
+           "    <parent link='base'/><child link='a'/><origin xyz='0 0 0.1'/><axis xyz='0 0 1'/>\n"
+           "    <limit lower='-1' upper='1' velocity='1' effort='1'/>\n"
+           "  </joint>\n"
+           "  <link name='a'>" + inertial + "</link>\n"
+           "  <joint name='j2' type='" + second + "'>\n"
+           "    <parent link='a'/><child link='b'/><origin xyz='0 0 0.1'/><axis xyz='0 0 1'/>\n"
+           "    <limit lower='-1' upper='1' velocity='1' effort='1'/>\n"
+           "  </joint>\n"
+           "  <link name='b'>" + inertial + "</link>\n"
+           "</robot>\n";
+  };
+  try {
+    kpmp::RobotModel::fromUrdfString(urdf("prismatic", "revolute"), "r.urdf");
+    FAIL("a prismatic joint inside the arm was accepted");
+  } catch (const kpmp::Error& e) {
+    CHECK(e.diagnostics().front().line == 3);
+    CHECK_THAT(e.diagnostics().front().message, Catch::Contains("'j1' is prismatic") && Catch::Contains("'j2'"));
+  }
+  const auto fingers = kpmp::RobotModel::fromUrdfString(urdf("revolute", "prismatic"), "r.urdf");
+  CHECK(fingers->armJoints().size() == 1);
+  CHECK(fingers->fingerJoints().size() == 1);
+  const auto continuous = kpmp::RobotModel::fromUrdfString(urdf("continuous", "revolute"), "r.urdf");
+  CHECK(continuous->armJoints().size() == 2);
+}

@@ -628,6 +628,19 @@ TEST_CASE("two individuals with the name of one scene object are rejected", "[kn
   CHECK_THAT(d.message, Catch::Contains("#box7") && Catch::Contains("#wall") && Catch::Contains("\"blocker\""));
 }
 
+TEST_CASE("a robot with a continuous joint is described without position limits", "[knowledge]") {
+  // Its +-infinite limits have no xsd:double literal; they used to overflow in the bridge.
+  auto scene = clutteredScene();
+  std::string urdf = readFile(kSource + "/configs/robots/kuka_lwr_gripper.urdf");
+  const std::string from = "<joint name=\"lwr_joint_7\" type=\"revolute\">";
+  const auto at = urdf.find(from);
+  REQUIRE(at != std::string::npos);
+  urdf.replace(at, from.size(), "<joint name=\"lwr_joint_7\" type=\"continuous\">");
+  scene->robotModel = RobotModel::fromUrdfString(urdf, "continuous.urdf");
+  const ManipulationKnowledge km = reason(*scene, shippedConfig());
+  CHECK(km.targetRegionRule == "target_box_gripper_reach");
+}
+
 TEST_CASE("kpmp knowledge prints K_m as JSON and exits 2 on bad knowledge", "[knowledge][cli]") {
   const char* env = std::getenv("KPMP_CLI");
   const std::string cli = env && *env ? env : std::string(KPMP_BINARY_DIR) + "/apps/kpmp/kpmp";
