@@ -20,6 +20,51 @@ double poseDistance(const Pose& a, const Pose& b, double rotationWeight) {
   return (a.position - b.position).norm() + rotationWeight * rotationAngle(a.orientation, b.orientation);
 }
 
+namespace {
+/// Corners (TCP frame) of the bounding boxes of the hand's collision shapes: every link in the
+/// subtree below the arm joint nearest the TCP, which moves rigidly with it (the fingers at
+/// `finger`, their held value).
+std::vector<Vec3> handCorners(const RobotModel& robot, int tcpLink, double finger) {
+  const auto& links = robot.links();
+  const auto& joints = robot.joints();
+  auto isArm = [](JointType t) { return t == JointType::Revolute || t == JointType::Continuous; };
+  int handRoot = -1;
+  for (int l = tcpLink; l >= 0 && links[static_cast<std::size_t>(l)].parentJoint >= 0;) {
+    const Joint& j = joints[static_cast<std::size_t>(links[static_cast<std::size_t>(l)].parentJoint)];
+    if (isArm(j.type)) {
+      handRoot = j.childLink;
+      break;
+    }
+    l = j.parentLink;
+  }
+  std::vector<Vec3> corners;
+  if (handRoot < 0) return corners;
+  const std::vector<double> q(robot.dof(), 0.0);
+  const std::vector<Pose> poses = robot.linkPoses(Pose(), q, finger);
+  const Pose tcpInverse = poses[static_cast<std::size_t>(tcpLink)].inverse();
+  for (std::size_t l = 0; l < links.size(); ++l) {
+    bool inHand = false;
+    for (int a = static_cast<int>(l); a >= 0;) {
+      if (a == handRoot) {
+        inHand = true;
+        break;
+      }
+      const int pj = links[static_cast<std::size_t>(a)].parentJoint;
+      if (pj < 0 || isArm(joints[static_cast<std::size_t>(pj)].type)) break;
+      a = joints[static_cast<std::size_t>(pj)].parentLink;
+    }
+    if (!inHand) continue;
+    for (const CollisionShape& c : links[l].collisions) {
+      const Pose inTcp = tcpInverse * poses[l] * c.origin;
+      const Vec3 h = c.shape.localHalfExtents();
+      for (int s = 0; s < 8; ++s)
+        corners.push_back(inTcp * Vec3((s & 1 ? 1 : -1) * h.x(), (s & 2 ? 1 : -1) * h.y(), (s & 4 ? 1 : -1) * h.z()));
+    }
+  }
+  return corners;
+}
+}  // namespace
+
 GoalRegion::GoalRegion(SceneHandle scene, const GoalConfig& config, double rotationWeight)
     : scene_(std::move(scene)), config_(config), rotationWeight_(rotationWeight) {
   const auto& target = scene_->objects[static_cast<std::size_t>(scene_->targetIndex())];
@@ -39,6 +84,33 @@ GoalRegion::GoalRegion(SceneHandle scene, const GoalConfig& config, double rotat
       fingerHalfHeight_ = half.x();
     }
   }
+  const int tcpLink = robot.findLink(scene_->robot.endEffector);
+  if (tcpLink >= 0) {
+    const std::vector<Vec3> corners = handCorners(robot, tcpLink, heldFinger_);
+    const Pose& target = scene_->objects[static_cast<std::size_t>(scene_->targetIndex())].pose;
+    const double height = target.position.z() - scene_->table.topHeight();
+    // A level side grasp has TCP x pointing down (up when the closing axis is flipped): a corner
+    // (x, y, z) of the hand lies +-x cos(pitch) + z sin(pitch) below the TCP once the approach
+    // is pitched down.
+    auto clears = [&](double pitch) {
+      for (const Vec3& p : corners)
+        if (height - std::abs(p.x()) * std::cos(pitch) - p.z() * std::sin(pitch) < kHandClearance) return false;
+      return true;
+    };
+    const double most = 0.8 * config_.orientationTolerance;
+    double pitch = 0.0;
+    while (!clears(pitch) && pitch + 0.01 <= most) pitch += 0.01;
+    approachPitch_ = clears(pitch) ? pitch : most;
+  }
+}
+
+
+Quat GoalRegion::pitchedDown(const Quat& level, double angle) {
+  // Rotating about z x down turns the approach axis z towards down.
+  const Vec3 z = level.toRotationMatrix().col(2);
+  const Vec3 axis = z.cross(Vec3(0, 0, -1));
+  if (angle == 0.0 || axis.norm() < 1e-9) return level;
+  return (Quat(Eigen::AngleAxisd(angle, axis.normalized())) * level).normalized();
 }
 
 bool GoalRegion::graspable(const Pose& tcp, const Pose& target,

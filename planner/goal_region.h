@@ -63,6 +63,21 @@ class GoalRegion {
   /// once k sigma reaches the tolerance, and a k sigma above it puts the centre outside R_goal.
   Pose centre(const Pose& target, const Quat& orientation, const Vec3& targetSigma) const;
 
+  /// Downward pitch (rad) of the approach axis that R_goal-steered controls aim at, 0 for most
+  /// targets. A level side grasp puts the TCP at the target's centre height, and the hand (the
+  /// links rigidly behind the TCP: flange, gripper body, pads) reaches below it by its own
+  /// half height: for a target whose centre is low above the table (a cylinder lying on its
+  /// side) the level pose has the flange in the table, so steering at it can never succeed.
+  /// Pitching the approach down lifts what lies behind the fingertips; this is the smallest
+  /// pitch (0.01 rad steps, at most 0.8 x orientation_tolerance, so the pose stays in R_goal)
+  /// that keeps the hand kHandClearance above the table top at the target's initial pose.
+  double approachPitch() const { return approachPitch_; }
+  /// `level` (a side-grasp orientation: approach and closing axes horizontal) with its approach
+  /// axis pitched down by `angle` about the closing axis.
+  static Quat pitchedDown(const Quat& level, double angle);
+  /// m, clearance between the hand and the table top approachPitch() keeps.
+  static constexpr double kHandClearance = 0.01;
+
   /// Whether R_goal can contain any pose for this target pose and uncertainty: a side grasp
   /// centred on the target satisfies it. False means the k-sigma target cannot fit the opening.
   bool feasible(const Pose& target, const Vec3& targetSigma) const;
@@ -86,6 +101,7 @@ class GoalRegion {
   double heldFinger_ = 0.0;
   double fingerLength_ = 0.0;      ///< m, pad extent along the approach axis (TCP z)
   double fingerHalfHeight_ = 0.0;  ///< m, pad half extent along TCP x
+  double approachPitch_ = 0.0;     ///< rad, see approachPitch()
 };
 
 /// Why R_goal is empty for `target` at its pose with uncertainty `targetSigma` under `run`'s goal

@@ -308,10 +308,26 @@ Pose KRRT::nearestGoalPose(const Pose& tcp, const Pose& target, const Vec3& targ
   const Mat3 r = tcp.rotation();
   const Vec3 approach = r.col(2);
   const double heading = std::atan2(approach.y(), approach.x());
-  const Quat a = RegionBiasedPoseSampler::preGraspOrientation(heading, false);
-  const Quat b = RegionBiasedPoseSampler::preGraspOrientation(heading, true);
-  const bool flip = rotationAngle(tcp.orientation, b) < rotationAngle(tcp.orientation, a);
-  return context_.goal().centre(target, flip ? b : a, targetSigma);
+  const GoalRegion& goal = context_.goal();
+  auto centreAt = [&](double h) {
+    const Quat a = RegionBiasedPoseSampler::preGraspOrientation(h, false);
+    const Quat b = RegionBiasedPoseSampler::preGraspOrientation(h, true);
+    const bool flip = rotationAngle(tcp.orientation, b) < rotationAngle(tcp.orientation, a);
+    return goal.centre(target, GoalRegion::pitchedDown(flip ? b : a, goal.approachPitch()), targetSigma);
+  };
+  // A target that is not round about the vertical (a box, a lying cylinder) fits the opening
+  // only from some headings: steer at the nearest of them, not at a centre outside R_goal.
+  const Pose here = centreAt(heading);
+  const std::vector<double> open(context_.scene().robotModel->fingerJoints().size(), goal.heldFingerPosition());
+  if (goal.contains(here, target, targetSigma, open)) return here;
+  constexpr double kStep = 0.01;  // rad: a square box 5 cm wide fits a 10 cm opening at 2 sigma = 2 cm within +-0.014 rad of its faces
+  for (int i = 1; i * kStep <= 3.14159265358979323846; ++i) {
+    for (const double h : {heading + i * kStep, heading - i * kStep}) {
+      const Pose p = centreAt(h);
+      if (goal.contains(p, target, targetSigma, open)) return p;
+    }
+  }
+  return here;
 }
 
 std::vector<double> KRRT::steeredControl(const std::vector<double>& q, double finger, const Pose& goal,
@@ -534,7 +550,8 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
       const Pose& t = context_.startTargetPose();
       const Vec3 toTarget = t.position - context_.scene().robot.basePose.position;
       const double heading = std::atan2(toTarget.y(), toTarget.x()) + rng.uniform(-0.5, 0.5) * 3.14159265358979323846;
-      pRand = context_.goal().centre(t, RegionBiasedPoseSampler::preGraspOrientation(heading, rng.uniform01() < 0.5),
+      const Quat level = RegionBiasedPoseSampler::preGraspOrientation(heading, rng.uniform01() < 0.5);
+      pRand = context_.goal().centre(t, GoalRegion::pitchedDown(level, context_.goal().approachPitch()),
                                      context_.targetSigma(nodes_.front()->region));
     } else if (settings_.pushBias > 0.0 && !pushSampler_.empty() && rng.uniform01() < settings_.pushBias) {
       pRand = pushSampler_.sample(rng);

@@ -180,7 +180,9 @@ class KRRT : public ompl::base::Planner {
   /// stay valid and end graspable (streams (seed, iteration, t)).
   double validatePlan(const Node& goal, std::uint64_t iteration);
   /// The R_goal centre pose (GoalRegion::centre) nearest a TCP pose: the side grasp with the
-  /// same heading and finger order, for a target with uncertainty `targetSigma`.
+  /// same heading and finger order, its approach pitched by GoalRegion::approachPitch(), for a
+  /// target with uncertainty `targetSigma`; if that centre is outside R_goal (a long target
+  /// across the opening), the one at the nearest heading (0.01 rad steps) whose centre is in it.
   Pose nearestGoalPose(const Pose& tcp, const Pose& target, const Vec3& targetSigma) const;
   /// The steered control: joint velocities (within the limits) moving the TCP from its pose at
   /// `q` towards `goal` in `duration` s (damped least squares; the error is capped per call).

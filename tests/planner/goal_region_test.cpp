@@ -190,3 +190,38 @@ TEST_CASE("an empty R_goal is reported at the key to change: reach, opening or s
   // 2 sigma of 2 cm beside the 2.5 cm radius: more than half the opening.
   CHECK(edited([](SceneDescription& s) { s.uncertainty.positionSigma = 0.02; }) == "goal.uncertainty_sigmas");
 }
+
+TEST_CASE("R_goal-steered approaches pitch down only when a level hand would meet the table",
+          "[goal]") {
+  Fixture standing;
+  // The standing target's centre is 7.5 cm above the table: the flange (radius 4.5 cm) clears it.
+  CHECK(standing.goal.approachPitch() == 0.0);
+
+  // A cylinder lying on its side, its centre 3 cm above the table: level, the flange would reach
+  // 1.5 cm into the table; pitched down, what lies behind the fingertips rises.
+  auto lying = makeFreeScene();
+  auto& t = lying->objects[0];
+  t.shape = Shape::cylinder(0.03, 0.12);
+  t.pose = Pose(Vec3(0.68, 0.0, lying->table.topHeight() + 0.03),
+                Quat(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitZ())) * Quat(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitX())));
+  GoalConfig config;
+  const GoalRegion goal(lying, config, 0.2);
+  const double pitch = goal.approachPitch();
+  CHECK(pitch > 0.1);
+  CHECK(pitch <= 0.8 * config.orientationTolerance);
+  // The flange disc (4.5 cm radius, its far face ~15 cm behind the TCP) then clears the table.
+  CHECK(0.03 + 0.149 * std::sin(pitch) - 0.045 * std::cos(pitch) >= GoalRegion::kHandClearance - 1e-3);
+  // The pitched pose steered at is still in R_goal, for either closing direction.
+  const std::vector<double> open(2, lying->robotModel->fingerPositionForOpening(0.10));
+  const Vec3 sigma(0.005, 0.005, 0.05);
+  for (const bool flip : {false, true}) {
+    const Quat q = GoalRegion::pitchedDown(RegionBiasedPoseSampler::preGraspOrientation(0.0, flip), pitch);
+    CHECK(q.toRotationMatrix().col(2).z() < -0.09);  // the approach points down
+    CHECK(goal.contains(goal.centre(t.pose, q, sigma), t.pose, sigma, open));
+  }
+
+  // Lower than any pitch within the tolerance can fix: the largest allowed.
+  t.pose.position.z() = lying->table.topHeight() + 0.005;
+  t.shape = Shape::cylinder(0.005, 0.12);
+  CHECK(GoalRegion(lying, config, 0.2).approachPitch() == Approx(0.8 * config.orientationTolerance));
+}
