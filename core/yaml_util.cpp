@@ -120,12 +120,21 @@ std::string Reader::resolvePath(const std::string& relativeOrAbsolute) const {
 
 // --- scalars -------------------------------------------------------------------------------
 
+// Plain scalars carry the tag "?" and quoted ones "!"; an explicit tag (!!str, !foo) says what
+// the value is, and of those only the core schema's !!int and !!float make it a number.
+bool mayBeNumber(const YAML::Node& node) {
+  const std::string& tag = node.Tag();
+  return tag == "?" || tag.empty() || tag == "tag:yaml.org,2002:float" || tag == "tag:yaml.org,2002:int";
+}
+
 std::string describeNode(const YAML::Node& node) {
   switch (node.Type()) {
     case YAML::NodeType::Null:
       return "nothing (null)";
     case YAML::NodeType::Scalar:
-      return node.Tag() == "!" ? "the string \"" + node.Scalar() + "\"" : "'" + node.Scalar() + "'";
+      if (node.Tag() == "!") return "the string \"" + node.Scalar() + "\"";
+      if (!mayBeNumber(node)) return "'" + node.Scalar() + "' tagged " + node.Tag();
+      return "'" + node.Scalar() + "'";
     case YAML::NodeType::Sequence:
       return "a list of " + std::to_string(node.size());
     case YAML::NodeType::Map:
@@ -137,7 +146,7 @@ std::string describeNode(const YAML::Node& node) {
 
 bool scalarNumber(const YAML::Node& node, double& out, std::string& why) {
   // A quoted scalar is a string by YAML's rules even if it looks like a number.
-  if (!node.IsScalar() || node.Tag() == "!") {
+  if (!node.IsScalar() || !mayBeNumber(node)) {
     why = "expected a number, got " + describeNode(node);
     return false;
   }
@@ -177,7 +186,7 @@ bool scalarNumber(const YAML::Node& node, double& out, std::string& why) {
 }
 
 bool scalarInteger(const YAML::Node& node, long long& out, std::string& why) {
-  if (!node.IsScalar() || node.Tag() == "!") {
+  if (!node.IsScalar() || !mayBeNumber(node)) {
     why = "expected an integer, got " + describeNode(node);
     return false;
   }
@@ -292,7 +301,7 @@ bool MapReader::unsignedInteger(const std::string& key, std::uint64_t& out, Need
   errno = 0;
   char* end = nullptr;
   const unsigned long long value = std::strtoull(text.c_str(), &end, 10);
-  if (!node->IsScalar() || node->Tag() == "!" || text.empty() || text[0] == '-' || text[0] == '+' ||
+  if (!node->IsScalar() || !mayBeNumber(*node) || text.empty() || text[0] == '-' || text[0] == '+' ||
       end != text.c_str() + text.size() || errno == ERANGE) {
     reader_.error(keyLocation(key), keyPath(key),
                   "expected a non-negative integer below 2^64, got " + describeNode(*node));

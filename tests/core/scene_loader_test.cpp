@@ -657,3 +657,17 @@ TEST_CASE("a pipe or a device given as an input file is refused, not read", "[co
   INFO(describe(ds));
   CHECK(hasDiagnostic(ds, "scene", "not a regular file"));
 }
+
+TEST_CASE("numbers tagged !!float or !!int load, numbers tagged as strings do not", "[config]") {
+  TempDir dir;
+  const std::string good = dir.write(
+      "good.yaml", sceneYaml("  - {name: target, role: target, shape: {type: cylinder, radius: 0.025, length: 0.15},"
+                             " pose: {xyz: [0.72, 0, 0.475]}, mass: !!float 0.2}\n"));
+  CHECK(diagnosticsOf(good).empty());
+  const std::string bad = dir.write(
+      "bad.yaml", sceneYaml("  - {name: target, role: target, shape: {type: cylinder, radius: 0.025, length: 0.15},"
+                            " pose: {xyz: [0.72, 0, 0.475]}, mass: !custom 0.2}\n"));
+  const auto ds = diagnosticsOf(bad);
+  INFO(describe(ds));
+  CHECK(hasDiagnostic(ds, "objects[0].mass", "tagged !custom"));
+}

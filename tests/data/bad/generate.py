@@ -103,6 +103,8 @@ case('wrong_type_mass.yaml', 'a mass that is a word, not a number', S,
      [('mass: 0.3', 0, '    mass: heavy')], 'objects[1].mass')
 case('quoted_number.yaml', 'a mass given as a quoted string', S,
      [('mass: 0.3', 0, '    mass: "0.3"')], 'objects[1].mass')
+case('tagged_number.yaml', 'a mass tagged as a string (!!str 0.3)', S,
+     [('mass: 0.3', 0, '    mass: !!str 0.3')], 'objects[1].mass')
 case('wrong_type_table.yaml', 'the table given as a list instead of a mapping', S,
      [('table:', 0, 'table: [1.0, 1.2, 0.04]'), ('size: [1.0, 1.2', 0, None), ('pose: {xyz: [0.65', 0, None),
       ('friction: 0.5', 0, None)], 'table', expect_at=lambda L: idx(L, 'table:'))
