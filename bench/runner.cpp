@@ -215,7 +215,7 @@ RunResult RunContext::run(const RunSpec& spec) {
   return r;
 }
 
-void requireOutputDirectory(const std::string& outDir, bool mustExist, int jobs) {
+void requireOutputDirectory(const std::string& outDir, bool mustExist, bool usesWorkers) {
   std::error_code ec;
   const fs::path dir(outDir);
   auto fail = [](const fs::path& path, const std::string& why) {
@@ -233,7 +233,7 @@ void requireOutputDirectory(const std::string& outDir, bool mustExist, int jobs)
     throw fail(dir, std::string("is not writable: ") + std::strerror(errno));
   // The reports write logs/*.log; worker processes leave their rows and output in work/.
   std::vector<fs::path> subdirs = {dir / "logs"};
-  if (jobs > 1 && !mustExist) subdirs.push_back(dir / "work");
+  if (usesWorkers && !mustExist) subdirs.push_back(dir / "work");
   for (const auto& sub : subdirs) {
     const bool present = fs::exists(fs::symlink_status(sub, ec));
     if (present && !fs::is_directory(sub, ec))
@@ -406,7 +406,7 @@ void requireSameRuns(const std::vector<RunResult>& rows, const std::vector<RunSp
 
 SweepOutcome runSweep(const SweepSpec& sweep, const SweepOptions& options, RunContext& context) {
   SweepOutcome outcome;
-  requireOutputDirectory(options.outDir, false, options.jobs);
+  requireOutputDirectory(options.outDir, false, options.jobs > 1 || options.isolate);
   outcome.csvPath = csvPathFor(options.outDir, options.shard);
   const auto header = csvHeader(sweep.executionEngines());
 
@@ -455,12 +455,12 @@ SweepOutcome runSweep(const SweepSpec& sweep, const SweepOptions& options, RunCo
     logLine(options.log, outcome.ran, total, r);
   };
 
-  if (options.jobs <= 1) {
+  if (options.jobs <= 1 && !options.isolate) {
     for (const auto& spec : pending) record(context.run(spec));
     return outcome;
   }
 
-  if (options.workerArgv.empty()) throw Error("runSweep: jobs > 1 needs the worker command line");
+  if (options.workerArgv.empty()) throw Error("runSweep: worker processes need the worker command line");
   const fs::path work = fs::path(options.outDir) / "work";
   fs::create_directories(work, ec);
   if (ec)
@@ -582,7 +582,7 @@ ReportOptions defaultReportOptions() {
 ReportOutcome writeReports(const SweepSpec& sweep, const std::string& outDir,
                            const ReportOptions& options) {
   ReportOutcome outcome;
-  requireOutputDirectory(outDir, true, 1);
+  requireOutputDirectory(outDir, true, false);
   std::vector<std::string> csvs;
   for (const auto& entry : fs::directory_iterator(outDir)) {
     const auto name = entry.path().filename().string();

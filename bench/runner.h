@@ -56,12 +56,17 @@ class RunContext {
 struct SweepOptions {
   std::string outDir;
   int jobs = 1;         ///< > 1: runs in that many worker processes at once
+  /// Worker processes even for jobs = 1 (kpmp bench sets it): an engine that aborts the process
+  /// (ODE's internal assertions) or rules the reasoning watchdog must stop end one run, recorded
+  /// as status crash, not the sweep. Off: jobs = 1 runs in this process (tests, library callers).
+  bool isolate = false;
   bool resume = false;  ///< skip runs already in the CSV; without it an existing CSV is an error
   Shard shard;
   /// Non-empty: run only these ids (each must be a run of the sweep, else Error).
   std::set<std::string> only;
   /// argv of a worker running one run (the kpmp binary and its arguments up to and including the
-  /// sweep file); the runner appends "--worker <id> --worker-out <file>". Required for jobs > 1.
+  /// sweep file); the runner appends "--worker <id> --worker-out <file>". Required for jobs > 1
+  /// and for isolate.
   std::vector<std::string> workerArgv;
   std::ostream* log = nullptr;  ///< progress lines; may be null
 };
@@ -77,9 +82,9 @@ struct SweepOutcome {
 /// Checked before any run, so a sweep does not die after its runs on an output it cannot write:
 /// `outDir` must be a writable directory (created when missing, unless `mustExist`: --report-only
 /// reads it), and what the sweep writes inside it must not be in the way: logs/ and, when
-/// `jobs` > 1, work/ must be directories if they exist, benchmark.db must not be a directory.
+/// `usesWorkers`, work/ must be directories if they exist, benchmark.db must not be a directory.
 /// Throws Error naming the offending path (key "--out").
-void requireOutputDirectory(const std::string& outDir, bool mustExist, int jobs);
+void requireOutputDirectory(const std::string& outDir, bool mustExist, bool usesWorkers);
 
 /// The CSV a shard appends to: <out>/results.csv, or <out>/results.shard-<i>-of-<N>.csv.
 std::string csvPathFor(const std::string& outDir, const Shard& shard);

@@ -71,11 +71,12 @@ CommandRunner addBenchCommand(CLI::App& app) {
 
     const std::string out = a->out.empty() ? "bench-" + sweep.name : a->out;
     // Checked before any run: a sweep that cannot write its results would fail after the first.
-    bench::requireOutputDirectory(out, a->reportOnly, a->jobs);
+    bench::requireOutputDirectory(out, a->reportOnly, !a->reportOnly);
     if (!a->reportOnly) {
       bench::SweepOptions options;
       options.outDir = out;
       options.jobs = a->jobs;
+      options.isolate = true;  // one process per run, also at --jobs 1: an abort ends only its run
       options.resume = a->resume;
       if (!a->shard.empty()) options.shard = bench::Shard::parse(a->shard);
       options.log = &std::cout;

@@ -159,17 +159,38 @@ TEST_CASE("worker processes give the same rows as in-process runs", "[bench][run
   options.workerArgv = {cli, "bench", s.dir.file("sweep.yaml")};
   const auto parallel = runSweep(s.sweep, options, context);
   CHECK(parallel.ran == 6);
+  // kpmp bench's --jobs 1: one worker at a time.
+  auto isolated = s.options("isolated");
+  isolated.isolate = true;
+  isolated.workerArgv = options.workerArgv;
+  CHECK(runSweep(s.sweep, isolated, context).ran == 6);
   auto a = readResultsCsv({serial.csvPath}).rows;
-  auto b = readResultsCsv({parallel.csvPath}).rows;
-  REQUIRE(a.size() == b.size());
   auto byIndex = [](const RunResult& x, const RunResult& y) { return x.index < y.index; };
   std::sort(a.begin(), a.end(), byIndex);
-  std::sort(b.begin(), b.end(), byIndex);
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    CHECK(a[i].id == b[i].id);
-    CHECK(a[i].status == b[i].status);
-    CHECK(a[i].error == b[i].error);
+  for (const std::string& out : {std::string("parallel"), std::string("isolated")}) {
+    auto b = readResultsCsv({csvPathFor(s.dir.file(out), Shard{})}).rows;
+    REQUIRE(a.size() == b.size());
+    std::sort(b.begin(), b.end(), byIndex);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      CHECK(a[i].id == b[i].id);
+      CHECK(a[i].status == b[i].status);
+      CHECK(a[i].error == b[i].error);
+    }
   }
+}
+
+TEST_CASE("a worker that aborts is recorded as a crash and the sweep goes on even at one job",
+          "[bench][runner]") {
+  // What an engine's internal assertion does to its process; in-process it would end the sweep.
+  BrokenSweep s;
+  RunContext context(builtinEngines());
+  auto options = s.options("out");
+  options.isolate = true;
+  options.workerArgv = {"/bin/sh", "-c", "kill -ABRT $$", "worker"};
+  const auto outcome = runSweep(s.sweep, options, context);
+  CHECK(outcome.ran == 6);
+  CHECK(outcome.failed == 6);
+  for (const auto& r : readResultsCsv({outcome.csvPath}).rows) CHECK(r.status == "crash");
 }
 
 TEST_CASE("shards write separate CSVs that the reports merge", "[bench][runner]") {
@@ -235,13 +256,13 @@ TEST_CASE("an output directory whose logs or work entry is a file is refused bef
     }
     CHECK_FALSE(std::filesystem::exists(s.dir.file("out/results.csv")));
     // In-process runs and --report-only do not use work/.
-    CHECK_NOTHROW(requireOutputDirectory(s.dir.file("out"), false, 1));
-    CHECK_NOTHROW(requireOutputDirectory(s.dir.file("out"), true, 2));
+    CHECK_NOTHROW(requireOutputDirectory(s.dir.file("out"), false, false));
+    CHECK_NOTHROW(requireOutputDirectory(s.dir.file("out"), true, true));
   }
   SECTION("a missing directory is created, an existing empty one accepted") {
-    CHECK_NOTHROW(requireOutputDirectory(s.dir.file("new/deeper"), false, 2));
+    CHECK_NOTHROW(requireOutputDirectory(s.dir.file("new/deeper"), false, true));
     CHECK(std::filesystem::is_directory(s.dir.file("new/deeper")));
-    CHECK_THROWS_AS(requireOutputDirectory(s.dir.file("absent"), true, 1), Error);
+    CHECK_THROWS_AS(requireOutputDirectory(s.dir.file("absent"), true, false), Error);
   }
 }
 
