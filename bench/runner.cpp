@@ -379,6 +379,14 @@ void requireSameRuns(const std::vector<RunResult>& rows, const std::vector<RunSp
           break;
         }
       }
+      // A solved run was executed with the sweep's trial count in each execution engine.
+      if (why.empty() && (r.status == "exact" || r.status == "approximate"))
+        for (const auto& [engine, tally] : r.execution)
+          if (tally.trials > 0 && s.execution.trials > 0 && tally.trials != s.execution.trials) {
+            why = "execution.trials " + std::to_string(tally.trials) + " in " + engine + " (the sweep: " +
+                  std::to_string(s.execution.trials) + ")";
+            break;
+          }
       const std::optional<RunConfig> run = why.empty() ? resolved(s) : std::nullopt;
       if (run) {
         if (r.status != "crash" && r.timeLimit > 0 && differs(r.timeLimit, run->planner.maxTime))
@@ -434,6 +442,11 @@ SweepOutcome runSweep(const SweepSpec& sweep, const SweepOptions& options, RunCo
     selected.erase(std::remove_if(selected.begin(), selected.end(),
                                   [&](const RunSpec& r) { return !options.only.count(r.id); }),
                    selected.end());
+    if (selected.size() != options.only.size())
+      throw Error(Diagnostic{sweep.sourcePath, 0, 0, "--only",
+                             "a run given to --only belongs to another shard than --shard " +
+                                 std::to_string(options.shard.index) + "/" + std::to_string(options.shard.count) +
+                                 "; run it without --shard or with its own"});
   }
   outcome.selected = selected.size();
   std::deque<RunSpec> pending;

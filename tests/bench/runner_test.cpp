@@ -145,6 +145,42 @@ TEST_CASE("resume refuses rows whose run used a value the sweep no longer sets",
   CHECK(runSweep(loadSweep(dir.file("sweep.yaml")), options, context).skipped == 1);
 }
 
+TEST_CASE("resume refuses solved rows executed with another trial count", "[bench][runner]") {
+  TempDir dir;
+  const std::string runs = std::string(KPMP_SOURCE_DIR) + "/configs/runs/scenario1.yaml";
+  // Seed 4 solves scenario1 in ODE in 644 iterations (planner table), so it is executed.
+  auto sweepText = [&](int trials) {
+    return "name: t\nruns: [" + runs + "]\nengines: [ode]\nplanners: [krrt]\nseeds: [4]\ntime_limit: 60\n"
+           "set: {threads: 2, max_iterations: 700}\nexecution: {trials: " + std::to_string(trials) + "}\n";
+  };
+  writeText(dir.file("sweep.yaml"), sweepText(2));
+  RunContext context(builtinEngines());
+  SweepOptions options;
+  options.outDir = dir.file("out");
+  REQUIRE(runSweep(loadSweep(dir.file("sweep.yaml")), options, context).ran == 1);
+  REQUIRE(readResultsCsv({csvPathFor(options.outDir, Shard{})}).rows.front().status == "exact");
+  writeText(dir.file("sweep.yaml"), sweepText(5));
+  options.resume = true;
+  try {
+    runSweep(loadSweep(dir.file("sweep.yaml")), options, context);
+    FAIL("resumed over a row executed 2 times where the sweep now asks for 5");
+  } catch (const Error& e) {
+    CHECK(e.diagnostics().front().message.find("execution.trials 2") != std::string::npos);
+  }
+}
+
+TEST_CASE("only with a shard that does not hold the run is an error", "[bench][runner]") {
+  BrokenSweep s;
+  RunContext context(builtinEngines());
+  auto options = s.options("out");
+  const auto runs = s.sweep.expand();
+  options.only = {runs[1].id};  // index 1: shard 1/2
+  options.shard = Shard{0, 2};
+  CHECK_THROWS_AS(runSweep(s.sweep, options, context), Error);
+  options.shard = Shard{1, 2};
+  CHECK(runSweep(s.sweep, options, context).ran == 1);
+}
+
 TEST_CASE("worker processes give the same rows as in-process runs", "[bench][runner]") {
   const char* cli = std::getenv("KPMP_CLI");
   if (!cli) {
