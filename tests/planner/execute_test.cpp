@@ -87,6 +87,22 @@ TEST_CASE("execute refuses a plan whose scene file changed", "[execute]") {
   std::remove(path.c_str());
 }
 
+namespace {
+/// The first diagnostic of executing `plan` once in the mock world; fails the test if it runs.
+Diagnostic executeError(const Plan& plan, const std::shared_ptr<SceneDescription>& scene) {
+  ExecutionOptions options;
+  options.engines = mockRegistry();
+  options.trials = 1;
+  try {
+    executePlan(plan, makeRun(scene), makeKnowledge(*scene), options);
+  } catch (const Error& e) {
+    return e.diagnostics().front();
+  }
+  FAIL("the plan was executed");
+  return {};
+}
+}  // namespace
+
 TEST_CASE("execute refuses a plan without a scene hash for a run with a scene file", "[execute]") {
   const std::string path = std::string(KPMP_BINARY_DIR) + "/planner_test_nohash_scene.yaml";
   std::ofstream(path) << "# stands in for the scene file\n";
@@ -95,16 +111,9 @@ TEST_CASE("execute refuses a plan without a scene hash for a run with a scene fi
   Plan plan = solvedFreePlan(scene);
   plan.sceneHash.clear();  // no hash: the changed-scene check cannot be made
   plan.sourcePath = "edited_plan.json";
-  ExecutionOptions options;
-  options.engines = mockRegistry();
-  options.trials = 1;
-  try {
-    executePlan(plan, makeRun(scene), makeKnowledge(*scene), options);
-    FAIL("executed a plan without a scene hash");
-  } catch (const Error& e) {
-    CHECK(e.diagnostics().front().file == "edited_plan.json");
-    CHECK(e.diagnostics().front().key == "scene.hash");
-  }
+  const Diagnostic d = executeError(plan, scene);
+  CHECK(d.file == "edited_plan.json");
+  CHECK(d.key == "scene.hash");
   std::remove(path.c_str());
 }
 
@@ -115,17 +124,9 @@ TEST_CASE("execute names the plan file and edges[i].control when a control does 
   const std::size_t last = plan.edges.size() - 1;
   plan.edges[last].control.pop_back();
   plan.sourcePath = "six_joints.json";
-  ExecutionOptions options;
-  options.engines = mockRegistry();
-  options.trials = 1;
-  try {
-    executePlan(plan, makeRun(scene), makeKnowledge(*scene), options);
-    FAIL("executed a plan whose control does not fit the robot");
-  } catch (const Error& e) {
-    const Diagnostic& d = e.diagnostics().front();
-    INFO(d.format());
-    CHECK(d.file == "six_joints.json");
-    CHECK(d.key == "edges[" + std::to_string(last) + "].control");
-    CHECK(d.message.find(std::to_string(plan.edges[last].control.size()) + " joint velocities") != std::string::npos);
-  }
+  const Diagnostic d = executeError(plan, scene);
+  INFO(d.format());
+  CHECK(d.file == "six_joints.json");
+  CHECK(d.key == "edges[" + std::to_string(last) + "].control");
+  CHECK(d.message.find(std::to_string(plan.edges[last].control.size()) + " joint velocities") != std::string::npos);
 }
