@@ -6,7 +6,8 @@
 //   physics: {time_step, solver_iterations, max_speed, motor_gain}
 //   knowledge: R {ontology: R path, rules: R path, individuals: path}
 //   goal: {position_tolerance, orientation_tolerance, uncertainty_sigmas}
-//   validity: {contact_velocity_threshold, target_move_tolerance, fall_height}
+//   validity: {contact_velocity_threshold, target_move_tolerance, fall_height,
+//              tilt_limit (rad, 0 = off: objects may topple)}
 //   planner: R {type, max_time, max_iterations, bias, robustness_threshold, confidence_samples,
 //               control_samples, control_duration: [min, max] steps, velocity_scale,
 //               rotation_weight, steered_controls, goal_steered_controls, goal_bias, push_bias,
@@ -93,11 +94,12 @@ void parseValidity(MapReader& top, ValidityConfig& validity) {
   const YAML::Node* node = top.get("validity", Need::Optional);
   if (!node) return;
   MapReader map(top.reader(), *node, "validity",
-                {"contact_velocity_threshold", "target_move_tolerance", "fall_height"});
+                {"contact_velocity_threshold", "target_move_tolerance", "fall_height", "tilt_limit"});
   if (!map.ok()) return;
   map.number("contact_velocity_threshold", validity.contactVelocityThreshold, Need::Optional);
   map.number("target_move_tolerance", validity.targetMoveTolerance, Need::Optional);
   map.number("fall_height", validity.fallHeight, Need::Optional);
+  map.number("tilt_limit", validity.tiltLimit, Need::Optional);
 }
 
 void parsePlanner(MapReader& top, PlannerConfig& planner) {
@@ -289,6 +291,10 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
   positive("validity.contact_velocity_threshold", v.contactVelocityThreshold, "m/s");
   positive("validity.target_move_tolerance", v.targetMoveTolerance, "m");
   positive("validity.fall_height", v.fallHeight, "m");
+  if (!(std::isfinite(v.tiltLimit) && v.tiltLimit >= 0.0))
+    add("validity.tilt_limit", "must be a finite number >= 0 (rad; 0 = off), got " + fmt(v.tiltLimit));
+  else if (v.tiltLimit > M_PI)
+    add("validity.tilt_limit", "must be at most pi rad, got " + fmt(v.tiltLimit));
 
   const auto& p = run.planner;
   if (std::find(plannerTypes().begin(), plannerTypes().end(), p.type) == plannerTypes().end()) {

@@ -30,6 +30,10 @@ struct ValidityConfig {
   double contactVelocityThreshold = 0.3;  ///< m/s, max robot-object approach speed at contact
   double targetMoveTolerance = 0.01;      ///< m, max displacement of the target
   double fallHeight = 0.02;               ///< m, an object this far below the table top fell
+  /// rad; > 0: an object tilted this far from its resting orientation toppled (counted as
+  /// fallen), e.g. 0.6, past the tipping angle of a can twice as tall as wide (27 deg) and short of
+  /// a cube's (45 deg). 0 = off, the paper's validity (an object only falls off the table).
+  double tiltLimit = 0.0;
 };
 
 /// Upper bound of planner.threads (and of --threads, --jobs): a worker owns a world clone, and

@@ -137,7 +137,8 @@ json configJson(const RunConfig& c) {
                 {"uncertainty_sigmas", c.goal.uncertaintySigmas}}},
       {"validity", {{"contact_velocity_threshold", c.validity.contactVelocityThreshold},
                     {"target_move_tolerance", c.validity.targetMoveTolerance},
-                    {"fall_height", c.validity.fallHeight}}},
+                    {"fall_height", c.validity.fallHeight},
+                    {"tilt_limit", c.validity.tiltLimit}}},
       {"planner", {{"type", p.type}, {"max_time", p.maxTime}, {"max_iterations", p.maxIterations},
                    {"bias", p.bias}, {"robustness_threshold", p.robustnessThreshold},
                    {"confidence_samples", p.confidenceSamples}, {"control_samples", p.controlSamples},
@@ -170,6 +171,8 @@ void readConfig(const json& j, RunConfig& c) {
   c.validity.contactVelocityThreshold = v.at("contact_velocity_threshold").get<double>();
   c.validity.targetMoveTolerance = v.at("target_move_tolerance").get<double>();
   c.validity.fallHeight = v.at("fall_height").get<double>();
+  // Plans written before the tilt check existed were planned without it.
+  c.validity.tiltLimit = v.contains("tilt_limit") ? v.at("tilt_limit").get<double>() : 0.0;
   const json& p = j.at("planner");
   auto& q = c.planner;
   q.type = p.at("type").get<std::string>();

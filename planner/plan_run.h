@@ -33,7 +33,7 @@ enum class Validity : int {
   OutsideManipulationRegion,  ///< robot touched a manipulatable object outside its regions
   ContactTooFast,             ///< robot approached a manipulatable object above the threshold
   ObjectHitTarget,            ///< a manipulatable object touched the target
-  ObjectFell,                 ///< an object left the table top (xy outside it or below it)
+  ObjectFell,                 ///< an object left the table top (xy outside it or below it), or toppled (validity.tilt_limit)
   TargetMoved,                ///< the target moved beyond validity.target_move_tolerance
   JointLimit,                 ///< an arm joint outside its URDF limits
   SelfCollision,              ///< two non-adjacent robot bodies touched

@@ -70,8 +70,12 @@ ValidityChecker::ValidityChecker(SceneHandle scene, const ManipulationKnowledge&
 
   for (std::size_t id = 0; id < bodies_.size(); ++id) {
     const BodyRole role = bodies_[static_cast<BodyId>(id)].role;
-    if (role == BodyRole::Manipulatable || role == BodyRole::Target)
+    if (role == BodyRole::Manipulatable || role == BodyRole::Target) {
       dynamicObjects_.push_back(static_cast<BodyId>(id));
+      const int index = bodies_[static_cast<BodyId>(id)].objectIndex;
+      const Quat& q = scene_->objects[static_cast<std::size_t>(index)].pose.orientation;
+      restingUp_.push_back(q.conjugate() * Vec3::UnitZ());
+    }
   }
 
   // Rigid groups: links joined by fixed joints move as one; contacts inside a group or between
@@ -170,11 +174,15 @@ Validity ValidityChecker::checkWithoutContacts(const WorldState& state, const Po
   const TableDescription& table = scene_->table;
   const Pose tableInv = table.pose.inverse();
   const double top = table.topHeight();
-  for (BodyId id : dynamicObjects_) {
-    const Vec3& p = state.bodies[static_cast<std::size_t>(id)].pose.position;
+  const double minUp = std::cos(config_.tiltLimit);
+  for (std::size_t i = 0; i < dynamicObjects_.size(); ++i) {
+    const Pose& pose = state.bodies[static_cast<std::size_t>(dynamicObjects_[i])].pose;
+    const Vec3& p = pose.position;
     const Vec3 local = tableInv * p;
     const bool offTop = std::abs(local.x()) > 0.5 * table.size.x() || std::abs(local.y()) > 0.5 * table.size.y();
     if (offTop || p.z() < top - config_.fallHeight) return Validity::ObjectFell;
+    // Toppled: the axis that was vertical at rest now tilted beyond the limit.
+    if (config_.tiltLimit > 0.0 && (pose.orientation * restingUp_[i]).z() < minUp) return Validity::ObjectFell;
   }
   const BodyId t = bodies_.target();
   if (t >= 0) {

@@ -53,6 +53,8 @@ class ValidityChecker {
   std::vector<char> allowedSelfContact_;
   int groups_ = 0;
   std::vector<BodyId> dynamicObjects_;
+  /// Per dynamic object (same order): the world's up axis in its frame at the scene's pose.
+  std::vector<Vec3> restingUp_;
 };
 
 }  // namespace kpmp

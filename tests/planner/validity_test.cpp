@@ -129,3 +129,35 @@ TEST_CASE("validity names round-trip", "[validity]") {
     CHECK(validityFromString(toString(static_cast<Validity>(i))) == static_cast<Validity>(i));
   CHECK_THROWS_AS(validityFromString("nonsense"), Error);
 }
+
+TEST_CASE("an object tilted past the tilt limit from its resting orientation toppled", "[validity]") {
+  Fixture f;
+  WorldState s = f.state;
+  // Off by default (the paper's validity): a toppled object is valid.
+  s.bodies[static_cast<std::size_t>(f.id("blocker"))].pose.orientation =
+      Quat(Eigen::AngleAxisd(1.5, Vec3::UnitX())) * s.bodies[static_cast<std::size_t>(f.id("blocker"))].pose.orientation;
+  CHECK(f.checker.check(s, {}, f.targetRef) == Validity::Valid);
+  f.config.tiltLimit = 0.6;
+  const ValidityChecker strict(f.scene, f.km, f.config);
+  CHECK(strict.check(s, {}, f.targetRef) == Validity::ObjectFell);
+  s = f.state;
+  Pose& blocker = s.bodies[static_cast<std::size_t>(f.id("blocker"))].pose;
+  const Quat rest = blocker.orientation;
+  blocker.orientation = Quat(Eigen::AngleAxisd(0.5, Vec3::UnitX())) * rest;  // pushed, rocking
+  CHECK(strict.check(s, {}, f.targetRef) == Validity::Valid);
+  blocker.orientation = Quat(Eigen::AngleAxisd(0.7, Vec3::UnitY())) * rest;  // beyond 0.6 rad
+  CHECK(strict.check(s, {}, f.targetRef) == Validity::ObjectFell);
+  blocker.orientation = Quat(Eigen::AngleAxisd(2.0, Vec3::UnitZ())) * rest;  // turned flat: fine
+  CHECK(strict.check(s, {}, f.targetRef) == Validity::Valid);
+
+  // An object that rests lying on its side is measured from that pose, not from upright.
+  auto lying = makeBlockedScene();
+  auto& blockerDesc = lying->objects[static_cast<std::size_t>(lying->findObject("blocker"))];
+  blockerDesc.pose.orientation = Quat(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitX()));
+  const ValidityChecker checker(lying, makeKnowledge(*lying), f.config);
+  BodyTable bodies(*lying);
+  WorldState start = initialState(*lying, bodies);
+  CHECK(checker.check(start, {}, f.targetRef) == Validity::Valid);
+  start.bodies[static_cast<std::size_t>(bodies.find("blocker"))].pose.orientation = Quat::Identity();
+  CHECK(checker.check(start, {}, f.targetRef) == Validity::ObjectFell);
+}
