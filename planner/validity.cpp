@@ -68,6 +68,7 @@ ValidityChecker::ValidityChecker(SceneHandle scene, const ManipulationKnowledge&
       throw Error("manipulation knowledge: object in target region '" + name +
                   "' is not in the scene");
 
+  minUp_ = std::cos(config_.tiltLimit);
   for (std::size_t id = 0; id < bodies_.size(); ++id) {
     const BodyRole role = bodies_[static_cast<BodyId>(id)].role;
     if (role == BodyRole::Manipulatable || role == BodyRole::Target) {
@@ -174,7 +175,6 @@ Validity ValidityChecker::checkWithoutContacts(const WorldState& state, const Po
   const TableDescription& table = scene_->table;
   const Pose tableInv = table.pose.inverse();
   const double top = table.topHeight();
-  const double minUp = std::cos(config_.tiltLimit);
   for (std::size_t i = 0; i < dynamicObjects_.size(); ++i) {
     const Pose& pose = state.bodies[static_cast<std::size_t>(dynamicObjects_[i])].pose;
     const Vec3& p = pose.position;
@@ -182,7 +182,7 @@ Validity ValidityChecker::checkWithoutContacts(const WorldState& state, const Po
     const bool offTop = std::abs(local.x()) > 0.5 * table.size.x() || std::abs(local.y()) > 0.5 * table.size.y();
     if (offTop || p.z() < top - config_.fallHeight) return Validity::ObjectFell;
     // Toppled: the axis that was vertical at rest now tilted beyond the limit.
-    if (config_.tiltLimit > 0.0 && (pose.orientation * restingUp_[i]).z() < minUp) return Validity::ObjectFell;
+    if (config_.tiltLimit > 0.0 && (pose.orientation * restingUp_[i]).z() < minUp_) return Validity::ObjectFell;
   }
   const BodyId t = bodies_.target();
   if (t >= 0) {

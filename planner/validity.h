@@ -55,6 +55,7 @@ class ValidityChecker {
   std::vector<BodyId> dynamicObjects_;
   /// Per dynamic object (same order): the world's up axis in its frame at the scene's pose.
   std::vector<Vec3> restingUp_;
+  double minUp_ = -1.0;  ///< cos(tilt_limit): the least z of a resting up axis that has not toppled
 };
 
 }  // namespace kpmp
