@@ -104,7 +104,6 @@ GoalRegion::GoalRegion(SceneHandle scene, const GoalConfig& config, double rotat
   }
 }
 
-
 Quat GoalRegion::pitchedDown(const Quat& level, double angle) {
   // Rotating about z x down turns the approach axis z towards down.
   const Vec3 z = level.toRotationMatrix().col(2);
@@ -130,6 +129,16 @@ bool GoalRegion::graspable(const Pose& tcp, const Pose& target,
   const double verticalReach =
       std::max(config_.positionTolerance, targetHalfWidth(target, vertical) - fingerHalfHeight_);
   return std::abs(d.dot(vertical)) <= verticalReach;
+}
+
+bool GoalRegion::headingMatters(const Pose& target) const {
+  switch (targetShape_.type) {
+    case ShapeType::Sphere: return false;
+    case ShapeType::Cylinder:
+    case ShapeType::Capsule: return std::abs((target.orientation * Vec3::UnitZ()).z()) < std::cos(1e-3);
+    case ShapeType::Box: return true;
+  }
+  return true;
 }
 
 double GoalRegion::targetHalfWidth(const Pose& target, const Vec3& axis) const {

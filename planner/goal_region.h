@@ -82,6 +82,10 @@ class GoalRegion {
   /// centred on the target satisfies it. False means the k-sigma target cannot fit the opening.
   bool feasible(const Pose& target, const Vec3& targetSigma) const;
 
+  /// Whether the target at `target` looks different from different headings: false for a sphere
+  /// and for a cylinder or capsule standing upright (axis within 1 mrad of vertical), whose
+  /// R_goal membership does not depend on the approach heading.
+  bool headingMatters(const Pose& target) const;
   /// Half width (m) of the target along a world direction `axis` (unit) at the target's pose.
   double targetHalfWidth(const Pose& target, const Vec3& axis) const;
   /// The largest half width along `axis` over the target turned about the vertical by any angle

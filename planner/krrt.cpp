@@ -318,6 +318,7 @@ Pose KRRT::nearestGoalPose(const Pose& tcp, const Pose& target, const Vec3& targ
   // A target that is not round about the vertical (a box, a lying cylinder) fits the opening
   // only from some headings: steer at the nearest of them, not at a centre outside R_goal.
   const Pose here = centreAt(heading);
+  if (!goal.headingMatters(target)) return here;
   const std::vector<double> open(context_.scene().robotModel->fingerJoints().size(), goal.heldFingerPosition());
   if (goal.contains(here, target, targetSigma, open)) return here;
   constexpr double kStep = 0.01;  // rad: a square box 5 cm wide fits a 10 cm opening at 2 sigma = 2 cm within +-0.014 rad of its faces

@@ -8,8 +8,8 @@
 # base, slowly enough (contact-velocity threshold) that it slides instead of tipping over.
 # Known gap (session 8): the validity checker rejects toppling only with validity.tilt_limit set
 # (off by default, as in the paper's checks), and without it the shipped plans knock the
-# cylinder over (seed 1: 90 deg at the last edge); with tilt_limit: 0.6, ODE solves 1 of seeds
-# 1-3 within 60 s. See planner/README.md, "Validity".
+# cylinder over (seed 1: 90 deg at the last edge); configs/runs/scenario3_no_topple.yaml sets
+# tilt_limit: 0.6 (6/10 seeds solved in ODE, 5/10 in Bullet: bench/results/scenario3_no_topple).
 #
 # Conventions as in scenario1.yaml (table top z = 0.40, objects resting on it).
 name: scenario3

@@ -225,3 +225,14 @@ TEST_CASE("R_goal-steered approaches pitch down only when a level hand would mee
   t.shape = Shape::cylinder(0.005, 0.12);
   CHECK(GoalRegion(lying, config, 0.2).approachPitch() == Approx(0.8 * config.orientationTolerance));
 }
+
+TEST_CASE("only targets that are not round about the vertical make the grasp heading matter", "[goal]") {
+  Fixture f;
+  CHECK_FALSE(f.goal.headingMatters(f.target));  // an upright cylinder
+  Pose lying = f.target;
+  lying.orientation = Quat(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitX()));
+  CHECK(f.goal.headingMatters(lying));
+  auto box = makeFreeScene();
+  box->objects[0].shape = Shape::box(Vec3(0.05, 0.05, 0.14));
+  CHECK(GoalRegion(box, f.config, 0.2).headingMatters(box->objects[0].pose));
+}
