@@ -255,6 +255,12 @@ const Diagnostic* findDiagnostic(const std::vector<Diagnostic>& ds, const std::s
     if (d.key == key && d.line == line) return &d;
   return nullptr;
 }
+
+/// The message of the diagnostic at (key, line), or a text saying there is none.
+std::string messageAt(const std::vector<Diagnostic>& ds, const std::string& key, int line) {
+  const Diagnostic* d = findDiagnostic(ds, key, line);
+  return d ? d->message : "(no diagnostic for '" + key + "' at line " + std::to_string(line) + ")";
+}
 }  // namespace
 
 TEST_CASE("a sweep key that is a list or a mapping is an error at its line, not an internal error",
@@ -264,22 +270,18 @@ TEST_CASE("a sweep key that is a list or a mapping is an error at its line, not 
     const auto ds = f.errors(kMinimal + "? [a, b]\n: 1\n");
     const Diagnostic* d = findDiagnostic(ds, "", 6);
     REQUIRE(d);
-    CHECK(d->message.find("keys must be plain names") != std::string::npos);
+    CHECK_THAT(d->message, Catch::Contains("keys must be plain names"));
     CHECK(d->file == f.dir.file("sweep.yaml"));
   }
   SECTION("inside vary") {
     const auto ds = f.errors(kMinimal +
                              "experiments:\n  - name: a\n"
                              "    vary: {? [bias] : [0.1]}\n");
-    const Diagnostic* d = findDiagnostic(ds, "experiments[0].vary", 8);
-    REQUIRE(d);
-    CHECK(d->message.find("keys must be plain names, got a list") != std::string::npos);
+    CHECK_THAT(messageAt(ds, "experiments[0].vary", 8), Catch::Contains("keys must be plain names, got a list"));
   }
   SECTION("inside set") {
     const auto ds = f.errors(kMinimal + "experiments:\n  - name: a\n    set: {? {x: 1} : 1}\n");
-    const Diagnostic* d = findDiagnostic(ds, "experiments[0].set", 8);
-    REQUIRE(d);
-    CHECK(d->message.find("got a mapping") != std::string::npos);
+    CHECK_THAT(messageAt(ds, "experiments[0].set", 8), Catch::Contains("got a mapping"));
   }
   SECTION("inside execution and an experiment") {
     const auto ds = f.errors(kMinimal +
@@ -302,9 +304,7 @@ TEST_CASE("duplicate keys in a sweep file are errors naming both lines", "[bench
     const auto ds = f.errors(kMinimal +
                              "experiments:\n  - name: a\n"
                              "    set: {bias: 0.3, bias: 0.9}\n");
-    const Diagnostic* d = findDiagnostic(ds, "experiments[0].set.bias", 8);
-    REQUIRE(d);
-    CHECK(d->message.find("duplicate key 'bias'") != std::string::npos);
+    CHECK_THAT(messageAt(ds, "experiments[0].set.bias", 8), Catch::Contains("duplicate key 'bias'"));
   }
   SECTION("a varied parameter, an execution key and an experiment key") {
     const auto ds = f.errors(kMinimal +
@@ -341,10 +341,7 @@ TEST_CASE("sweep and experiment names with control characters are refused", "[be
   const std::string rest = "runs: [runs/alpha.yaml]\nengines: [ode]\nplanners: [krrt]\nseeds: 1\n";
   SECTION("a newline in an experiment name would split its results.csv row") {
     const auto ds = f.errors(kMinimal + "experiments:\n  - name: \"a\\nb\"\n");
-    const Diagnostic* d = findDiagnostic(ds, "experiments[0].name", 7);
-    REQUIRE(d);
-    CHECK(d->message.find("control characters") != std::string::npos);
-    CHECK(d->message.find("newline") != std::string::npos);
+    CHECK_THAT(messageAt(ds, "experiments[0].name", 7), Catch::Contains("control characters") && Catch::Contains("newline"));
   }
   SECTION("in the sweep name: newline, carriage return, escape, delete") {
     for (const std::string c : {"\\n", "\\r", "\\e", "\\x7f", "\\0"}) {
@@ -390,10 +387,7 @@ TEST_CASE("execution trials and time_limit are range-checked, not wrapped or unb
   }
   SECTION("time_limit is capped as kpmp plan --time is") {
     const auto ds = f.errors(kMinimal + "time_limit: 1e308\n");
-    const Diagnostic* d = findDiagnostic(ds, "time_limit", 6);
-    REQUIRE(d);
-    CHECK(d->message.find("1e308") != std::string::npos);
-    CHECK(d->message.find("10000000") != std::string::npos);
+    CHECK_THAT(messageAt(ds, "time_limit", 6), Catch::Contains("1e308") && Catch::Contains("10000000"));
     CHECK(f.parse(kMinimal + "time_limit: 1e7\n").experiments.at(0).timeLimit == 1e7);
     CHECK(findDiagnostic(f.errors(kMinimal + "experiments:\n  - name: a\n    time_limit: 2e7\n"),
                          "experiments[0].time_limit", 8));
