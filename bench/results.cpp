@@ -5,11 +5,13 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <charconv>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <type_traits>
 #include <sstream>
 
 namespace kpmp::bench {
@@ -94,7 +96,11 @@ template <typename T>
 bool parseNumber(const std::string& s, T& out) {
   if (s.empty()) return false;
   auto res = std::from_chars(s.data(), s.data() + s.size(), out);
-  return res.ec == std::errc() && res.ptr == s.data() + s.size();
+  if (res.ec != std::errc() || res.ptr != s.data() + s.size()) return false;
+  // The writer only writes finite values: "nan" or "inf" is a hand edit, and would poison every
+  // median and rate built from the column.
+  if constexpr (std::is_floating_point_v<T>) return std::isfinite(out);
+  return true;
 }
 
 std::string readAll(const std::string& path) {
@@ -370,7 +376,7 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
             ok = parseNumber(v, ec->field == ExecutionColumn::Trials ? t.trials : t.successes);
           }
         }
-        if (!ok) bad("a number");
+        if (!ok) bad("a finite number");
       }
       r.execution = std::move(exec);
       if (r.id.empty()) throw Error(Diagnostic{path, lineNo, 1, "id", "empty run id"});

@@ -15,6 +15,7 @@ kpmp_add_library(kpmp_planner kpmp::planner
     push_sampler.cpp
     worker_pool.cpp
     context.cpp
+    free_motion.cpp
     ompl_glue.cpp
     krrt.cpp
     plan_run.cpp

@@ -18,7 +18,7 @@ void ProfileCounters::add(const ProfileCounters& o) {
 ControlOutcome propagateControl(IPhysicsWorld& world, const ValidityChecker& checker,
                                 const WorldState& from, const std::vector<double>& u, int steps,
                                 const Pose& targetReference, const GoalStop* goal, WorldState& out,
-                                ProfileCounters& counters) {
+                                ProfileCounters& counters, FreeMotionWatch* watch) {
   ControlOutcome outcome;
   ++counters.propagations;
   double t0 = nowSeconds();
@@ -53,6 +53,7 @@ ControlOutcome propagateControl(IPhysicsWorld& world, const ValidityChecker& che
       outcome.validity = v;
       return outcome;
     }
+    if (watch && watch->free && !watch->probe->clear(out, world.contacts(), *watch->region)) watch->free = false;
     if (goal && goal->region &&
         goal->region->contains(world.endEffectorPose(), out.bodies[static_cast<std::size_t>(target)].pose,
                                goal->targetSigma, out.fingers)) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/run_config.h"
+#include "planner/free_motion.h"
 #include "planner/goal_region.h"
 #include "planner/plan_run.h"
 #include "planner/pose_sampler.h"
@@ -50,11 +51,12 @@ struct ControlOutcome {
 /// resulting state; stops at the first invalid state or, with `goal`, at the first state in
 /// R_goal. `out` receives the last state reached. `targetReference` is the pose the target must
 /// not move away from. A setState that throws Error (an engine refusing its own state) gives
-/// Validity::EngineError instead of an exception.
+/// Validity::EngineError instead of an exception. With `watch`, every valid step is also checked
+/// for a free motion (free_motion.h): watch->free ends false if one step is not.
 ControlOutcome propagateControl(IPhysicsWorld& world, const ValidityChecker& checker,
                                 const WorldState& from, const std::vector<double>& u, int steps,
                                 const Pose& targetReference, const GoalStop* goal, WorldState& out,
-                                ProfileCounters& counters);
+                                ProfileCounters& counters, FreeMotionWatch* watch = nullptr);
 
 class PlanningContext {
  public:

@@ -37,7 +37,8 @@ KRRT::KRRT(const oc::SpaceInformationPtr& si, PlanningContext& context, KrrtSett
       context_(context),
       settings_(settings),
       sampler_(context.scene(), context.knowledge().targetRegion, settings.bias),
-      pushSampler_(context.scene(), context.knowledge()) {
+      pushSampler_(context.scene(), context.knowledge()),
+      freeProbe_(context.scene(), context.bodies(), context.uncertainty().bodies()) {
   specs_.approximateSolutions = true;
   specs_.directed = true;
 }
@@ -73,7 +74,7 @@ void KRRT::clear() {
   ob::Planner::clear();
   freeMemory();
   if (nn_) nn_->clear();
-  iterations_ = rejectedByConfidence_ = noValidControl_ = rejectedPlans_ = lazilyRejected_ = 0;
+  iterations_ = rejectedByConfidence_ = noValidControl_ = rejectedPlans_ = lazilyRejected_ = settledEdges_ = 0;
 }
 
 KRRT::Node* KRRT::addNode(Node* parent, const WorldState& state, std::vector<double> u, int steps,
@@ -115,7 +116,7 @@ KRRT::Node* KRRT::selectNear(const Pose& p) {
     Node* n = const_cast<Node*>(nearest(p));
     if (!n->pending) return n;
     Evaluation e;
-    if (evaluateEdge(*n->parent, n->u, n->steps, n->iteration, e)) {
+    if (evaluateEdge(*n->parent, n->u, n->steps, n->iteration, n->freeMotion, e)) {
       n->pending = false;
       n->confidence = e.c;
       n->region = std::move(e.region);
@@ -137,11 +138,17 @@ KRRT::Node* KRRT::selectNear(const Pose& p) {
 }
 
 bool KRRT::evaluateEdge(const Node& parent, const std::vector<double>& u, int steps, std::uint64_t iteration,
-                        Evaluation& out) {
+                        bool freeMotion, Evaluation& out) {
   out.c = 1.0;
   out.region = parent.region;
   if (settings_.useConfidence && (!parent.particles.empty() || hasSpread(parent.region))) {
-    Confidence conf = confidenceIndex(parent, u, steps, iteration);
+    // A free motion's trials only differ at their sampled starts: a few steps settle them.
+    const bool settle = settings_.settleFreeTrials && freeMotion && parent.particles.empty() &&
+                        steps > FreeMotionProbe::kSettleSteps &&
+                        freeProbe_.settled(parent.state->world, parent.region);
+    if (settle) ++settledEdges_;
+    Confidence conf =
+        confidenceIndex(parent, u, steps, iteration, settle ? FreeMotionProbe::kSettleSteps : -1);
     out.c = conf.c;
     if (out.c > settings_.robustnessThreshold) {
       out.region = context_.uncertainty().update(conf.nearTrials, conf.newTrials, parent.region);
@@ -213,13 +220,18 @@ int KRRT::searchControls(const Node& near, const Pose& pRand, std::uint64_t iter
   GoalStop stop{&context_.goal(), targetSigma};
   const Pose reference = context_.startTargetPose();
   const double w = context_.run().planner.rotationWeight;
+  // Only fresh trials from a spread region can be settled (KrrtSettings::settleFreeTrials).
+  const bool watchFree = settings_.settleFreeTrials && settings_.useConfidence && near.particles.empty() &&
+                         hasSpread(near.region);
   auto propagate = [&](std::size_t j, int worker) {
     const double t0 = nowSeconds();
     Candidate& c = candidates_[j];
     ProfileCounters& counters = context_.counters()[static_cast<std::size_t>(worker)];
     c.propagated = true;
+    FreeMotionWatch watch{&freeProbe_, &near.region, watchFree};
     c.outcome = propagateControl(context_.pool().world(worker), context_.checker(), near.state->world, c.u,
-                                 c.steps, reference, &stop, candidateStates_[j], counters);
+                                 c.steps, reference, &stop, candidateStates_[j], counters, &watch);
+    c.free = watch.free;
     c.distance = poseDistance(context_.endEffector(candidateStates_[j]), pRand, w);
     counters.busySeconds += nowSeconds() - t0;
   };
@@ -385,8 +397,9 @@ std::vector<double> KRRT::steeredControl(const std::vector<double>& q, double fi
 }
 
 KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<double>& u, int steps,
-                                       std::uint64_t iteration) {
+                                       std::uint64_t iteration, int trialSteps) {
   Confidence result;
+  if (trialSteps < 0 || trialSteps > steps) trialSteps = steps;
   const int n = std::max(1, settings_.confidenceSamples);
   const UncertaintyModel& model = context_.uncertainty();
   const BodyId target = context_.checker().target();
@@ -409,9 +422,20 @@ KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<doubl
       // The target may not move away from where this trial placed it.
       reference = trialNear_[t].bodies[static_cast<std::size_t>(target)].pose;
     }
-    const ControlOutcome o = propagateControl(context_.pool().world(worker), context_.checker(), *start, u,
-                                              steps, reference, nullptr, trialNew_[t], counters);
-    trialValid_[t] = o.validity == Validity::Valid && o.steps == steps ? 1 : 0;
+    IPhysicsWorld& world = context_.pool().world(worker);
+    ControlOutcome o = propagateControl(world, context_.checker(), *start, u, trialSteps, reference, nullptr,
+                                        trialNew_[t], counters);
+    bool valid = o.validity == Validity::Valid && o.steps == trialSteps;
+    // A settled free motion's trial runs on while an object still moves (free_motion.h).
+    const double rest = (steps - trialSteps) * context_.run().physics.timeStep;
+    if (valid && trialSteps < steps &&
+        !freeProbe_.atRest(trialNew_[t], rest)) {
+      const WorldState reached = trialNew_[t];
+      o = propagateControl(world, context_.checker(), reached, u, steps - trialSteps, reference, nullptr, trialNew_[t],
+                           counters);
+      valid = o.validity == Validity::Valid && o.steps == steps - trialSteps;
+    }
+    trialValid_[t] = valid ? 1 : 0;
     counters.busySeconds += nowSeconds() - t0;
   });
   int valid = 0;
@@ -581,11 +605,13 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
       if (trials && settings_.lazyConfidence && !mayBeGoal) {
         Node* node = addNode(near, end, cand.u, cand.outcome.steps, 1.0, near->region, /*pending=*/true);
         node->iteration = it;
+        node->freeMotion = cand.free;
       } else {
         Evaluation e;
-        if (evaluateEdge(*near, cand.u, cand.outcome.steps, it, e)) {
+        if (evaluateEdge(*near, cand.u, cand.outcome.steps, it, cand.free, e)) {
           Node* node = addNode(near, end, cand.u, cand.outcome.steps, e.c, std::move(e.region));
           node->iteration = it;
+          node->freeMotion = cand.free;
           node->particles = std::move(e.particles);
           node->particleTargets = std::move(e.particleTargets);
           checkGoal(*node, it);

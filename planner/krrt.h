@@ -106,6 +106,13 @@ struct KrrtSettings {
   /// choice may differ from the paper's when contact bends a motion away from its prediction.
   /// false = the paper's rule.
   bool predictedCandidates = true;
+  /// Settle the confidence trials of free motions in FreeMotionProbe::kSettleSteps steps
+  /// (free_motion.h): an edge whose nominal propagation never touches a movable object nor comes
+  /// near an uncertain one, from a state with every movable object at rest, moves the robot in
+  /// every trial as in the nominal one, so a trial can fail only at its sampled start. The same
+  /// streams and, but for draws the probe's bounds miss, the same c and U_E_new as simulating each
+  /// trial to its end. Not for carried trials (path confidence). false = every trial to its end.
+  bool settleFreeTrials = true;
 };
 
 class KRRT : public ompl::base::Planner {
@@ -131,6 +138,7 @@ class KRRT : public ompl::base::Planner {
     /// nearest-neighbour selection, and never the end of an approximate path.
     bool goalRejected = false;
     std::uint64_t iteration = 0;
+    bool freeMotion = false;  ///< the edge from the parent is a free motion (free_motion.h)
   };
 
   KRRT(const ompl::control::SpaceInformationPtr& si, PlanningContext& context, KrrtSettings settings);
@@ -160,6 +168,8 @@ class KRRT : public ompl::base::Planner {
   /// Goal-reaching paths rejected: plan validation, or (path confidence) too few trials graspable.
   std::uint64_t rejectedPlans() const { return rejectedPlans_; }
   double bestGoalDistance() const { return bestGoalDistance_; }
+  /// Evaluated edges whose trials were settled as free motions (KrrtSettings::settleFreeTrials).
+  std::uint64_t settledEdges() const { return settledEdges_; }
 
   // Steps of Alg. 4, public for tests.
   /// SearchControls: returns the chosen candidate index or -1; fills `candidateStates_`.
@@ -171,6 +181,7 @@ class KRRT : public ompl::base::Planner {
     /// Whether this iteration propagated it (with predicted candidates, those ranked after the
     /// first valid one are not; their outcome and distance are stale).
     bool propagated = false;
+    bool free = false;  ///< a free motion for the near node's U_E (FreeMotionWatch)
   };
   /// `maxTcpSpeed` (m/s) caps the speed of the p_rand-steered candidates (push samples), as
   /// steeredControl does.
@@ -203,7 +214,7 @@ class KRRT : public ompl::base::Planner {
   /// U_E_near, or, when `near` carries particles (path confidence), one trial per particle with
   /// c = survivors / n.
   Confidence confidenceIndex(const Node& near, const std::vector<double>& u, int steps,
-                             std::uint64_t iteration);
+                             std::uint64_t iteration, int trialSteps = -1);
   /// Path confidence: the fraction of the n trials whose state at `node` is graspable.
   double graspableFraction(const Node& node) const;
   /// The node nearest `p` by TCP pose distance (evaluated or not).
@@ -230,8 +241,9 @@ class KRRT : public ompl::base::Planner {
   /// and propagates them in that order until one is valid (`propagate(j, worker)` runs one).
   int searchInPredictedOrder(const Node& near, const Pose& pRand, const Vec3& targetSigma,
                              const std::function<void(std::size_t, int)>& propagate);
+  /// `freeMotion`: the nominal propagation was a free motion (its trials may be settled).
   bool evaluateEdge(const Node& parent, const std::vector<double>& u, int steps, std::uint64_t iteration,
-                    Evaluation& out);
+                    bool freeMotion, Evaluation& out);
   /// Line 13 for an evaluated node (path confidence and plan validation included).
   void checkGoal(Node& node, std::uint64_t iteration);
   double goalDistanceOf(const Node& node) const;
@@ -242,6 +254,7 @@ class KRRT : public ompl::base::Planner {
   KrrtSettings settings_;
   RegionBiasedPoseSampler sampler_;
   PushPoseSampler pushSampler_;
+  FreeMotionProbe freeProbe_;
   std::shared_ptr<ompl::NearestNeighbors<Node*>> nn_;
   std::vector<Node*> nodes_;
   Node* solution_ = nullptr;
@@ -259,6 +272,7 @@ class KRRT : public ompl::base::Planner {
   std::uint64_t noValidControl_ = 0;
   std::uint64_t rejectedPlans_ = 0;
   std::uint64_t lazilyRejected_ = 0;
+  std::uint64_t settledEdges_ = 0;
   double bestGoalDistance_ = 0.0;
 };
 

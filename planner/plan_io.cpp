@@ -213,6 +213,7 @@ json statsJson(const PlanStatistics& s) {
               {"steps", s.steps}, {"validity_checks", s.validityChecks},
               {"rejected_by_confidence", s.rejectedByConfidence},
               {"rejected_plans", s.rejectedPlans}, {"no_valid_control", s.noValidControl},
+              {"settled_edges", s.settledEdges},
               {"engine_step_seconds", s.engineStepSeconds}, {"restore_seconds", s.restoreSeconds},
               {"validity_seconds", s.validitySeconds}, {"cpu_seconds", s.cpuSeconds},
               {"best_goal_distance", s.bestGoalDistance}, {"rejections", s.rejections}};
@@ -230,6 +231,8 @@ void readStats(const json& j, PlanStatistics& s) {
   const auto rejected = j.find("rejected_plans");  // absent before plan validation existed
   s.rejectedPlans = rejected == j.end() ? 0 : unsignedInteger(*rejected, "statistics.rejected_plans");
   s.noValidControl = unsignedInteger(j.at("no_valid_control"), "statistics.no_valid_control");
+  const auto settled = j.find("settled_edges");  // absent before free-motion trials were settled
+  s.settledEdges = settled == j.end() ? 0 : unsignedInteger(*settled, "statistics.settled_edges");
   s.engineStepSeconds = j.at("engine_step_seconds").get<double>();
   s.restoreSeconds = j.at("restore_seconds").get<double>();
   s.validitySeconds = j.at("validity_seconds").get<double>();

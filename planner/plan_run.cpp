@@ -139,6 +139,7 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
     s.pathConfidence = run.planner.pathConfidence != 0;
     s.predictedCandidates = run.planner.predictedCandidates != 0;
     s.lazyConfidence = options.lazyConfidence;
+    s.settleFreeTrials = options.settleFreeTrials;
     krrt = std::make_shared<KRRT>(si, context, s);
     krrt->progress = options.progress;
     krrt->progressInterval = options.progressInterval;
@@ -196,6 +197,7 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
     plan.stats.rejectedByConfidence = krrt->rejectedByConfidence();
     plan.stats.rejectedPlans = krrt->rejectedPlans();
     plan.stats.noValidControl = krrt->noValidControl();
+    plan.stats.settledEdges = krrt->settledEdges();
     plan.stats.bestGoalDistance = krrt->bestGoalDistance();
     plan.stats.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
     plan.stats.approximate = status == ob::PlannerStatus::APPROXIMATE_SOLUTION;

@@ -89,6 +89,8 @@ struct PlanStatistics {
   std::uint64_t rejectedByConfidence = 0;
   std::uint64_t rejectedPlans = 0;  ///< KRRT: goal-reaching paths rejected by plan validation or path confidence's graspable check
   std::uint64_t noValidControl = 0;        ///< KRRT: iterations where all k controls failed
+  /// KRRT: evaluated edges whose trials were settled as free motions (KrrtSettings::settleFreeTrials).
+  std::uint64_t settledEdges = 0;
   double engineStepSeconds = 0.0;    ///< s, summed over threads, spent inside IPhysicsWorld::step
   double restoreSeconds = 0.0;       ///< s, summed over threads, spent in setState
   double validitySeconds = 0.0;      ///< s, summed over threads, in the validity checker
@@ -143,6 +145,9 @@ struct PlanOptions {
   /// KRRT evaluates a node's confidence index when it is first expanded (KrrtSettings::
   /// lazyConfidence): the same plan, fewer trials. false = when the node is made (for comparison).
   bool lazyConfidence = true;
+  /// KRRT settles the confidence trials of free motions in a few steps (KrrtSettings::
+  /// settleFreeTrials). false = every trial simulated to its end (for comparison).
+  bool settleFreeTrials = true;
 };
 
 /// Plans the run's grasp approach with run.planner.type. Throws Error for bad input (unknown

@@ -33,6 +33,7 @@ struct PlanArgs {
   bool profile = false;
   bool quiet = false;
   bool eagerConfidence = false;
+  bool fullTrials = false;
   // 0 is a valid seed and a valid budget (until T_max): "given" is whether the flag was passed.
   const CLI::Option* seedOption = nullptr;
   const CLI::Option* iterationsOption = nullptr;
@@ -82,6 +83,7 @@ int runPlan(const PlanArgs& args) {
   if (args.time > 0) options.maxTime = args.time;
   if (args.threads > 0) options.threads = args.threads;
   options.lazyConfidence = !args.eagerConfidence;
+  options.settleFreeTrials = !args.fullTrials;
   RunConfig effective = run;
   if (!args.planner.empty()) effective.planner.type = args.planner;
   if (args.iterationsOption && args.iterationsOption->count() > 0) effective.planner.maxIterations = args.iterations;
@@ -109,6 +111,8 @@ int runPlan(const PlanArgs& args) {
   if (plan.plannerType == "krrt")
     std::printf(", %llu controls below R, %llu iterations without a valid control",
                 static_cast<unsigned long long>(s.rejectedByConfidence), static_cast<unsigned long long>(s.noValidControl));
+  if (plan.plannerType == "krrt" && s.settledEdges > 0)
+    std::printf(", %llu free motions' trials settled early", static_cast<unsigned long long>(s.settledEdges));
   if (plan.plannerType == "krrt" && plan.config.planner.validationTrials > 0)
     std::printf(", %llu goal-reaching paths rejected (validation: %d replays, >= %.0f %% to pass%s)",
                 static_cast<unsigned long long>(s.rejectedPlans), plan.config.planner.validationTrials,
@@ -162,6 +166,9 @@ CommandRunner addPlanCommand(CLI::App& app) {
   sub->add_flag("--eager-confidence", args->eagerConfidence,
                 "KRRT: evaluate each node's confidence index when it is made, not when first expanded "
                 "(same plan, more trials; for comparison)");
+  sub->add_flag("--full-trials", args->fullTrials,
+                "KRRT: simulate every confidence trial to its end, also those of free motions "
+                "(about the same plan, more steps; for comparison)");
   return [args] { return runPlan(*args); };
 }
 

@@ -3,6 +3,10 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <fstream>
+
+#include <sstream>
+
 #include "bench/results.h"
 #include "tests/bench/bench_test_util.h"
 
@@ -190,6 +194,46 @@ TEST_CASE("a corrupt complete row is an error naming the line", "[bench][csv]") 
     FAIL("corrupt row accepted");
   } catch (const Error& e) {
     CHECK(e.diagnostics().front().line == 3);
+  }
+}
+
+TEST_CASE("nan or inf in a hand-edited results CSV is an error naming line and column", "[bench][csv]") {
+  for (const char* bad : {"nan", "inf", "-inf"}) {
+    INFO(bad);
+    TempDir dir;
+    const auto path = dir.file("results.csv");
+    const auto header = csvHeader(kEngines);
+    {
+      CsvAppender csv(path, header);
+      csv.append(sampleResult(0, "a"));
+    }
+    // Replace the row's planning_time field.
+    std::string text;
+    {
+      std::ifstream in(path);
+      std::stringstream ss;
+      ss << in.rdbuf();
+      text = ss.str();
+    }
+    const std::size_t rowStart = text.find('\n') + 1;
+    std::size_t column = 0;
+    while (header[column] != "planning_time") ++column;
+    std::size_t begin = rowStart;
+    for (std::size_t c = 0; c < column; ++c) begin = text.find(',', begin) + 1;
+    const std::size_t end = text.find(',', begin);
+    text.replace(begin, end - begin, bad);
+    {
+      std::ofstream out(path, std::ios::trunc);
+      out << text;
+    }
+    try {
+      readResultsCsv({path});
+      FAIL("non-finite planning_time accepted");
+    } catch (const Error& e) {
+      CHECK(e.diagnostics().front().line == 2);
+      CHECK_THAT(e.what(), Catch::Contains("planning_time"));
+      CHECK_THAT(e.what(), Catch::Contains("finite"));
+    }
   }
 }
 

@@ -2,6 +2,8 @@
 // Budgets are iteration counts (deterministic); each engine's section takes well under a minute.
 #include <catch2/catch.hpp>
 
+#include <tuple>
+
 #include "core/run_config.h"
 #include "engines/builtin.h"
 #include "knowledge/reasoner.h"
@@ -171,6 +173,38 @@ TEST_CASE("KRRT plans every shipped scene in both engines, and the plans execute
   const int successes = planReplayExecute(s, run, c.engine, nullptr, c.seed + kBenchExecutionSeedOffset);
   INFO("perturbed successes " << successes << "/20");
   CHECK(successes >= c.minSuccesses);
+}
+
+TEST_CASE("settling free motions' trials leaves the real engines' scenario1 plans unchanged",
+          "[engine][krrt][free_motion]") {
+  // The pinned scenario1 cases above (seed 1 in ODE, seed 4 in Bullet), planned again with every
+  // trial simulated to its end: the same tree, so the same plan, from about a third more steps.
+  for (const auto& [engine, seed, iterations] : {std::tuple<const char*, int, int>{"ode", 1, 1000},
+                                                 std::tuple<const char*, int, int>{"bullet", 4, 1240}}) {
+    if (!builtinEngines().has(engine)) continue;
+    INFO("engine " << engine);
+    const RunConfig run = budgeted(scenario1().run, seed, iterations);
+    auto plan = [&](bool settle) {
+      PlanOptions options;
+      options.engines = builtinEngines();
+      options.engine = engine;
+      options.threads = 2;
+      options.settleFreeTrials = settle;
+      return planRun(run, scenario1().km, options);
+    };
+    const Plan full = plan(false);
+    const Plan settled = plan(true);
+    REQUIRE(full.stats.solved);
+    REQUIRE(settled.stats.solved);
+    CHECK(settled.stats.settledEdges > 0);
+    CHECK(settled.stats.steps < full.stats.steps);
+    CHECK(settled.stats.iterations == full.stats.iterations);
+    REQUIRE(settled.edges.size() == full.edges.size());
+    for (std::size_t i = 0; i < full.edges.size(); ++i) {
+      CHECK(settled.edges[i].confidence == full.edges[i].confidence);
+      CHECK(settled.edges[i].stateHash == full.edges[i].stateHash);
+    }
+  }
 }
 
 TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that passes its replays",

@@ -427,6 +427,42 @@ TEST_CASE("lazy confidence grows the eager tree: the same plan from fewer trials
   }
 }
 
+TEST_CASE("free motions' trials settled in a few steps give the plan of trials simulated to their end",
+          "[krrt][confidence][free_motion]") {
+  // Trials fail exactly when the target is drawn at y > 1.2 cm (about 12 % of draws): a
+  // failure decided by the sampled start, as in a real engine when the robot moves freely.
+  auto scene = makeFreeScene();
+  RunConfig run = makeRun(scene);
+  run.planner.maxIterations = 3000;
+  auto plan = [&](bool settle) {
+    PlanOptions options;
+    options.engines = targetShovingRegistry([](const Vec3& p, const WorldState&) { return p.y() > 0.012; });
+    options.threads = 2;
+    options.seed = 3;
+    options.settleFreeTrials = settle;
+    return planRun(run, makeKnowledge(*run.scene), options);
+  };
+  const Plan full = plan(false);
+  const Plan settled = plan(true);
+  REQUIRE(full.stats.solved);
+  CHECK(full.stats.settledEdges == 0);
+  CHECK(settled.stats.settledEdges > 0);
+  CHECK(settled.stats.steps < full.stats.steps);
+  REQUIRE(settled.stats.solved);
+  CHECK(settled.stats.iterations == full.stats.iterations);
+  CHECK(settled.stats.rejectedByConfidence == full.stats.rejectedByConfidence);
+  REQUIRE(settled.edges.size() == full.edges.size());
+  bool someTrialFailed = false;
+  for (std::size_t i = 0; i < full.edges.size(); ++i) {
+    CHECK(settled.edges[i].control == full.edges[i].control);
+    CHECK(settled.edges[i].confidence == full.edges[i].confidence);
+    CHECK(settled.edges[i].stateHash == full.edges[i].stateHash);
+    someTrialFailed = someTrialFailed || full.edges[i].confidence < 1.0;
+  }
+  // The settled trials count their failed draws too, not only the simulated-to-the-end ones.
+  CHECK(someTrialFailed);
+}
+
 TEST_CASE("plan validation rejects goal-reaching paths whose replays fail too often", "[krrt][validation]") {
   // About half of the replays fail, so 18 of 20 are (almost) never reached: no plan passes.
   const Plan strict = planValidated(0.9);
