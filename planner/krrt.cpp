@@ -148,7 +148,7 @@ bool KRRT::evaluateEdge(const Node& parent, const std::vector<double>& u, int st
                         freeProbe_.settled(parent.state->world, parent.region);
     if (settle) ++settledEdges_;
     Confidence conf =
-        confidenceIndex(parent, u, steps, iteration, settle ? FreeMotionProbe::kSettleSteps : -1);
+        confidenceIndex(parent, u, steps, iteration, settle ? FreeMotionProbe::kSettleSteps : -1, true);
     out.c = conf.c;
     if (out.c > settings_.robustnessThreshold) {
       out.region = context_.uncertainty().update(conf.nearTrials, conf.newTrials, parent.region);
@@ -397,7 +397,7 @@ std::vector<double> KRRT::steeredControl(const std::vector<double>& q, double fi
 }
 
 KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<double>& u, int steps,
-                                       std::uint64_t iteration, int trialSteps) {
+                                       std::uint64_t iteration, int trialSteps, bool stopOnceRejected) {
   Confidence result;
   if (trialSteps < 0 || trialSteps > steps) trialSteps = steps;
   const int n = std::max(1, settings_.confidenceSamples);
@@ -408,7 +408,7 @@ KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<doubl
   if (!carried) trialNear_.resize(std::max(trialNear_.size(), trials));
   trialNew_.resize(std::max(trialNew_.size(), trials));
   trialValid_.assign(trials, 0);
-  context_.pool().parallelFor(trials, [&](std::size_t t, int worker) {
+  auto trial = [&](std::size_t t, int worker) {
     const double t0 = nowSeconds();
     ProfileCounters& counters = context_.counters()[static_cast<std::size_t>(worker)];
     // Carried trials start from the node's own copies; fresh ones are drawn into trialNear_.
@@ -437,7 +437,21 @@ KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<doubl
     }
     trialValid_[t] = valid ? 1 : 0;
     counters.busySeconds += nowSeconds() - t0;
-  });
+  };
+  if (!stopOnceRejected) {
+    context_.pool().parallelFor(trials, trial);
+  } else {
+    // Chunks of a fixed size, not of the thread count, so where the trials stop (and the
+    // counters) do not depend on it.
+    int passed = 0;
+    for (std::size_t begin = 0; begin < trials; begin += kTrialChunk) {
+      const std::size_t count = std::min(kTrialChunk, trials - begin);
+      context_.pool().parallelFor(count, [&](std::size_t i, int worker) { trial(begin + i, worker); });
+      for (std::size_t t = begin; t < begin + count; ++t) passed += trialValid_[t];
+      const std::size_t left = trials - begin - count;
+      if (static_cast<double>(passed + left) / n <= settings_.robustnessThreshold) break;
+    }
+  }
   int valid = 0;
   for (std::size_t t = 0; t < trials; ++t) {
     if (!trialValid_[t]) continue;

@@ -213,8 +213,13 @@ class KRRT : public ompl::base::Planner {
   /// ConfidenceIndex (Alg. 2) of holding `u` for `steps` from `near`: n fresh trials from
   /// U_E_near, or, when `near` carries particles (path confidence), one trial per particle with
   /// c = survivors / n.
+  /// `trialSteps` (< steps) simulates each trial for that many steps only, and on to `steps` while
+  /// an object still moves (settled free motions, free_motion.h). With `stopOnceRejected` the
+  /// trials run in chunks of kTrialChunk and stop once c > R_threshold is out of reach: the
+  /// edge is rejected either way, and c is then the passed trials so far over n.
   Confidence confidenceIndex(const Node& near, const std::vector<double>& u, int steps,
-                             std::uint64_t iteration, int trialSteps = -1);
+                             std::uint64_t iteration, int trialSteps = -1, bool stopOnceRejected = false);
+  static constexpr std::size_t kTrialChunk = 4;
   /// Path confidence: the fraction of the n trials whose state at `node` is graspable.
   double graspableFraction(const Node& node) const;
   /// The node nearest `p` by TCP pose distance (evaluated or not).

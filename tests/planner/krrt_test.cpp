@@ -57,6 +57,43 @@ TEST_CASE("confidence index equals the fraction of sampled poses for which the c
   }
 }
 
+TEST_CASE("trials that stop once the edge is rejected give the same verdict and, when accepted, the same c",
+          "[krrt][confidence]") {
+  auto scene = makeBlockedScene();
+  RunConfig run = makeRun(scene);
+  const auto km = makeKnowledge(*scene);
+  int rejected = 0, accepted = 0, stoppedEarly = 0;
+  for (double threshold : {-0.01, 0.0, 0.005, 0.01, 0.02}) {
+    for (double r : {0.3, 0.6, 0.9}) {
+      KrrtSettings settings;
+      settings.confidenceSamples = 10;
+      settings.robustnessThreshold = r;
+      KrrtHarness h(run, km, shovingRegistry(threshold), 2, settings);
+      const std::vector<double> still(7, 0.0);
+      for (std::uint64_t iteration = 0; iteration < 20; ++iteration) {
+        INFO("threshold " << threshold << " R " << r << " iteration " << iteration);
+        const double all = h.krrt->confidenceIndex(*h.krrt->root(), still, 5, iteration).c;
+        const auto before = h.context->totalCounters().propagations;
+        const double stopped = h.krrt->confidenceIndex(*h.krrt->root(), still, 5, iteration, -1, true).c;
+        const auto propagated = h.context->totalCounters().propagations - before;
+        REQUIRE((stopped > r) == (all > r));
+        if (all > r) {
+          ++accepted;
+          CHECK(stopped == all);
+          CHECK(propagated == 10);
+        } else {
+          ++rejected;
+          CHECK(stopped <= all);
+          if (propagated < 10) ++stoppedEarly;
+        }
+      }
+    }
+  }
+  CHECK(accepted > 0);
+  CHECK(rejected > 0);
+  CHECK(stoppedEarly > 0);
+}
+
 TEST_CASE("confidence index is 1 for a harmless control and 0 for one that always fails", "[krrt][confidence]") {
   auto scene = makeBlockedScene();
   RunConfig run = makeRun(scene);
