@@ -7,7 +7,24 @@
 namespace kpmp {
 namespace {
 constexpr std::uint64_t kTagExecution = 0x45584543ULL;
+
+/// The body pairs, each with a drawn (uncertain) body, that overlap in `s` by more than
+/// ExecutionReport::kOverlapDepth at the first step from it; the table (objects rest on it) left out.
+std::vector<std::pair<BodyId, BodyId>> overlaps(IPhysicsWorld& world, const BodyTable& bodies,
+                                                const std::vector<char>& drawn, const WorldState& s) {
+  world.setState(s);
+  world.setJointVelocityCommand(std::vector<double>(s.q.size(), 0.0));
+  world.step();
+  std::vector<std::pair<BodyId, BodyId>> out;
+  for (const Contact& c : world.contacts()) {
+    if (!(c.depth > ExecutionReport::kOverlapDepth)) continue;
+    if (bodies[c.a].role == BodyRole::Table || bodies[c.b].role == BodyRole::Table) continue;
+    if (!drawn[static_cast<std::size_t>(c.a)] && !drawn[static_cast<std::size_t>(c.b)]) continue;
+    out.emplace_back(std::min(c.a, c.b), std::max(c.a, c.b));
+  }
+  return out;
 }
+}  // namespace
 
 ExecutionReport executePlan(const Plan& plan, const RunConfig& runIn, const ManipulationKnowledge& km,
                             const ExecutionOptions& options) {
@@ -56,6 +73,11 @@ ExecutionReport executePlan(const Plan& plan, const RunConfig& runIn, const Mani
   report.trials = options.trials;
   report.results.resize(static_cast<std::size_t>(options.trials));
   std::vector<WorldState> buffers(static_cast<std::size_t>(context.pool().size() * 2));
+  // Overlaps the scene itself has (touching objects authored a little into each other) are not
+  // the draw's doing: only new ones make a draw impossible.
+  std::vector<char> drawn(context.bodies().size(), 0);
+  for (BodyId id : context.uncertainty().bodies()) drawn[static_cast<std::size_t>(id)] = 1;
+  const auto nominalOverlaps = overlaps(context.pool().world(0), context.bodies(), drawn, context.startState());
 
   context.pool().parallelFor(static_cast<std::size_t>(options.trials), [&](std::size_t t, int worker) {
     TrialResult& r = report.results[t];
@@ -64,8 +86,22 @@ ExecutionReport executePlan(const Plan& plan, const RunConfig& runIn, const Mani
     if (options.includeNominal && t == 0) {
       a = context.startState();
     } else {
+      // The true world has no interpenetrating bodies: such draws are drawn again.
       Rng rng(streamSeed(options.seed, t, 0, kTagExecution));
       context.uncertainty().sampleState(context.startState(), region, rng, a);
+      auto overlapping = [&] {
+        for (const auto& pair : overlaps(context.pool().world(worker), context.bodies(), drawn, a))
+          if (std::find(nominalOverlaps.begin(), nominalOverlaps.end(), pair) == nominalOverlaps.end()) return true;
+        return false;
+      };
+      while (overlapping()) {
+        if (r.redraws + 1 >= ExecutionReport::kMaxStartDraws) {
+          r.redraws = ExecutionReport::kMaxStartDraws;
+          break;
+        }
+        ++r.redraws;
+        context.uncertainty().sampleState(context.startState(), region, rng, a);
+      }
     }
     const Pose reference = a.bodies[static_cast<std::size_t>(target)].pose;
     ProfileCounters& counters = context.counters()[static_cast<std::size_t>(worker)];
@@ -94,6 +130,8 @@ ExecutionReport executePlan(const Plan& plan, const RunConfig& runIn, const Mani
   });
 
   for (const auto& r : report.results) {
+    if (r.redraws > 0) ++report.redrawnTrials;
+    if (r.redraws >= ExecutionReport::kMaxStartDraws) ++report.overlappingStarts;
     if (r.outcome == Validity::Valid) ++report.successes;
     else ++report.failures[toString(r.outcome)];
   }

@@ -180,6 +180,8 @@ struct TrialResult {
   int failedStep = -1;                 ///< step within that edge
   Pose finalEndEffector;
   std::uint64_t finalStateHash = 0;
+  /// Start draws refused because bodies overlapped in them (ExecutionReport::kMaxStartDraws).
+  int redraws = 0;
 };
 
 struct ExecutionReport {
@@ -191,6 +193,15 @@ struct ExecutionReport {
   double ciLow = 0.0;   ///< Wilson 95% interval of the success rate
   double ciHigh = 0.0;
   std::vector<TrialResult> results;  ///< one per trial, in trial order
+  /// A drawn start in which an uncertain object penetrates another object or the robot (a
+  /// contact deeper than kOverlapDepth at the first step that the nominal start does not have)
+  /// cannot be the true world: it is drawn again from the trial's stream, up to kMaxStartDraws
+  /// times in all (the last draw is then kept). Planning's confidence trials keep such draws
+  /// (Alg. 2 counts them as failures), so plans are judged on the pessimistic side.
+  static constexpr double kOverlapDepth = 0.0;  ///< m, penetration at the first step (any: a draw touching a body anew)
+  static constexpr int kMaxStartDraws = 100;
+  int redrawnTrials = 0;     ///< trials whose first draw overlapped
+  int overlappingStarts = 0; ///< trials still overlapping after kMaxStartDraws draws
 };
 
 /// Replays the plan open-loop `trials` times from initial states whose uncertain objects (K_m's

@@ -64,6 +64,13 @@ int runExecute(const ExecuteArgs& args) {
   else std::printf(" with the scene's uncertainty");
   std::printf("\nsuccess: %d/%d = %.1f %% (95%% CI %.1f %% - %.1f %%)\n", r.successes, r.trials, 100.0 * r.successRate,
               100.0 * r.ciLow, 100.0 * r.ciHigh);
+  if (r.redrawnTrials > 0)
+    std::printf("start poses: %d of %d trials drew again because an uncertain object penetrated another body%s\n",
+                r.redrawnTrials, r.trials,
+                r.overlappingStarts > 0
+                    ? (" (" + std::to_string(r.overlappingStarts) + " still did after " +
+                       std::to_string(ExecutionReport::kMaxStartDraws) + " draws)").c_str()
+                    : "");
   if (!r.failures.empty()) {
     std::printf("failures:\n");
     for (const auto& [reason, n] : r.failures) {

@@ -207,6 +207,49 @@ TEST_CASE("settling free motions' trials leaves the real engines' scenario1 plan
   }
 }
 
+TEST_CASE("execution draws start poses again where an uncertain object penetrates another body",
+          "[engine][execute]") {
+  // scenario1 with the blocker moved to 1.5 cm in front of the target: with 1 cm sigma on both,
+  // a good share of draws puts one into the other, which no real table holds.
+  RunConfig run = scenario1().run;
+  auto scene = std::make_shared<SceneDescription>(*run.scene);
+  scene->sourcePath.clear();  // an edited copy: no file hash to check
+  const int blocker = scene->findObject("blocker"), target = scene->targetIndex();
+  REQUIRE(blocker >= 0);
+  auto& b = scene->objects[static_cast<std::size_t>(blocker)];
+  const auto& t = scene->objects[static_cast<std::size_t>(target)];
+  b.pose.position.x() = t.pose.position.x() - t.shape.radius - 0.015 - 0.5 * b.shape.size.x();
+  run.scene = scene;
+  Plan plan;  // hold the start for 5 steps
+  plan.config = run;
+  plan.engine = "ode";
+  PlanEdge hold;
+  hold.control.assign(7, 0.0);
+  hold.steps = 5;
+  plan.edges.push_back(hold);
+  ExecutionOptions exec;
+  exec.engines = builtinEngines();
+  exec.trials = 100;
+  exec.threads = 2;
+  exec.seed = 3;
+  for (const char* engine : {"ode", "bullet"}) {
+    if (!builtinEngines().has(engine)) continue;
+    INFO("engine " << engine);
+    exec.engine = engine;
+    const ExecutionReport report = executePlan(plan, run, scenario1().km, exec);
+    CHECK(report.redrawnTrials >= 5);
+    CHECK(report.overlappingStarts == 0);
+    // No trial starts with the blocker in or on the target.
+    for (const auto& r : report.results) CHECK(r.outcome != Validity::ObjectHitTarget);
+    // The same report from one thread.
+    exec.threads = 1;
+    const ExecutionReport again = executePlan(plan, run, scenario1().km, exec);
+    exec.threads = 2;
+    CHECK(again.redrawnTrials == report.redrawnTrials);
+    CHECK(again.failures == report.failures);
+  }
+}
+
 TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that passes its replays",
           "[engine][krrt][validation]") {
   // The defaults with validation_trials 20, validation_success 0.6, scenario3, seed 4 (measured
