@@ -46,6 +46,32 @@ ExecutionReport executePlan(const Plan& plan, const RunConfig& runIn, const Mani
                              "scene file changed since the plan " + planFile + " was made (hash " + now + ", plan has " +
                                  plan.sceneHash + "); re-plan"});
   }
+  // K_m is reasoned again from the run's knowledge files: with other rules (or another ontology
+  // or individuals file) the replay would be judged by regions the plan was not made for.
+  if (!plan.knowledgeHashes.empty()) {
+    for (const auto& [key, file] : {std::pair<const char*, const std::string*>{"ontology", &runIn.knowledge.ontology},
+                                    {"rules", &runIn.knowledge.rules},
+                                    {"individuals", &runIn.knowledge.individuals}}) {
+      const auto recorded = plan.knowledgeHashes.find(key);
+      const std::string what = std::string(key) == "individuals" ? "individuals file" : std::string(key) + " file";
+      if (recorded == plan.knowledgeHashes.end()) {
+        if (!file->empty())
+          throw Error(Diagnostic{*file, 0, 0, "",
+                                 "the run reasons with this " + what + ", but the plan " + planFile +
+                                     " was made without one; re-plan"});
+        continue;
+      }
+      if (file->empty())
+        throw Error(Diagnostic{planFile, 0, 0, std::string("knowledge_hashes.") + key,
+                               "the plan records the hash of its " + what + ", but the run names none; re-plan, or "
+                               "pass --run with the run it was made with"});
+      const std::string now = fileHash(*file);
+      if (now != recorded->second)
+        throw Error(Diagnostic{*file, 0, 0, "",
+                               what + " changed since the plan " + planFile + " was made (hash " + now + ", plan has " +
+                                   recorded->second + "), so K_m may differ; re-plan"});
+    }
+  }
   // The plan's resolved parameters (time step, tolerances) with the run's scene.
   RunConfig run = plan.config;
   run.scene = runIn.scene;

@@ -253,6 +253,7 @@ void writePlanJson(const Plan& plan, const std::string& path) {
   j["format_version"] = plan.formatVersion;
   j["run"] = {{"path", plan.runPath}, {"hash", plan.runHash}};
   j["scene"] = {{"path", plan.scenePath}, {"hash", plan.sceneHash}};
+  if (!plan.knowledgeHashes.empty()) j["knowledge_hashes"] = plan.knowledgeHashes;
   j["engine"] = plan.engine;
   j["seed"] = plan.seed;
   j["planner"] = plan.plannerType;
@@ -314,6 +315,22 @@ Plan readPlanJson(const std::string& path) {
       throw BadField{"scene.hash", "must be the 16 hex digits of the scene file's hash (kpmp plan writes it; execute "
                                    "checks the scene against it), got '" + plan.sceneHash + "'"};
     for (char& ch : plan.sceneHash) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    where = "knowledge_hashes";
+    if (const auto k = j.find("knowledge_hashes"); k != j.end()) {  // absent before they were recorded
+      if (!k->is_object())
+        throw BadField{"knowledge_hashes", "must be an object of knowledge file: hash, got " + k->dump()};
+      for (const auto& [key, value] : k->items()) {
+        const std::string field = "knowledge_hashes." + key;
+        if (key != "ontology" && key != "rules" && key != "individuals")
+          throw BadField{field, "is not a knowledge file (ontology, rules or individuals)"};
+        if (!value.is_string()) throw BadField{field, "must be a string of 16 hex digits, got " + value.dump()};
+        std::string h = value.get<std::string>();
+        if (h.size() != 16 || h.find_first_not_of("0123456789abcdefABCDEF") != std::string::npos)
+          throw BadField{field, "must be the 16 hex digits of the file's hash, got '" + h + "'"};
+        for (char& ch : h) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+        plan.knowledgeHashes[key] = h;
+      }
+    }
     where = "engine";
     plan.engine = j.at("engine").get<std::string>();
     where = "seed";

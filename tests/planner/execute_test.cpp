@@ -130,3 +130,53 @@ TEST_CASE("execute names the plan file and edges[i].control when a control does 
   CHECK(d.key == "edges[" + std::to_string(last) + "].control");
   CHECK(d.message.find(std::to_string(plan.edges[last].control.size()) + " joint velocities") != std::string::npos);
 }
+
+TEST_CASE("execute refuses a plan whose knowledge files changed, or that the run's files do not match",
+          "[execute]") {
+  const std::string rules = std::string(KPMP_BINARY_DIR) + "/planner_test_rules.pl";
+  const std::string ontology = std::string(KPMP_BINARY_DIR) + "/planner_test_ontology.owl";
+  std::ofstream(rules) << "% stands in for the rules\n";
+  std::ofstream(ontology) << "<!-- stands in for the ontology -->\n";
+  auto scene = makeFreeScene();
+  RunConfig run = makeRun(scene);
+  run.knowledge.rules = rules;
+  run.knowledge.ontology = ontology;
+  run.planner.maxIterations = 3000;
+  PlanOptions planning;
+  planning.engines = mockRegistry();
+  const Plan plan = planRun(run, makeKnowledge(*scene), planning);
+  REQUIRE(plan.stats.solved);
+  REQUIRE(plan.knowledgeHashes.size() == 2);
+  CHECK(plan.knowledgeHashes.at("rules") == fileHash(rules));
+  ExecutionOptions options;
+  options.engines = mockRegistry();
+  options.trials = 1;
+  CHECK_NOTHROW(executePlan(plan, run, makeKnowledge(*scene), options));
+  auto diagnostic = [&](const RunConfig& r) {
+    try {
+      executePlan(plan, r, makeKnowledge(*scene), options);
+    } catch (const Error& e) {
+      return e.diagnostics().front();
+    }
+    FAIL("the plan was executed");
+    return Diagnostic{};
+  };
+  SECTION("edited rules") {
+    std::ofstream(rules, std::ios::app) << "% edited\n";
+    const Diagnostic d = diagnostic(run);
+    CHECK(d.file == rules);
+    CHECK_THAT(d.message, Catch::Contains("changed since the plan"));
+  }
+  SECTION("a run with an individuals file the plan was not made with") {
+    RunConfig other = run;
+    other.knowledge.individuals = ontology;
+    CHECK(diagnostic(other).file == ontology);
+  }
+  SECTION("a run without the rules file the plan records") {
+    RunConfig other = run;
+    other.knowledge.rules.clear();
+    CHECK(diagnostic(other).key == "knowledge_hashes.rules");
+  }
+  std::remove(rules.c_str());
+  std::remove(ontology.c_str());
+}

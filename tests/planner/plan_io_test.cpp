@@ -48,11 +48,13 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   written.config.planner.pathConfidence = 1;
   written.config.planner.validationTrials = 7;
   written.config.planner.pushBias = 0.25;
+  written.knowledgeHashes = {{"ontology", "0123456789abcdef"}, {"rules", "fedcba9876543210"}};
   writePlanJson(written, path);
   const Plan back = readPlanJson(path);
   CHECK(back.config.planner.pathConfidence == 1);
   CHECK(back.config.planner.validationTrials == 7);
   CHECK(back.config.planner.pushBias == 0.25);
+  CHECK(back.knowledgeHashes == written.knowledgeHashes);
 
   CHECK(back.formatVersion == Plan::kFormatVersion);
   CHECK(back.engine == plan.engine);
@@ -226,6 +228,19 @@ TEST_CASE("a plan file without a valid scene hash is refused at scene.hash", "[p
   std::ofstream(path) << j.dump();
   CHECK(readPlanJson(path).sceneHash == plan.sceneHash);
   std::remove(path.c_str());
+}
+
+TEST_CASE("a plan file's knowledge hashes are refused at the key unless they are known files' hex hashes",
+          "[planio]") {
+  Plan plan = solvedFreePlan();
+  plan.knowledgeHashes = {{"rules", "0123456789abcdef"}};
+  expectRefused(plan, "knowledge_hashes.rules", "16 hex digits",
+                [](nlohmann::json& j) { j["knowledge_hashes"]["rules"] = "xyz"; });
+  expectRefused(plan, "knowledge_hashes.rules", "16 hex digits",
+                [](nlohmann::json& j) { j["knowledge_hashes"]["rules"] = 5; });
+  expectRefused(plan, "knowledge_hashes.tbox", "not a knowledge file",
+                [](nlohmann::json& j) { j["knowledge_hashes"]["tbox"] = "0123456789abcdef"; });
+  expectRefused(plan, "knowledge_hashes", "object", [](nlohmann::json& j) { j["knowledge_hashes"] = "abc"; });
 }
 
 TEST_CASE("integers of a plan file that do not fit are refused with their real value, never wrapped", "[planio]") {
