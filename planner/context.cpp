@@ -7,6 +7,7 @@ namespace kpmp {
 void ProfileCounters::add(const ProfileCounters& o) {
   propagations += o.propagations;
   steps += o.steps;
+  trialSteps += o.trialSteps;
   validityChecks += o.validityChecks;
   stepSeconds += o.stepSeconds;
   restoreSeconds += o.restoreSeconds;

@@ -24,6 +24,7 @@ namespace kpmp {
 struct ProfileCounters {
   std::uint64_t propagations = 0;
   std::uint64_t steps = 0;
+  std::uint64_t trialSteps = 0;  ///< of `steps`, those of KRRT's confidence trials
   std::uint64_t validityChecks = 0;
   double stepSeconds = 0.0;
   double restoreSeconds = 0.0;

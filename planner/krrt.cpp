@@ -422,6 +422,7 @@ KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<doubl
       // The target may not move away from where this trial placed it.
       reference = trialNear_[t].bodies[static_cast<std::size_t>(target)].pose;
     }
+    const std::uint64_t stepsBefore = counters.steps;
     IPhysicsWorld& world = context_.pool().world(worker);
     ControlOutcome o = propagateControl(world, context_.checker(), *start, u, trialSteps, reference, nullptr,
                                         trialNew_[t], counters);
@@ -436,6 +437,7 @@ KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<doubl
       valid = o.validity == Validity::Valid && o.steps == steps - trialSteps;
     }
     trialValid_[t] = valid ? 1 : 0;
+    counters.trialSteps += counters.steps - stepsBefore;
     counters.busySeconds += nowSeconds() - t0;
   };
   if (!stopOnceRejected) {

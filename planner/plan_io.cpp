@@ -210,7 +210,7 @@ void readConfig(const json& j, RunConfig& c) {
 json statsJson(const PlanStatistics& s) {
   return json{{"solved", s.solved}, {"approximate", s.approximate}, {"planning_time", s.planningTime},
               {"iterations", s.iterations}, {"tree_size", s.treeSize}, {"propagations", s.propagations},
-              {"steps", s.steps}, {"validity_checks", s.validityChecks},
+              {"steps", s.steps}, {"trial_steps", s.trialSteps}, {"validity_checks", s.validityChecks},
               {"rejected_by_confidence", s.rejectedByConfidence},
               {"rejected_plans", s.rejectedPlans}, {"no_valid_control", s.noValidControl},
               {"settled_edges", s.settledEdges},
@@ -226,6 +226,8 @@ void readStats(const json& j, PlanStatistics& s) {
   s.treeSize = unsignedInteger(j.at("tree_size"), "statistics.tree_size");
   s.propagations = unsignedInteger(j.at("propagations"), "statistics.propagations");
   s.steps = unsignedInteger(j.at("steps"), "statistics.steps");
+  const auto trialSteps = j.find("trial_steps");  // absent before it was counted
+  s.trialSteps = trialSteps == j.end() ? 0 : unsignedInteger(*trialSteps, "statistics.trial_steps");
   s.validityChecks = unsignedInteger(j.at("validity_checks"), "statistics.validity_checks");
   s.rejectedByConfidence = unsignedInteger(j.at("rejected_by_confidence"), "statistics.rejected_by_confidence");
   const auto rejected = j.find("rejected_plans");  // absent before plan validation existed

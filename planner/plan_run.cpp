@@ -47,6 +47,7 @@ const std::vector<std::string>& plannerTypes() {
 void fillStats(PlanStatistics& stats, const ProfileCounters& total) {
   stats.propagations = total.propagations;
   stats.steps = total.steps;
+  stats.trialSteps = total.trialSteps;
   stats.validityChecks = total.validityChecks;
   stats.engineStepSeconds = total.stepSeconds;
   stats.restoreSeconds = total.restoreSeconds;

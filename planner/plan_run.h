@@ -83,6 +83,7 @@ struct PlanStatistics {
   std::uint64_t treeSize = 0;
   std::uint64_t propagations = 0;    ///< controls propagated (candidates + confidence trials)
   std::uint64_t steps = 0;           ///< physics steps taken
+  std::uint64_t trialSteps = 0;      ///< KRRT: of `steps`, those of confidence trials (Alg. 2)
   std::uint64_t validityChecks = 0;  ///< per-step validity checks
   /// KRRT: evaluated edges with c <= R_threshold (lazy confidence evaluates an edge when its node
   /// is first expanded, so edges never expanded are not counted).

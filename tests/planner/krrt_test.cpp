@@ -485,6 +485,10 @@ TEST_CASE("free motions' trials settled in a few steps give the plan of trials s
   CHECK(full.stats.settledEdges == 0);
   CHECK(settled.stats.settledEdges > 0);
   CHECK(settled.stats.steps < full.stats.steps);
+  // Only trial steps were saved: the candidates' steps (the same tree) are the same.
+  CHECK(settled.stats.trialSteps < full.stats.trialSteps);
+  CHECK(full.stats.trialSteps < full.stats.steps);
+  CHECK(settled.stats.steps - settled.stats.trialSteps == full.stats.steps - full.stats.trialSteps);
   REQUIRE(settled.stats.solved);
   CHECK(settled.stats.iterations == full.stats.iterations);
   CHECK(settled.stats.rejectedByConfidence == full.stats.rejectedByConfidence);

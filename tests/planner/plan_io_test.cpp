@@ -65,6 +65,8 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   CHECK(back.config.planner.controlDuration == plan.config.planner.controlDuration);
   CHECK(back.config.goal.uncertaintySigmas == plan.config.goal.uncertaintySigmas);
   CHECK(back.stats.treeSize == plan.stats.treeSize);
+  CHECK(back.stats.trialSteps == plan.stats.trialSteps);
+  CHECK(back.stats.settledEdges == plan.stats.settledEdges);
   CHECK(back.stats.planningTime == plan.stats.planningTime);
   CHECK(back.stats.rejections == plan.stats.rejections);
   CHECK(back.start.bitwiseEqual(plan.start));
