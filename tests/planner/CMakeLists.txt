@@ -45,6 +45,10 @@ if(TARGET kpmp)
     add_test(NAME planner_cli_execute_refuses_plan_without_scene_hash
       COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_plan_without_scene_hash.sh $<TARGET_FILE:kpmp> ${PROJECT_SOURCE_DIR}
               ${CMAKE_CURRENT_BINARY_DIR}/plan_without_scene_hash)
+    # A plan is not replayed after its rules file changed (execute reasons K_m again).
+    add_test(NAME planner_cli_execute_refuses_plan_after_rules_changed
+      COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_execute_knowledge_changed.sh $<TARGET_FILE:kpmp> ${PROJECT_SOURCE_DIR}
+              ${CMAKE_CURRENT_BINARY_DIR}/knowledge_changed)
     # An unsolved run writes its approximate path; execute replays it only when asked to.
     set(_approx ${CMAKE_CURRENT_BINARY_DIR}/approximate_plan.json)
     add_test(NAME planner_cli_execute_approximate_only_when_asked
