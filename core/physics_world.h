@@ -74,6 +74,11 @@ class IPhysicsWorld {
   virtual StepStatus step() = 0;
 
   virtual const std::vector<Contact>& contacts() const = 0;
+  /// The contacts of the current state by collision detection alone: nothing moves, no time
+  /// passes, and the next step() is the one it would have been (engine caches as after
+  /// setState). contacts() then returns them too. For checking a state (e.g. a drawn start for
+  /// interpenetration) without feeding a deep overlap to the solver.
+  virtual const std::vector<Contact>& detectContacts() = 0;
   virtual Pose bodyPose(BodyId id) const = 0;
   /// World pose of the scene's end-effector frame (robot.end_effector).
   virtual Pose endEffectorPose() const = 0;

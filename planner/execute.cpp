@@ -9,14 +9,13 @@ namespace {
 constexpr std::uint64_t kTagExecution = 0x45584543ULL;
 
 /// The body pairs, each with a drawn (uncertain) body, that overlap in `s` by more than
-/// ExecutionReport::kOverlapDepth at the first step from it; the table (objects rest on it) left out.
+/// ExecutionReport::kOverlapDepth in `s` (collision detection, no step); the table (objects rest on it) left out.
 std::vector<std::pair<BodyId, BodyId>> overlaps(IPhysicsWorld& world, const BodyTable& bodies,
                                                 const std::vector<char>& drawn, const WorldState& s) {
+  // Collision detection only: a deep overlap fed to a solver step can abort ODE's LCP.
   world.setState(s);
-  world.setJointVelocityCommand(std::vector<double>(s.q.size(), 0.0));
-  world.step();
   std::vector<std::pair<BodyId, BodyId>> out;
-  for (const Contact& c : world.contacts()) {
+  for (const Contact& c : world.detectContacts()) {
     if (!(c.depth > ExecutionReport::kOverlapDepth)) continue;
     if (bodies[c.a].role == BodyRole::Table || bodies[c.b].role == BodyRole::Table) continue;
     if (!drawn[static_cast<std::size_t>(c.a)] && !drawn[static_cast<std::size_t>(c.b)]) continue;

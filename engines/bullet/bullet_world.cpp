@@ -229,6 +229,22 @@ StepStatus BulletWorld::step() {
   return StepStatus::Ok;
 }
 
+const std::vector<Contact>& BulletWorld::detectContacts() {
+  if (blownUp_) {
+    contacts_.clear();
+    return contacts_;
+  }
+  preStepTwist_ = comTwist_;
+  preStepComPosition_ = comPosition_;
+  world_->performDiscreteCollisionDetection();
+  refreshContacts();
+  // The manifolds just filled must not warm-start the next step: empty them as setState does.
+  std::vector<Contact> found = std::move(contacts_);
+  clearContactCaches();
+  contacts_ = std::move(found);
+  return contacts_;
+}
+
 void BulletWorld::refreshCache() {
   WorldState& s = cache_;
   const RobotModel& robot = *scene_->robotModel;

@@ -127,6 +127,7 @@ class OdeWorld final : public IPhysicsWorld {
   void setJointVelocityCommand(const std::vector<double>& qdot) override;
   StepStatus step() override;
   const std::vector<Contact>& contacts() const override { return contacts_; }
+  const std::vector<Contact>& detectContacts() override;
   Pose bodyPose(BodyId id) const override;
   Pose endEffectorPose() const override { return bodyPose(plan_->eeOwner) * plan_->eeLocal; }
   std::unique_ptr<IPhysicsWorld> clone() const override;
@@ -548,6 +549,17 @@ StepStatus OdeWorld::step() {
   time_ += plan_->options.timeStep;
   blownUp_ = checkBlownUp();
   return blownUp_ ? StepStatus::BlownUp : StepStatus::Ok;
+}
+
+const std::vector<Contact>& OdeWorld::detectContacts() {
+  ensureOdeForThisThread();
+  contacts_.clear();
+  if (blownUp_) return contacts_;
+  // The near callback records each contact and makes its joint; emptying the group drops the
+  // joints before any step could use them.
+  dSpaceCollide(space_, this, &OdeWorld::nearCallback);
+  dJointGroupEmpty(contactGroup_);
+  return contacts_;
 }
 
 Pose OdeWorld::bodyPose(BodyId id) const {

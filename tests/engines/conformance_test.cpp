@@ -458,6 +458,36 @@ TEST_CASE("contacts name the touching bodies with the normal from a to b", "[eng
   }
 }
 
+TEST_CASE("detectContacts finds a penetration by collision detection alone and changes no later step",
+          "[engines][contacts]") {
+  const std::string engine = GENERATE(from_range(engineNames()));
+  INFO("engine " << engine);
+  auto world = makeWorld(engine, test::PushScene::make());
+  const BodyId box = idOf(*world, "box"), target = idOf(*world, "target");
+  run(*world, 20);
+  WorldState s = world->state();
+  // Move the box into the target: 1 cm of overlap along x.
+  const Vec3 toTarget = s.bodies[static_cast<std::size_t>(target)].pose.position - s.bodies[static_cast<std::size_t>(box)].pose.position;
+  const double gap = std::abs(toTarget.x());
+  const double boxHalf = 0.5 * world->scene().objects[static_cast<std::size_t>(world->bodies()[box].objectIndex)].shape.size.x();
+  const double targetRadius = world->scene().objects[static_cast<std::size_t>(world->bodies()[target].objectIndex)].shape.radius;
+  s.bodies[static_cast<std::size_t>(box)].pose.position.x() += (toTarget.x() > 0 ? 1 : -1) * (gap - boxHalf - targetRadius + 0.01);
+  world->setState(s);
+  const WorldState before = world->state();
+  bool boxInTarget = false;
+  for (const Contact& c : world->detectContacts())
+    if ((c.a == box && c.b == target) || (c.a == target && c.b == box)) boxInTarget = boxInTarget || c.depth > 0.005;
+  CHECK(boxInTarget);
+  CHECK(world->state().bitwiseEqual(before));  // nothing moved, no time passed
+  CHECK(world->contacts().size() == world->detectContacts().size());
+  // The step after it is the step after setState alone.
+  world->step();
+  const std::uint64_t withDetection = world->state().hash();
+  world->setState(s);
+  world->step();
+  CHECK(world->state().hash() == withDetection);
+}
+
 TEST_CASE("bad commands and states are rejected with an Error", "[engines][errors]") {
   const std::string engine = GENERATE(from_range(engineNames()));
   INFO("engine " << engine);

@@ -120,6 +120,14 @@ StepStatus MockWorld::step() {
   return StepStatus::Ok;
 }
 
+const std::vector<Contact>& MockWorld::detectContacts() {
+  // The touching flags are the last step's, which the next step compares against: keep them.
+  const std::vector<char> touching = touching_;
+  computeContacts(touching);
+  touching_ = touching;
+  return contacts_;
+}
+
 void MockWorld::computeContacts(const std::vector<char>& previouslyTouching) {
   contacts_.clear();
   std::fill(touching_.begin(), touching_.end(), 0);

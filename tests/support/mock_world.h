@@ -44,6 +44,7 @@ class MockWorld final : public IPhysicsWorld {
   void setJointVelocityCommand(const std::vector<double>& qdot) override;
   StepStatus step() override;
   const std::vector<Contact>& contacts() const override { return contacts_; }
+  const std::vector<Contact>& detectContacts() override;
   Pose bodyPose(BodyId id) const override;
   Pose endEffectorPose() const override;
   std::unique_ptr<IPhysicsWorld> clone() const override;
