@@ -47,6 +47,12 @@ ExecutionReport executePlan(const Plan& plan, const RunConfig& runIn, const Mani
   }
   // K_m is reasoned again from the run's knowledge files: with other rules (or another ontology
   // or individuals file) the replay would be judged by regions the plan was not made for.
+  const bool runHasKnowledge =
+      !runIn.knowledge.ontology.empty() || !runIn.knowledge.rules.empty() || !runIn.knowledge.individuals.empty();
+  if (plan.knowledgeHashes.empty() && runHasKnowledge)
+    throw Error(Diagnostic{planFile, 0, 0, "knowledge_hashes",
+                           "the plan records no knowledge file hashes, so the run's ontology and rules cannot be "
+                           "checked against those it was made with; re-plan"});
   if (!plan.knowledgeHashes.empty()) {
     for (const auto& [key, file] : {std::pair<const char*, const std::string*>{"ontology", &runIn.knowledge.ontology},
                                     {"rules", &runIn.knowledge.rules},

@@ -223,6 +223,7 @@ TEST_CASE("execution draws start poses again where an uncertain object penetrate
   Plan plan;  // hold the start for 5 steps
   plan.config = run;
   plan.engine = "ode";
+  plan.knowledgeHashes = {{"ontology", fileHash(run.knowledge.ontology)}, {"rules", fileHash(run.knowledge.rules)}};
   PlanEdge hold;
   hold.control.assign(7, 0.0);
   hold.steps = 5;

@@ -172,6 +172,16 @@ TEST_CASE("execute refuses a plan whose knowledge files changed, or that the run
     other.knowledge.individuals = ontology;
     CHECK(diagnostic(other).file == ontology);
   }
+  SECTION("a plan that records no knowledge hashes") {
+    Plan bare = plan;
+    bare.knowledgeHashes.clear();
+    try {
+      executePlan(bare, run, makeKnowledge(*scene), options);
+      FAIL("the plan was executed");
+    } catch (const Error& e) {
+      CHECK(e.diagnostics().front().key == "knowledge_hashes");
+    }
+  }
   SECTION("a run without the rules file the plan records") {
     RunConfig other = run;
     other.knowledge.rules.clear();
