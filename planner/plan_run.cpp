@@ -84,6 +84,31 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
   const Validity startVerdict = context.checker().checkWithoutContacts(start, context.startTargetPose());
   if (startVerdict != Validity::Valid)
     throw Error(std::string("the start state is invalid: ") + toString(startVerdict));
+  // A start whose contacts are already invalid (an object on the target, the arm in a fixed
+  // body) would fail every propagation at its first step, and the search would spin until T_max.
+  {
+    IPhysicsWorld& world = context.pool().world(0);
+    world.setState(start);
+    const std::vector<Contact> contacts = world.detectContacts();
+    for (const Contact& c : contacts) {
+      const Validity v = context.checker().check(start, {c}, context.startTargetPose(), StepStatus::Ok);
+      if (v == Validity::Valid) continue;
+      const BodyTable& table = context.bodies();
+      // Name the scene object of the pair (the non-target one if both are), at its line.
+      BodyId named = table[c.a].objectIndex >= 0 ? c.a : c.b;
+      if (table[c.a].objectIndex >= 0 && table[c.b].objectIndex >= 0 && table[named].role == BodyRole::Target)
+        named = c.b == named ? c.a : c.b;
+      const int index = table[named].objectIndex;
+      char depth[32];
+      std::snprintf(depth, sizeof depth, "%.1f", 1000.0 * c.depth);
+      const std::string what = "the start state is invalid: " + std::string(toString(v)) + " (" + table[c.a].name +
+                               " and " + table[c.b].name + " touch, " + depth + " mm deep); move them apart";
+      if (index >= 0)
+        throw Error(Diagnostic{run.scene->sourcePath, run.scene->objects[static_cast<std::size_t>(index)].sourceLine, 0,
+                               "objects[" + std::to_string(index) + "].pose", what});
+      throw Error(what);
+    }
+  }
 
   Plan plan;
   plan.runPath = run.sourcePath;

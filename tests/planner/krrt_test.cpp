@@ -561,3 +561,28 @@ TEST_CASE("path confidence carries the root's trials: c counts the trials that s
     CHECK(node->confidence > settings.robustnessThreshold);
   }
 }
+
+TEST_CASE("a start whose contacts are invalid is bad input naming the object, not a search until T_max",
+          "[krrt][start]") {
+  auto scene = makeBlockedScene();
+  const int blocker = scene->findObject("blocker");
+  const auto& target = scene->objects[static_cast<std::size_t>(scene->targetIndex())];
+  auto& b = scene->objects[static_cast<std::size_t>(blocker)];
+  b.sourceLine = 17;
+  scene->sourcePath = "blocked.yaml";
+  // The blocker's face 5 mm inside the target's bounding box.
+  b.pose.position.x() = target.pose.position.x() - target.shape.radius - 0.5 * b.shape.size.x() + 0.005;
+  RunConfig run = makeRun(scene);
+  PlanOptions options;
+  options.engines = mockRegistry();
+  try {
+    planRun(run, makeKnowledge(*scene), options);
+    FAIL("planned from an invalid start");
+  } catch (const Error& e) {
+    const Diagnostic& d = e.diagnostics().front();
+    CHECK(d.file == "blocked.yaml");
+    CHECK(d.line == 17);
+    CHECK(d.key == "objects[" + std::to_string(blocker) + "].pose");
+    CHECK_THAT(d.message, Catch::Contains("object_hit_target"));
+  }
+}

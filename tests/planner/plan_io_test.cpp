@@ -16,8 +16,9 @@ using namespace kpmp;
 using namespace kpmp::test;
 
 namespace {
+/// Per process: CTest runs the test cases of this file in parallel processes.
 std::string tempPath(const std::string& name) {
-  return std::string(KPMP_BINARY_DIR) + "/planner_test_" + name;
+  return std::string(KPMP_BINARY_DIR) + "/planner_test_" + std::to_string(::getpid()) + "_" + name;
 }
 
 /// A plan that reaches R_goal in the mock world's free scene. The scene has a (stand-in) file,
