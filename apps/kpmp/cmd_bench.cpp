@@ -42,7 +42,7 @@ CommandRunner addBenchCommand(CLI::App& app) {
       "bench",
       "Run a benchmark sweep (configs/bench/*.yaml): CSV, OMPL logs, Planner Arena DB, plots");
   sub->add_option("sweep", a->sweep, "sweep file (BENCH.yaml)")->required();
-  sub->add_option("--out", a->out, "output directory (default: bench-<sweep name>)");
+  sub->add_option("--out", a->out, "output directory (default: bench-<sweep name>)")->check(nonEmptyPath());
   sub->add_option("-j,--jobs", a->jobs, "runs in parallel, each in its own process")
       ->check(integerIn(1, kMaxThreads));
   sub->add_flag("--resume", a->resume,

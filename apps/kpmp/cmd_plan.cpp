@@ -162,7 +162,8 @@ CommandRunner addPlanCommand(CLI::App& app) {
       sub->add_option("--iterations", args->iterations, "Iteration budget (overrides planner.max_iterations; 0 = until T_max)")
           ->check(unsignedInteger());
   sub->add_option("--planner", args->planner, "krrt | rrt | kpiece | sst | est | pdst (overrides planner.type)");
-  sub->add_option("--out", args->out, "Write the plan file (JSON) here");
+  sub->add_option("--out", args->out, "Write the plan file (JSON) here")
+      ->check(nonEmptyPath());
   sub->add_option("--threads", args->threads, "Worker threads (overrides planner.threads)")
       ->check(integerIn(1, kMaxThreads));
   sub->add_flag("--profile", args->profile, "Print where the planning time went");

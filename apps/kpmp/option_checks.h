@@ -25,6 +25,12 @@ inline void requireEngine(const std::string& name) {
                          "unknown or not compiled engine '" + name + "' (this build has: " + known + ")"});
 }
 
+/// A path that is not the empty string (`--out ''` would otherwise mean "no file" or a default).
+inline CLI::Validator nonEmptyPath() {
+  return CLI::Validator([](std::string& v) { return v.empty() ? std::string("is empty: name a path") : std::string(); },
+                        "PATH", "non-empty");
+}
+
 /// A finite number in [lo, hi], or (lo, hi] when `openBelow`.
 inline CLI::Validator finiteIn(double lo, double hi, bool openBelow) {
   const std::string range = (openBelow ? "(" : "[") + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]";

@@ -17,10 +17,10 @@ if(TARGET kpmp::bench)
       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke_out
       -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_check.cmake)
   set_tests_properties(bench_smoke_sweep PROPERTIES TIMEOUT 600 LABELS "bench;slow")
-  # --out that is a file, or missing for --report-only: exit 2 before any run.
+  # --out that is a file, missing for --report-only, or empty: exit 2 before any run.
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/out_is_a_file "")
   add_test(NAME bench_cli_out_must_be_a_directory
-    COMMAND sh -c "$<TARGET_FILE:kpmp> bench ${PROJECT_SOURCE_DIR}/configs/bench/smoke.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/out_is_a_file; test $? -eq 2 || exit 1; $<TARGET_FILE:kpmp> bench ${PROJECT_SOURCE_DIR}/configs/bench/smoke.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/no_such_results --report-only; test $? -eq 2")
+    COMMAND sh -c "$<TARGET_FILE:kpmp> bench ${PROJECT_SOURCE_DIR}/configs/bench/smoke.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/out_is_a_file; test $? -eq 2 || exit 1; $<TARGET_FILE:kpmp> bench ${PROJECT_SOURCE_DIR}/configs/bench/smoke.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/no_such_results --report-only; test $? -eq 2 || exit 1; cd ${CMAKE_CURRENT_BINARY_DIR} && $<TARGET_FILE:kpmp> bench ${PROJECT_SOURCE_DIR}/configs/bench/smoke.yaml --out '' --jobs 1; test $? -eq 2 && test ! -e bench-smoke")
   # --out whose logs/ (or, with --jobs 2, work/) is a file, or whose benchmark.db is a
   # directory: exit 2 naming it, before any run (no results.csv is written).
   set(_bad_out ${CMAKE_CURRENT_BINARY_DIR}/out_entries_in_the_way)
