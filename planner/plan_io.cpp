@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <unistd.h>
 
 #include "core/input_file.h"
@@ -38,6 +39,53 @@ struct BadField {
   std::string key;
   std::string message;
 };
+
+/// json::parse, refusing an object that names a key twice (nlohmann keeps the last one, so a
+/// hand-edited duplicate would silently override the value before it). BadField names the key
+/// by its path (e.g. "scene.hash", "edges[].steps").
+json parseWithoutDuplicateKeys(std::istream& in) {
+  struct Container {
+    bool array = false;
+    std::set<std::string> keys;
+    std::string path;
+  };
+  std::vector<Container> open;
+  std::string lastKey;  // path of the key whose value comes next
+  auto nameOfNext = [&] {
+    std::string name;
+    if (!lastKey.empty()) name.swap(lastKey);
+    else if (!open.empty() && open.back().array) name = open.back().path + "[]";
+    return name;
+  };
+  json::parser_callback_t check = [&](int, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+      case json::parse_event_t::array_start: {
+        const std::string path = nameOfNext();
+        open.push_back({event == json::parse_event_t::array_start, {}, path});
+        break;
+      }
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        open.pop_back();
+        break;
+      case json::parse_event_t::key: {
+        const std::string key = parsed.get<std::string>();
+        Container& object = open.back();
+        const std::string full = object.path.empty() ? key : object.path + "." + key;
+        if (!object.keys.insert(key).second)
+          throw BadField{full, "appears twice in its object; a plan file names each key once"};
+        lastKey = full;
+        break;
+      }
+      case json::parse_event_t::value:
+        lastKey.clear();
+        break;
+    }
+    return true;
+  };
+  return json::parse(in, check);
+}
 
 /// The integer at `j`, range-checked as the number the file holds: JSON integers are 64-bit
 /// (signed or unsigned) and anything larger is a double, so a value that does not fit is
@@ -294,7 +342,7 @@ Plan readPlanJson(const std::string& path) {
   // The key being read, so a wrong type or a missing field is reported where it is.
   std::string where;
   try {
-    const json j = json::parse(in);
+    const json j = parseWithoutDuplicateKeys(in);
     if (j.value("format", "") != "kpmp-plan")
       throw Error(Diagnostic{path, 0, 0, "format", "not a kpmp plan file"});
     where = "format_version";

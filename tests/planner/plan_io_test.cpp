@@ -6,6 +6,8 @@
 #include <string>
 #include <unistd.h>
 
+#include <sstream>
+
 #include <nlohmann/json.hpp>
 
 #include "planner/plan_run.h"
@@ -244,6 +246,49 @@ TEST_CASE("a plan file's knowledge hashes are refused at the key unless they are
   expectRefused(plan, "knowledge_hashes.tbox", "not a knowledge file",
                 [](nlohmann::json& j) { j["knowledge_hashes"]["tbox"] = "0123456789abcdef"; });
   expectRefused(plan, "knowledge_hashes", "object", [](nlohmann::json& j) { j["knowledge_hashes"] = "abc"; });
+}
+
+TEST_CASE("a key named twice in one object of a plan file is refused at its path, not overridden",
+          "[planio]") {
+  const Plan plan = solvedFreePlan();
+  const std::string path = tempPath("duplicate.json");
+  writePlanJson(plan, path);
+  std::string text;
+  {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  }
+  auto refusedAt = [&](const std::string& edited) {
+    std::ofstream(path, std::ios::trunc) << edited;
+    try {
+      readPlanJson(path);
+    } catch (const Error& e) {
+      CHECK_THAT(e.diagnostics().front().message, Catch::Contains("twice"));
+      return e.diagnostics().front().key;
+    }
+    return std::string("accepted");
+  };
+  auto insertAfter = [&](const std::string& anchor, const std::string& what) {
+    std::string t = text;
+    const std::size_t at = t.find(anchor);
+    REQUIRE(at != std::string::npos);
+    t.insert(at + anchor.size(), what);
+    return t;
+  };
+  CHECK(refusedAt(insertAfter("\"scene\": {", "\"hash\": \"0000000000000000\", ")) == "scene.hash");
+  CHECK(refusedAt(insertAfter("\"edges\": [", "], \"edges\": [")) == "edges");
+  CHECK(refusedAt(text) == "accepted");  // every edge object names "steps" once: no duplicate
+  {
+    // The first edge object names "steps" twice.
+    std::string t = text;
+    const std::size_t at = t.find("\"steps\":", t.find("\"edges\""));
+    REQUIRE(at != std::string::npos);
+    t.insert(at, "\"steps\": 3, ");
+    CHECK(refusedAt(t) == "edges[].steps");
+  }
+  std::remove(path.c_str());
 }
 
 TEST_CASE("integers of a plan file that do not fit are refused with their real value, never wrapped", "[planio]") {
