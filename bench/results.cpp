@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <charconv>
@@ -11,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <set>
 #include <type_traits>
 #include <sstream>
 
@@ -288,6 +290,24 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
         if (header.empty() || header.front() != "id")
           throw Error(Diagnostic{path, lineNo, 0, "",
                                  "not a kpmp results CSV (first column must be 'id')"});
+        // Every column must be one kpmp writes, once; the ones every kpmp version has written
+        // must be there (a renamed or dropped column would report zeros without a word).
+        std::set<std::string> seenColumns;
+        for (std::size_t i = 0; i < header.size(); ++i) {
+          const std::string& col = header[i];
+          const bool known = std::find(kLead.begin(), kLead.end(), col) != kLead.end() ||
+                             std::find(kMeasures.begin(), kMeasures.end(), col) != kMeasures.end() ||
+                             std::find(kTrail.begin(), kTrail.end(), col) != kTrail.end() ||
+                             findSweepParameter(col) || executionColumn(col);
+          if (!known)
+            throw Error(Diagnostic{path, lineNo, static_cast<int>(i + 1), col, "is not a column kpmp writes"});
+          if (!seenColumns.insert(col).second)
+            throw Error(Diagnostic{path, lineNo, static_cast<int>(i + 1), col, "appears twice in the header"});
+        }
+        for (const auto* group : {&kLead, &kMeasures, &kTrail})
+          for (const std::string& col : *group)
+            if (col != "rejected_plans" && !seenColumns.count(col))  // rejected_plans came later
+              throw Error(Diagnostic{path, lineNo, 0, col, "column missing from the header"});
         continue;
       }
       if (f == header) continue;  // concatenated shard files repeat the header

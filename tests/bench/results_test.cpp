@@ -3,6 +3,9 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <filesystem>
+
 #include <fstream>
 
 #include <sstream>
@@ -250,4 +253,46 @@ TEST_CASE("whole files are replaced atomically", "[bench][csv]") {
     ++files;
   }
   CHECK(files == 1);
+}
+
+TEST_CASE("every recorded results CSV in bench/results reads back", "[bench][csv]") {
+  int files = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(std::string(KPMP_SOURCE_DIR) + "/bench/results")) {
+    if (entry.path().filename() != "results.csv") continue;
+    INFO(entry.path().string());
+    CHECK_NOTHROW(readResultsCsv({entry.path().string()}));
+    ++files;
+  }
+  CHECK(files >= 10);
+}
+
+TEST_CASE("a results CSV header with a column kpmp does not write, twice, or without one is refused",
+          "[bench][csv]") {
+  const auto header = csvHeader(kEngines);
+  auto refusedKey = [&](const std::vector<std::string>& columns) {
+    TempDir dir;
+    const auto path = dir.file("results.csv");
+    {
+      std::ofstream out(path);
+      for (std::size_t i = 0; i < columns.size(); ++i) out << (i ? "," : "") << columns[i];
+      out << "\n";
+    }
+    try {
+      readResultsCsv({path});
+    } catch (const Error& e) {
+      CHECK(e.diagnostics().front().line == 1);
+      return e.diagnostics().front().key;
+    }
+    return std::string("accepted");
+  };
+  CHECK(refusedKey(header) == "accepted");
+  auto renamed = header;
+  std::replace(renamed.begin(), renamed.end(), std::string("iterations"), std::string("ITERATIONS"));
+  CHECK(refusedKey(renamed) == "ITERATIONS");
+  auto twice = header;
+  twice.push_back("status");
+  CHECK(refusedKey(twice) == "status");
+  auto dropped = header;
+  dropped.erase(std::find(dropped.begin(), dropped.end(), std::string("status")));
+  CHECK(refusedKey(dropped) == "status");
 }
