@@ -398,6 +398,15 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
         }
         if (!ok) bad("a finite number");
       }
+      // Counts the writer could not have written would give rates outside [0, 1].
+      for (const auto& [engine, t] : exec) {
+        int failed = 0;
+        for (const auto& [reason, n] : t.failures) failed += n;
+        if (t.trials < 0 || t.successes < 0 || t.successes > t.trials || failed > t.trials - t.successes)
+          throw Error(Diagnostic{path, lineNo, 0, "exec_" + engine + "_trials",
+                                 "execution counts do not add up: " + std::to_string(t.successes) + " successes and " +
+                                     std::to_string(failed) + " failures of " + std::to_string(t.trials) + " trials"});
+      }
       r.execution = std::move(exec);
       if (r.id.empty()) throw Error(Diagnostic{path, lineNo, 1, "id", "empty run id"});
       out.rows.push_back(std::move(r));

@@ -606,6 +606,10 @@ ReportOutcome writeReports(const SweepSpec& sweep, const std::string& outDir,
   std::sort(csvs.begin(), csvs.end());
   if (csvs.empty()) throw Error(Diagnostic{outDir, 0, 0, "--out", "no results*.csv to report on"});
   auto contents = readResultsCsv(csvs);
+  if (contents.tornTail && options.log)
+    *options.log << "warning: " << csvs.back()
+                 << " ends in a line without its newline (a run cut mid-write, or not a kpmp CSV); that line is not "
+                    "reported\n";
   std::vector<RunResult> rows;
   std::set<std::string> seen;
   for (auto& r : contents.rows)

@@ -296,3 +296,27 @@ TEST_CASE("a results CSV header with a column kpmp does not write, twice, or wit
   dropped.erase(std::find(dropped.begin(), dropped.end(), std::string("status")));
   CHECK(refusedKey(dropped) == "status");
 }
+
+TEST_CASE("execution counts that do not add up in a results CSV are refused at their row", "[bench][csv]") {
+  for (const auto& [trials, successes] : {std::pair<int, int>{-1, 0}, {3, 5}, {3, -1}}) {
+    INFO(trials << " trials, " << successes << " successes");
+    TempDir dir;
+    const auto path = dir.file("results.csv");
+    RunResult r = sampleResult(0, "a");
+    ExecutionTally t;
+    t.trials = trials;
+    t.successes = successes;
+    r.execution[kEngines.front()] = t;
+    {
+      CsvAppender csv(path, csvHeader(kEngines));
+      csv.append(r);
+    }
+    try {
+      readResultsCsv({path});
+      FAIL("accepted");
+    } catch (const Error& e) {
+      CHECK(e.diagnostics().front().line == 2);
+      CHECK_THAT(e.what(), Catch::Contains("do not add up"));
+    }
+  }
+}
