@@ -91,6 +91,12 @@ int runPlan(const PlanArgs& args) {
   RunConfig effective = run;
   if (!args.planner.empty()) effective.planner.type = args.planner;
   if (args.iterationsOption && args.iterationsOption->count() > 0) effective.planner.maxIterations = args.iterations;
+  // These change how KRRT evaluates its confidence index; the baselines have none.
+  for (const auto& [given, flag] : {std::pair<bool, const char*>{args.eagerConfidence, "--eager-confidence"},
+                                    {args.fullTrials, "--full-trials"}})
+    if (given && effective.planner.type != "krrt")
+      throw Error(Diagnostic{"command line", 0, 0, flag,
+                             "applies to KRRT's confidence index; planner " + effective.planner.type + " has none"});
   const std::string engine = options.engine ? *options.engine : run.engine;
   std::printf("planning %s: scene %s, engine %s, planner %s, seed %llu, T_max %.0f s, %d thread(s)\n",
               run.sourcePath.c_str(), run.scene->name.c_str(), engine.c_str(), effective.planner.type.c_str(),
