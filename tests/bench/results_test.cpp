@@ -200,6 +200,19 @@ TEST_CASE("a corrupt complete row is an error naming the line", "[bench][csv]") 
   }
 }
 
+namespace {
+/// The first diagnostic of reading the results CSV at `path`, which must be refused.
+Diagnostic refusal(const std::string& path) {
+  try {
+    readResultsCsv({path});
+  } catch (const Error& e) {
+    return e.diagnostics().front();
+  }
+  FAIL("accepted: " << path);
+  return {};
+}
+}  // namespace
+
 TEST_CASE("nan or inf in a hand-edited results CSV is an error naming line and column", "[bench][csv]") {
   for (const char* bad : {"nan", "inf", "-inf"}) {
     INFO(bad);
@@ -229,14 +242,10 @@ TEST_CASE("nan or inf in a hand-edited results CSV is an error naming line and c
       std::ofstream out(path, std::ios::trunc);
       out << text;
     }
-    try {
-      readResultsCsv({path});
-      FAIL("non-finite planning_time accepted");
-    } catch (const Error& e) {
-      CHECK(e.diagnostics().front().line == 2);
-      CHECK_THAT(e.what(), Catch::Contains("planning_time"));
-      CHECK_THAT(e.what(), Catch::Contains("finite"));
-    }
+    const Diagnostic d = refusal(path);
+    CHECK(d.line == 2);
+    CHECK(d.key == "planning_time");
+    CHECK_THAT(d.message, Catch::Contains("finite"));
   }
 }
 
@@ -311,12 +320,8 @@ TEST_CASE("execution counts that do not add up in a results CSV are refused at t
       CsvAppender csv(path, csvHeader(kEngines));
       csv.append(r);
     }
-    try {
-      readResultsCsv({path});
-      FAIL("accepted");
-    } catch (const Error& e) {
-      CHECK(e.diagnostics().front().line == 2);
-      CHECK_THAT(e.what(), Catch::Contains("do not add up"));
-    }
+    const Diagnostic d = refusal(path);
+    CHECK(d.line == 2);
+    CHECK_THAT(d.message, Catch::Contains("do not add up"));
   }
 }
