@@ -410,7 +410,12 @@ Plan readPlanJson(const std::string& path) {
       for (double u : edge.control)
         if (!std::isfinite(u)) throw Error(Diagnostic{path, 0, 0, where + ".control", "is not finite"});
       edge.steps = static_cast<int>(integerIn(e.at("steps"), where + ".steps", 1, kMaxPlanEdgeSteps));
+      where = "edges[" + std::to_string(plan.edges.size()) + "].confidence";
       edge.confidence = e.at("confidence").get<double>();
+      // c of Alg. 2 is a fraction of trials (1 for edges the baselines do not evaluate).
+      if (!(edge.confidence >= 0.0 && edge.confidence <= 1.0))
+        throw BadField{where, "must be a confidence in [0, 1], got " + e.at("confidence").dump()};
+      where = "edges[" + std::to_string(plan.edges.size()) + "]";
       edge.endEffector = pose(e.at("end_effector"));
       edge.q = e.at("q").get<std::vector<double>>();
       const std::string hash = e.at("state_hash").get<std::string>();

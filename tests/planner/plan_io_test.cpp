@@ -248,6 +248,16 @@ TEST_CASE("a plan file's knowledge hashes are refused at the key unless they are
   expectRefused(plan, "knowledge_hashes", "object", [](nlohmann::json& j) { j["knowledge_hashes"] = "abc"; });
 }
 
+TEST_CASE("an edge confidence outside [0, 1] is refused at its key", "[planio]") {
+  const Plan plan = solvedFreePlan();
+  REQUIRE_FALSE(plan.edges.empty());
+  for (double c : {-0.1, 1.5}) {
+    INFO(c);
+    expectRefused(plan, "edges[0].confidence", "[0, 1]", [c](nlohmann::json& j) { j["edges"][0]["confidence"] = c; });
+  }
+  expectRefused(plan, "edges[0].confidence", "", [](nlohmann::json& j) { j["edges"][0]["confidence"] = "high"; });
+}
+
 TEST_CASE("a key named twice in one object of a plan file is refused at its path, not overridden",
           "[planio]") {
   const Plan plan = solvedFreePlan();
