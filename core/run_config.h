@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/error.h"
@@ -16,6 +17,11 @@ struct KnowledgeConfig {
   std::string ontology;     ///< absolute path of the TBox (OWL, RDF/XML)
   std::string rules;        ///< absolute path of the Prolog rules (Alg. 1 predicates)
   std::string individuals;  ///< optional OWL file with the scene's individuals; empty = from YAML
+
+  /// The three files by name ("ontology", "rules", "individuals"), each path possibly empty.
+  std::array<std::pair<const char*, const std::string*>, 3> files() const {
+    return {{{"ontology", &ontology}, {"rules", &rules}, {"individuals", &individuals}}};
+  }
 };
 
 /// Pre-grasp goal region R_goal (paper Alg. 4 line 2).

@@ -47,18 +47,16 @@ ExecutionReport executePlan(const Plan& plan, const RunConfig& runIn, const Mani
   }
   // K_m is reasoned again from the run's knowledge files: with other rules (or another ontology
   // or individuals file) the replay would be judged by regions the plan was not made for.
-  const bool runHasKnowledge =
-      !runIn.knowledge.ontology.empty() || !runIn.knowledge.rules.empty() || !runIn.knowledge.individuals.empty();
+  bool runHasKnowledge = false;
+  for (const auto& [key, file] : runIn.knowledge.files()) runHasKnowledge = runHasKnowledge || !file->empty();
   if (plan.knowledgeHashes.empty() && runHasKnowledge)
     throw Error(Diagnostic{planFile, 0, 0, "knowledge_hashes",
                            "the plan records no knowledge file hashes, so the run's ontology and rules cannot be "
                            "checked against those it was made with; re-plan"});
   if (!plan.knowledgeHashes.empty()) {
-    for (const auto& [key, file] : {std::pair<const char*, const std::string*>{"ontology", &runIn.knowledge.ontology},
-                                    {"rules", &runIn.knowledge.rules},
-                                    {"individuals", &runIn.knowledge.individuals}}) {
+    for (const auto& [key, file] : runIn.knowledge.files()) {
       const auto recorded = plan.knowledgeHashes.find(key);
-      const std::string what = std::string(key) == "individuals" ? "individuals file" : std::string(key) + " file";
+      const std::string what = std::string(key) + " file";
       if (recorded == plan.knowledgeHashes.end()) {
         if (!file->empty())
           throw Error(Diagnostic{*file, 0, 0, "",

@@ -40,6 +40,16 @@ struct BadField {
   std::string message;
 };
 
+/// A recorded fileHash: 16 hex digits (either case), returned lower-case; BadField at `field`.
+std::string fileHashField(const json& value, const std::string& field, const std::string& what) {
+  if (!value.is_string()) throw BadField{field, "must be a string of 16 hex digits, got " + value.dump()};
+  std::string h = value.get<std::string>();
+  if (h.size() != 16 || h.find_first_not_of("0123456789abcdefABCDEF") != std::string::npos)
+    throw BadField{field, "must be the 16 hex digits of " + what + ", got '" + h + "'"};
+  for (char& ch : h) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return h;
+}
+
 /// json::parse, refusing an object that names a key twice (nlohmann keeps the last one, so a
 /// hand-edited duplicate would silently override the value before it). BadField names the key
 /// by its path (e.g. "scene.hash", "edges[].steps").
@@ -358,13 +368,10 @@ Plan readPlanJson(const std::string& path) {
     where = "scene.path";
     plan.scenePath = j.at("scene").at("path").get<std::string>();
     where = "scene.hash";
-    plan.sceneHash = j.at("scene").at("hash").get<std::string>();
     // The hash is what lets execute refuse a plan made for another or an edited scene: without
     // one the check could not be made, so a plan without it is not one kpmp plan writes.
-    if (plan.sceneHash.size() != 16 || plan.sceneHash.find_first_not_of("0123456789abcdefABCDEF") != std::string::npos)
-      throw BadField{"scene.hash", "must be the 16 hex digits of the scene file's hash (kpmp plan writes it; execute "
-                                   "checks the scene against it), got '" + plan.sceneHash + "'"};
-    for (char& ch : plan.sceneHash) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    plan.sceneHash = fileHashField(j.at("scene").at("hash"), "scene.hash",
+                                   "the scene file's hash (kpmp plan writes it; execute checks the scene against it)");
     where = "knowledge_hashes";
     if (const auto k = j.find("knowledge_hashes"); k != j.end()) {  // absent before they were recorded
       if (!k->is_object())
@@ -373,12 +380,7 @@ Plan readPlanJson(const std::string& path) {
         const std::string field = "knowledge_hashes." + key;
         if (key != "ontology" && key != "rules" && key != "individuals")
           throw BadField{field, "is not a knowledge file (ontology, rules or individuals)"};
-        if (!value.is_string()) throw BadField{field, "must be a string of 16 hex digits, got " + value.dump()};
-        std::string h = value.get<std::string>();
-        if (h.size() != 16 || h.find_first_not_of("0123456789abcdefABCDEF") != std::string::npos)
-          throw BadField{field, "must be the 16 hex digits of the file's hash, got '" + h + "'"};
-        for (char& ch : h) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-        plan.knowledgeHashes[key] = h;
+        plan.knowledgeHashes[key] = fileHashField(value, field, "the file's hash");
       }
     }
     where = "engine";

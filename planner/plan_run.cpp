@@ -115,8 +115,7 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
   plan.runHash = run.sourcePath.empty() ? "" : fileHash(run.sourcePath);
   plan.scenePath = run.scene->sourcePath.empty() ? run.scenePath : run.scene->sourcePath;
   plan.sceneHash = plan.scenePath.empty() ? "" : fileHash(plan.scenePath);
-  for (const auto& [key, file] : {std::pair<const char*, const std::string*>{"ontology", &run.knowledge.ontology},
-                                  {"rules", &run.knowledge.rules}, {"individuals", &run.knowledge.individuals}})
+  for (const auto& [key, file] : run.knowledge.files())
     if (!file->empty()) plan.knowledgeHashes[key] = fileHash(*file);
   plan.engine = run.engine;
   plan.seed = run.planner.seed;
