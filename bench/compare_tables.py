@@ -10,7 +10,8 @@ import argparse
 import csv
 
 
-def load(path, r_threshold, seeds):
+def load(path, r_threshold, seeds, judge):
+    column = 'exec_%s_task_successes' if judge == 'task' else 'exec_%s_successes'
     out = {}
     for row in csv.DictReader(open(path, newline='')):
         if row.get('robustness_threshold') != r_threshold or int(row['seed']) not in seeds:
@@ -24,7 +25,9 @@ def load(path, r_threshold, seeds):
         own = row['engine']
         other = 'bullet' if own == 'ode' else 'ode'
         for key, engine in (('own', own), ('other', other)):
-            d[key] += int(row.get('exec_%s_successes' % engine) or 0)
+            if judge == 'task' and (column % engine) not in row:
+                raise SystemExit('%s: no task-judged execution columns (recorded before them); use --judge rules' % path)
+            d[key] += int(row.get(column % engine) or 0)
             d[key + '_n'] += int(row.get('exec_%s_trials' % engine) or 0)
     return out
 
@@ -46,10 +49,12 @@ def main():
     ap.add_argument('--labels', nargs=2, default=['A', 'B'])
     ap.add_argument('--r', default='0.6', help='robustness_threshold as written in the CSVs')
     ap.add_argument('--seeds', default='1-10', help='inclusive range, e.g. 1-5')
+    ap.add_argument('--judge', choices=['rules', 'task'], default='rules',
+                    help='execution verdicts: every planning rule (every table has them) or the task')
     args = ap.parse_args()
     lo, hi = (int(x) for x in args.seeds.split('-'))
     seeds = range(lo, hi + 1)
-    a, b = load(args.a, args.r, seeds), load(args.b, args.r, seeds)
+    a, b = load(args.a, args.r, seeds, args.judge), load(args.b, args.r, seeds, args.judge)
     la, lb = args.labels
     print('| scene | engine | solved (%s) | solved (%s) | exec own engine (%s) | exec own engine (%s) '
           '| exec other engine (%s) | exec other engine (%s) | task success (%s / %s) |'

@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """The planner issue's table from a planner_table.yaml sweep CSV: per scene x engine x R_threshold,
 planning success within the time limit, median planning time (solved runs and all runs, unsolved
-counted at the limit), and execution success over the solved plans' trials in each engine.
+counted at the limit), and execution success over the solved plans' trials in each engine:
+judged by the task's failures (kpmp execute's default) with, in brackets, the share that also kept
+every planning rule; sweeps recorded before the task columns show the rules' judgement alone.
 
     python3 bench/planner_table.py bench/results/planner_table/results.csv > table.md
 """
@@ -31,7 +33,14 @@ def main(path):
         for e in engines:
             trials = sum(int(r[f"exec_{e}_trials"] or 0) for r in solved)
             succ = sum(int(r[f"exec_{e}_successes"] or 0) for r in solved)
-            cells.append(f"{succ}/{trials} = {100.0 * succ / trials:.0f} %" if trials else "-")
+            task_col = f"exec_{e}_task_successes"
+            if not trials:
+                cells.append("-")
+            elif task_col in g[0]:
+                task = sum(int(r[task_col] or 0) for r in solved)
+                cells.append(f"{task}/{trials} = {100.0 * task / trials:.0f} % (rules {100.0 * succ / trials:.0f} %)")
+            else:
+                cells.append(f"rules {succ}/{trials} = {100.0 * succ / trials:.0f} %")
         med_s = f"{statistics.median(t_solved):.1f}" if t_solved else "-"
         med_a = f"{statistics.median(t_all):.1f}" if t_all else "-"
         note = f" ({len(errors)} errors)" if errors else ""

@@ -99,9 +99,15 @@ def varied(r):
     return out
 
 
+def task_judged(r, engine):
+    # Sweeps recorded before the task columns judged executions by every planning rule alone.
+    return ("exec_%s_task_successes" % engine) in r
+
+
 def exec_tally(r, engine):
+    # The task's verdict (kpmp execute's default) where recorded, else every rule's.
     t = r.get("exec_%s_trials" % engine, "")
-    s = r.get("exec_%s_successes" % engine, "")
+    s = r.get(("exec_%s_task_successes" if task_judged(r, engine) else "exec_%s_successes") % engine, "")
     if t in ("", None):
         return 0, 0
     return int(s or 0), int(t)
@@ -290,7 +296,8 @@ def figure_engines(plt, rows, engines_exec, out, md):
 def exec_failures(r, engine):
     # exec_<engine>_failures: "reason:count" joined by ';' (absent in sweeps recorded before it).
     out = {}
-    for item in (r.get("exec_%s_failures" % engine) or "").split(";"):
+    column = "exec_%s_task_failures" if task_judged(r, engine) else "exec_%s_failures"
+    for item in (r.get(column % engine) or "").split(";"):
         reason, _, count = item.rpartition(":")
         if reason:
             out[reason] = out.get(reason, 0) + int(count)
@@ -433,6 +440,12 @@ def main():
     md.append("%d runs from %s. Rates are shown as `rate [95%% Wilson interval] (successes/trials)`.\n"
               % (len(rows), ", ".join(os.path.basename(p) for p in args.csv)))
     engines_exec = exec_engines(header)
+    if engines_exec:
+        md.append("Executions are judged by the task's failures (kpmp execute's default: a hit fixed object or "
+                  "target, a fall, an object on the target, a moved target, a missed grasp, the robot's limits)"
+                  if any(("exec_%s_task_successes" % e) in header for e in engines_exec) else
+                  "Executions are judged by every planning rule (recorded before the task judge).")
+        md.append("")
     failed = [r for r in rows if r["status"] in ("error", "crash")]
     if failed:
         md.append("**%d run(s) ended in error or crash and are left out of every rate below** (they "

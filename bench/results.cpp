@@ -113,16 +113,19 @@ std::string readAll(const std::string& path) {
   return ss.str();
 }
 
-// exec_<engine>_trials | _successes | _failures; the suffix is matched from the end, so an
-// engine name may itself contain '_'.
+// exec_<engine>_trials | _successes | _failures | _task_successes | _task_failures; the suffix
+// is matched from the end (the longer task suffixes first), so an engine name may itself
+// contain '_'.
 struct ExecutionColumn {
-  enum Field { Trials, Successes, Failures } field;
+  enum Field { Trials, Successes, Failures, TaskSuccesses, TaskFailures } field;
   std::string engine;
 };
 
 std::optional<ExecutionColumn> executionColumn(const std::string& col) {
   if (col.rfind("exec_", 0) != 0) return std::nullopt;
   const std::pair<const char*, ExecutionColumn::Field> suffixes[] = {
+      {"_task_successes", ExecutionColumn::TaskSuccesses},
+      {"_task_failures", ExecutionColumn::TaskFailures},
       {"_trials", ExecutionColumn::Trials},
       {"_successes", ExecutionColumn::Successes},
       {"_failures", ExecutionColumn::Failures}};
@@ -168,6 +171,8 @@ std::vector<std::string> csvHeader(const std::vector<std::string>& executionEngi
     h.push_back("exec_" + e + "_trials");
     h.push_back("exec_" + e + "_successes");
     h.push_back("exec_" + e + "_failures");
+    h.push_back("exec_" + e + "_task_successes");
+    h.push_back("exec_" + e + "_task_failures");
   }
   h.insert(h.end(), kTrail.begin(), kTrail.end());
   return h;
@@ -241,12 +246,13 @@ std::string formatCsvRow(const RunResult& r, const std::vector<std::string>& hea
       auto it = r.execution.find(ec->engine);
       if (it != r.execution.end()) {
         const ExecutionTally& t = it->second;
-        if (ec->field == ExecutionColumn::Trials)
-          v = std::to_string(t.trials);
-        else if (ec->field == ExecutionColumn::Successes)
-          v = std::to_string(t.successes);
-        else
-          v = formatFailures(t.failures);
+        switch (ec->field) {
+          case ExecutionColumn::Trials: v = std::to_string(t.trials); break;
+          case ExecutionColumn::Successes: v = std::to_string(t.successes); break;
+          case ExecutionColumn::Failures: v = formatFailures(t.failures); break;
+          case ExecutionColumn::TaskSuccesses: v = t.taskSuccesses >= 0 ? std::to_string(t.taskSuccesses) : ""; break;
+          case ExecutionColumn::TaskFailures: v = formatFailures(t.taskFailures); break;
+        }
       }
     }
     if (!first) line += ',';
@@ -390,22 +396,37 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
           }
         } else if (const auto ec = executionColumn(col); ec && !v.empty()) {
           ExecutionTally& t = exec[ec->engine];
-          if (ec->field == ExecutionColumn::Failures) {
-            if (!parseFailures(v, t.failures)) bad("reason:count pairs joined by ';'");
-          } else {
-            ok = parseNumber(v, ec->field == ExecutionColumn::Trials ? t.trials : t.successes);
+          switch (ec->field) {
+            case ExecutionColumn::Failures:
+            case ExecutionColumn::TaskFailures:
+              if (!parseFailures(v, ec->field == ExecutionColumn::Failures ? t.failures : t.taskFailures))
+                bad("reason:count pairs joined by ';'");
+              break;
+            case ExecutionColumn::Trials: ok = parseNumber(v, t.trials); break;
+            case ExecutionColumn::Successes: ok = parseNumber(v, t.successes); break;
+            case ExecutionColumn::TaskSuccesses: ok = parseNumber(v, t.taskSuccesses); break;
           }
         }
         if (!ok) bad("a finite number");
       }
       // Counts the writer could not have written would give rates outside [0, 1].
       for (const auto& [engine, t] : exec) {
-        int failed = 0;
-        for (const auto& [reason, n] : t.failures) failed += n;
-        if (t.trials < 0 || t.successes < 0 || t.successes > t.trials || failed > t.trials - t.successes)
-          throw Error(Diagnostic{path, lineNo, 0, "exec_" + engine + "_trials",
-                                 "execution counts do not add up: " + std::to_string(t.successes) + " successes and " +
-                                     std::to_string(failed) + " failures of " + std::to_string(t.trials) + " trials"});
+        auto check = [&](int successes, const std::map<std::string, int>& failures, const char* judge) {
+          int failed = 0;
+          for (const auto& [reason, n] : failures) failed += n;
+          if (t.trials < 0 || successes < 0 || successes > t.trials || failed > t.trials - successes)
+            throw Error(Diagnostic{path, lineNo, 0, "exec_" + engine + "_trials",
+                                   std::string("execution counts do not add up") + judge + ": " +
+                                       std::to_string(successes) + " successes and " + std::to_string(failed) +
+                                       " failures of " + std::to_string(t.trials) + " trials"});
+        };
+        check(t.successes, t.failures, "");
+        if (t.taskSuccesses >= 0) check(t.taskSuccesses, t.taskFailures, " (task judge)");
+        // Every rule includes the task's: a trial that kept them all did the task.
+        if (t.taskSuccesses >= 0 && t.taskSuccesses < t.successes)
+          throw Error(Diagnostic{path, lineNo, 0, "exec_" + engine + "_task_successes",
+                                 "fewer task successes (" + std::to_string(t.taskSuccesses) +
+                                     ") than successes by every rule (" + std::to_string(t.successes) + ")"});
       }
       r.execution = std::move(exec);
       if (r.id.empty()) throw Error(Diagnostic{path, lineNo, 1, "id", "empty run id"});
@@ -463,6 +484,14 @@ CsvAppender::CsvAppender(const std::string& path, std::vector<std::string> heade
       splitCsv(text.substr(0, text.find('\n')), first);
       if (!first.empty() && !first.back().empty() && first.back().back() == '\r')
         first.back().pop_back();
+      // A sweep begun before the task columns goes on in its own columns.
+      std::vector<std::string> withoutTask;
+      for (const auto& col : header_) {
+        const auto ec = executionColumn(col);
+        if (!ec || (ec->field != ExecutionColumn::TaskSuccesses && ec->field != ExecutionColumn::TaskFailures))
+          withoutTask.push_back(col);
+      }
+      if (first == withoutTask) header_ = withoutTask;
       if (first != header_)
         throw Error(Diagnostic{path, 1, 0, "",
                                "existing results CSV has a different header (another sweep's "

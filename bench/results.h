@@ -17,11 +17,16 @@
 namespace kpmp::bench {
 
 /// Execution outcome of one plan in one engine.
+/// One engine's executions of a run's plan, judged both ways (ExecutionOptions::judge).
 struct ExecutionTally {
   int trials = 0;
+  /// Judged by every planning rule (the only judge of results recorded before the task judge).
   int successes = 0;
   /// Why the other trials failed: Validity name (goal_not_reached included) -> count.
   std::map<std::string, int> failures;
+  /// Judged by the task's failures alone; -1 when not recorded (older results).
+  int taskSuccesses = -1;
+  std::map<std::string, int> taskFailures;
 };
 
 /// Outcome of one run, as recorded. Times in seconds. Counters are 0 when the planner did not
@@ -68,8 +73,10 @@ struct RunResult {
 };
 
 /// The CSV column names for a sweep whose runs execute in `executionEngines` (sorted), in order.
-/// Per execution engine E: exec_E_trials, exec_E_successes and exec_E_failures, the failure
-/// counts as "reason:count" joined by ';' in reason order (empty when every trial succeeded).
+/// Per execution engine E: exec_E_trials, exec_E_successes and exec_E_failures (judged by every
+/// planning rule), exec_E_task_successes and exec_E_task_failures (by the task's failures); the
+/// failure counts as "reason:count" joined by ';' in reason order (empty when every trial
+/// succeeded). Files without the task columns (written before them) are still read.
 std::vector<std::string> csvHeader(const std::vector<std::string>& executionEngines);
 
 /// One CSV line (no newline) for `result` under `header`. Newlines in text become spaces.
@@ -90,7 +97,8 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths);
 class CsvAppender {
  public:
   /// Opens `path` for appending; writes the header if the file is new or empty. With an existing
-  /// file, its header must equal `header` (else Error: results of a different sweep) and a torn
+  /// file, its header must equal `header`, or `header` without the task columns (a sweep begun
+  /// before them goes on in its own columns); else Error: results of a different sweep. A torn
   /// last line is cut off first so the next row starts on a line of its own.
   CsvAppender(const std::string& path, std::vector<std::string> header);
   ~CsvAppender();

@@ -199,7 +199,9 @@ RunResult RunContext::run(const RunSpec& spec) {
         ex.seed = spec.seed + kBenchExecutionSeedOffset;
         ex.threads = std::max(1, config.planner.threads);
         const auto report = executePlan(plan, config, loaded.km, ex);
-        r.execution[engine] = ExecutionTally{report.trials, report.successes, report.failures};
+        r.execution[engine] =
+            ExecutionTally{report.trials, report.rules.successes, report.rules.failures, report.task.successes,
+                           report.task.failures};
       }
     }
   } catch (const Error& e) {
@@ -310,7 +312,9 @@ void logLine(std::ostream* log, std::size_t done, std::size_t total, const RunRe
     line.precision(2);
     line << " in " << r.planningTime << " s";
     for (const auto& [engine, t] : r.execution) {
-      line << ", exec " << engine << " " << t.successes << "/" << t.trials;
+      line << ", exec " << engine << " ";
+      if (t.taskSuccesses >= 0) line << t.taskSuccesses << "/" << t.trials << " task, ";
+      line << t.successes << "/" << t.trials << " rules";
       // The commonest failure reason says at a glance why a plan does not transfer.
       const auto top = std::max_element(t.failures.begin(), t.failures.end(),
                                         [](const auto& a, const auto& b) { return a.second < b.second; });

@@ -19,7 +19,7 @@ void ProfileCounters::add(const ProfileCounters& o) {
 ControlOutcome propagateControl(IPhysicsWorld& world, const ValidityChecker& checker,
                                 const WorldState& from, const std::vector<double>& u, int steps,
                                 const Pose& targetReference, const GoalStop* goal, WorldState& out,
-                                ProfileCounters& counters, FreeMotionWatch* watch) {
+                                ProfileCounters& counters, FreeMotionWatch* watch, Rules rules) {
   ControlOutcome outcome;
   ++counters.propagations;
   double t0 = nowSeconds();
@@ -46,7 +46,15 @@ ControlOutcome propagateControl(IPhysicsWorld& world, const ValidityChecker& che
     counters.stepSeconds += t1 - t0;
     ++counters.steps;
     ++counters.validityChecks;
-    const Validity v = checker.check(out, world.contacts(), targetReference, status);
+    Validity v = checker.check(out, world.contacts(), targetReference, status);
+    // Every rule first: a guard is the only case that needs the task's own verdict as well.
+    if (rules == Rules::Task && isPlanningGuard(v)) {
+      if (outcome.guard == Validity::Valid) {
+        outcome.guard = v;
+        outcome.guardStep = i;
+      }
+      v = checker.check(out, world.contacts(), targetReference, status, Rules::Task);
+    }
     outcome.steps = i + 1;
     if (v != Validity::Valid) {
       ++counters.rejections[static_cast<std::size_t>(v)];

@@ -45,6 +45,10 @@ struct ControlOutcome {
   Validity validity = Validity::Valid;  ///< of the first invalid step, or Valid
   int steps = 0;                        ///< steps taken (the last one is the invalid one)
   bool reachedGoal = false;             ///< stopped early in R_goal
+  /// With Rules::Task: the first planning guard (isPlanningGuard) a step broke, and that step's
+  /// index (0-based), or Valid / -1. A guard does not end the propagation then.
+  Validity guard = Validity::Valid;
+  int guardStep = -1;
 };
 
 /// Propagate (Alg. 2 line 4 / direct control sampling): restores `from` (a full setState, which
@@ -53,11 +57,14 @@ struct ControlOutcome {
 /// R_goal. `out` receives the last state reached. `targetReference` is the pose the target must
 /// not move away from. A setState that throws Error (an engine refusing its own state) gives
 /// Validity::EngineError instead of an exception. With `watch`, every valid step is also checked
-/// for a free motion (free_motion.h): watch->free ends false if one step is not.
+/// for a free motion (free_motion.h): watch->free ends false if one step is not. With
+/// Rules::Task (execution's task judge) only the task's failures end it; the first guard broken
+/// is recorded in ControlOutcome::guard.
 ControlOutcome propagateControl(IPhysicsWorld& world, const ValidityChecker& checker,
                                 const WorldState& from, const std::vector<double>& u, int steps,
                                 const Pose& targetReference, const GoalStop* goal, WorldState& out,
-                                ProfileCounters& counters, FreeMotionWatch* watch = nullptr);
+                                ProfileCounters& counters, FreeMotionWatch* watch = nullptr,
+                                Rules rules = Rules::All);
 
 class PlanningContext {
  public:

@@ -1,5 +1,6 @@
 // executePlan: open-loop replay of a plan from perturbed initial states, in any engine.
 #include <algorithm>
+#include <utility>
 
 #include "planner/context.h"
 #include "planner/plan_run.h"
@@ -135,35 +136,60 @@ ExecutionReport executePlan(const Plan& plan, const RunConfig& runIn, const Mani
     const Pose reference = a.bodies[static_cast<std::size_t>(target)].pose;
     ProfileCounters& counters = context.counters()[static_cast<std::size_t>(worker)];
     IPhysicsWorld& world = context.pool().world(worker);
-    for (std::size_t e = 0; e < plan.edges.size() && r.outcome == Validity::Valid; ++e) {
+    int taskEdge = -1, taskStep = -1, guardEdge = -1, guardStep = -1;
+    Validity guard = Validity::Valid;
+    for (std::size_t e = 0; e < plan.edges.size() && r.task == Validity::Valid; ++e) {
       // Each control starts with a restore of the current state, exactly as during planning
       // (it resets engine caches; it is not feedback: the state is the one the replay reached).
+      // The replay goes on past a planning guard so both judges' verdicts come from one run.
       const ControlOutcome o = propagateControl(world, context.checker(), a, plan.edges[e].control,
-                                                plan.edges[e].steps, reference, nullptr, b, counters);
+                                                plan.edges[e].steps, reference, nullptr, b, counters,
+                                                nullptr, Rules::Task);
       std::swap(a, b);
+      if (o.guard != Validity::Valid && guard == Validity::Valid) {
+        guard = o.guard;
+        guardEdge = static_cast<int>(e);
+        guardStep = o.guardStep;
+      }
       if (o.validity != Validity::Valid) {
-        r.outcome = o.validity;
-        r.failedEdge = static_cast<int>(e);
-        r.failedStep = o.steps - 1;
+        r.task = o.validity;
+        taskEdge = static_cast<int>(e);
+        taskStep = o.steps - 1;
       }
     }
     r.finalEndEffector = context.endEffector(a);
     r.finalStateHash = a.hash();
-    if (r.outcome == Validity::Valid) {
+    if (r.task == Validity::Valid) {
       // The true target pose is known in simulation: success is whether the gripper could close
       // on it, not whether the open-loop TCP landed within R_goal's tolerance of the true pose.
       const bool reached = context.goal().graspable(
           r.finalEndEffector, a.bodies[static_cast<std::size_t>(target)].pose, a.fingers);
-      if (!reached) r.outcome = Validity::GoalNotReached;
+      if (!reached) r.task = Validity::GoalNotReached;
     }
+    // A guard broken no later than the task's failure is what every rule stops at first (at the
+    // same step propagateControl records a guard only when every rule's check returned it).
+    const bool guardFirst = guard != Validity::Valid &&
+                            (r.task == Validity::Valid || r.task == Validity::GoalNotReached ||
+                             std::make_pair(guardEdge, guardStep) <= std::make_pair(taskEdge, taskStep));
+    r.rules = guardFirst ? guard : r.task;
+    const bool byRules = options.judge == Rules::All;
+    r.outcome = byRules ? r.rules : r.task;
+    r.failedEdge = byRules && guardFirst ? guardEdge : taskEdge;
+    r.failedStep = byRules && guardFirst ? guardStep : taskStep;
   });
 
+  report.judge = options.judge;
   for (const auto& r : report.results) {
     if (r.redraws > 0) ++report.redrawnTrials;
     if (r.redraws >= ExecutionReport::kMaxStartDraws) ++report.overlappingStarts;
-    if (r.outcome == Validity::Valid) ++report.successes;
-    else ++report.failures[toString(r.outcome)];
+    for (auto [verdict, tally] : {std::pair{r.task, &report.task}, std::pair{r.rules, &report.rules}}) {
+      if (verdict == Validity::Valid) ++tally->successes;
+      else ++tally->failures[toString(verdict)];
+    }
   }
+  const ExecutionVerdicts& headline = options.judge == Rules::All ? report.rules : report.task;
+  report.successes = headline.successes;
+  report.failures = headline.failures;
   report.successRate = static_cast<double>(report.successes) / report.trials;
   const auto ci = wilsonInterval(report.successes, report.trials);
   report.ciLow = ci.first;

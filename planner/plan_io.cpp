@@ -131,29 +131,85 @@ int optionalInt(const json& parent, const char* name, const std::string& key, in
 }
 
 json toJson(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
-Vec3 vec3(const json& j) { return Vec3(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()); }
+/// The number at `key` (a JSON null, string or overflowing literal such as 1e400 is named there,
+/// not at the object holding it).
+double number(const json& j, const std::string& key) {
+  if (!j.is_number()) throw BadField{key, "must be a number, got " + j.dump()};
+  return j.get<double>();
+}
+/// `n` numbers at `key`.
+std::vector<double> numbers(const json& j, const std::string& key, std::size_t n) {
+  if (!j.is_array() || j.size() != n)
+    throw BadField{key, "must be an array of " + std::to_string(n) + " numbers, got " + j.dump()};
+  std::vector<double> v;
+  for (const auto& x : j) v.push_back(number(x, key));
+  return v;
+}
+Vec3 vec3(const json& j, const std::string& key) {
+  const auto v = numbers(j, key, 3);
+  return Vec3(v[0], v[1], v[2]);
+}
 
 json toJson(const Pose& p) {
   return json{{"xyz", toJson(p.position)},
               {"quat", json::array({p.orientation.w(), p.orientation.x(), p.orientation.y(), p.orientation.z()})}};
 }
-Pose pose(const json& j) {
+/// Refuses a key kpmp does not write in the object at `where` ("" = the top level): a misspelt
+/// key would be ignored and the value it was meant to carry silently taken from elsewhere.
+void onlyKeys(const json& j, const std::string& where, std::initializer_list<const char*> keys) {
+  if (!j.is_object()) throw BadField{where, "must be an object, got " + j.dump()};
+  for (const auto& item : j.items()) {
+    bool known = false;
+    for (const char* k : keys) known = known || item.key() == k;
+    if (!known)
+      throw BadField{where.empty() ? item.key() : where + "." + item.key(), "is not a key kpmp writes in a plan file"};
+  }
+}
+
+double finiteAt(const json& j, const std::string& key) {
+  const double v = number(j, key);
+  if (!std::isfinite(v)) throw BadField{key, "is not finite"};
+  return v;
+}
+std::vector<double> finiteVector(const json& j, const std::string& key) {
+  if (!j.is_array()) throw BadField{key, "must be an array of numbers, got " + j.dump()};
+  std::vector<double> v;
+  for (const auto& x : j) v.push_back(number(x, key));
+  for (double x : v)
+    if (!std::isfinite(x)) throw BadField{key, "holds a value that is not finite"};
+  return v;
+}
+
+/// A pose at `key`: finite, with a unit quaternion (written from a normalised one; 1e-6 allows
+/// for hand-copied digits, not for a made-up rotation).
+Pose pose(const json& j, const std::string& key) {
+  onlyKeys(j, key, {"xyz", "quat"});
   const json& q = j.at("quat");
-  return Pose(vec3(j.at("xyz")), Quat(q.at(0).get<double>(), q.at(1).get<double>(), q.at(2).get<double>(),
-                                      q.at(3).get<double>()));
+  const Vec3 xyz = vec3(j.at("xyz"), key + ".xyz");
+  if (!xyz.allFinite()) throw BadField{key + ".xyz", "is not finite"};
+  const auto w = numbers(q, key + ".quat", 4);
+  const Quat quat(w[0], w[1], w[2], w[3]);
+  if (!quat.coeffs().allFinite() || std::abs(quat.norm() - 1.0) > 1e-6)
+    throw BadField{key + ".quat", "must be a unit quaternion [w, x, y, z], got " + q.dump()};
+  return Pose(xyz, quat);
 }
 
 json toJson(const ObjectPoseEstimate& e) {
   return json{{"name", e.name}, {"pose", toJson(e.mean)}, {"sigma", json::array({e.sigmaX, e.sigmaY, e.sigmaYaw})}};
 }
-ObjectPoseEstimate estimate(const json& j) {
+ObjectPoseEstimate estimate(const json& j, const std::string& key) {
+  onlyKeys(j, key, {"name", "pose", "sigma"});
   ObjectPoseEstimate e;
   e.name = j.at("name").get<std::string>();
-  e.mean = pose(j.at("pose"));
+  e.mean = pose(j.at("pose"), key + ".pose");
   const json& s = j.at("sigma");
-  e.sigmaX = s.at(0).get<double>();
-  e.sigmaY = s.at(1).get<double>();
-  e.sigmaYaw = s.at(2).get<double>();
+  const auto sigma = numbers(s, key + ".sigma", 3);
+  e.sigmaX = sigma[0];
+  e.sigmaY = sigma[1];
+  e.sigmaYaw = sigma[2];
+  for (double v : {e.sigmaX, e.sigmaY, e.sigmaYaw})
+    if (!(std::isfinite(v) && v >= 0.0))
+      throw BadField{key + ".sigma", "must be standard deviations (finite, >= 0), got " + s.dump()};
   return e;
 }
 
@@ -165,20 +221,30 @@ json toJson(const WorldState& s) {
   return json{{"time", s.time}, {"q", s.q}, {"qd", s.qd}, {"fingers", s.fingers}, {"fingers_vel", s.fingersVel},
               {"bodies", bodies}, {"hash", hashToString(s.hash())}};
 }
-WorldState worldState(const json& j) {
+WorldState worldState(const json& j, const std::string& key) {
+  onlyKeys(j, key, {"time", "q", "qd", "fingers", "fingers_vel", "bodies", "hash"});
   WorldState s;
-  s.time = j.at("time").get<double>();
-  s.q = j.at("q").get<std::vector<double>>();
-  s.qd = j.at("qd").get<std::vector<double>>();
-  s.fingers = j.at("fingers").get<std::vector<double>>();
-  s.fingersVel = j.at("fingers_vel").get<std::vector<double>>();
+  s.time = finiteAt(j.at("time"), key + ".time");
+  s.q = finiteVector(j.at("q"), key + ".q");
+  s.qd = finiteVector(j.at("qd"), key + ".qd");
+  if (s.qd.size() != s.q.size())
+    throw BadField{key + ".qd", "has " + std::to_string(s.qd.size()) + " joint velocities for " +
+                                    std::to_string(s.q.size()) + " joints"};
+  s.fingers = finiteVector(j.at("fingers"), key + ".fingers");
+  s.fingersVel = finiteVector(j.at("fingers_vel"), key + ".fingers_vel");
   for (const auto& b : j.at("bodies")) {
+    const std::string at = key + ".bodies[" + std::to_string(s.bodies.size()) + "]";
+    onlyKeys(b, at, {"pose", "twist"});
     BodyState bs;
-    bs.pose = pose(b.at("pose"));
-    bs.twist.linear = vec3(b.at("twist").at("linear"));
-    bs.twist.angular = vec3(b.at("twist").at("angular"));
+    bs.pose = pose(b.at("pose"), at + ".pose");
+    bs.twist.linear = vec3(b.at("twist").at("linear"), at + ".twist.linear");
+    bs.twist.angular = vec3(b.at("twist").at("angular"), at + ".twist.angular");
+    if (!bs.twist.linear.allFinite() || !bs.twist.angular.allFinite()) throw BadField{at + ".twist", "is not finite"};
     s.bodies.push_back(bs);
   }
+  // The recorded hash is the written state's: an edit of any value shows.
+  if (const auto h = j.find("hash"); h != j.end() && hashToString(s.hash()) != h->get<std::string>())
+    throw BadField{key + ".hash", "does not match the state recorded with it (an edited plan file?)"};
   return s;
 }
 
@@ -353,8 +419,10 @@ Plan readPlanJson(const std::string& path) {
   std::string where;
   try {
     const json j = parseWithoutDuplicateKeys(in);
-    if (j.value("format", "") != "kpmp-plan")
+    if (!j.is_object() || j.value("format", "") != "kpmp-plan")
       throw Error(Diagnostic{path, 0, 0, "format", "not a kpmp plan file"});
+    onlyKeys(j, "", {"format", "format_version", "run", "scene", "knowledge_hashes", "engine", "seed", "planner",
+                     "config", "statistics", "solved", "start", "start_objects", "edges"});
     where = "format_version";
     plan.formatVersion = intIn(j.at("format_version"), "format_version");
     if (plan.formatVersion != Plan::kFormatVersion)
@@ -398,13 +466,15 @@ Plan readPlanJson(const std::string& path) {
     where = "solved";
     solvedAtTop = j.at("solved").get<bool>();
     where = "start";
-    plan.start = worldState(j.at("start"));
+    plan.start = worldState(j.at("start"), "start");
     where = "start_objects";
-    for (const auto& o : j.at("start_objects")) plan.startObjects.push_back(estimate(o));
+    for (const auto& o : j.at("start_objects"))
+      plan.startObjects.push_back(estimate(o, "start_objects[" + std::to_string(plan.startObjects.size()) + "]"));
     for (const auto& e : j.at("edges")) {
       where = "edges[" + std::to_string(plan.edges.size()) + "]";
+      onlyKeys(e, where, {"control", "steps", "duration", "confidence", "end_effector", "q", "state_hash", "objects"});
       PlanEdge edge;
-      edge.control = e.at("control").get<std::vector<double>>();
+      edge.control = finiteVector(e.at("control"), where + ".control");
       if (edge.control.size() != plan.start.q.size())
         throw Error(Diagnostic{path, 0, 0, where + ".control",
                                "has " + std::to_string(edge.control.size()) + " joint velocities, the start state " +
@@ -412,19 +482,39 @@ Plan readPlanJson(const std::string& path) {
       for (double u : edge.control)
         if (!std::isfinite(u)) throw Error(Diagnostic{path, 0, 0, where + ".control", "is not finite"});
       edge.steps = static_cast<int>(integerIn(e.at("steps"), where + ".steps", 1, kMaxPlanEdgeSteps));
+      // duration is steps x the recorded time step, written for readers: an edit of one of the
+      // two leaves the replay (which uses steps) other than what the file says.
+      // (A time step out of range is reported below, as the recorded parameter it is.)
+      if (const auto d = e.find("duration"); d != e.end() && plan.config.physics.timeStep > 0) {
+        const double duration = d->get<double>();
+        const double expected = edge.steps * plan.config.physics.timeStep;
+        if (!(std::abs(duration - expected) <= 1e-9 * std::max(1.0, expected)))
+          throw BadField{where + ".duration", "is " + d->dump() + " s but steps x config.physics.time_step is " +
+                                                  json(expected).dump() + " s (an edited plan file?)"};
+      }
       where = "edges[" + std::to_string(plan.edges.size()) + "].confidence";
       edge.confidence = e.at("confidence").get<double>();
       // c of Alg. 2 is a fraction of trials (1 for edges the baselines do not evaluate).
       if (!(edge.confidence >= 0.0 && edge.confidence <= 1.0))
         throw BadField{where, "must be a confidence in [0, 1], got " + e.at("confidence").dump()};
       where = "edges[" + std::to_string(plan.edges.size()) + "]";
-      edge.endEffector = pose(e.at("end_effector"));
-      edge.q = e.at("q").get<std::vector<double>>();
+      edge.endEffector = pose(e.at("end_effector"), where + ".end_effector");
+      edge.q = finiteVector(e.at("q"), where + ".q");
+      if (edge.q.size() != edge.control.size())
+        throw BadField{where + ".q", "has " + std::to_string(edge.q.size()) + " joints, the control " +
+                                         std::to_string(edge.control.size())};
       const std::string hash = e.at("state_hash").get<std::string>();
       if (hash.empty() || hash.size() > 16 || hash.find_first_not_of("0123456789abcdefABCDEF") != std::string::npos)
         throw Error(Diagnostic{path, 0, 0, where + ".state_hash", "must be up to 16 hex digits, got '" + hash + "'"});
       edge.stateHash = std::stoull(hash, nullptr, 16);
-      for (const auto& o : e.at("objects")) edge.objects.push_back(estimate(o));
+      for (const auto& o : e.at("objects"))
+        edge.objects.push_back(estimate(o, where + ".objects[" + std::to_string(edge.objects.size()) + "]"));
+      // Every edge records every scene object, in the start's order.
+      bool sameObjects = edge.objects.size() == plan.startObjects.size();
+      for (std::size_t i = 0; sameObjects && i < edge.objects.size(); ++i)
+        sameObjects = edge.objects[i].name == plan.startObjects[i].name;
+      if (!sameObjects)
+        throw BadField{where + ".objects", "must name the objects of start_objects, in their order"};
       plan.edges.push_back(std::move(edge));
     }
   } catch (const BadField& e) {

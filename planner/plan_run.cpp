@@ -200,7 +200,10 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
   PlanningContext* ctx = &context;
   ob::PlannerTerminationCondition ptc([&]() {
     const double now = nowSeconds();
+    const bool outOfTime = maxTime > 0 && now - t0 >= maxTime;
     if (!krrt) {
+      // OMPL's control planners ask once per loop iteration: a "go on" starts one more.
+      if (outOfTime || (maxIterations && checks >= maxIterations)) return true;
       ++checks;
       if (progress && now - lastProgress >= interval) {
         lastProgress = now;
@@ -210,9 +213,9 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
         p.propagations = ctx->totalCounters().propagations;
         progress(p);
       }
-      if (maxIterations && checks > maxIterations) return true;
+      return false;
     }
-    return maxTime > 0 && now - t0 >= maxTime;
+    return outOfTime;
   });
   const ob::PlannerStatus status = planner->solve(ptc);
   plan.stats.planningTime = nowSeconds() - t0;

@@ -44,6 +44,19 @@ enum class Validity : int {
 };
 
 const char* toString(Validity v);
+/// True for the two rules that only guard planning (Sec. 4.2: states that *may* lead to a failed
+/// execution): a contact outside the object's manipulation regions and a contact above the
+/// velocity threshold. Their consequences (a fall, a hit target, a moved target) are failures of
+/// their own, which the physics shows; execution's task judge does not end a trial on a guard.
+bool isPlanningGuard(Validity v);
+
+/// Which rules end a trajectory: every rule (planning, and `kpmp execute --judge rules`), or the
+/// task's failures alone (every rule but the planning guards; `kpmp execute`'s default).
+enum class Rules { All, Task };
+const char* toString(Rules r);
+/// Inverse of toString ("rules" / "task"); throws Error for another name.
+Rules rulesFromString(const std::string& name);
+
 /// Inverse of toString; throws Error for an unknown name.
 Validity validityFromString(const std::string& name);
 
@@ -77,7 +90,7 @@ struct PlanStatistics {
   /// solution; bestGoalDistance is how far it ends from R_goal for KRRT).
   bool approximate = false;
   double planningTime = 0.0;         ///< s, wall clock of the solve
-  std::uint64_t iterations = 0;      ///< KRRT: Alg. 4 loop iterations; baselines: 0 (unknown)
+  std::uint64_t iterations = 0;      ///< KRRT: Alg. 4 loop iterations; baselines: loop iterations (termination checks that let the planner go on)
   /// Vertices (KRRT: including nodes whose confidence index was never evaluated, see
   /// KrrtSettings::lazyConfidence) or OMPL planner-data vertices.
   std::uint64_t treeSize = 0;
@@ -177,23 +190,42 @@ struct ExecutionOptions {
   int threads = 2;
   /// Trial 0 is the nominal start (no perturbation) when true; the others are sampled.
   bool includeNominal = false;
+  /// What a trial fails on (ExecutionReport::successes). Task: the task's failures (a hit fixed
+  /// object or target, a fall, an object on the target, a moved target, a missed grasp, the
+  /// robot's own limits). Rules: also the planning guards (isPlanningGuard). Both verdicts are
+  /// always reported (ExecutionReport::task, ::rules); this picks the headline one.
+  Rules judge = Rules::Task;
 };
 
 struct TrialResult {
-  Validity outcome = Validity::Valid;  ///< Valid = success
-  int failedEdge = -1;                 ///< edge index of the first invalid state, or -1
+  Validity outcome = Validity::Valid;  ///< by the report's judge; Valid = success
+  int failedEdge = -1;                 ///< edge index of `outcome`'s invalid state, or -1
   int failedStep = -1;                 ///< step within that edge
+  Validity task = Validity::Valid;     ///< the task judge's verdict
+  /// Every rule's verdict: the first rule broken, a guard included (the replay goes on past a
+  /// guard, so `task` is known too), or GoalNotReached.
+  Validity rules = Validity::Valid;
   Pose finalEndEffector;
   std::uint64_t finalStateHash = 0;
   /// Start draws refused because bodies overlapped in them (ExecutionReport::kMaxStartDraws).
   int redraws = 0;
 };
 
-struct ExecutionReport {
-  std::string engine;
-  int trials = 0;
+/// Successes and failures of a set of trials under one judge.
+struct ExecutionVerdicts {
   int successes = 0;
   std::map<std::string, int> failures;  ///< Validity name -> count (GoalNotReached included)
+};
+
+struct ExecutionReport {
+  std::string engine;
+  Rules judge = Rules::Task;
+  int trials = 0;
+  /// By `judge` (the same as task or rules below).
+  int successes = 0;
+  std::map<std::string, int> failures;  ///< Validity name -> count (GoalNotReached included)
+  ExecutionVerdicts task;   ///< the trials judged by the task's failures
+  ExecutionVerdicts rules;  ///< the same trials judged by every planning rule as well
   double successRate = 0.0;
   double ciLow = 0.0;   ///< Wilson 95% interval of the success rate
   double ciHigh = 0.0;
@@ -213,7 +245,7 @@ struct ExecutionReport {
 /// Replays the plan open-loop `trials` times from initial states whose uncertain objects (K_m's
 /// objects in the target region) have x, y, yaw sampled around the scene poses. Success = every
 /// state along the replay valid and the final TCP pose in the goal region for the true target
-/// pose. Throws Error when the run's scene file no longer matches the plan's hash (or the run has
+/// pose (with options.judge == Rules::All, every planning rule too). Throws Error when the run's scene file no longer matches the plan's hash (or the run has
 /// a scene file and the plan no hash to check it against), when the plan's controls do not fit
 /// the robot, or for an unknown engine.
 ExecutionReport executePlan(const Plan& plan, const RunConfig& run,

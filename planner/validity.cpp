@@ -34,6 +34,18 @@ const char* toString(Validity v) {
   return "unknown";
 }
 
+bool isPlanningGuard(Validity v) {
+  return v == Validity::OutsideManipulationRegion || v == Validity::ContactTooFast;
+}
+
+const char* toString(Rules r) { return r == Rules::All ? "rules" : "task"; }
+
+Rules rulesFromString(const std::string& name) {
+  if (name == "rules") return Rules::All;
+  if (name == "task") return Rules::Task;
+  throw Error("unknown judge '" + name + "' (expected task or rules)");
+}
+
 Validity validityFromString(const std::string& name) {
   for (int i = 0; i < static_cast<int>(Validity::Count); ++i)
     if (name == toString(static_cast<Validity>(i))) return static_cast<Validity>(i);
@@ -132,7 +144,7 @@ bool ValidityChecker::selfCollisionAllowed(BodyId a, BodyId b) const {
   return allowedSelfContact_[static_cast<std::size_t>(ga * groups_ + gb)] != 0;
 }
 
-Validity ValidityChecker::checkContact(const WorldState& state, const Contact& c) const {
+Validity ValidityChecker::checkContact(const WorldState& state, const Contact& c, Rules rules) const {
   const BodyInfo& ia = bodies_[c.a];
   const BodyInfo& ib = bodies_[c.b];
   const bool ra = ia.role == BodyRole::Robot;
@@ -148,6 +160,7 @@ Validity ValidityChecker::checkContact(const WorldState& state, const Contact& c
       case BodyRole::Fixed: return Validity::RobotHitFixed;
       case BodyRole::Target: return Validity::RobotHitTarget;
       case BodyRole::Manipulatable: {
+        if (rules == Rules::Task) return Validity::Valid;
         const auto& regions = regions_[static_cast<std::size_t>(other)];
         const Pose& objectPose = state.bodies[static_cast<std::size_t>(other)].pose;
         const Vec3 local = objectPose.inverse() * c.position;
@@ -193,13 +206,13 @@ Validity ValidityChecker::checkWithoutContacts(const WorldState& state, const Po
 }
 
 Validity ValidityChecker::check(const WorldState& state, const std::vector<Contact>& contacts,
-                                const Pose& targetReference, StepStatus status) const {
+                                const Pose& targetReference, StepStatus status, Rules rules) const {
   if (status == StepStatus::BlownUp) return Validity::BlownUp;
   if (!state.allFinite()) return Validity::BlownUp;
   if (!withinJointLimits(state.q)) return Validity::JointLimit;
   Validity worst = Validity::Valid;
   for (const Contact& c : contacts) {
-    const Validity v = checkContact(state, c);
+    const Validity v = checkContact(state, c, rules);
     // Report the first problem in enum order so counts are stable whatever the contact order.
     if (v != Validity::Valid && (worst == Validity::Valid || v < worst)) worst = v;
   }

@@ -21,15 +21,17 @@ class ValidityChecker {
   /// The first reason (in the order of the Validity enum's checks, blow-up first) that makes
   /// `state` invalid, or Validity::Valid. `contacts` are the contacts of the step that produced
   /// the state (empty for a state that was only restored). `targetReference` is the target pose
-  /// the displacement tolerance is measured from.
+  /// the displacement tolerance is measured from. With Rules::Task the planning guards
+  /// (isPlanningGuard) are not checked.
   Validity check(const WorldState& state, const std::vector<Contact>& contacts,
-                 const Pose& targetReference, StepStatus status = StepStatus::Ok) const;
+                 const Pose& targetReference, StepStatus status = StepStatus::Ok,
+                 Rules rules = Rules::All) const;
 
   /// Only the checks that need no contacts: finiteness, joint limits, falls, target moved.
   Validity checkWithoutContacts(const WorldState& state, const Pose& targetReference) const;
 
   /// One contact on its own (Valid when this contact is allowed).
-  Validity checkContact(const WorldState& state, const Contact& contact) const;
+  Validity checkContact(const WorldState& state, const Contact& contact, Rules rules = Rules::All) const;
 
   bool withinJointLimits(const std::vector<double>& q) const;
   const std::vector<double>& jointLower() const { return lower_; }

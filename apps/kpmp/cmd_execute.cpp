@@ -29,6 +29,7 @@ struct ExecuteArgs {
   int threads = 2;
   bool nominal = false;
   bool approximate = false;
+  std::string judge = "task";
 };
 
 int runExecute(const ExecuteArgs& args) {
@@ -57,13 +58,26 @@ int runExecute(const ExecuteArgs& args) {
   options.seed = args.seed;
   options.threads = args.threads;
   options.includeNominal = args.nominal;
+  options.judge = rulesFromString(args.judge);
   const ExecutionReport r = executePlan(plan, run, km, options);
   std::printf("%splan %s (planned in %s, %zu edges) executed %d times in %s", plan.stats.solved ? "" : "approximate ",
               args.plan.c_str(), plan.engine.c_str(), plan.edges.size(), r.trials, r.engine.c_str());
   if (options.sigma) std::printf(" with sigma %.4g", *options.sigma);
   else std::printf(" with the scene's uncertainty");
-  std::printf("\nsuccess: %d/%d = %.1f %% (95%% CI %.1f %% - %.1f %%)\n", r.successes, r.trials, 100.0 * r.successRate,
-              100.0 * r.ciLow, 100.0 * r.ciHigh);
+  std::printf("\nsuccess (judged by %s): %d/%d = %.1f %% (95%% CI %.1f %% - %.1f %%)\n",
+              r.judge == Rules::Task ? "the task's failures" : "every planning rule", r.successes, r.trials,
+              100.0 * r.successRate, 100.0 * r.ciLow, 100.0 * r.ciHigh);
+  if (r.judge == Rules::Task) {
+    // The guards are planning's caution: how often a replay still broke one tells how far the
+    // executions strayed from what the plan was checked for.
+    std::string guards;
+    for (const auto& [reason, n] : r.rules.failures)
+      if (isPlanningGuard(validityFromString(reason))) guards += (guards.empty() ? "" : ", ") + reason + " " + std::to_string(n);
+    std::printf("every planning rule kept: %d/%d%s\n", r.rules.successes, r.trials,
+                guards.empty() ? "" : (" (first broken: " + guards + ")").c_str());
+  } else {
+    std::printf("the task's failures alone: %d/%d succeed\n", r.task.successes, r.trials);
+  }
   if (r.redrawnTrials > 0)
     std::printf("start poses: %d of %d trials drew again because an uncertain object penetrated another body%s\n",
                 r.redrawnTrials, r.trials,
@@ -103,6 +117,11 @@ CommandRunner addExecuteCommand(CLI::App& app) {
   sub->add_option("--seed", args->seed, "Seed of the perturbations")->check(unsignedInteger());
   sub->add_option("--threads", args->threads, "Worker threads")->check(integerIn(1, kMaxThreads));
   sub->add_flag("--nominal", args->nominal, "Make trial 0 the unperturbed start");
+  sub->add_option("--judge", args->judge,
+                  "What fails a trial: task (a hit fixed object or target, a fall, an object on the target, the "
+                  "target moved, the grasp missed, the robot's limits) or rules (every planning rule, the "
+                  "manipulation regions and the contact-velocity threshold too)")
+      ->check(CLI::IsMember({"task", "rules"}));
   sub->add_flag("--approximate", args->approximate,
                 "Replay an approximate (unsolved) plan too: shows where and why its path fails");
   return [args] { return runExecute(*args); };

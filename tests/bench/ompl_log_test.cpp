@@ -32,7 +32,7 @@ RunResult result(const std::string& planner, const std::string& varied, std::uin
   r.solved = solved;
   r.planningTime = solved ? 4.0 + seed : 30.0;
   r.treeSize = 100 + seed;
-  if (solved) r.execution["ode"] = {10, odeSuccesses, {}};
+  if (solved) r.execution["ode"] = {10, odeSuccesses, {}, odeSuccesses, {}};
   r.wallTime = r.planningTime + 1;
   return r;
 }

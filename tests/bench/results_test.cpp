@@ -50,8 +50,8 @@ RunResult sampleResult(std::size_t index, const std::string& id) {
   r.goalDistance = 0.0;
   r.planControls = 9;
   r.planDuration = 2.125;
-  r.execution = {{"ode", {20, 17, {{"robot_hit_target", 2}, {"goal_not_reached", 1}}}},
-                 {"bullet", {20, 11, {{"contact_too_fast", 9}}}}};
+  r.execution = {{"ode", {20, 17, {{"robot_hit_target", 2}, {"goal_not_reached", 1}}, 18, {{"robot_hit_target", 2}}}},
+                 {"bullet", {20, 11, {{"contact_too_fast", 9}}, 20, {}}}};
   r.wallTime = 2.0;
   r.error = "";
   return r;
@@ -89,6 +89,10 @@ TEST_CASE("a CSV row reads back to the same result", "[bench][csv]") {
   CHECK(b.execution.at("bullet").trials == 20);
   CHECK(b.execution.at("ode").failures == r.execution.at("ode").failures);
   CHECK(b.execution.at("bullet").failures == r.execution.at("bullet").failures);
+  CHECK(b.execution.at("ode").taskSuccesses == 18);
+  CHECK(b.execution.at("ode").taskFailures == r.execution.at("ode").taskFailures);
+  CHECK(b.execution.at("bullet").taskSuccesses == 20);
+  CHECK(b.execution.at("bullet").taskFailures.empty());
   CHECK(b.error == "needs \"quotes\", commas, and a newline");
   CHECK(b.executionSuccessRate() == Approx(28.0 / 40.0));
 }
@@ -119,6 +123,31 @@ TEST_CASE("execution failure reasons are one column per engine of reason:count p
   } catch (const Error& e) {
     CHECK(e.diagnostics().front().line == 2);
     CHECK(e.diagnostics().front().key == "exec_bullet_failures");
+  }
+}
+
+TEST_CASE("a results CSV written before the task columns reads back and its sweep resumes in its own columns",
+          "[bench][csv]") {
+  TempDir dir;
+  const auto path = dir.file("results.csv");
+  std::vector<std::string> old;
+  for (const auto& col : csvHeader(kEngines))
+    if (col.find("_task_") == std::string::npos) old.push_back(col);
+  REQUIRE(old.size() + 4 == csvHeader(kEngines).size());
+  {
+    CsvAppender csv(path, old);
+    csv.append(sampleResult(0, "a"));
+  }
+  {
+    CsvAppender csv(path, csvHeader(kEngines));  // the new binary resumes the old sweep
+    csv.append(sampleResult(1, "b"));
+  }
+  const auto back = readResultsCsv({path});
+  CHECK(back.header == old);
+  REQUIRE(back.rows.size() == 2);
+  for (const auto& row : back.rows) {
+    CHECK(row.execution.at("ode").successes == 17);
+    CHECK(row.execution.at("ode").taskSuccesses == -1);  // not recorded
   }
 }
 
@@ -323,5 +352,40 @@ TEST_CASE("execution counts that do not add up in a results CSV are refused at t
     const Diagnostic d = refusal(path);
     CHECK(d.line == 2);
     CHECK_THAT(d.message, Catch::Contains("do not add up"));
+  }
+}
+
+TEST_CASE("fewer task successes than successes by every rule is refused at its row", "[bench][csv]") {
+  TempDir dir;
+  const auto path = dir.file("results.csv");
+  RunResult r = sampleResult(0, "a");
+  r.execution.at("ode").taskSuccesses = 16;  // 17 trials kept every rule, so did the task
+  r.execution.at("ode").taskFailures = {{"robot_hit_target", 4}};
+  {
+    CsvAppender csv(path, csvHeader(kEngines));
+    csv.append(r);
+  }
+  const Diagnostic d = refusal(path);
+  CHECK(d.line == 2);
+  CHECK(d.key == "exec_ode_task_successes");
+}
+
+TEST_CASE("task-judged execution counts that do not add up are refused at their row", "[bench][csv]") {
+  for (const auto& [trials, successes] : {std::pair<int, int>{3, 5}, {0, 1}}) {
+    INFO(trials << " trials, " << successes << " task successes");
+    TempDir dir;
+    const auto path = dir.file("results.csv");
+    RunResult r = sampleResult(0, "a");
+    ExecutionTally t;
+    t.trials = trials;
+    t.taskSuccesses = successes;
+    r.execution[kEngines.front()] = t;
+    {
+      CsvAppender csv(path, csvHeader(kEngines));
+      csv.append(r);
+    }
+    const Diagnostic d = refusal(path);
+    CHECK(d.line == 2);
+    CHECK_THAT(d.message, Catch::Contains("do not add up (task judge)"));
   }
 }

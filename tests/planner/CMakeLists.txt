@@ -54,5 +54,9 @@ if(TARGET kpmp)
     set(_approx ${CMAKE_CURRENT_BINARY_DIR}/approximate_plan.json)
     add_test(NAME planner_cli_execute_approximate_only_when_asked
       COMMAND sh -c "$<TARGET_FILE:kpmp> plan ${PROJECT_SOURCE_DIR}/configs/runs/scenario1.yaml --iterations 20 --threads 1 --quiet --out ${_approx}; test $? -eq 3 || exit 1; $<TARGET_FILE:kpmp> execute ${_approx} --trials 2; test $? -eq 2 || exit 1; $<TARGET_FILE:kpmp> execute ${_approx} --trials 2 --approximate | grep -q 'approximate plan'")
+    # --judge picks the headline verdict (task by default, rules on request); another is exit 2.
+    set(_judged ${CMAKE_CURRENT_BINARY_DIR}/judged_plan.json)
+    add_test(NAME planner_cli_execute_judge_task_or_rules
+      COMMAND sh -c "$<TARGET_FILE:kpmp> plan ${PROJECT_SOURCE_DIR}/configs/runs/scenario1.yaml --iterations 20 --threads 1 --quiet --out ${_judged}; test $? -eq 3 || exit 1; $<TARGET_FILE:kpmp> execute ${_judged} --trials 2 --approximate --judge strict; test $? -eq 2 || exit 1; $<TARGET_FILE:kpmp> execute ${_judged} --trials 2 --approximate | grep -q 'judged by the task' || exit 1; $<TARGET_FILE:kpmp> execute ${_judged} --trials 2 --approximate --judge rules | grep -q 'judged by every planning rule'")
   endif()
 endif()

@@ -41,9 +41,9 @@ RunConfig budgeted(RunConfig run, std::uint64_t seed, std::uint64_t iterations) 
 }
 
 /// Plans `run` in `engine` (2 threads) and requires a solution whose edges are all above R, whose
-/// nominal replay is valid and bit-identical to the plan; returns the successes of 20 perturbed
-/// executions in the planning engine from `executionSeed`.
-int planReplayExecute(const Shipped& s, const RunConfig& run, const std::string& engine, Plan* planned = nullptr,
+/// nominal replay is valid and bit-identical to the plan; returns the report of 20 perturbed
+/// executions in the planning engine from `executionSeed` (judged both ways).
+ExecutionReport planReplayExecute(const Shipped& s, const RunConfig& run, const std::string& engine, Plan* planned = nullptr,
                       std::uint64_t executionSeed = 1) {
   PlanOptions options;
   options.engines = builtinEngines();
@@ -69,7 +69,10 @@ int planReplayExecute(const Shipped& s, const RunConfig& run, const std::string&
   exec.includeNominal = false;
   exec.threads = 2;
   exec.seed = executionSeed;
-  return executePlan(plan, s.run, s.km, exec).successes;
+  const ExecutionReport report = executePlan(plan, s.run, s.km, exec);
+  // The task judge fails a subset of the trials every rule fails.
+  CHECK(report.task.successes >= report.rules.successes);
+  return report;
 }
 
 }  // namespace
@@ -86,11 +89,12 @@ TEST_CASE("KRRT with the paper's control search (all k candidates) plans scenari
   run.planner.predictedCandidates = 0;
   // Seed 1 solves it in 426 iterations (commit 0384114, `kpmp plan --iterations`).
   RunConfig budget = budgeted(run, 1, 470);
-  const int successes = planReplayExecute(s, budget, "ode");
-  INFO("perturbed successes " << successes << "/20");
-  // Measured 9/20: at R = 0.6 per-edge confidences of 0.7-0.9 near the objects compound along
-  // the plan. The bound is below that and far above a non-robust plan's near zero.
-  CHECK(successes >= 7);
+  const ExecutionReport r = planReplayExecute(s, budget, "ode");
+  INFO("perturbed successes " << r.task.successes << "/20 by the task, " << r.rules.successes << " by every rule");
+  // Measured 9/20 both ways: at R = 0.6 per-edge confidences of 0.7-0.9 near the objects
+  // compound along the plan. The bound is below that and far above a non-robust plan's near zero.
+  CHECK(r.rules.successes >= 7);
+  CHECK(r.task.successes >= 7);
 }
 
 TEST_CASE("KRRT with path confidence plans scenario1 in ODE: confidence never rises along the plan, which "
@@ -122,10 +126,13 @@ TEST_CASE("KRRT with path confidence plans scenario1 in ODE: confidence never ri
   exec.trials = 20;
   exec.threads = 2;
   const ExecutionReport perturbed = executePlan(plan, s.run, s.km, exec);
-  INFO("perturbed successes " << perturbed.successes << "/20");
-  // Measured 8/20 (10/20 for seed 1's plan); the planner's own estimate was c > 0.6 of its 10
-  // trials, so fresh draws find it optimistic. The bound is below that, far above near zero.
-  CHECK(perturbed.successes >= 6);
+  INFO("perturbed successes " << perturbed.task.successes << "/20 by the task, " << perturbed.rules.successes
+                               << " by every rule");
+  // Measured 8/20 by every rule (10/20 for seed 1's plan); the planner's own estimate was c > 0.6
+  // of its 10 trials, so fresh draws find it optimistic. The bound is below that, far above near zero.
+  CHECK(perturbed.rules.successes >= 6);
+  // Measured 12/20 by the task: most.
+  CHECK(perturbed.task.successes >= 11);
 }
 
 namespace {
@@ -135,7 +142,8 @@ struct SceneCase {
   double robustnessThreshold;
   std::uint64_t seed;
   std::uint64_t iterations;  ///< the budget: what the seed needs, plus about 10 %
-  int minSuccesses;          ///< of 20 perturbed executions in the planning engine
+  int minSuccesses;          ///< of 20 perturbed executions in the planning engine, every rule kept
+  int minTaskSuccesses;      ///< of the same 20, judged by the task (kpmp execute's default)
 };
 }  // namespace
 
@@ -155,24 +163,27 @@ TEST_CASE("KRRT plans every shipped scene in both engines, and the plans execute
   // the fastest solved seed of 1-6 at R = 0.6, and at R = 0.9 seed 6 (seeds 1, 2, 5 unsolved at
   // 3000 iterations, seed 4 succeeded in 4/20).
   const SceneCase c = GENERATE(values<SceneCase>({
-      {"scenario1.yaml", "ode", 0.6, 1, 1000, 15},      // 904 iterations, 15/20
-      {"scenario1.yaml", "bullet", 0.6, 4, 1240, 16},   // 1121, 16/20
-      {"real_robot.yaml", "ode", 0.6, 3, 2300, 11},     // 2096, 11/20
-      {"real_robot.yaml", "bullet", 0.6, 1, 920, 11},   // 830, 11/20
-      {"scenario3.yaml", "ode", 0.6, 3, 600, 5},        // 541, 5/20
-      {"scenario3.yaml", "bullet", 0.6, 3, 150, 7},     // 129, 7/20 (re-measured with rolling resistance)
-      {"scenario3.yaml", "ode", 0.9, 1, 7570, 14},      // 6878, 14/20
-      {"scenario3.yaml", "bullet", 0.9, 6, 400, 19},    // 360, 19/20 (re-measured with rolling resistance)
-      {"scenario2.yaml", "ode", 0.6, 2, 3340, 7},       // 3036, 7/20
-      {"scenario2.yaml", "ode", 0.9, 8, 5200, 19},      // 4732, 19/20
+      {"scenario1.yaml", "ode", 0.6, 1, 1000, 15, 15},      // 904 iterations, 15/20 (task 15/20)
+      {"scenario1.yaml", "bullet", 0.6, 4, 1240, 16, 20},   // 1121, 16/20 (20/20)
+      {"real_robot.yaml", "ode", 0.6, 3, 2300, 11, 12},     // 2096, 11/20 (12/20)
+      {"real_robot.yaml", "bullet", 0.6, 1, 920, 11, 17},   // 830, 11/20 (17/20)
+      {"scenario3.yaml", "ode", 0.6, 3, 600, 5, 12},        // 541, 5/20 (12/20)
+      {"scenario3.yaml", "bullet", 0.6, 3, 150, 7, 13},     // 129, 7/20 (13/20; re-measured with rolling resistance)
+      {"scenario3.yaml", "ode", 0.9, 1, 7570, 14, 15},      // 6878, 14/20 (15/20)
+      {"scenario3.yaml", "bullet", 0.9, 6, 400, 19, 19},    // 360, 19/20 (19/20; re-measured with rolling resistance)
+      {"scenario2.yaml", "ode", 0.6, 2, 3340, 7, 16},       // 3036, 7/20 (16/20)
+      {"scenario2.yaml", "ode", 0.9, 8, 5200, 19, 20},      // 4732, 19/20 (20/20)
   }));
   if (!builtinEngines().has(c.engine)) return;
   const Shipped s = load(c.run);
   RunConfig run = budgeted(s.run, c.seed, c.iterations);
   run.planner.robustnessThreshold = c.robustnessThreshold;
-  const int successes = planReplayExecute(s, run, c.engine, nullptr, c.seed + kBenchExecutionSeedOffset);
-  INFO("perturbed successes " << successes << "/20");
-  CHECK(successes >= c.minSuccesses);
+  const ExecutionReport r = planReplayExecute(s, run, c.engine, nullptr, c.seed + kBenchExecutionSeedOffset);
+  INFO("perturbed successes " << r.task.successes << "/20 by the task, " << r.rules.successes << " by every rule");
+  CHECK(r.rules.successes >= c.minSuccesses);
+  // Every case's plan does the task in most (>= 11) of its 20 executions.
+  CHECK(r.task.successes >= c.minTaskSuccesses);
+  CHECK(r.task.successes >= 11);
 }
 
 TEST_CASE("settling free motions' trials leaves the real engines' scenario1 plans unchanged",
@@ -268,11 +279,12 @@ TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that 
     std::uint64_t seed;
     std::uint64_t iterations;
     bool rejects;  ///< whether some goal-reaching path failed validation first
-    int minSuccesses;  ///< of 20 perturbed executions in the planning engine
+    int minSuccesses;  ///< of 20 perturbed executions in the planning engine, every rule kept
+    int minTaskSuccesses;  ///< of the same 20, judged by the task
   };
   const ValidatedCase c = GENERATE(values<ValidatedCase>({
-      {"scenario3.yaml", "ode", 4, 930, true, 7},      // 844 iterations
-      {"scenario3.yaml", "bullet", 4, 1060, true, 11},  // 960
+      {"scenario3.yaml", "ode", 4, 930, true, 7, 15},      // 844 iterations; 9/20 (task 15/20)
+      {"scenario3.yaml", "bullet", 4, 1060, true, 11, 18},  // 960; 11/20 (18/20)
   }));
   if (!builtinEngines().has(c.engine)) return;
   const Shipped s = load(c.run);
@@ -280,10 +292,12 @@ TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that 
   run.planner.validationTrials = 20;
   run.planner.validationSuccess = 0.6;
   Plan plan;
-  const int successes = planReplayExecute(s, run, c.engine, &plan);
-  INFO("perturbed successes " << successes << "/20, rejected plans " << plan.stats.rejectedPlans);
+  const ExecutionReport r = planReplayExecute(s, run, c.engine, &plan);
+  INFO("perturbed successes " << r.task.successes << "/20 by the task, " << r.rules.successes
+                              << " by every rule, rejected plans " << plan.stats.rejectedPlans);
   CHECK((plan.stats.rejectedPlans > 0) == c.rejects);
-  CHECK(successes >= c.minSuccesses);
+  CHECK(r.rules.successes >= c.minSuccesses);
+  CHECK(r.task.successes >= c.minTaskSuccesses);
 }
 
 TEST_CASE("OMPL baselines run on the real engines without crashing", "[engine][baselines]") {

@@ -190,3 +190,41 @@ TEST_CASE("execute refuses a plan whose knowledge files changed, or that the run
   std::remove(rules.c_str());
   std::remove(ontology.c_str());
 }
+
+TEST_CASE("the task judge replays past a broken planning guard and both verdicts are reported", "[execute]") {
+  auto scene = makeBlockedScene();
+  RunConfig run = makeRun(scene);
+  run.planner.maxIterations = 3000;
+  PlanOptions planOptions;
+  planOptions.engines = mockRegistry();
+  planOptions.threads = 2;
+  const ManipulationKnowledge km = makeKnowledge(*scene);
+  const Plan plan = planRun(run, km, planOptions);
+  REQUIRE(plan.stats.solved);
+  // The plan pushes the blocker (it ends elsewhere). With its manipulation regions gone every
+  // touch breaks a guard, yet the task holds.
+  REQUIRE((plan.edges.back().objects[1].mean.position - scene->objects[1].pose.position).norm() > 1e-3);
+  ManipulationKnowledge strict = km;
+  for (auto& o : strict.objects)
+    if (o.name == "blocker") o.regions.clear();
+  ExecutionOptions options;
+  options.engines = mockRegistry();
+  options.trials = 1;
+  options.includeNominal = true;
+  const ExecutionReport task = executePlan(plan, run, strict, options);
+  REQUIRE(task.results.size() == 1);
+  CHECK(task.results[0].task == Validity::Valid);
+  CHECK(task.results[0].rules == Validity::OutsideManipulationRegion);
+  CHECK(task.results[0].outcome == Validity::Valid);
+  CHECK(task.results[0].finalStateHash == plan.edges.back().stateHash);
+  CHECK(task.successes == 1);
+  CHECK(task.rules.successes == 0);
+  CHECK(task.rules.failures.at("outside_manipulation_region") == 1);
+  options.judge = Rules::All;
+  const ExecutionReport rules = executePlan(plan, run, strict, options);
+  CHECK(rules.results[0].outcome == Validity::OutsideManipulationRegion);
+  CHECK(rules.results[0].failedEdge >= 0);
+  CHECK(rules.successes == 0);
+  CHECK(rules.task.successes == 1);
+  CHECK(rules.failures == task.rules.failures);
+}

@@ -364,6 +364,9 @@ TEST_CASE("OMPL baselines run on the same propagator", "[baselines]") {
     CHECK(plan.plannerType == type);
     const Plan again = planMock(run, 1, 3);
     CHECK(again.stats.propagations == plan.stats.propagations);
+    // An unsolved run stopped by its budget ran exactly the budget's loop iterations.
+    if (!plan.stats.solved) CHECK(plan.stats.iterations == run.planner.maxIterations);
+    CHECK(plan.stats.iterations <= run.planner.maxIterations);
   }
 }
 

@@ -151,11 +151,26 @@ TEST_CASE("a plan file with a bad edge or bad recorded parameters is rejected at
       {"edges[0].steps", [](nlohmann::json& j) { j["edges"][0]["steps"] = 1000000000000LL; }},
       {"edges[0].control", [](nlohmann::json& j) { j["edges"][0]["control"].erase(0); }},
       {"edges[0].state_hash", [](nlohmann::json& j) { j["edges"][0]["state_hash"] = "zz"; }},
-      {"edges[0]", [](nlohmann::json& j) { j["edges"][0]["control"][0] = "fast"; }},
+      {"edges[0].control", [](nlohmann::json& j) { j["edges"][0]["control"][0] = "fast"; }},
       {"config.physics.time_step", [](nlohmann::json& j) { j["config"]["physics"]["time_step"] = -0.005; }},
       {"config.validity.contact_velocity_threshold",
        [](nlohmann::json& j) { j["config"]["validity"]["contact_velocity_threshold"] = -1; }},
       {"format_version", [](nlohmann::json& j) { j["format_version"] = "one"; }},
+      // Keys kpmp does not write are refused where they are (a misspelt key would be ignored).
+      {"knowlege_hashes", [](nlohmann::json& j) { j["knowlege_hashes"] = nlohmann::json::object(); }},
+      {"edges[0].stepz", [](nlohmann::json& j) { j["edges"][0]["stepz"] = 3; }},
+      {"start.extra", [](nlohmann::json& j) { j["start"]["extra"] = 1; }},
+      {"start_objects[0].mean", [](nlohmann::json& j) { j["start_objects"][0]["mean"] = 1; }},
+      // The start state, its objects and each edge's values are checked, not only read.
+      {"start.hash", [](nlohmann::json& j) { j["start"]["q"][0] = j["start"]["q"][0].get<double>() + 0.1; }},
+      {"start.qd", [](nlohmann::json& j) { j["start"]["qd"].erase(0); }},
+      {"start.bodies[0].pose.quat", [](nlohmann::json& j) { j["start"]["bodies"][0]["pose"]["quat"] = {1, 1, 0, 0}; }},
+      {"start_objects[0].sigma", [](nlohmann::json& j) { j["start_objects"][0]["sigma"] = {0.01, -0.01, 0.05}; }},
+      {"start_objects[0].pose.xyz", [](nlohmann::json& j) { j["start_objects"][0]["pose"]["xyz"] = {0, 1e400, 0}; }},
+      {"edges[0].duration", [](nlohmann::json& j) { j["edges"][0]["duration"] = 99.0; }},
+      {"edges[0].q", [](nlohmann::json& j) { j["edges"][0]["q"].erase(0); }},
+      {"edges[0].end_effector.quat", [](nlohmann::json& j) { j["edges"][0]["end_effector"]["quat"] = {0, 0, 0, 0}; }},
+      {"edges[0].objects", [](nlohmann::json& j) { j["edges"][0]["objects"][0]["name"] = "someone_else"; }},
   };
   for (const Edit& e : edits) {
     nlohmann::json j = original;
