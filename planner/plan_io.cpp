@@ -145,6 +145,19 @@ std::vector<double> numbers(const json& j, const std::string& key, std::size_t n
   for (const auto& x : j) v.push_back(number(x, key));
   return v;
 }
+std::string text(const json& j, const std::string& key) {
+  if (!j.is_string()) throw BadField{key, "must be a string, got " + j.dump()};
+  return j.get<std::string>();
+}
+bool flag(const json& j, const std::string& key) {
+  if (!j.is_boolean()) throw BadField{key, "must be true or false, got " + j.dump()};
+  return j.get<bool>();
+}
+/// An optional number (absent in files written before the key existed): `fallback` then.
+double optionalNumber(const json& parent, const char* name, const std::string& key, double fallback) {
+  const auto it = parent.find(name);
+  return it == parent.end() ? fallback : number(*it, key);
+}
 Vec3 vec3(const json& j, const std::string& key) {
   const auto v = numbers(j, key, 3);
   return Vec3(v[0], v[1], v[2]);
@@ -200,7 +213,7 @@ json toJson(const ObjectPoseEstimate& e) {
 ObjectPoseEstimate estimate(const json& j, const std::string& key) {
   onlyKeys(j, key, {"name", "pose", "sigma"});
   ObjectPoseEstimate e;
-  e.name = j.at("name").get<std::string>();
+  e.name = text(j.at("name"), key + ".name");
   e.mean = pose(j.at("pose"), key + ".pose");
   const json& s = j.at("sigma");
   const auto sigma = numbers(s, key + ".sigma", 3);
@@ -243,7 +256,7 @@ WorldState worldState(const json& j, const std::string& key) {
     s.bodies.push_back(bs);
   }
   // The recorded hash is the written state's: an edit of any value shows.
-  if (const auto h = j.find("hash"); h != j.end() && hashToString(s.hash()) != h->get<std::string>())
+  if (const auto h = j.find("hash"); h != j.end() && hashToString(s.hash()) != text(*h, key + ".hash"))
     throw BadField{key + ".hash", "does not match the state recorded with it (an edited plan file?)"};
   return s;
 }
@@ -277,33 +290,33 @@ json configJson(const RunConfig& c) {
                    {"seed", p.seed}, {"threads", p.threads}}}};
 }
 void readConfig(const json& j, RunConfig& c) {
-  c.engine = j.at("engine").get<std::string>();
+  c.engine = text(j.at("engine"), "config.engine");
   const json& ph = j.at("physics");
-  c.physics.timeStep = ph.at("time_step").get<double>();
+  c.physics.timeStep = number(ph.at("time_step"), "config.physics.time_step");
   c.physics.solverIterations = intIn(ph.at("solver_iterations"), "config.physics.solver_iterations", 1);
-  c.physics.maxSpeed = ph.at("max_speed").get<double>();
-  c.physics.motorGain = ph.at("motor_gain").get<double>();
+  c.physics.maxSpeed = number(ph.at("max_speed"), "config.physics.max_speed");
+  c.physics.motorGain = number(ph.at("motor_gain"), "config.physics.motor_gain");
   const json& k = j.at("knowledge");
-  c.knowledge.ontology = k.at("ontology").get<std::string>();
-  c.knowledge.rules = k.at("rules").get<std::string>();
-  c.knowledge.individuals = k.at("individuals").get<std::string>();
+  c.knowledge.ontology = text(k.at("ontology"), "config.knowledge.ontology");
+  c.knowledge.rules = text(k.at("rules"), "config.knowledge.rules");
+  c.knowledge.individuals = text(k.at("individuals"), "config.knowledge.individuals");
   const json& g = j.at("goal");
-  c.goal.positionTolerance = g.at("position_tolerance").get<double>();
-  c.goal.orientationTolerance = g.at("orientation_tolerance").get<double>();
-  c.goal.uncertaintySigmas = g.at("uncertainty_sigmas").get<double>();
+  c.goal.positionTolerance = number(g.at("position_tolerance"), "config.goal.position_tolerance");
+  c.goal.orientationTolerance = number(g.at("orientation_tolerance"), "config.goal.orientation_tolerance");
+  c.goal.uncertaintySigmas = number(g.at("uncertainty_sigmas"), "config.goal.uncertainty_sigmas");
   const json& v = j.at("validity");
-  c.validity.contactVelocityThreshold = v.at("contact_velocity_threshold").get<double>();
-  c.validity.targetMoveTolerance = v.at("target_move_tolerance").get<double>();
-  c.validity.fallHeight = v.at("fall_height").get<double>();
+  c.validity.contactVelocityThreshold = number(v.at("contact_velocity_threshold"), "config.validity.contact_velocity_threshold");
+  c.validity.targetMoveTolerance = number(v.at("target_move_tolerance"), "config.validity.target_move_tolerance");
+  c.validity.fallHeight = number(v.at("fall_height"), "config.validity.fall_height");
   // Plans written before the tilt check existed were planned without it.
-  c.validity.tiltLimit = v.contains("tilt_limit") ? v.at("tilt_limit").get<double>() : 0.0;
+  c.validity.tiltLimit = optionalNumber(v, "tilt_limit", "config.validity.tilt_limit", 0.0);
   const json& p = j.at("planner");
   auto& q = c.planner;
-  q.type = p.at("type").get<std::string>();
-  q.maxTime = p.at("max_time").get<double>();
+  q.type = text(p.at("type"), "config.planner.type");
+  q.maxTime = number(p.at("max_time"), "config.planner.max_time");
   q.maxIterations = unsignedInteger(p.at("max_iterations"), "config.planner.max_iterations");
-  q.bias = p.at("bias").get<double>();
-  q.robustnessThreshold = p.at("robustness_threshold").get<double>();
+  q.bias = number(p.at("bias"), "config.planner.bias");
+  q.robustnessThreshold = number(p.at("robustness_threshold"), "config.planner.robustness_threshold");
   q.confidenceSamples = intIn(p.at("confidence_samples"), "config.planner.confidence_samples", 1);
   q.controlSamples = intIn(p.at("control_samples"), "config.planner.control_samples", 1);
   const json& duration = p.at("control_duration");
@@ -311,19 +324,19 @@ void readConfig(const json& j, RunConfig& c) {
     throw BadField{"config.planner.control_duration", "must be [min, max] steps, got " + duration.dump()};
   q.controlDuration = {{intIn(duration[0], "config.planner.control_duration[0]", 1),
                         intIn(duration[1], "config.planner.control_duration[1]", 1)}};
-  q.velocityScale = p.at("velocity_scale").get<double>();
-  q.rotationWeight = p.at("rotation_weight").get<double>();
+  q.velocityScale = number(p.at("velocity_scale"), "config.planner.velocity_scale");
+  q.rotationWeight = number(p.at("rotation_weight"), "config.planner.rotation_weight");
   // Absent in format-1 files written before these keys existed: those plans used the defaults
   // of the time (the current ones, except push sampling, which did not exist).
   q.steeredControls =
       optionalInt(p, "steered_controls", "config.planner.steered_controls", q.steeredControls, 0, INT_MAX);
   q.goalSteeredControls =
       optionalInt(p, "goal_steered_controls", "config.planner.goal_steered_controls", q.goalSteeredControls, 0, INT_MAX);
-  q.goalBias = p.value("goal_bias", q.goalBias);
-  q.pushBias = p.value("push_bias", 0.0);  // before push sampling existed
+  q.goalBias = optionalNumber(p, "goal_bias", "config.planner.goal_bias", q.goalBias);
+  q.pushBias = optionalNumber(p, "push_bias", "config.planner.push_bias", 0.0);  // before push sampling existed
   q.validationTrials =
       optionalInt(p, "validation_trials", "config.planner.validation_trials", q.validationTrials, 0, INT_MAX);
-  q.validationSuccess = p.value("validation_success", q.validationSuccess);
+  q.validationSuccess = optionalNumber(p, "validation_success", "config.planner.validation_success", q.validationSuccess);
   q.pathConfidence = optionalInt(p, "path_confidence", "config.planner.path_confidence", 0, 0, 1);
   // Before it existed: all k propagated.
   q.predictedCandidates = optionalInt(p, "predicted_candidates", "config.planner.predicted_candidates", 0, 0, 1);
@@ -343,9 +356,9 @@ json statsJson(const PlanStatistics& s) {
               {"best_goal_distance", s.bestGoalDistance}, {"rejections", s.rejections}};
 }
 void readStats(const json& j, PlanStatistics& s) {
-  s.solved = j.at("solved").get<bool>();
-  s.approximate = j.at("approximate").get<bool>();
-  s.planningTime = j.at("planning_time").get<double>();
+  s.solved = flag(j.at("solved"), "statistics.solved");
+  s.approximate = flag(j.at("approximate"), "statistics.approximate");
+  s.planningTime = number(j.at("planning_time"), "statistics.planning_time");
   s.iterations = unsignedInteger(j.at("iterations"), "statistics.iterations");
   s.treeSize = unsignedInteger(j.at("tree_size"), "statistics.tree_size");
   s.propagations = unsignedInteger(j.at("propagations"), "statistics.propagations");
@@ -359,11 +372,11 @@ void readStats(const json& j, PlanStatistics& s) {
   s.noValidControl = unsignedInteger(j.at("no_valid_control"), "statistics.no_valid_control");
   const auto settled = j.find("settled_edges");  // absent before free-motion trials were settled
   s.settledEdges = settled == j.end() ? 0 : unsignedInteger(*settled, "statistics.settled_edges");
-  s.engineStepSeconds = j.at("engine_step_seconds").get<double>();
-  s.restoreSeconds = j.at("restore_seconds").get<double>();
-  s.validitySeconds = j.at("validity_seconds").get<double>();
-  s.cpuSeconds = j.at("cpu_seconds").get<double>();
-  s.bestGoalDistance = j.at("best_goal_distance").get<double>();
+  s.engineStepSeconds = number(j.at("engine_step_seconds"), "statistics.engine_step_seconds");
+  s.restoreSeconds = number(j.at("restore_seconds"), "statistics.restore_seconds");
+  s.validitySeconds = number(j.at("validity_seconds"), "statistics.validity_seconds");
+  s.cpuSeconds = number(j.at("cpu_seconds"), "statistics.cpu_seconds");
+  s.bestGoalDistance = number(j.at("best_goal_distance"), "statistics.best_goal_distance");
   const json& rejections = j.at("rejections");
   if (!rejections.is_object())
     throw BadField{"statistics.rejections", "must be an object of validity name: count, got " + rejections.dump()};
@@ -430,11 +443,11 @@ Plan readPlanJson(const std::string& path) {
                              "unsupported plan format version " + std::to_string(plan.formatVersion) +
                                  " (this kpmp reads " + std::to_string(Plan::kFormatVersion) + ")"});
     where = "run.path";
-    plan.runPath = j.at("run").at("path").get<std::string>();
+    plan.runPath = text(j.at("run").at("path"), "run.path");
     where = "run.hash";
-    plan.runHash = j.at("run").at("hash").get<std::string>();
+    plan.runHash = text(j.at("run").at("hash"), "run.hash");
     where = "scene.path";
-    plan.scenePath = j.at("scene").at("path").get<std::string>();
+    plan.scenePath = text(j.at("scene").at("path"), "scene.path");
     where = "scene.hash";
     // The hash is what lets execute refuse a plan made for another or an edited scene: without
     // one the check could not be made, so a plan without it is not one kpmp plan writes.
@@ -452,11 +465,11 @@ Plan readPlanJson(const std::string& path) {
       }
     }
     where = "engine";
-    plan.engine = j.at("engine").get<std::string>();
+    plan.engine = text(j.at("engine"), "engine");
     where = "seed";
     plan.seed = unsignedInteger(j.at("seed"), "seed");
     where = "planner";
-    plan.plannerType = j.at("planner").get<std::string>();
+    plan.plannerType = text(j.at("planner"), "planner");
     where = "config";
     readConfig(j.at("config"), plan.config);
     plan.config.sourcePath = plan.runPath;
@@ -464,7 +477,7 @@ Plan readPlanJson(const std::string& path) {
     where = "statistics";
     readStats(j.at("statistics"), plan.stats);
     where = "solved";
-    solvedAtTop = j.at("solved").get<bool>();
+    solvedAtTop = flag(j.at("solved"), "solved");
     where = "start";
     plan.start = worldState(j.at("start"), "start");
     where = "start_objects";
@@ -486,14 +499,14 @@ Plan readPlanJson(const std::string& path) {
       // two leaves the replay (which uses steps) other than what the file says.
       // (A time step out of range is reported below, as the recorded parameter it is.)
       if (const auto d = e.find("duration"); d != e.end() && plan.config.physics.timeStep > 0) {
-        const double duration = d->get<double>();
+        const double duration = number(*d, where + ".duration");
         const double expected = edge.steps * plan.config.physics.timeStep;
         if (!(std::abs(duration - expected) <= 1e-9 * std::max(1.0, expected)))
           throw BadField{where + ".duration", "is " + d->dump() + " s but steps x config.physics.time_step is " +
                                                   json(expected).dump() + " s (an edited plan file?)"};
       }
       where = "edges[" + std::to_string(plan.edges.size()) + "].confidence";
-      edge.confidence = e.at("confidence").get<double>();
+      edge.confidence = number(e.at("confidence"), where);
       // c of Alg. 2 is a fraction of trials (1 for edges the baselines do not evaluate).
       if (!(edge.confidence >= 0.0 && edge.confidence <= 1.0))
         throw BadField{where, "must be a confidence in [0, 1], got " + e.at("confidence").dump()};
@@ -503,7 +516,7 @@ Plan readPlanJson(const std::string& path) {
       if (edge.q.size() != edge.control.size())
         throw BadField{where + ".q", "has " + std::to_string(edge.q.size()) + " joints, the control " +
                                          std::to_string(edge.control.size())};
-      const std::string hash = e.at("state_hash").get<std::string>();
+      const std::string hash = text(e.at("state_hash"), where + ".state_hash");
       if (hash.empty() || hash.size() > 16 || hash.find_first_not_of("0123456789abcdefABCDEF") != std::string::npos)
         throw Error(Diagnostic{path, 0, 0, where + ".state_hash", "must be up to 16 hex digits, got '" + hash + "'"});
       edge.stateHash = std::stoull(hash, nullptr, 16);

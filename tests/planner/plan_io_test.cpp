@@ -171,6 +171,14 @@ TEST_CASE("a plan file with a bad edge or bad recorded parameters is rejected at
       {"edges[0].q", [](nlohmann::json& j) { j["edges"][0]["q"].erase(0); }},
       {"edges[0].end_effector.quat", [](nlohmann::json& j) { j["edges"][0]["end_effector"]["quat"] = {0, 0, 0, 0}; }},
       {"edges[0].objects", [](nlohmann::json& j) { j["edges"][0]["objects"][0]["name"] = "someone_else"; }},
+      // A value of the wrong type is named at its own key, not at the object holding it.
+      {"config.planner.bias", [](nlohmann::json& j) { j["config"]["planner"]["bias"] = "high"; }},
+      {"config.planner.goal_bias", [](nlohmann::json& j) { j["config"]["planner"]["goal_bias"] = nullptr; }},
+      {"statistics.planning_time", [](nlohmann::json& j) { j["statistics"]["planning_time"] = "slow"; }},
+      {"statistics.solved", [](nlohmann::json& j) { j["statistics"]["solved"] = 1; }},
+      {"engine", [](nlohmann::json& j) { j["engine"] = 3; }},
+      {"edges[0].confidence", [](nlohmann::json& j) { j["edges"][0]["confidence"] = "sure"; }},
+      {"edges[0].objects[0].name", [](nlohmann::json& j) { j["edges"][0]["objects"][0]["name"] = 7; }},
   };
   for (const Edit& e : edits) {
     nlohmann::json j = original;
