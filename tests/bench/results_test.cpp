@@ -336,14 +336,18 @@ TEST_CASE("a results CSV header with a column kpmp does not write, twice, or wit
 }
 
 TEST_CASE("execution counts that do not add up in a results CSV are refused at their row", "[bench][csv]") {
-  for (const auto& [trials, successes] : {std::pair<int, int>{-1, 0}, {3, 5}, {3, -1}}) {
-    INFO(trials << " trials, " << successes << " successes");
+  struct Case {
+    int trials, successes;
+    bool task;  ///< the counts are the task judge's (exec_E_task_successes), else every rule's
+  };
+  for (const Case& c : {Case{-1, 0, false}, Case{3, 5, false}, Case{3, -1, false}, Case{3, 5, true}, Case{0, 1, true}}) {
+    INFO(c.trials << " trials, " << c.successes << (c.task ? " task" : "") << " successes");
     TempDir dir;
     const auto path = dir.file("results.csv");
     RunResult r = sampleResult(0, "a");
     ExecutionTally t;
-    t.trials = trials;
-    t.successes = successes;
+    t.trials = c.trials;
+    (c.task ? t.taskSuccesses : t.successes) = c.successes;
     r.execution[kEngines.front()] = t;
     {
       CsvAppender csv(path, csvHeader(kEngines));
@@ -351,7 +355,7 @@ TEST_CASE("execution counts that do not add up in a results CSV are refused at t
     }
     const Diagnostic d = refusal(path);
     CHECK(d.line == 2);
-    CHECK_THAT(d.message, Catch::Contains("do not add up"));
+    CHECK_THAT(d.message, Catch::Contains(c.task ? "do not add up (task judge)" : "do not add up"));
   }
 }
 
@@ -368,24 +372,4 @@ TEST_CASE("fewer task successes than successes by every rule is refused at its r
   const Diagnostic d = refusal(path);
   CHECK(d.line == 2);
   CHECK(d.key == "exec_ode_task_successes");
-}
-
-TEST_CASE("task-judged execution counts that do not add up are refused at their row", "[bench][csv]") {
-  for (const auto& [trials, successes] : {std::pair<int, int>{3, 5}, {0, 1}}) {
-    INFO(trials << " trials, " << successes << " task successes");
-    TempDir dir;
-    const auto path = dir.file("results.csv");
-    RunResult r = sampleResult(0, "a");
-    ExecutionTally t;
-    t.trials = trials;
-    t.taskSuccesses = successes;
-    r.execution[kEngines.front()] = t;
-    {
-      CsvAppender csv(path, csvHeader(kEngines));
-      csv.append(r);
-    }
-    const Diagnostic d = refusal(path);
-    CHECK(d.line == 2);
-    CHECK_THAT(d.message, Catch::Contains("do not add up (task judge)"));
-  }
 }
