@@ -25,7 +25,7 @@ def load(path, r_threshold, seeds, judge):
         own = row['engine']
         other = 'bullet' if own == 'ode' else 'ode'
         for key, engine in (('own', own), ('other', other)):
-            if judge == 'task' and (column % engine) not in row:
+            if judge == 'task' and row.get('exec_%s_trials' % engine) and (column % engine) not in row:
                 raise SystemExit('%s: no task-judged execution columns (recorded before them); use --judge rules' % path)
             d[key] += int(row.get(column % engine) or 0)
             d[key + '_n'] += int(row.get('exec_%s_trials' % engine) or 0)

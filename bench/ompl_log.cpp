@@ -167,7 +167,7 @@ std::vector<OmplExperiment> buildExperiments(const std::string& sweepName,
         for (const auto& [engine, t] : r->execution) {
           trials += t.trials;
           run["execution success " + engine + " REAL"] =
-              t.trials > 0 ? formatNumber(static_cast<double>(t.successes) / t.trials) : "";
+              t.trials > 0 ? formatNumber(static_cast<double>(t.headlineSuccesses()) / t.trials) : "";
         }
         run["execution trials INTEGER"] = std::to_string(trials);
         e.maxTime = std::max(e.maxTime, r->timeLimit);

@@ -24,7 +24,7 @@ double RunResult::executionSuccessRate() const {
   int trials = 0, successes = 0;
   for (const auto& [engine, t] : execution) {
     trials += t.trials;
-    successes += t.successes;
+    successes += t.headlineSuccesses();
   }
   return trials > 0 ? static_cast<double>(successes) / trials : -1.0;
 }
@@ -156,7 +156,10 @@ bool parseFailures(const std::string& text, std::map<std::string, int>& out) {
     if (colon == std::string::npos || colon == 0) return false;
     int count = 0;
     if (!parseNumber(item.substr(colon + 1), count) || count < 0) return false;
-    out[item.substr(0, colon)] = count;
+    // Reasons are validity names (lower case and '_'), each once.
+    const std::string reason = item.substr(0, colon);
+    if (reason.find_first_not_of("abcdefghijklmnopqrstuvwxyz_") != std::string::npos) return false;
+    if (!out.emplace(reason, count).second) return false;
     begin = end + 1;
   }
   return true;
@@ -168,6 +171,9 @@ std::vector<std::string> csvHeader(const std::vector<std::string>& executionEngi
   for (const auto& p : sweepParameters()) h.push_back(p.name);
   h.insert(h.end(), kMeasures.begin(), kMeasures.end());
   for (const auto& e : executionEngines) {
+    // exec_<e>_task_successes would read back as engine <e>'s task column and lose a "<e>_task"'s.
+    if (e.size() >= 5 && e.compare(e.size() - 5, 5, "_task") == 0)
+      throw Error("an execution engine name may not end in '_task' (results CSV columns): " + e);
     h.push_back("exec_" + e + "_trials");
     h.push_back("exec_" + e + "_successes");
     h.push_back("exec_" + e + "_failures");
@@ -314,6 +320,25 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
           for (const std::string& col : *group)
             if (col != "rejected_plans" && !seenColumns.count(col))  // rejected_plans came later
               throw Error(Diagnostic{path, lineNo, 0, col, "column missing from the header"});
+        // Per execution engine: its trials and successes (failures came later), and the task
+        // judge's two columns or none of them.
+        std::map<std::string, std::set<int>> engineColumns;
+        for (const std::string& col : header)
+          if (const auto ec = executionColumn(col)) engineColumns[ec->engine].insert(ec->field);
+        for (const auto& [engine, fields] : engineColumns) {
+          const std::string trials = "exec_" + engine + "_trials";
+          if (engine.empty() || (engine.size() >= 5 && engine.compare(engine.size() - 5, 5, "_task") == 0))
+            throw Error(Diagnostic{path, lineNo, 0, trials, "names no execution engine kpmp writes"});
+          for (const auto& [field, suffix] :
+               {std::pair{ExecutionColumn::Trials, "_trials"}, {ExecutionColumn::Successes, "_successes"}})
+            if (!fields.count(field))
+              throw Error(Diagnostic{path, lineNo, 0, "exec_" + engine + suffix, "column missing from the header"});
+          if (fields.count(ExecutionColumn::TaskSuccesses) != fields.count(ExecutionColumn::TaskFailures))
+            throw Error(Diagnostic{path, lineNo, 0,
+                                   "exec_" + engine +
+                                       (fields.count(ExecutionColumn::TaskSuccesses) ? "_task_failures" : "_task_successes"),
+                                   "column missing from the header (the task judge's columns come as a pair)"});
+        }
         continue;
       }
       if (f == header) continue;  // concatenated shard files repeat the header
@@ -400,28 +425,35 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
             case ExecutionColumn::Failures:
             case ExecutionColumn::TaskFailures:
               if (!parseFailures(v, ec->field == ExecutionColumn::Failures ? t.failures : t.taskFailures))
-                bad("reason:count pairs joined by ';'");
+                bad("reason:count pairs joined by ';', each reason once");
               break;
             case ExecutionColumn::Trials: ok = parseNumber(v, t.trials); break;
             case ExecutionColumn::Successes: ok = parseNumber(v, t.successes); break;
-            case ExecutionColumn::TaskSuccesses: ok = parseNumber(v, t.taskSuccesses); break;
+            case ExecutionColumn::TaskSuccesses:
+              // -1 is the reader's "not recorded": the writer writes nothing then.
+              ok = parseNumber(v, t.taskSuccesses) && t.taskSuccesses >= 0;
+              break;
           }
         }
         if (!ok) bad("a finite number");
       }
       // Counts the writer could not have written would give rates outside [0, 1].
       for (const auto& [engine, t] : exec) {
-        auto check = [&](int successes, const std::map<std::string, int>& failures, const char* judge) {
+        auto check = [&](int successes, const std::map<std::string, int>& failures, const char* judge,
+                         const char* column) {
           int failed = 0;
           for (const auto& [reason, n] : failures) failed += n;
           if (t.trials < 0 || successes < 0 || successes > t.trials || failed > t.trials - successes)
-            throw Error(Diagnostic{path, lineNo, 0, "exec_" + engine + "_trials",
+            throw Error(Diagnostic{path, lineNo, 0, "exec_" + engine + column,
                                    std::string("execution counts do not add up") + judge + ": " +
                                        std::to_string(successes) + " successes and " + std::to_string(failed) +
                                        " failures of " + std::to_string(t.trials) + " trials"});
         };
-        check(t.successes, t.failures, "");
-        if (t.taskSuccesses >= 0) check(t.taskSuccesses, t.taskFailures, " (task judge)");
+        check(t.successes, t.failures, "", "_trials");
+        if (t.taskSuccesses >= 0) check(t.taskSuccesses, t.taskFailures, " (task judge)", "_task_successes");
+        if (t.taskSuccesses < 0 && !t.taskFailures.empty())
+          throw Error(Diagnostic{path, lineNo, 0, "exec_" + engine + "_task_successes",
+                                 "is empty but exec_" + engine + "_task_failures lists failures"});
         // Every rule includes the task's: a trial that kept them all did the task.
         if (t.taskSuccesses >= 0 && t.taskSuccesses < t.successes)
           throw Error(Diagnostic{path, lineNo, 0, "exec_" + engine + "_task_successes",

@@ -27,6 +27,8 @@ struct ExecutionTally {
   /// Judged by the task's failures alone; -1 when not recorded (older results).
   int taskSuccesses = -1;
   std::map<std::string, int> taskFailures;
+  /// The task's verdict where recorded, else every rule's (what summaries and plots report).
+  int headlineSuccesses() const { return taskSuccesses >= 0 ? taskSuccesses : successes; }
 };
 
 /// Outcome of one run, as recorded. Times in seconds. Counters are 0 when the planner did not
@@ -68,7 +70,8 @@ struct RunResult {
   double wallTime = 0.0;  ///< s for the whole run, loading and execution included
   std::string error;      ///< one line; empty unless status is error or crash
 
-  /// Fraction of successful executions over every engine, or -1 when nothing was executed.
+  /// Fraction of successful executions over every engine (the task's verdict where recorded,
+  /// else every rule's), or -1 when nothing was executed.
   double executionSuccessRate() const;
 };
 

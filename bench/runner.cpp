@@ -316,9 +316,10 @@ void logLine(std::ostream* log, std::size_t done, std::size_t total, const RunRe
       if (t.taskSuccesses >= 0) line << t.taskSuccesses << "/" << t.trials << " task, ";
       line << t.successes << "/" << t.trials << " rules";
       // The commonest failure reason says at a glance why a plan does not transfer.
-      const auto top = std::max_element(t.failures.begin(), t.failures.end(),
+      const auto& failures = t.taskSuccesses >= 0 ? t.taskFailures : t.failures;
+      const auto top = std::max_element(failures.begin(), failures.end(),
                                         [](const auto& a, const auto& b) { return a.second < b.second; });
-      if (top != t.failures.end() && top->second > 0) line << " (" << top->first << " " << top->second << ")";
+      if (top != failures.end() && top->second > 0) line << " (" << top->first << " " << top->second << ")";
     }
   } else if (!r.error.empty()) {
     line << " (" << r.error << ")";

@@ -29,6 +29,8 @@ namespace {
 // An edge longer than this many steps is not one the planner makes (control_duration is in the
 // tens); the bound keeps a corrupted file from replaying for hours.
 constexpr long long kMaxPlanEdgeSteps = 1000000;
+// Objects and arrays nested deeper than this are refused while parsing.
+constexpr int kMaxPlanNesting = 16;
 }  // namespace
 namespace {
 using nlohmann::json;
@@ -67,10 +69,15 @@ json parseWithoutDuplicateKeys(std::istream& in) {
     else if (!open.empty() && open.back().array) name = open.back().path + "[]";
     return name;
   };
-  json::parser_callback_t check = [&](int, json::parse_event_t event, json& parsed) {
+  json::parser_callback_t check = [&](int depth, json::parse_event_t event, json& parsed) {
     switch (event) {
       case json::parse_event_t::object_start:
       case json::parse_event_t::array_start: {
+        // kpmp's plans nest 5 levels deep; a file nested thousands deep is not a plan, and
+        // parsing it would take time and memory quadratic in its depth.
+        if (depth >= kMaxPlanNesting)
+          throw BadField{open.empty() ? "" : open.back().path,
+                         "nests deeper than " + std::to_string(kMaxPlanNesting) + " levels (not a kpmp plan file)"};
         const std::string path = nameOfNext();
         open.push_back({event == json::parse_event_t::array_start, {}, path});
         break;
@@ -131,8 +138,27 @@ int optionalInt(const json& parent, const char* name, const std::string& key, in
 }
 
 json toJson(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
-/// The number at `key` (a JSON null, string or overflowing literal such as 1e400 is named there,
-/// not at the object holding it).
+/// The member `name` of the object `parent`, whose own key is `key`'s parent: a missing member is
+/// named at its key ("config.planner.bias: is missing"), not as a parse error of the parent.
+const json& member(const json& parent, const char* name, const std::string& key) {
+  if (!parent.is_object()) {
+    const auto dot = key.rfind('.');
+    throw BadField{dot == std::string::npos ? "" : key.substr(0, dot), "must be an object, got " + parent.dump()};
+  }
+  const auto it = parent.find(name);
+  if (it == parent.end()) throw BadField{key, "is missing"};
+  return *it;
+}
+
+/// The array member `name` of `parent` (an object there would be iterated by its values).
+const json& arrayMember(const json& parent, const char* name, const std::string& key) {
+  const json& a = member(parent, name, key);
+  if (!a.is_array()) throw BadField{key, "must be an array, got " + a.dump().substr(0, 200)};
+  return a;
+}
+
+/// The number at `key` (a null, which is how an infinite double is written, or a string is named
+/// there, not at the object holding it).
 double number(const json& j, const std::string& key) {
   if (!j.is_number()) throw BadField{key, "must be a number, got " + j.dump()};
   return j.get<double>();
@@ -197,8 +223,8 @@ std::vector<double> finiteVector(const json& j, const std::string& key) {
 /// for hand-copied digits, not for a made-up rotation).
 Pose pose(const json& j, const std::string& key) {
   onlyKeys(j, key, {"xyz", "quat"});
-  const json& q = j.at("quat");
-  const Vec3 xyz = vec3(j.at("xyz"), key + ".xyz");
+  const json& q = member(j, "quat", key + ".quat");
+  const Vec3 xyz = vec3(member(j, "xyz", key + ".xyz"), key + ".xyz");
   if (!xyz.allFinite()) throw BadField{key + ".xyz", "is not finite"};
   const auto w = numbers(q, key + ".quat", 4);
   const Quat quat(w[0], w[1], w[2], w[3]);
@@ -213,9 +239,9 @@ json toJson(const ObjectPoseEstimate& e) {
 ObjectPoseEstimate estimate(const json& j, const std::string& key) {
   onlyKeys(j, key, {"name", "pose", "sigma"});
   ObjectPoseEstimate e;
-  e.name = text(j.at("name"), key + ".name");
-  e.mean = pose(j.at("pose"), key + ".pose");
-  const json& s = j.at("sigma");
+  e.name = text(member(j, "name", key + ".name"), key + ".name");
+  e.mean = pose(member(j, "pose", key + ".pose"), key + ".pose");
+  const json& s = member(j, "sigma", key + ".sigma");
   const auto sigma = numbers(s, key + ".sigma", 3);
   e.sigmaX = sigma[0];
   e.sigmaY = sigma[1];
@@ -237,21 +263,23 @@ json toJson(const WorldState& s) {
 WorldState worldState(const json& j, const std::string& key) {
   onlyKeys(j, key, {"time", "q", "qd", "fingers", "fingers_vel", "bodies", "hash"});
   WorldState s;
-  s.time = finiteAt(j.at("time"), key + ".time");
-  s.q = finiteVector(j.at("q"), key + ".q");
-  s.qd = finiteVector(j.at("qd"), key + ".qd");
+  s.time = finiteAt(member(j, "time", key + ".time"), key + ".time");
+  s.q = finiteVector(member(j, "q", key + ".q"), key + ".q");
+  s.qd = finiteVector(member(j, "qd", key + ".qd"), key + ".qd");
   if (s.qd.size() != s.q.size())
     throw BadField{key + ".qd", "has " + std::to_string(s.qd.size()) + " joint velocities for " +
                                     std::to_string(s.q.size()) + " joints"};
-  s.fingers = finiteVector(j.at("fingers"), key + ".fingers");
-  s.fingersVel = finiteVector(j.at("fingers_vel"), key + ".fingers_vel");
-  for (const auto& b : j.at("bodies")) {
+  s.fingers = finiteVector(member(j, "fingers", key + ".fingers"), key + ".fingers");
+  s.fingersVel = finiteVector(member(j, "fingers_vel", key + ".fingers_vel"), key + ".fingers_vel");
+  for (const auto& b : arrayMember(j, "bodies", key + ".bodies")) {
     const std::string at = key + ".bodies[" + std::to_string(s.bodies.size()) + "]";
     onlyKeys(b, at, {"pose", "twist"});
     BodyState bs;
-    bs.pose = pose(b.at("pose"), at + ".pose");
-    bs.twist.linear = vec3(b.at("twist").at("linear"), at + ".twist.linear");
-    bs.twist.angular = vec3(b.at("twist").at("angular"), at + ".twist.angular");
+    bs.pose = pose(member(b, "pose", at + ".pose"), at + ".pose");
+    const json& twist = member(b, "twist", at + ".twist");
+    onlyKeys(twist, at + ".twist", {"linear", "angular"});
+    bs.twist.linear = vec3(member(twist, "linear", at + ".twist.linear"), at + ".twist.linear");
+    bs.twist.angular = vec3(member(twist, "angular", at + ".twist.angular"), at + ".twist.angular");
     if (!bs.twist.linear.allFinite() || !bs.twist.angular.allFinite()) throw BadField{at + ".twist", "is not finite"};
     s.bodies.push_back(bs);
   }
@@ -290,42 +318,42 @@ json configJson(const RunConfig& c) {
                    {"seed", p.seed}, {"threads", p.threads}}}};
 }
 void readConfig(const json& j, RunConfig& c) {
-  c.engine = text(j.at("engine"), "config.engine");
-  const json& ph = j.at("physics");
-  c.physics.timeStep = number(ph.at("time_step"), "config.physics.time_step");
-  c.physics.solverIterations = intIn(ph.at("solver_iterations"), "config.physics.solver_iterations", 1);
-  c.physics.maxSpeed = number(ph.at("max_speed"), "config.physics.max_speed");
-  c.physics.motorGain = number(ph.at("motor_gain"), "config.physics.motor_gain");
-  const json& k = j.at("knowledge");
-  c.knowledge.ontology = text(k.at("ontology"), "config.knowledge.ontology");
-  c.knowledge.rules = text(k.at("rules"), "config.knowledge.rules");
-  c.knowledge.individuals = text(k.at("individuals"), "config.knowledge.individuals");
-  const json& g = j.at("goal");
-  c.goal.positionTolerance = number(g.at("position_tolerance"), "config.goal.position_tolerance");
-  c.goal.orientationTolerance = number(g.at("orientation_tolerance"), "config.goal.orientation_tolerance");
-  c.goal.uncertaintySigmas = number(g.at("uncertainty_sigmas"), "config.goal.uncertainty_sigmas");
-  const json& v = j.at("validity");
-  c.validity.contactVelocityThreshold = number(v.at("contact_velocity_threshold"), "config.validity.contact_velocity_threshold");
-  c.validity.targetMoveTolerance = number(v.at("target_move_tolerance"), "config.validity.target_move_tolerance");
-  c.validity.fallHeight = number(v.at("fall_height"), "config.validity.fall_height");
+  c.engine = text(member(j, "engine", "config.engine"), "config.engine");
+  const json& ph = member(j, "physics", "config.physics");
+  c.physics.timeStep = number(member(ph, "time_step", "config.physics.time_step"), "config.physics.time_step");
+  c.physics.solverIterations = intIn(member(ph, "solver_iterations", "config.physics.solver_iterations"), "config.physics.solver_iterations", 1);
+  c.physics.maxSpeed = number(member(ph, "max_speed", "config.physics.max_speed"), "config.physics.max_speed");
+  c.physics.motorGain = number(member(ph, "motor_gain", "config.physics.motor_gain"), "config.physics.motor_gain");
+  const json& k = member(j, "knowledge", "config.knowledge");
+  c.knowledge.ontology = text(member(k, "ontology", "config.knowledge.ontology"), "config.knowledge.ontology");
+  c.knowledge.rules = text(member(k, "rules", "config.knowledge.rules"), "config.knowledge.rules");
+  c.knowledge.individuals = text(member(k, "individuals", "config.knowledge.individuals"), "config.knowledge.individuals");
+  const json& g = member(j, "goal", "config.goal");
+  c.goal.positionTolerance = number(member(g, "position_tolerance", "config.goal.position_tolerance"), "config.goal.position_tolerance");
+  c.goal.orientationTolerance = number(member(g, "orientation_tolerance", "config.goal.orientation_tolerance"), "config.goal.orientation_tolerance");
+  c.goal.uncertaintySigmas = number(member(g, "uncertainty_sigmas", "config.goal.uncertainty_sigmas"), "config.goal.uncertainty_sigmas");
+  const json& v = member(j, "validity", "config.validity");
+  c.validity.contactVelocityThreshold = number(member(v, "contact_velocity_threshold", "config.validity.contact_velocity_threshold"), "config.validity.contact_velocity_threshold");
+  c.validity.targetMoveTolerance = number(member(v, "target_move_tolerance", "config.validity.target_move_tolerance"), "config.validity.target_move_tolerance");
+  c.validity.fallHeight = number(member(v, "fall_height", "config.validity.fall_height"), "config.validity.fall_height");
   // Plans written before the tilt check existed were planned without it.
   c.validity.tiltLimit = optionalNumber(v, "tilt_limit", "config.validity.tilt_limit", 0.0);
-  const json& p = j.at("planner");
+  const json& p = member(j, "planner", "config.planner");
   auto& q = c.planner;
-  q.type = text(p.at("type"), "config.planner.type");
-  q.maxTime = number(p.at("max_time"), "config.planner.max_time");
-  q.maxIterations = unsignedInteger(p.at("max_iterations"), "config.planner.max_iterations");
-  q.bias = number(p.at("bias"), "config.planner.bias");
-  q.robustnessThreshold = number(p.at("robustness_threshold"), "config.planner.robustness_threshold");
-  q.confidenceSamples = intIn(p.at("confidence_samples"), "config.planner.confidence_samples", 1);
-  q.controlSamples = intIn(p.at("control_samples"), "config.planner.control_samples", 1);
-  const json& duration = p.at("control_duration");
+  q.type = text(member(p, "type", "config.planner.type"), "config.planner.type");
+  q.maxTime = number(member(p, "max_time", "config.planner.max_time"), "config.planner.max_time");
+  q.maxIterations = unsignedInteger(member(p, "max_iterations", "config.planner.max_iterations"), "config.planner.max_iterations");
+  q.bias = number(member(p, "bias", "config.planner.bias"), "config.planner.bias");
+  q.robustnessThreshold = number(member(p, "robustness_threshold", "config.planner.robustness_threshold"), "config.planner.robustness_threshold");
+  q.confidenceSamples = intIn(member(p, "confidence_samples", "config.planner.confidence_samples"), "config.planner.confidence_samples", 1);
+  q.controlSamples = intIn(member(p, "control_samples", "config.planner.control_samples"), "config.planner.control_samples", 1);
+  const json& duration = member(p, "control_duration", "config.planner.control_duration");
   if (!duration.is_array() || duration.size() != 2)
     throw BadField{"config.planner.control_duration", "must be [min, max] steps, got " + duration.dump()};
   q.controlDuration = {{intIn(duration[0], "config.planner.control_duration[0]", 1),
                         intIn(duration[1], "config.planner.control_duration[1]", 1)}};
-  q.velocityScale = number(p.at("velocity_scale"), "config.planner.velocity_scale");
-  q.rotationWeight = number(p.at("rotation_weight"), "config.planner.rotation_weight");
+  q.velocityScale = number(member(p, "velocity_scale", "config.planner.velocity_scale"), "config.planner.velocity_scale");
+  q.rotationWeight = number(member(p, "rotation_weight", "config.planner.rotation_weight"), "config.planner.rotation_weight");
   // Absent in format-1 files written before these keys existed: those plans used the defaults
   // of the time (the current ones, except push sampling, which did not exist).
   q.steeredControls =
@@ -340,8 +368,8 @@ void readConfig(const json& j, RunConfig& c) {
   q.pathConfidence = optionalInt(p, "path_confidence", "config.planner.path_confidence", 0, 0, 1);
   // Before it existed: all k propagated.
   q.predictedCandidates = optionalInt(p, "predicted_candidates", "config.planner.predicted_candidates", 0, 0, 1);
-  q.seed = unsignedInteger(p.at("seed"), "config.planner.seed");
-  q.threads = intIn(p.at("threads"), "config.planner.threads", 1, kMaxThreads);
+  q.seed = unsignedInteger(member(p, "seed", "config.planner.seed"), "config.planner.seed");
+  q.threads = intIn(member(p, "threads", "config.planner.threads"), "config.planner.threads", 1, kMaxThreads);
 }
 
 json statsJson(const PlanStatistics& s) {
@@ -356,28 +384,28 @@ json statsJson(const PlanStatistics& s) {
               {"best_goal_distance", s.bestGoalDistance}, {"rejections", s.rejections}};
 }
 void readStats(const json& j, PlanStatistics& s) {
-  s.solved = flag(j.at("solved"), "statistics.solved");
-  s.approximate = flag(j.at("approximate"), "statistics.approximate");
-  s.planningTime = number(j.at("planning_time"), "statistics.planning_time");
-  s.iterations = unsignedInteger(j.at("iterations"), "statistics.iterations");
-  s.treeSize = unsignedInteger(j.at("tree_size"), "statistics.tree_size");
-  s.propagations = unsignedInteger(j.at("propagations"), "statistics.propagations");
-  s.steps = unsignedInteger(j.at("steps"), "statistics.steps");
+  s.solved = flag(member(j, "solved", "statistics.solved"), "statistics.solved");
+  s.approximate = flag(member(j, "approximate", "statistics.approximate"), "statistics.approximate");
+  s.planningTime = number(member(j, "planning_time", "statistics.planning_time"), "statistics.planning_time");
+  s.iterations = unsignedInteger(member(j, "iterations", "statistics.iterations"), "statistics.iterations");
+  s.treeSize = unsignedInteger(member(j, "tree_size", "statistics.tree_size"), "statistics.tree_size");
+  s.propagations = unsignedInteger(member(j, "propagations", "statistics.propagations"), "statistics.propagations");
+  s.steps = unsignedInteger(member(j, "steps", "statistics.steps"), "statistics.steps");
   const auto trialSteps = j.find("trial_steps");  // absent before it was counted
   s.trialSteps = trialSteps == j.end() ? 0 : unsignedInteger(*trialSteps, "statistics.trial_steps");
-  s.validityChecks = unsignedInteger(j.at("validity_checks"), "statistics.validity_checks");
-  s.rejectedByConfidence = unsignedInteger(j.at("rejected_by_confidence"), "statistics.rejected_by_confidence");
+  s.validityChecks = unsignedInteger(member(j, "validity_checks", "statistics.validity_checks"), "statistics.validity_checks");
+  s.rejectedByConfidence = unsignedInteger(member(j, "rejected_by_confidence", "statistics.rejected_by_confidence"), "statistics.rejected_by_confidence");
   const auto rejected = j.find("rejected_plans");  // absent before plan validation existed
   s.rejectedPlans = rejected == j.end() ? 0 : unsignedInteger(*rejected, "statistics.rejected_plans");
-  s.noValidControl = unsignedInteger(j.at("no_valid_control"), "statistics.no_valid_control");
+  s.noValidControl = unsignedInteger(member(j, "no_valid_control", "statistics.no_valid_control"), "statistics.no_valid_control");
   const auto settled = j.find("settled_edges");  // absent before free-motion trials were settled
   s.settledEdges = settled == j.end() ? 0 : unsignedInteger(*settled, "statistics.settled_edges");
-  s.engineStepSeconds = number(j.at("engine_step_seconds"), "statistics.engine_step_seconds");
-  s.restoreSeconds = number(j.at("restore_seconds"), "statistics.restore_seconds");
-  s.validitySeconds = number(j.at("validity_seconds"), "statistics.validity_seconds");
-  s.cpuSeconds = number(j.at("cpu_seconds"), "statistics.cpu_seconds");
-  s.bestGoalDistance = number(j.at("best_goal_distance"), "statistics.best_goal_distance");
-  const json& rejections = j.at("rejections");
+  s.engineStepSeconds = number(member(j, "engine_step_seconds", "statistics.engine_step_seconds"), "statistics.engine_step_seconds");
+  s.restoreSeconds = number(member(j, "restore_seconds", "statistics.restore_seconds"), "statistics.restore_seconds");
+  s.validitySeconds = number(member(j, "validity_seconds", "statistics.validity_seconds"), "statistics.validity_seconds");
+  s.cpuSeconds = number(member(j, "cpu_seconds", "statistics.cpu_seconds"), "statistics.cpu_seconds");
+  s.bestGoalDistance = number(member(j, "best_goal_distance", "statistics.best_goal_distance"), "statistics.best_goal_distance");
+  const json& rejections = member(j, "rejections", "statistics.rejections");
   if (!rejections.is_object())
     throw BadField{"statistics.rejections", "must be an object of validity name: count, got " + rejections.dump()};
   for (const auto& [name, n] : rejections.items())
@@ -437,21 +465,25 @@ Plan readPlanJson(const std::string& path) {
     onlyKeys(j, "", {"format", "format_version", "run", "scene", "knowledge_hashes", "engine", "seed", "planner",
                      "config", "statistics", "solved", "start", "start_objects", "edges"});
     where = "format_version";
-    plan.formatVersion = intIn(j.at("format_version"), "format_version");
+    plan.formatVersion = intIn(member(j, "format_version", "format_version"), "format_version");
     if (plan.formatVersion != Plan::kFormatVersion)
       throw Error(Diagnostic{path, 0, 0, "format_version",
                              "unsupported plan format version " + std::to_string(plan.formatVersion) +
                                  " (this kpmp reads " + std::to_string(Plan::kFormatVersion) + ")"});
     where = "run.path";
-    plan.runPath = text(j.at("run").at("path"), "run.path");
+    const json& runEntry = member(j, "run", "run");
+    const json& sceneEntry = member(j, "scene", "scene");
+    onlyKeys(runEntry, "run", {"path", "hash"});
+    onlyKeys(sceneEntry, "scene", {"path", "hash"});
+    plan.runPath = text(member(runEntry, "path", "run.path"), "run.path");
     where = "run.hash";
-    plan.runHash = text(j.at("run").at("hash"), "run.hash");
+    plan.runHash = text(member(runEntry, "hash", "run.hash"), "run.hash");
     where = "scene.path";
-    plan.scenePath = text(j.at("scene").at("path"), "scene.path");
+    plan.scenePath = text(member(sceneEntry, "path", "scene.path"), "scene.path");
     where = "scene.hash";
     // The hash is what lets execute refuse a plan made for another or an edited scene: without
     // one the check could not be made, so a plan without it is not one kpmp plan writes.
-    plan.sceneHash = fileHashField(j.at("scene").at("hash"), "scene.hash",
+    plan.sceneHash = fileHashField(member(sceneEntry, "hash", "scene.hash"), "scene.hash",
                                    "the scene file's hash (kpmp plan writes it; execute checks the scene against it)");
     where = "knowledge_hashes";
     if (const auto k = j.find("knowledge_hashes"); k != j.end()) {  // absent before they were recorded
@@ -465,36 +497,36 @@ Plan readPlanJson(const std::string& path) {
       }
     }
     where = "engine";
-    plan.engine = text(j.at("engine"), "engine");
+    plan.engine = text(member(j, "engine", "engine"), "engine");
     where = "seed";
-    plan.seed = unsignedInteger(j.at("seed"), "seed");
+    plan.seed = unsignedInteger(member(j, "seed", "seed"), "seed");
     where = "planner";
-    plan.plannerType = text(j.at("planner"), "planner");
+    plan.plannerType = text(member(j, "planner", "planner"), "planner");
     where = "config";
-    readConfig(j.at("config"), plan.config);
+    readConfig(member(j, "config", "config"), plan.config);
     plan.config.sourcePath = plan.runPath;
     plan.config.scenePath = plan.scenePath;
     where = "statistics";
-    readStats(j.at("statistics"), plan.stats);
+    readStats(member(j, "statistics", "statistics"), plan.stats);
     where = "solved";
-    solvedAtTop = flag(j.at("solved"), "solved");
+    solvedAtTop = flag(member(j, "solved", "solved"), "solved");
     where = "start";
-    plan.start = worldState(j.at("start"), "start");
+    plan.start = worldState(member(j, "start", "start"), "start");
     where = "start_objects";
-    for (const auto& o : j.at("start_objects"))
+    for (const auto& o : arrayMember(j, "start_objects", "start_objects"))
       plan.startObjects.push_back(estimate(o, "start_objects[" + std::to_string(plan.startObjects.size()) + "]"));
-    for (const auto& e : j.at("edges")) {
+    for (const auto& e : arrayMember(j, "edges", "edges")) {
       where = "edges[" + std::to_string(plan.edges.size()) + "]";
       onlyKeys(e, where, {"control", "steps", "duration", "confidence", "end_effector", "q", "state_hash", "objects"});
       PlanEdge edge;
-      edge.control = finiteVector(e.at("control"), where + ".control");
+      edge.control = finiteVector(member(e, "control", where + ".control"), where + ".control");
       if (edge.control.size() != plan.start.q.size())
         throw Error(Diagnostic{path, 0, 0, where + ".control",
                                "has " + std::to_string(edge.control.size()) + " joint velocities, the start state " +
                                    std::to_string(plan.start.q.size()) + " joints"});
       for (double u : edge.control)
         if (!std::isfinite(u)) throw Error(Diagnostic{path, 0, 0, where + ".control", "is not finite"});
-      edge.steps = static_cast<int>(integerIn(e.at("steps"), where + ".steps", 1, kMaxPlanEdgeSteps));
+      edge.steps = static_cast<int>(integerIn(member(e, "steps", where + ".steps"), where + ".steps", 1, kMaxPlanEdgeSteps));
       // duration is steps x the recorded time step, written for readers: an edit of one of the
       // two leaves the replay (which uses steps) other than what the file says.
       // (A time step out of range is reported below, as the recorded parameter it is.)
@@ -506,21 +538,21 @@ Plan readPlanJson(const std::string& path) {
                                                   json(expected).dump() + " s (an edited plan file?)"};
       }
       where = "edges[" + std::to_string(plan.edges.size()) + "].confidence";
-      edge.confidence = number(e.at("confidence"), where);
+      edge.confidence = number(member(e, "confidence", where), where);
       // c of Alg. 2 is a fraction of trials (1 for edges the baselines do not evaluate).
       if (!(edge.confidence >= 0.0 && edge.confidence <= 1.0))
         throw BadField{where, "must be a confidence in [0, 1], got " + e.at("confidence").dump()};
       where = "edges[" + std::to_string(plan.edges.size()) + "]";
-      edge.endEffector = pose(e.at("end_effector"), where + ".end_effector");
-      edge.q = finiteVector(e.at("q"), where + ".q");
+      edge.endEffector = pose(member(e, "end_effector", where + ".end_effector"), where + ".end_effector");
+      edge.q = finiteVector(member(e, "q", where + ".q"), where + ".q");
       if (edge.q.size() != edge.control.size())
         throw BadField{where + ".q", "has " + std::to_string(edge.q.size()) + " joints, the control " +
                                          std::to_string(edge.control.size())};
-      const std::string hash = text(e.at("state_hash"), where + ".state_hash");
+      const std::string hash = text(member(e, "state_hash", where + ".state_hash"), where + ".state_hash");
       if (hash.empty() || hash.size() > 16 || hash.find_first_not_of("0123456789abcdefABCDEF") != std::string::npos)
         throw Error(Diagnostic{path, 0, 0, where + ".state_hash", "must be up to 16 hex digits, got '" + hash + "'"});
       edge.stateHash = std::stoull(hash, nullptr, 16);
-      for (const auto& o : e.at("objects"))
+      for (const auto& o : arrayMember(e, "objects", where + ".objects"))
         edge.objects.push_back(estimate(o, where + ".objects[" + std::to_string(edge.objects.size()) + "]"));
       // Every edge records every scene object, in the start's order.
       bool sameObjects = edge.objects.size() == plan.startObjects.size();

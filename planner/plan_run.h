@@ -205,6 +205,8 @@ struct TrialResult {
   /// Every rule's verdict: the first rule broken, a guard included (the replay goes on past a
   /// guard, so `task` is known too), or GoalNotReached.
   Validity rules = Validity::Valid;
+  /// Where the replay ended: at the task's failure or the plan's end (a replay goes on past a
+  /// guard, so with Rules::All too; not where every rule's verdict was reached).
   Pose finalEndEffector;
   std::uint64_t finalStateHash = 0;
   /// Start draws refused because bodies overlapped in them (ExecutionReport::kMaxStartDraws).

@@ -94,7 +94,8 @@ TEST_CASE("a CSV row reads back to the same result", "[bench][csv]") {
   CHECK(b.execution.at("bullet").taskSuccesses == 20);
   CHECK(b.execution.at("bullet").taskFailures.empty());
   CHECK(b.error == "needs \"quotes\", commas, and a newline");
-  CHECK(b.executionSuccessRate() == Approx(28.0 / 40.0));
+  // The task's verdicts (18 + 20), not every rule's (17 + 11).
+  CHECK(b.executionSuccessRate() == Approx(38.0 / 40.0));
 }
 
 TEST_CASE("execution failure reasons are one column per engine of reason:count pairs", "[bench][csv]") {
@@ -333,6 +334,24 @@ TEST_CASE("a results CSV header with a column kpmp does not write, twice, or wit
   auto dropped = header;
   dropped.erase(std::find(dropped.begin(), dropped.end(), std::string("status")));
   CHECK(refusedKey(dropped) == "status");
+  // Per execution engine: trials and successes, the task pair or neither, a real engine name.
+  auto with = [&](const std::string& col) {
+    auto h = header;
+    h.push_back(col);
+    return h;
+  };
+  auto without = [&](const std::string& col) {
+    auto h = header;
+    h.erase(std::find(h.begin(), h.end(), col));
+    return h;
+  };
+  CHECK(refusedKey(with("exec_ode_task_trials")) == "exec_ode_task_trials");  // an engine "ode_task"
+  CHECK(refusedKey(with("exec__task_successes")) == "exec__task_trials");     // an engine "_task"
+  CHECK(refusedKey(without("exec_ode_task_failures")) == "exec_ode_task_failures");
+  CHECK(refusedKey(without("exec_ode_successes")) == "exec_ode_successes");
+  CHECK(refusedKey(without("exec_ode_failures")) == "accepted");  // sweeps before the failures column
+  CHECK_THROWS_AS(csvHeader({"ode_task"}), Error);
+
 }
 
 TEST_CASE("execution counts that do not add up in a results CSV are refused at their row", "[bench][csv]") {
@@ -372,4 +391,46 @@ TEST_CASE("fewer task successes than successes by every rule is refused at its r
   const Diagnostic d = refusal(path);
   CHECK(d.line == 2);
   CHECK(d.key == "exec_ode_task_successes");
+}
+
+TEST_CASE("a results CSV row with a repeated or malformed failure reason or a bad task count is refused at its field",
+          "[bench][csv]") {
+  const auto header = csvHeader(kEngines);
+  // Row values: a repeated reason, a reason that is not a name, a negative task count, task
+  // failures without task successes.
+  for (const auto& [column, value] : std::vector<std::pair<std::string, std::string>>{
+           {"exec_ode_task_failures", "robot_hit_target:1;robot_hit_target:1"},
+           {"exec_ode_failures", "robot_hit_target:2,self_collision:1"},
+           {"exec_ode_task_successes", "-1"},
+           {"exec_ode_task_successes", ""}}) {
+    INFO(column << " = '" << value << "'");
+    TempDir dir;
+    const auto path = dir.file("results.csv");
+    {
+      CsvAppender csv(path, header);
+      csv.append(sampleResult(0, "a"));
+    }
+    std::string text = readText(path);
+    // Replace the field in the data row by position.
+    const auto nl = text.find('\n');
+    std::vector<std::string> rowFields;
+    std::string row = text.substr(nl + 1);
+    row.pop_back();
+    std::size_t start = 0;
+    while (true) {
+      const auto comma = row.find(',', start);
+      rowFields.push_back(row.substr(start, comma - start));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    const auto at = std::find(header.begin(), header.end(), column) - header.begin();
+    REQUIRE(static_cast<std::size_t>(at) < rowFields.size());
+    rowFields[static_cast<std::size_t>(at)] = value.find(',') != std::string::npos ? '"' + value + '"' : value;
+    std::string edited = text.substr(0, nl + 1);
+    for (std::size_t i = 0; i < rowFields.size(); ++i) edited += (i ? "," : "") + rowFields[i];
+    writeText(path, edited + "\n");
+    const Diagnostic d = refusal(path);
+    CHECK(d.line == 2);
+    CHECK(d.key == column);
+  }
 }

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "core/body_table.h"
 #include "planner/plan_run.h"
 #include "tests/support/mock_world.h"
 #include "tests/support/scenes.h"
@@ -227,4 +228,88 @@ TEST_CASE("the task judge replays past a broken planning guard and both verdicts
   CHECK(rules.successes == 0);
   CHECK(rules.task.successes == 1);
   CHECK(rules.failures == task.rules.failures);
+}
+
+namespace {
+/// A mock engine that shoves the target 30 cm to the side, clear of the robot's path, in the one
+/// step that ends at `time`.
+EngineRegistry shoveTargetAt(double time) {
+  EngineRegistry registry;
+  registry.add("mock", [time](SceneHandle scene, const PhysicsOptions& options) {
+    auto world = std::make_unique<MockWorld>(scene, options);
+    const BodyId target = BodyTable(*scene).target();
+    const double halfStep = 0.5 * options.timeStep;
+    world->setStepHook([=](WorldState& s, int) {
+      if (std::abs(s.time - time) < halfStep) s.bodies[static_cast<std::size_t>(target)].pose.position.y() -= 0.3;
+    });
+    return std::unique_ptr<IPhysicsWorld>(std::move(world));
+  });
+  return registry;
+}
+}  // namespace
+
+TEST_CASE("every rule's verdict is where a replay stopping at the first rule broken stops, before, at and after "
+          "the task's failure",
+          "[execute]") {
+  auto scene = makeBlockedScene();
+  RunConfig run = makeRun(scene);
+  run.planner.maxIterations = 3000;
+  PlanOptions planOptions;
+  planOptions.engines = mockRegistry();
+  planOptions.threads = 2;
+  const ManipulationKnowledge km = makeKnowledge(*scene);
+  const Plan plan = planRun(run, km, planOptions);
+  REQUIRE(plan.stats.solved);
+  ManipulationKnowledge strict = km;  // every touch of the blocker now breaks a guard
+  for (auto& o : strict.objects)
+    if (o.name == "blocker") o.regions.clear();
+  ExecutionOptions options;
+  options.engines = mockRegistry();
+  options.trials = 1;
+  options.includeNominal = true;
+  options.judge = Rules::All;
+  const TrialResult guarded = executePlan(plan, run, strict, options).results[0];
+  REQUIRE(guarded.outcome == Validity::OutsideManipulationRegion);
+  // The time at the end of the guard's step.
+  int stepsBefore = guarded.failedStep + 1;
+  for (int e = 0; e < guarded.failedEdge; ++e) stepsBefore += plan.edges[static_cast<std::size_t>(e)].steps;
+  const double dt = run.physics.timeStep;
+  const double guardTime = plan.start.time + stepsBefore * dt;
+
+  struct Case {
+    int stepsAfterGuard;  ///< when the target is shoved (a task failure), relative to the guard's step
+    Validity rules;       ///< the first rule broken
+  };
+  for (const Case c : {Case{-3, Validity::TargetMoved}, Case{0, Validity::OutsideManipulationRegion},
+                       Case{4, Validity::OutsideManipulationRegion}}) {
+    INFO("target shoved " << c.stepsAfterGuard << " steps after the guard");
+    options.engines = shoveTargetAt(guardTime + c.stepsAfterGuard * dt);
+    options.judge = Rules::All;
+    const ExecutionReport byRules = executePlan(plan, run, strict, options);
+    options.judge = Rules::Task;
+    const ExecutionReport byTask = executePlan(plan, run, strict, options);
+    const TrialResult& r = byRules.results[0];
+    const TrialResult& t = byTask.results[0];
+    CHECK(r.rules == c.rules);
+    CHECK(r.outcome == c.rules);
+    CHECK(t.task == Validity::TargetMoved);
+    CHECK(t.outcome == Validity::TargetMoved);
+    CHECK(t.rules == r.rules);
+    // Where each judge fails: the guard's step, or the shove's.
+    const bool guardFirst = c.rules == Validity::OutsideManipulationRegion;
+    if (guardFirst) {
+      CHECK(r.failedEdge == guarded.failedEdge);
+      CHECK(r.failedStep == guarded.failedStep);
+    }
+    int shoveSteps = stepsBefore + c.stepsAfterGuard;
+    int edge = 0;
+    while (shoveSteps > plan.edges[static_cast<std::size_t>(edge)].steps)
+      shoveSteps -= plan.edges[static_cast<std::size_t>(edge++)].steps;
+    CHECK(t.failedEdge == edge);
+    CHECK(t.failedStep == shoveSteps - 1);
+    if (!guardFirst) {
+      CHECK(r.failedEdge == edge);
+      CHECK(r.failedStep == shoveSteps - 1);
+    }
+  }
 }

@@ -166,7 +166,7 @@ TEST_CASE("a plan file with a bad edge or bad recorded parameters is rejected at
       {"start.qd", [](nlohmann::json& j) { j["start"]["qd"].erase(0); }},
       {"start.bodies[0].pose.quat", [](nlohmann::json& j) { j["start"]["bodies"][0]["pose"]["quat"] = {1, 1, 0, 0}; }},
       {"start_objects[0].sigma", [](nlohmann::json& j) { j["start_objects"][0]["sigma"] = {0.01, -0.01, 0.05}; }},
-      {"start_objects[0].pose.xyz", [](nlohmann::json& j) { j["start_objects"][0]["pose"]["xyz"] = {0, 1e400, 0}; }},
+      {"start_objects[0].pose.xyz", [](nlohmann::json& j) { j["start_objects"][0]["pose"]["xyz"] = {0, nullptr, 0}; }},
       {"edges[0].duration", [](nlohmann::json& j) { j["edges"][0]["duration"] = 99.0; }},
       {"edges[0].q", [](nlohmann::json& j) { j["edges"][0]["q"].erase(0); }},
       {"edges[0].end_effector.quat", [](nlohmann::json& j) { j["edges"][0]["end_effector"]["quat"] = {0, 0, 0, 0}; }},
@@ -179,6 +179,13 @@ TEST_CASE("a plan file with a bad edge or bad recorded parameters is rejected at
       {"engine", [](nlohmann::json& j) { j["engine"] = 3; }},
       {"edges[0].confidence", [](nlohmann::json& j) { j["edges"][0]["confidence"] = "sure"; }},
       {"edges[0].objects[0].name", [](nlohmann::json& j) { j["edges"][0]["objects"][0]["name"] = 7; }},
+      // A missing key is named where it is missing; an object where an array belongs is refused.
+      {"config.planner.bias", [](nlohmann::json& j) { j["config"]["planner"].erase("bias"); }},
+      {"statistics.solved", [](nlohmann::json& j) { j["statistics"].erase("solved"); }},
+      {"edges[0].steps", [](nlohmann::json& j) { j["edges"][0].erase("steps"); }},
+      {"edges", [](nlohmann::json& j) { j["edges"] = nlohmann::json{{"0", j["edges"][0]}}; }},
+      {"start.bodies[0].twist.spin", [](nlohmann::json& j) { j["start"]["bodies"][0]["twist"]["spin"] = 1; }},
+      {"run.extra", [](nlohmann::json& j) { j["run"]["extra"] = 1; }},
   };
   for (const Edit& e : edits) {
     nlohmann::json j = original;
@@ -199,6 +206,19 @@ TEST_CASE("a plan file with a bad edge or bad recorded parameters is rejected at
   CHECK_NOTHROW(readPlanJson(good));
   std::remove(good.c_str());
   std::remove(bad.c_str());
+}
+
+TEST_CASE("a file nested thousands of levels deep is refused at once, not parsed", "[planio]") {
+  // Parsing it took 45 s and memory quadratic in the depth before the nesting limit.
+  const std::string path = tempPath("deep.json");
+  std::ofstream(path) << std::string(100000, '[') << std::string(100000, ']');
+  try {
+    readPlanJson(path);
+    FAIL("a 100000-deep array was read as a plan");
+  } catch (const Error& e) {
+    CHECK_THAT(e.diagnostics().front().message, Catch::Contains("nests deeper than"));
+  }
+  std::remove(path.c_str());
 }
 
 TEST_CASE("Wilson interval matches known values", "[planio]") {
