@@ -108,6 +108,29 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   std::remove(path.c_str());
 }
 
+TEST_CASE("every planner's plans, solved or approximate, read back", "[planio]") {
+  // The reader's checks (start hash, durations, object lists, poses) hold for what kpmp writes.
+  auto scene = makeBlockedScene();
+  scene->sourcePath = tempPath("blocked_scene.yaml");  // a scene file, so the plan has a scene hash
+  std::ofstream(scene->sourcePath) << "# stands in for the scene file\n";
+  for (const char* type : {"krrt", "rrt", "kpiece", "sst", "est", "pdst"}) {
+    INFO(type);
+    RunConfig run = makeRun(scene);
+    run.planner.type = type;
+    run.planner.maxIterations = 40;
+    PlanOptions options;
+    options.engines = mockRegistry();
+    const Plan plan = planRun(run, makeKnowledge(*scene), options);
+    const std::string path = tempPath(std::string("every_planner_") + type + ".json");
+    writePlanJson(plan, path);
+    const Plan back = readPlanJson(path);
+    CHECK(back.edges.size() == plan.edges.size());
+    CHECK(back.start.bitwiseEqual(plan.start));
+    std::remove(path.c_str());
+  }
+  std::remove(scene->sourcePath.c_str());
+}
+
 TEST_CASE("malformed plan files are rejected with the file named", "[planio]") {
   const std::string path = tempPath("bad.json");
   {
