@@ -205,6 +205,21 @@ void onlyKeys(const json& j, const std::string& where, std::initializer_list<con
   }
 }
 
+/// Refuses a key that the writer's own output `written` does not hold at the same place (one
+/// level of nested objects deep), so the reader's list cannot drift from what writePlanJson writes.
+void onlyWrittenKeys(const json& j, const std::string& where, const json& written) {
+  if (!j.is_object()) throw BadField{where, "must be an object, got " + j.dump()};
+  for (const auto& item : j.items()) {
+    const std::string key = where + "." + item.key();
+    const auto it = written.find(item.key());
+    if (it == written.end()) throw BadField{key, "is not a key kpmp writes in a plan file"};
+    if (it->is_object() && item.value().is_object())
+      for (const auto& inner : item.value().items())
+        if (!it->contains(inner.key()))
+          throw BadField{key + "." + inner.key(), "is not a key kpmp writes in a plan file"};
+  }
+}
+
 double finiteAt(const json& j, const std::string& key) {
   const double v = number(j, key);
   if (!std::isfinite(v)) throw BadField{key, "is not finite"};
@@ -318,6 +333,7 @@ json configJson(const RunConfig& c) {
                    {"seed", p.seed}, {"threads", p.threads}}}};
 }
 void readConfig(const json& j, RunConfig& c) {
+  onlyWrittenKeys(j, "config", configJson(RunConfig{}));
   c.engine = text(member(j, "engine", "config.engine"), "config.engine");
   const json& ph = member(j, "physics", "config.physics");
   c.physics.timeStep = number(member(ph, "time_step", "config.physics.time_step"), "config.physics.time_step");
@@ -384,6 +400,9 @@ json statsJson(const PlanStatistics& s) {
               {"best_goal_distance", s.bestGoalDistance}, {"rejections", s.rejections}};
 }
 void readStats(const json& j, PlanStatistics& s) {
+  json written = statsJson(PlanStatistics{});
+  written["rejections"] = nullptr;  // its keys are validity names, checked as counts below
+  onlyWrittenKeys(j, "statistics", written);
   s.solved = flag(member(j, "solved", "statistics.solved"), "statistics.solved");
   s.approximate = flag(member(j, "approximate", "statistics.approximate"), "statistics.approximate");
   s.planningTime = number(member(j, "planning_time", "statistics.planning_time"), "statistics.planning_time");

@@ -35,6 +35,7 @@ Plan solvedFreePlan(int threads = 1) {
   options.engines = mockRegistry();
   options.threads = threads;
   Plan plan = planRun(run, makeKnowledge(*scene), options);
+  std::remove(scene->sourcePath.c_str());  // the plan keeps its hash; the file is not read again
   REQUIRE(plan.stats.solved);
   return plan;
 }
@@ -209,6 +210,9 @@ TEST_CASE("a plan file with a bad edge or bad recorded parameters is rejected at
       {"edges", [](nlohmann::json& j) { j["edges"] = nlohmann::json{{"0", j["edges"][0]}}; }},
       {"start.bodies[0].twist.spin", [](nlohmann::json& j) { j["start"]["bodies"][0]["twist"]["spin"] = 1; }},
       {"run.extra", [](nlohmann::json& j) { j["run"]["extra"] = 1; }},
+      {"config.planner.bais", [](nlohmann::json& j) { j["config"]["planner"]["bais"] = 0.9; }},
+      {"config.extra", [](nlohmann::json& j) { j["config"]["extra"] = 1; }},
+      {"statistics.iteration", [](nlohmann::json& j) { j["statistics"]["iteration"] = 5; }},
   };
   for (const Edit& e : edits) {
     nlohmann::json j = original;
@@ -419,6 +423,7 @@ TEST_CASE("a plan file whose recorded-twice keys contradict each other is refuse
   // What planRun writes with the engine and seed overridden (kpmp plan --engine, --seed) agrees.
   auto scene = makeFreeScene();
   scene->sourcePath = tempPath("scene.yaml");
+  std::ofstream(scene->sourcePath) << "# stands in for the scene file\n";
   RunConfig run = makeRun(scene);
   run.engine = "not-this-one";
   run.planner.maxIterations = 20;
@@ -427,6 +432,7 @@ TEST_CASE("a plan file whose recorded-twice keys contradict each other is refuse
   options.engine = "mock";
   options.seed = 12345;
   const Plan overridden = planRun(run, makeKnowledge(*scene), options);
+  std::remove(scene->sourcePath.c_str());
   const std::string path = tempPath("overridden.json");
   writePlanJson(overridden, path);
   const Plan back = readPlanJson(path);
