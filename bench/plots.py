@@ -44,6 +44,14 @@ def wilson(k, n):
     return max(0.0, centre - half), min(1.0, centre + half)
 
 
+def is_task_column(col):
+    return col.startswith("exec_") and (col.endswith("_task_successes") or col.endswith("_task_failures"))
+
+
+def without_task(header):
+    return [c for c in header if not is_task_column(c)]
+
+
 def read_rows(paths):
     rows, seen, header = [], set(), None
     for path in paths:
@@ -56,11 +64,13 @@ def read_rows(paths):
         for fields in reader:
             if not fields:
                 continue
-            if file_header is None:
+            # Each file starts with a header; files concatenated by hand repeat it, with or without
+            # the task columns (shards resumed across the change), and the rows after it follow it.
+            if file_header is None or (fields != file_header and fields[0] == "id"):
                 file_header = fields
                 if header is None:
                     header = fields
-                elif fields != header:
+                elif without_task(fields) != without_task(header):
                     sys.exit("%s: header differs from %s" % (path, paths[0]))
                 continue
             if fields == file_header:
@@ -71,6 +81,17 @@ def read_rows(paths):
             seen.add(row["id"])
             rows.append(row)
     rows.sort(key=lambda r: (int(r["index"]), r["id"]))
+    # Rows judged both ways next to rows judged by every rule alone cannot share a table: all are
+    # then reported by every rule (as kpmp bench --report-only does for the OMPL logs).
+    engines = exec_engines(header or [])
+    executed = [(r, e) for r in rows for e in engines if r.get("exec_%s_trials" % e, "") not in ("", "0")]
+    if any(task_judged(r, e) for r, e in executed) and not all(task_judged(r, e) for r, e in executed):
+        print("plots.py: some runs were executed before the task judge was recorded; every execution is "
+              "reported as judged by every planning rule", file=sys.stderr)
+        for r in rows:
+            for c in [c for c in r if is_task_column(c)]:
+                del r[c]
+        header = without_task(header)
     return header or [], rows
 
 
@@ -442,7 +463,8 @@ def main():
     engines_exec = exec_engines(header)
     if engines_exec:
         md.append("Executions are judged by the task's failures (kpmp execute's default: a hit fixed object or "
-                  "target, a fall, an object on the target, a moved target, a missed grasp, the robot's limits)"
+                  "target, a fall, an object on the target, a moved target, a missed grasp, the robot's limits, an "
+                  "engine error), with every planning rule's verdict in the CSV's exec_E_successes columns."
                   if any(("exec_%s_task_successes" % e) in header for e in engines_exec) else
                   "Executions are judged by every planning rule (recorded before the task judge).")
         md.append("")

@@ -137,6 +137,20 @@ std::optional<ExecutionColumn> executionColumn(const std::string& col) {
   return std::nullopt;
 }
 
+namespace {
+/// `header` without the task judge's columns: a sweep begun before them (and resumed after) has
+/// files with and without them, and its rows still belong together.
+std::vector<std::string> withoutTaskColumns(const std::vector<std::string>& header) {
+  std::vector<std::string> out;
+  for (const auto& col : header) {
+    const auto ec = executionColumn(col);
+    if (!ec || (ec->field != ExecutionColumn::TaskSuccesses && ec->field != ExecutionColumn::TaskFailures))
+      out.push_back(col);
+  }
+  return out;
+}
+}  // namespace
+
 std::string formatFailures(const std::map<std::string, int>& failures) {
   std::string v;
   for (const auto& [reason, count] : failures) {
@@ -291,11 +305,13 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
       std::vector<std::string> f;
       if (!splitCsv(line, f))
         throw Error(Diagnostic{path, lineNo, 0, "", "unterminated quoted field"});
-      if (header.empty()) {
+      // A header starts each file; files concatenated by hand repeat it, with or without the
+      // task columns (shards resumed across the change), and the rows after it follow it.
+      if (header.empty() || (f != header && !f.empty() && f.front() == "id")) {
         header = f;
         if (out.header.empty())
           out.header = header;
-        else if (header != out.header)
+        else if (withoutTaskColumns(header) != withoutTaskColumns(out.header))
           throw Error(
               Diagnostic{path, lineNo, 0, "",
                          "header differs from " + paths.front() + " (results of another sweep?)"});
@@ -498,6 +514,20 @@ std::string joinHeader(const std::vector<std::string>& header) {
 }
 }  // namespace
 
+bool judgeByRulesIfMixed(std::vector<RunResult>& rows) {
+  bool task = false, rulesOnly = false;
+  for (const auto& r : rows)
+    for (const auto& [engine, t] : r.execution)
+      if (t.trials > 0) (t.taskSuccesses >= 0 ? task : rulesOnly) = true;
+  if (!task || !rulesOnly) return false;
+  for (auto& r : rows)
+    for (auto& [engine, t] : r.execution) {
+      t.taskSuccesses = -1;
+      t.taskFailures.clear();
+    }
+  return true;
+}
+
 CsvAppender::CsvAppender(const std::string& path, std::vector<std::string> header)
     : path_(path), header_(std::move(header)) {
   std::error_code ec;
@@ -517,12 +547,7 @@ CsvAppender::CsvAppender(const std::string& path, std::vector<std::string> heade
       if (!first.empty() && !first.back().empty() && first.back().back() == '\r')
         first.back().pop_back();
       // A sweep begun before the task columns goes on in its own columns.
-      std::vector<std::string> withoutTask;
-      for (const auto& col : header_) {
-        const auto ec = executionColumn(col);
-        if (!ec || (ec->field != ExecutionColumn::TaskSuccesses && ec->field != ExecutionColumn::TaskFailures))
-          withoutTask.push_back(col);
-      }
+      const std::vector<std::string> withoutTask = withoutTaskColumns(header_);
       if (first == withoutTask) header_ = withoutTask;
       if (first != header_)
         throw Error(Diagnostic{path, 1, 0, "",

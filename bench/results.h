@@ -86,14 +86,21 @@ std::vector<std::string> csvHeader(const std::vector<std::string>& executionEngi
 std::string formatCsvRow(const RunResult& result, const std::vector<std::string>& header);
 
 /// Rows of one or more CSV files. A last line without a newline (a row torn by a crash) is ignored;
-/// so is a repeated header line. Throws Error naming file:line for a complete line that does not
-/// parse (wrong field count, bad number) or a header that differs from the first file's.
+/// so is a repeated header line, and a header line with or without the task columns switches the
+/// columns of the rows after it. Throws Error naming file:line for a complete line that does not
+/// parse (wrong field count, bad number) or a header that differs from the first file's in more
+/// than the task columns.
 struct CsvContents {
   std::vector<std::string> header;
   std::vector<RunResult> rows;
   bool tornTail = false;  ///< the (last) file ended in a partial row
 };
 CsvContents readResultsCsv(const std::vector<std::string>& paths);
+
+/// Rows judged both ways next to rows judged by every rule alone (a sweep resumed across the
+/// task columns) cannot share one table: then every row's task verdict is dropped, so reports
+/// judge them all by every rule. Returns whether it did.
+bool judgeByRulesIfMixed(std::vector<RunResult>& rows);
 
 /// Appends rows to a results CSV, durably. Not thread-safe: one writer (the sweep's parent
 /// process) per file.

@@ -623,6 +623,9 @@ ReportOutcome writeReports(const SweepSpec& sweep, const std::string& outDir,
     return a.index != b.index ? a.index < b.index : a.id < b.id;
   });
   outcome.rows = rows.size();
+  if (judgeByRulesIfMixed(rows) && options.log)
+    *options.log << "warning: some runs were executed before the task judge was recorded; every execution is "
+                    "reported as judged by every planning rule\n";
 
   const fs::path logDir = fs::path(outDir) / "logs";
   {

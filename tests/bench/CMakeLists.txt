@@ -38,3 +38,11 @@ if(TARGET planner_bench)
     COMMAND planner_bench --benchmark_min_time=0.01 --iterations-budget 20)
   set_tests_properties(planner_bench_once PROPERTIES TIMEOUT 300 LABELS "bench")
 endif()
+
+# The report scripts' CSV reading (shards with and without the task judge's columns); standard
+# library only, so it runs wherever python3 does.
+find_program(KPMP_TEST_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(KPMP_TEST_PYTHON3)
+  add_test(NAME report_scripts_read_shards_of_both_judges
+    COMMAND ${KPMP_TEST_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/report_scripts_test.py ${PROJECT_SOURCE_DIR})
+endif()

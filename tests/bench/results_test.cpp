@@ -200,6 +200,38 @@ TEST_CASE("shard CSVs merge by concatenation", "[bench][csv]") {
   CHECK(both.rows.size() == 2);
 }
 
+TEST_CASE("shards begun before the task columns and after read together and report by every rule",
+          "[bench][csv]") {
+  TempDir dir;
+  std::vector<std::string> old;
+  for (const auto& col : csvHeader(kEngines))
+    if (col.find("_task_") == std::string::npos) old.push_back(col);
+  {
+    CsvAppender a(dir.file("a.csv"), old);  // a shard resumed across the change keeps its columns
+    a.append(sampleResult(0, "x"));
+    CsvAppender b(dir.file("b.csv"), csvHeader(kEngines));  // a shard begun after it
+    b.append(sampleResult(1, "y"));
+  }
+  writeText(dir.file("merged.csv"), readText(dir.file("a.csv")) + readText(dir.file("b.csv")));
+  for (const auto& paths : {std::vector<std::string>{dir.file("a.csv"), dir.file("b.csv")},
+                            std::vector<std::string>{dir.file("merged.csv")}}) {
+    auto contents = readResultsCsv(paths);
+    REQUIRE(contents.rows.size() == 2);
+    CHECK(contents.rows[0].execution.at("ode").taskSuccesses == -1);
+    CHECK(contents.rows[1].execution.at("ode").taskSuccesses == 18);
+    CHECK(contents.rows[1].execution.at("bullet").successes == 11);
+    // One table does not mix judges: every row is then judged by every rule.
+    CHECK(judgeByRulesIfMixed(contents.rows));
+    for (const auto& row : contents.rows) {
+      CHECK(row.execution.at("ode").headlineSuccesses() == 17);
+      CHECK(row.execution.at("bullet").headlineSuccesses() == 11);
+    }
+  }
+  auto alike = readResultsCsv({dir.file("b.csv")});
+  CHECK_FALSE(judgeByRulesIfMixed(alike.rows));
+  CHECK(alike.rows[0].execution.at("bullet").headlineSuccesses() == 20);
+}
+
 TEST_CASE("a CSV of another sweep is refused", "[bench][csv]") {
   TempDir dir;
   const auto path = dir.file("results.csv");
