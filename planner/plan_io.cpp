@@ -304,6 +304,30 @@ WorldState worldState(const json& j, const std::string& key) {
   return s;
 }
 
+std::string pathOf(const std::string& where, const char* name) { return where.empty() ? name : where + "." + name; }
+/// The member `name` of the object `parent` found at `where` ("" = the top level), read as the
+/// named type; errors name the member's own key ("config.physics.time_step").
+double numberAt(const json& parent, const std::string& where, const char* name) {
+  const std::string key = pathOf(where, name);
+  return number(member(parent, name, key), key);
+}
+std::string textAt(const json& parent, const std::string& where, const char* name) {
+  const std::string key = pathOf(where, name);
+  return text(member(parent, name, key), key);
+}
+bool flagAt(const json& parent, const std::string& where, const char* name) {
+  const std::string key = pathOf(where, name);
+  return flag(member(parent, name, key), key);
+}
+int intAt(const json& parent, const std::string& where, const char* name, int lo = INT_MIN, int hi = INT_MAX) {
+  const std::string key = pathOf(where, name);
+  return intIn(member(parent, name, key), key, lo, hi);
+}
+std::uint64_t unsignedAt(const json& parent, const std::string& where, const char* name) {
+  const std::string key = pathOf(where, name);
+  return unsignedInteger(member(parent, name, key), key);
+}
+
 json configJson(const RunConfig& c) {
   const auto& p = c.planner;
   return json{
@@ -334,42 +358,42 @@ json configJson(const RunConfig& c) {
 }
 void readConfig(const json& j, RunConfig& c) {
   onlyWrittenKeys(j, "config", configJson(RunConfig{}));
-  c.engine = text(member(j, "engine", "config.engine"), "config.engine");
+  c.engine = textAt(j, "config", "engine");
   const json& ph = member(j, "physics", "config.physics");
-  c.physics.timeStep = number(member(ph, "time_step", "config.physics.time_step"), "config.physics.time_step");
-  c.physics.solverIterations = intIn(member(ph, "solver_iterations", "config.physics.solver_iterations"), "config.physics.solver_iterations", 1);
-  c.physics.maxSpeed = number(member(ph, "max_speed", "config.physics.max_speed"), "config.physics.max_speed");
-  c.physics.motorGain = number(member(ph, "motor_gain", "config.physics.motor_gain"), "config.physics.motor_gain");
+  c.physics.timeStep = numberAt(ph, "config.physics", "time_step");
+  c.physics.solverIterations = intAt(ph, "config.physics", "solver_iterations", 1);
+  c.physics.maxSpeed = numberAt(ph, "config.physics", "max_speed");
+  c.physics.motorGain = numberAt(ph, "config.physics", "motor_gain");
   const json& k = member(j, "knowledge", "config.knowledge");
-  c.knowledge.ontology = text(member(k, "ontology", "config.knowledge.ontology"), "config.knowledge.ontology");
-  c.knowledge.rules = text(member(k, "rules", "config.knowledge.rules"), "config.knowledge.rules");
-  c.knowledge.individuals = text(member(k, "individuals", "config.knowledge.individuals"), "config.knowledge.individuals");
+  c.knowledge.ontology = textAt(k, "config.knowledge", "ontology");
+  c.knowledge.rules = textAt(k, "config.knowledge", "rules");
+  c.knowledge.individuals = textAt(k, "config.knowledge", "individuals");
   const json& g = member(j, "goal", "config.goal");
-  c.goal.positionTolerance = number(member(g, "position_tolerance", "config.goal.position_tolerance"), "config.goal.position_tolerance");
-  c.goal.orientationTolerance = number(member(g, "orientation_tolerance", "config.goal.orientation_tolerance"), "config.goal.orientation_tolerance");
-  c.goal.uncertaintySigmas = number(member(g, "uncertainty_sigmas", "config.goal.uncertainty_sigmas"), "config.goal.uncertainty_sigmas");
+  c.goal.positionTolerance = numberAt(g, "config.goal", "position_tolerance");
+  c.goal.orientationTolerance = numberAt(g, "config.goal", "orientation_tolerance");
+  c.goal.uncertaintySigmas = numberAt(g, "config.goal", "uncertainty_sigmas");
   const json& v = member(j, "validity", "config.validity");
-  c.validity.contactVelocityThreshold = number(member(v, "contact_velocity_threshold", "config.validity.contact_velocity_threshold"), "config.validity.contact_velocity_threshold");
-  c.validity.targetMoveTolerance = number(member(v, "target_move_tolerance", "config.validity.target_move_tolerance"), "config.validity.target_move_tolerance");
-  c.validity.fallHeight = number(member(v, "fall_height", "config.validity.fall_height"), "config.validity.fall_height");
+  c.validity.contactVelocityThreshold = numberAt(v, "config.validity", "contact_velocity_threshold");
+  c.validity.targetMoveTolerance = numberAt(v, "config.validity", "target_move_tolerance");
+  c.validity.fallHeight = numberAt(v, "config.validity", "fall_height");
   // Plans written before the tilt check existed were planned without it.
   c.validity.tiltLimit = optionalNumber(v, "tilt_limit", "config.validity.tilt_limit", 0.0);
   const json& p = member(j, "planner", "config.planner");
   auto& q = c.planner;
-  q.type = text(member(p, "type", "config.planner.type"), "config.planner.type");
-  q.maxTime = number(member(p, "max_time", "config.planner.max_time"), "config.planner.max_time");
-  q.maxIterations = unsignedInteger(member(p, "max_iterations", "config.planner.max_iterations"), "config.planner.max_iterations");
-  q.bias = number(member(p, "bias", "config.planner.bias"), "config.planner.bias");
-  q.robustnessThreshold = number(member(p, "robustness_threshold", "config.planner.robustness_threshold"), "config.planner.robustness_threshold");
-  q.confidenceSamples = intIn(member(p, "confidence_samples", "config.planner.confidence_samples"), "config.planner.confidence_samples", 1);
-  q.controlSamples = intIn(member(p, "control_samples", "config.planner.control_samples"), "config.planner.control_samples", 1);
+  q.type = textAt(p, "config.planner", "type");
+  q.maxTime = numberAt(p, "config.planner", "max_time");
+  q.maxIterations = unsignedAt(p, "config.planner", "max_iterations");
+  q.bias = numberAt(p, "config.planner", "bias");
+  q.robustnessThreshold = numberAt(p, "config.planner", "robustness_threshold");
+  q.confidenceSamples = intAt(p, "config.planner", "confidence_samples", 1);
+  q.controlSamples = intAt(p, "config.planner", "control_samples", 1);
   const json& duration = member(p, "control_duration", "config.planner.control_duration");
   if (!duration.is_array() || duration.size() != 2)
     throw BadField{"config.planner.control_duration", "must be [min, max] steps, got " + duration.dump()};
   q.controlDuration = {{intIn(duration[0], "config.planner.control_duration[0]", 1),
                         intIn(duration[1], "config.planner.control_duration[1]", 1)}};
-  q.velocityScale = number(member(p, "velocity_scale", "config.planner.velocity_scale"), "config.planner.velocity_scale");
-  q.rotationWeight = number(member(p, "rotation_weight", "config.planner.rotation_weight"), "config.planner.rotation_weight");
+  q.velocityScale = numberAt(p, "config.planner", "velocity_scale");
+  q.rotationWeight = numberAt(p, "config.planner", "rotation_weight");
   // Absent in format-1 files written before these keys existed: those plans used the defaults
   // of the time (the current ones, except push sampling, which did not exist).
   q.steeredControls =
@@ -384,8 +408,8 @@ void readConfig(const json& j, RunConfig& c) {
   q.pathConfidence = optionalInt(p, "path_confidence", "config.planner.path_confidence", 0, 0, 1);
   // Before it existed: all k propagated.
   q.predictedCandidates = optionalInt(p, "predicted_candidates", "config.planner.predicted_candidates", 0, 0, 1);
-  q.seed = unsignedInteger(member(p, "seed", "config.planner.seed"), "config.planner.seed");
-  q.threads = intIn(member(p, "threads", "config.planner.threads"), "config.planner.threads", 1, kMaxThreads);
+  q.seed = unsignedAt(p, "config.planner", "seed");
+  q.threads = intAt(p, "config.planner", "threads", 1, kMaxThreads);
 }
 
 json statsJson(const PlanStatistics& s) {
@@ -403,27 +427,27 @@ void readStats(const json& j, PlanStatistics& s) {
   json written = statsJson(PlanStatistics{});
   written["rejections"] = nullptr;  // its keys are validity names, checked as counts below
   onlyWrittenKeys(j, "statistics", written);
-  s.solved = flag(member(j, "solved", "statistics.solved"), "statistics.solved");
-  s.approximate = flag(member(j, "approximate", "statistics.approximate"), "statistics.approximate");
-  s.planningTime = number(member(j, "planning_time", "statistics.planning_time"), "statistics.planning_time");
-  s.iterations = unsignedInteger(member(j, "iterations", "statistics.iterations"), "statistics.iterations");
-  s.treeSize = unsignedInteger(member(j, "tree_size", "statistics.tree_size"), "statistics.tree_size");
-  s.propagations = unsignedInteger(member(j, "propagations", "statistics.propagations"), "statistics.propagations");
-  s.steps = unsignedInteger(member(j, "steps", "statistics.steps"), "statistics.steps");
+  s.solved = flagAt(j, "statistics", "solved");
+  s.approximate = flagAt(j, "statistics", "approximate");
+  s.planningTime = numberAt(j, "statistics", "planning_time");
+  s.iterations = unsignedAt(j, "statistics", "iterations");
+  s.treeSize = unsignedAt(j, "statistics", "tree_size");
+  s.propagations = unsignedAt(j, "statistics", "propagations");
+  s.steps = unsignedAt(j, "statistics", "steps");
   const auto trialSteps = j.find("trial_steps");  // absent before it was counted
   s.trialSteps = trialSteps == j.end() ? 0 : unsignedInteger(*trialSteps, "statistics.trial_steps");
-  s.validityChecks = unsignedInteger(member(j, "validity_checks", "statistics.validity_checks"), "statistics.validity_checks");
-  s.rejectedByConfidence = unsignedInteger(member(j, "rejected_by_confidence", "statistics.rejected_by_confidence"), "statistics.rejected_by_confidence");
+  s.validityChecks = unsignedAt(j, "statistics", "validity_checks");
+  s.rejectedByConfidence = unsignedAt(j, "statistics", "rejected_by_confidence");
   const auto rejected = j.find("rejected_plans");  // absent before plan validation existed
   s.rejectedPlans = rejected == j.end() ? 0 : unsignedInteger(*rejected, "statistics.rejected_plans");
-  s.noValidControl = unsignedInteger(member(j, "no_valid_control", "statistics.no_valid_control"), "statistics.no_valid_control");
+  s.noValidControl = unsignedAt(j, "statistics", "no_valid_control");
   const auto settled = j.find("settled_edges");  // absent before free-motion trials were settled
   s.settledEdges = settled == j.end() ? 0 : unsignedInteger(*settled, "statistics.settled_edges");
-  s.engineStepSeconds = number(member(j, "engine_step_seconds", "statistics.engine_step_seconds"), "statistics.engine_step_seconds");
-  s.restoreSeconds = number(member(j, "restore_seconds", "statistics.restore_seconds"), "statistics.restore_seconds");
-  s.validitySeconds = number(member(j, "validity_seconds", "statistics.validity_seconds"), "statistics.validity_seconds");
-  s.cpuSeconds = number(member(j, "cpu_seconds", "statistics.cpu_seconds"), "statistics.cpu_seconds");
-  s.bestGoalDistance = number(member(j, "best_goal_distance", "statistics.best_goal_distance"), "statistics.best_goal_distance");
+  s.engineStepSeconds = numberAt(j, "statistics", "engine_step_seconds");
+  s.restoreSeconds = numberAt(j, "statistics", "restore_seconds");
+  s.validitySeconds = numberAt(j, "statistics", "validity_seconds");
+  s.cpuSeconds = numberAt(j, "statistics", "cpu_seconds");
+  s.bestGoalDistance = numberAt(j, "statistics", "best_goal_distance");
   const json& rejections = member(j, "rejections", "statistics.rejections");
   if (!rejections.is_object())
     throw BadField{"statistics.rejections", "must be an object of validity name: count, got " + rejections.dump()};
@@ -484,7 +508,7 @@ Plan readPlanJson(const std::string& path) {
     onlyKeys(j, "", {"format", "format_version", "run", "scene", "knowledge_hashes", "engine", "seed", "planner",
                      "config", "statistics", "solved", "start", "start_objects", "edges"});
     where = "format_version";
-    plan.formatVersion = intIn(member(j, "format_version", "format_version"), "format_version");
+    plan.formatVersion = intAt(j, "", "format_version");
     if (plan.formatVersion != Plan::kFormatVersion)
       throw Error(Diagnostic{path, 0, 0, "format_version",
                              "unsupported plan format version " + std::to_string(plan.formatVersion) +
@@ -494,11 +518,11 @@ Plan readPlanJson(const std::string& path) {
     const json& sceneEntry = member(j, "scene", "scene");
     onlyKeys(runEntry, "run", {"path", "hash"});
     onlyKeys(sceneEntry, "scene", {"path", "hash"});
-    plan.runPath = text(member(runEntry, "path", "run.path"), "run.path");
+    plan.runPath = textAt(runEntry, "run", "path");
     where = "run.hash";
-    plan.runHash = text(member(runEntry, "hash", "run.hash"), "run.hash");
+    plan.runHash = textAt(runEntry, "run", "hash");
     where = "scene.path";
-    plan.scenePath = text(member(sceneEntry, "path", "scene.path"), "scene.path");
+    plan.scenePath = textAt(sceneEntry, "scene", "path");
     where = "scene.hash";
     // The hash is what lets execute refuse a plan made for another or an edited scene: without
     // one the check could not be made, so a plan without it is not one kpmp plan writes.
@@ -516,11 +540,11 @@ Plan readPlanJson(const std::string& path) {
       }
     }
     where = "engine";
-    plan.engine = text(member(j, "engine", "engine"), "engine");
+    plan.engine = textAt(j, "", "engine");
     where = "seed";
-    plan.seed = unsignedInteger(member(j, "seed", "seed"), "seed");
+    plan.seed = unsignedAt(j, "", "seed");
     where = "planner";
-    plan.plannerType = text(member(j, "planner", "planner"), "planner");
+    plan.plannerType = textAt(j, "", "planner");
     where = "config";
     readConfig(member(j, "config", "config"), plan.config);
     plan.config.sourcePath = plan.runPath;
@@ -528,7 +552,7 @@ Plan readPlanJson(const std::string& path) {
     where = "statistics";
     readStats(member(j, "statistics", "statistics"), plan.stats);
     where = "solved";
-    solvedAtTop = flag(member(j, "solved", "solved"), "solved");
+    solvedAtTop = flagAt(j, "", "solved");
     where = "start";
     plan.start = worldState(member(j, "start", "start"), "start");
     where = "start_objects";

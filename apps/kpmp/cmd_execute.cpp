@@ -119,7 +119,7 @@ CommandRunner addExecuteCommand(CLI::App& app) {
   sub->add_flag("--nominal", args->nominal, "Make trial 0 the unperturbed start");
   sub->add_option("--judge", args->judge,
                   "What fails a trial: task (a hit fixed object or target, a fall, an object on the target, the "
-                  "target moved, the grasp missed, the robot's limits) or rules (every planning rule, the "
+                  "target moved, the grasp missed, the robot's limits, an engine error) or rules (every planning rule, the "
                   "manipulation regions and the contact-velocity threshold too)")
       ->check(CLI::IsMember({"task", "rules"}));
   sub->add_flag("--approximate", args->approximate,

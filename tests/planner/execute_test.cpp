@@ -12,7 +12,8 @@ using namespace kpmp;
 using namespace kpmp::test;
 
 namespace {
-Plan solvedFreePlan(SceneHandle scene) {
+/// A plan that reaches R_goal in `scene` (the mock world's), made from makeRun(scene).
+Plan solvedPlan(SceneHandle scene) {
   RunConfig run = makeRun(scene);
   run.planner.maxIterations = 3000;
   PlanOptions options;
@@ -22,11 +23,30 @@ Plan solvedFreePlan(SceneHandle scene) {
   REQUIRE(plan.stats.solved);
   return plan;
 }
+
+/// `scene`'s knowledge with the blocker's manipulation regions gone: every touch of it breaks a
+/// planning guard.
+ManipulationKnowledge withoutBlockerRegions(const SceneDescription& scene) {
+  ManipulationKnowledge strict = makeKnowledge(scene);
+  for (auto& o : strict.objects)
+    if (o.name == "blocker") o.regions.clear();
+  return strict;
+}
+
+/// One nominal trial with the mock engine, judged by `judge`.
+ExecutionOptions nominalTrial(Rules judge) {
+  ExecutionOptions options;
+  options.engines = mockRegistry();
+  options.trials = 1;
+  options.includeNominal = true;
+  options.judge = judge;
+  return options;
+}
 }  // namespace
 
 TEST_CASE("the nominal replay reproduces the planned states and reaches the goal", "[execute]") {
   auto scene = makeFreeScene();
-  const Plan plan = solvedFreePlan(scene);
+  const Plan plan = solvedPlan(scene);
   ExecutionOptions options;
   options.engines = mockRegistry();
   options.trials = 1;
@@ -40,7 +60,7 @@ TEST_CASE("the nominal replay reproduces the planned states and reaches the goal
 
 TEST_CASE("execution under perturbation counts failures and gives a Wilson interval", "[execute]") {
   auto scene = makeFreeScene();
-  const Plan plan = solvedFreePlan(scene);
+  const Plan plan = solvedPlan(scene);
   ExecutionOptions options;
   options.engines = mockRegistry();
   options.trials = 40;
@@ -74,7 +94,7 @@ TEST_CASE("execute refuses a plan whose scene file changed", "[execute]") {
   }
   auto scene = makeFreeScene();
   scene->sourcePath = path;
-  const Plan plan = solvedFreePlan(scene);
+  const Plan plan = solvedPlan(scene);
   CHECK_FALSE(plan.sceneHash.empty());
   ExecutionOptions options;
   options.engines = mockRegistry();
@@ -109,7 +129,7 @@ TEST_CASE("execute refuses a plan without a scene hash for a run with a scene fi
   std::ofstream(path) << "# stands in for the scene file\n";
   auto scene = makeFreeScene();
   scene->sourcePath = path;
-  Plan plan = solvedFreePlan(scene);
+  Plan plan = solvedPlan(scene);
   plan.sceneHash.clear();  // no hash: the changed-scene check cannot be made
   plan.sourcePath = "edited_plan.json";
   const Diagnostic d = executeError(plan, scene);
@@ -120,7 +140,7 @@ TEST_CASE("execute refuses a plan without a scene hash for a run with a scene fi
 
 TEST_CASE("execute names the plan file and edges[i].control when a control does not fit the robot", "[execute]") {
   auto scene = makeFreeScene();
-  Plan plan = solvedFreePlan(scene);
+  Plan plan = solvedPlan(scene);
   REQUIRE_FALSE(plan.edges.empty());
   const std::size_t last = plan.edges.size() - 1;
   plan.edges[last].control.pop_back();
@@ -194,24 +214,13 @@ TEST_CASE("execute refuses a plan whose knowledge files changed, or that the run
 
 TEST_CASE("the task judge replays past a broken planning guard and both verdicts are reported", "[execute]") {
   auto scene = makeBlockedScene();
-  RunConfig run = makeRun(scene);
-  run.planner.maxIterations = 3000;
-  PlanOptions planOptions;
-  planOptions.engines = mockRegistry();
-  planOptions.threads = 2;
-  const ManipulationKnowledge km = makeKnowledge(*scene);
-  const Plan plan = planRun(run, km, planOptions);
-  REQUIRE(plan.stats.solved);
+  const RunConfig run = makeRun(scene);
+  const Plan plan = solvedPlan(scene);
   // The plan pushes the blocker (it ends elsewhere). With its manipulation regions gone every
   // touch breaks a guard, yet the task holds.
   REQUIRE((plan.edges.back().objects[1].mean.position - scene->objects[1].pose.position).norm() > 1e-3);
-  ManipulationKnowledge strict = km;
-  for (auto& o : strict.objects)
-    if (o.name == "blocker") o.regions.clear();
-  ExecutionOptions options;
-  options.engines = mockRegistry();
-  options.trials = 1;
-  options.includeNominal = true;
+  const ManipulationKnowledge strict = withoutBlockerRegions(*scene);
+  ExecutionOptions options = nominalTrial(Rules::Task);
   const ExecutionReport task = executePlan(plan, run, strict, options);
   REQUIRE(task.results.size() == 1);
   CHECK(task.results[0].task == Validity::Valid);
@@ -252,22 +261,10 @@ TEST_CASE("every rule's verdict is where a replay stopping at the first rule bro
           "the task's failure",
           "[execute]") {
   auto scene = makeBlockedScene();
-  RunConfig run = makeRun(scene);
-  run.planner.maxIterations = 3000;
-  PlanOptions planOptions;
-  planOptions.engines = mockRegistry();
-  planOptions.threads = 2;
-  const ManipulationKnowledge km = makeKnowledge(*scene);
-  const Plan plan = planRun(run, km, planOptions);
-  REQUIRE(plan.stats.solved);
-  ManipulationKnowledge strict = km;  // every touch of the blocker now breaks a guard
-  for (auto& o : strict.objects)
-    if (o.name == "blocker") o.regions.clear();
-  ExecutionOptions options;
-  options.engines = mockRegistry();
-  options.trials = 1;
-  options.includeNominal = true;
-  options.judge = Rules::All;
+  const RunConfig run = makeRun(scene);
+  const Plan plan = solvedPlan(scene);
+  const ManipulationKnowledge strict = withoutBlockerRegions(*scene);
+  ExecutionOptions options = nominalTrial(Rules::All);
   const TrialResult guarded = executePlan(plan, run, strict, options).results[0];
   REQUIRE(guarded.outcome == Validity::OutsideManipulationRegion);
   // The time at the end of the guard's step.
