@@ -157,8 +157,10 @@ TEST_CASE("KRRT plans every shipped scene in both engines, and the plans execute
   // succeeds in most (>= 11) of the 20 executions where there is one; the table's aggregate is
   // lower (its summary in bench/README.md). scenario3 has none at R = 0.6 (at most 6/20) and is
   // covered twice: its fastest seed at R = 0.6, and at R = 0.9, where its plans succeed in most.
-  // scenario2 is covered by its fastest seed in ODE at R = 0.6 (its Bullet plans succeed in 0-1
-  // of 20), and at R = 0.9 by its faster solved seed of two in ODE, whose plan succeeds in most. The scenario3 Bullet rows were re-measured with `kpmp plan --iterations` after
+  // scenario2 is covered by its fastest seed in ODE at R = 0.6, at R = 0.9 by its faster solved
+  // seed of two in ODE, whose plan succeeds in most, and in Bullet by seed 7 at R = 0.6, the one
+  // Bullet plan of the session-11 table (bench/results/planner_table_task) that does the task in
+  // most of its executions (5025 iterations, 34 s on 2 threads). The scenario3 Bullet rows were re-measured with `kpmp plan --iterations` after
   // round shapes got rolling resistance in Bullet (engines/bullet), which changed its plans:
   // the fastest solved seed of 1-6 at R = 0.6, and at R = 0.9 seed 6 (seeds 1, 2, 5 unsolved at
   // 3000 iterations, seed 4 succeeded in 4/20).
@@ -173,6 +175,7 @@ TEST_CASE("KRRT plans every shipped scene in both engines, and the plans execute
       {"scenario3.yaml", "bullet", 0.9, 6, 400, 19, 19},    // 360, 19/20 (19/20; re-measured with rolling resistance)
       {"scenario2.yaml", "ode", 0.6, 2, 3340, 7, 16},       // 3036, 7/20 (16/20)
       {"scenario2.yaml", "ode", 0.9, 8, 5200, 19, 20},      // 4732, 19/20 (20/20)
+      {"scenario2.yaml", "bullet", 0.6, 7, 5530, 6, 11},    // 5025, 6/20 (11/20)
   }));
   if (!builtinEngines().has(c.engine)) return;
   const Shipped s = load(c.run);
