@@ -53,6 +53,7 @@ ControlOutcome propagateControl(IPhysicsWorld& world, const ValidityChecker& che
         outcome.guard = v;
         outcome.guardStep = i;
       }
+      ++counters.validityChecks;  // the task's own check runs as well
       v = checker.check(out, world.contacts(), targetReference, status, Rules::Task);
     }
     outcome.steps = i + 1;
