@@ -70,7 +70,8 @@ user:message_hook(Term, Kind, _Lines) :-
     ;   Kind == silent
     ).
 
-term_message(Term, Text) :-
+term_message(Term0, Text) :-
+    shallow(Term0, 12, Term),
     (   catch(message_to_codes(Term, Codes), _, fail)
     ->  string_codes(Text0, Codes),
         split_string(Text0, "", "\n ", [Text1]),
@@ -126,8 +127,43 @@ with_capture(File, Goal) :-
     ).
 
 fail_with(File, Line, Fmt, Args) :-
-    format(string(Msg), Fmt, Args),
+    maplist(shallow, Args, Short),
+    format(string(Msg), Fmt, Short),
     throw(kpmp_failed(File, Line, Msg)).
+
+%!  shallow(+Term, -Shallow) is det.
+%   Term for a message: subterms below depth 6 become '...', texts beyond 200 characters are
+%   cut. Rules and files hand over terms of any size; a message needs their outline, and writing
+%   a 100000-deep term is a C-stack overflow in SWI-Prolog's writer.
+shallow(T, S) :- shallow(T, 6, S).
+
+shallow(T, _, T) :- var(T), !.
+shallow(T, _, S) :- ( atom(T) ; string(T) ), !, short_text(T, S).
+shallow(T, _, T) :- atomic(T), !.
+shallow(_, 0, '...') :- !.
+shallow(T, D, S) :-
+    compound_name_arity(T, Name, Arity),
+    short_text(Name, Short),
+    D1 is D - 1,
+    Keep is min(Arity, 8),
+    shallow_args(1, Keep, T, D1, Args0),
+    ( Arity > Keep -> append(Args0, ['...'], Args) ; Args = Args0 ),
+    (   Args == []
+    ->  compound_name_arity(S, Short, 0)
+    ;   S =.. [Short|Args]
+    ).
+
+shallow_args(I, N, _, _, []) :- I > N, !.
+shallow_args(I, N, T, D, [A|As]) :-
+    arg(I, T, A0),
+    shallow(A0, D, A),
+    I1 is I + 1,
+    shallow_args(I1, N, T, D, As).
+
+short_text(T, T) :- atom_length(T, N), N =< 200, !.
+short_text(T, S) :-
+    sub_atom(T, 0, 200, _, P),
+    ( atom(T) -> atom_concat(P, '...', S) ; atom_string(P, P1), string_concat(P1, "...", S) ).
 
 
                  /*******************************************
@@ -300,11 +336,15 @@ load_rules(Rules, TimeLimit, Module) :-
                                    TimeLimit,
                                    setup_call_cleanup(
                                        open(Rules, read, In, [encoding(utf8)]),
-                                       load_files(Module:SourceId, [stream(In), if(true), redefine_module(true)]),
+                                       % A directive's prints go to stderr, as a rule's do.
+                                       with_output_to(string(Out),
+                                                      load_files(Module:SourceId,
+                                                                 [stream(In), if(true), redefine_module(true)])),
                                        close(In))),
                                time_limit_exceeded,
                                fail_with(Rules, 0, "loading the rules file (its directives) did not finish within ~w s",
                                          [TimeLimit])))),
+    (   string(Out), Out \== "" -> format(user_error, "~s", [Out]) ; true ),
     forall(required_rule(Name/Arity),
            (   functor(Head, Name, Arity),
                predicate_property(Module:Head, defined)
@@ -653,8 +693,8 @@ goal_text(Goal, Text) :-
 
 arg_text(A, T) :- var(A), !, T = '_'.
 arg_text(A, T) :- atom(A), short_iri(A, T), !.
-arg_text(region(R, _), T) :- !, format(atom(T), 'region(~w, ...)', [R]).
-arg_text(A, T) :- format(atom(T), '~q', [A]).
+arg_text(region(R, _), T) :- !, shallow(R, S), format(atom(T), 'region(~w, ...)', [S]).
+arg_text(A, T) :- shallow(A, S), format(atom(T), '~q', [S]).
 
 check_region(Rules, Pred, Region) :-
     (   valid_region(Region) -> true
@@ -705,4 +745,4 @@ object_knowledge(Rules, Module, TimeLimit, Name-Iri-_, object(Name, ClassName, R
     forall(member(R, Regions), check_region(Rules, compute_manipulation_regions, R)).
 
 short_iri_or_term(T, S) :- atom(T), !, short_iri(T, S).
-short_iri_or_term(T, S) :- format(atom(S), '~q', [T]).
+short_iri_or_term(T, S) :- shallow(T, T1), format(atom(S), '~q', [T1]).

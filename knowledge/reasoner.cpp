@@ -14,6 +14,8 @@
 #include <mutex>
 #include <string>
 #include <thread>
+
+#include <signal.h>
 #include <utility>
 #include <vector>
 
@@ -257,11 +259,22 @@ void ensureEngine() {
   if (ready) return;
   if (!PL_is_initialised(nullptr, nullptr)) {
     static std::string home = "--home=" + prologHome();
-    static const char* argv[] = {"kpmp",     home.c_str(), "-q",   "--no-signals",
-                                 "--no-tty", "--no-packs", "-f",   "none",
-                                 "-F",       "none",       nullptr};
-    if (!PL_initialise(static_cast<int>(sizeof(argv) / sizeof(argv[0]) - 1),
-                       const_cast<char**>(argv)))
+    static const char* argv[] = {"kpmp", home.c_str(), "-q", "--no-tty", "--no-packs",
+                                 "-f",   "none",       "-F", "none",     nullptr};
+    // Prolog's signal handling stays on for one reason: SWI-Prolog finds a C-stack overflow
+    // (its writer, term_string and the compiler recurse in C on a term's depth) by catching the
+    // SIGSEGV on an alternate stack and raises resource_error(c_stack); without the handler a
+    // rule's 100000-deep term crashed kpmp. SIGUSR2 stays Prolog's too: it is its thread alert
+    // (call_with_time_limit signals the rule's thread with it). Every other signal keeps the
+    // host's disposition.
+    struct sigaction before[NSIG];
+    for (int s = 1; s < NSIG; ++s) sigaction(s, nullptr, &before[s]);
+    const bool initialised = PL_initialise(static_cast<int>(sizeof(argv) / sizeof(argv[0]) - 1),
+                                           const_cast<char**>(argv));
+    for (int s = 1; s < NSIG; ++s)
+      if (s != SIGSEGV && s != SIGBUS && s != SIGUSR2 && s != SIGKILL && s != SIGSTOP)
+        sigaction(s, &before[s], nullptr);
+    if (!initialised)
       throw Error("knowledge: cannot initialise SWI-Prolog (home " + prologHome() +
                   "; set SWI_HOME_DIR to the directory `swipl --dump-runtime-variables` calls "
                   "PLBASE)");

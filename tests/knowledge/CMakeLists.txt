@@ -22,3 +22,12 @@ if(TARGET kpmp)
     COMMAND sh -c "out=`$<TARGET_FILE:kpmp> knowledge ${PROJECT_SOURCE_DIR}/tests/data/rules/sleeping_directive.yaml --rule-time-limit 0.5 2>&1`; rc=$?; echo \"$out\"; test $rc -eq 2 && echo \"$out\" | grep -q 'did not finish within'")
   set_tests_properties(knowledge_cli_rules_escaping_the_time_limit_end_with_exit_2 PROPERTIES TIMEOUT 90)
 endif()
+
+# A rules file that prints a 300000-deep term overflows the C stack in SWI-Prolog's writer: kpmp
+# reports Prolog's C-stack error at the directive's line with exit code 2 instead of crashing
+# (a CLI test: Catch2's own SIGSEGV handler would replace the one Prolog catches it with).
+if(TARGET kpmp)
+  add_test(NAME knowledge_cli_deep_term_printed_by_the_rules_ends_with_exit_2
+    COMMAND sh -c "out=`$<TARGET_FILE:kpmp> knowledge ${PROJECT_SOURCE_DIR}/tests/data/rules/deep_term_printed.yaml 2>&1`; rc=$?; echo \"$out\"; test $rc -eq 2 && echo \"$out\" | grep -q 'deep_term_printed.pl:3: knowledge.rules: print/1: C-stack limit'")
+  set_tests_properties(knowledge_cli_deep_term_printed_by_the_rules_ends_with_exit_2 PROPERTIES TIMEOUT 60)
+endif()

@@ -460,6 +460,22 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
     CHECK(d.file == path);
     CHECK_THAT(d.message, Catch::Contains("did not finish"));
   }
+  SECTION("a rule's 300000-deep term is reported shortened, returned or thrown") {
+    // SWI-Prolog writes terms by C recursion: such a term overflowed the C stack (exit 139).
+    const std::string deep = "length(L, 300000), foldl([_, A, f(A)]>>true, L, x, T)";
+    const std::string returned =
+        targetRegionAnsweredBy(dir, "compute_target_region(_, region(T, box(0.7, 0, 0.5, 0.1, 0.1, 0.1))) :- " + deep + ", !.");
+    Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, returned, ""});
+    CHECK(d.file == returned);
+    CHECK_THAT(d.message, Catch::Contains("f(f(f(") && Catch::Contains("..."));
+    CHECK(d.message.size() < 1000);
+    const std::string thrown = editedRules(dir, "    gripper(G),\n", "    gripper(G), " + deep + ", atom_length(T, _),\n");
+    d = expectError(*scene, KnowledgeConfig{kOntology, thrown, ""});
+    CHECK(d.file == thrown);
+    CHECK_THAT(d.message, Catch::Contains("raised"));
+    CHECK(d.message.size() < 1000);
+    // A rule that writes such a term itself: knowledge_cli_deep_term_printed_by_the_rules_ends_with_exit_2.
+  }
   SECTION("a rule that reads from the terminal gets end of file, not a hang") {
     const std::string path =
         editedRules(dir, "    gripper(G),\n", "    gripper(G), read(T), T == end_of_file,\n");
