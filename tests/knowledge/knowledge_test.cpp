@@ -408,6 +408,30 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
     CHECK(d.file == rules);
     CHECK_THAT(d.message, Catch::Contains("empty"));
   }
+  SECTION("an entity-expansion bomb in the ontology is refused at its declaration, before parsing") {
+    // Nine levels of ten references: 3e10 characters, which SWI-Prolog's parser would allocate.
+    std::string owl = readFile(kOntology);
+    std::string bomb = "<!ENTITY l0 \"lollollollollollollollollollol\">";
+    for (int i = 1; i <= 8; ++i) {
+      bomb += "\n  <!ENTITY l" + std::to_string(i) + " \"";
+      for (int k = 0; k < 10; ++k) bomb += "&l" + std::to_string(i - 1) + ";";
+      bomb += "\">";
+    }
+    const std::string first = "<!ENTITY owl";
+    const auto at = owl.find(first);
+    REQUIRE(at != std::string::npos);
+    owl.insert(at, bomb + "\n  ");
+    const auto label = owl.find("<rdfs:label");
+    REQUIRE(label != std::string::npos);
+    owl.insert(label, "<!-- &l8; is never used: the declaration alone is refused -->\n");
+    const std::string path = writeFile(dir, "bomb.owl", owl);
+    const auto line = 1 + std::count(owl.begin(), owl.begin() + static_cast<std::ptrdiff_t>(owl.find("<!ENTITY l5")), '\n');
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{path, kRules, ""});
+    CHECK(d.file == path);
+    CHECK(d.key == "knowledge.ontology");
+    CHECK(d.line == line);
+    CHECK_THAT(d.message, Catch::Contains("'l5' expands to more than"));
+  }
   SECTION("a file that is not RDF at all") {
     const std::string path = writeFile(dir, "plain.owl", "this is not an ontology\n");
     const Diagnostic d = expectError(*scene, KnowledgeConfig{path, kRules, ""});
