@@ -16,7 +16,7 @@ configure_file(bridge_pl.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/knowledge/br
 kpmp_add_library(kpmp_knowledge kpmp::knowledge
   SOURCES
     reasoner.cpp
-    xml_entities.cpp
+    xml_prescan.cpp
   PUBLIC_LIBS
     kpmp::core
   PRIVATE_LIBS

@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "knowledge/bridge_pl.h"
-#include "knowledge/xml_entities.h"
+#include "knowledge/xml_prescan.h"
 
 namespace kpmp {
 namespace {
@@ -383,7 +383,11 @@ ManipulationKnowledge reason(const SceneDescription& scene, const KnowledgeConfi
   if (!(options.ruleTimeLimit > 0.0)) throw Error("knowledge: ruleTimeLimit must be > 0 s");
   const int target = scene.targetIndex();
   checkEntityExpansion(config.ontology, "knowledge.ontology");
-  if (!config.individuals.empty()) checkEntityExpansion(config.individuals, "knowledge.individuals");
+  checkNumericLiterals(config.ontology, "knowledge.ontology");
+  if (!config.individuals.empty()) {
+    checkEntityExpansion(config.individuals, "knowledge.individuals");
+    checkNumericLiterals(config.individuals, "knowledge.individuals");
+  }
 
   std::lock_guard<std::mutex> lock(engineMutex());
   // Loading the rules, and per object two rule calls, besides the target region's two.

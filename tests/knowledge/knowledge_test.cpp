@@ -602,16 +602,20 @@ TEST_CASE("a literal of the individuals file that is not a number is reported at
   const std::string good = "<kpmp:hasLength rdf:datatype=\"&xsd;double\">0.15</kpmp:hasLength>";
   const std::string owl = readFile(kExampleIndividuals);
   const auto line = 1 + std::count(owl.begin(), owl.begin() + static_cast<std::ptrdiff_t>(owl.find(good)), '\n');
-  const std::string path = editedIndividuals(
-      scratchDir("literals"), {{good, "<kpmp:hasLength rdf:datatype=\"&xsd;double\">long</kpmp:hasLength>"}});
-  const Diagnostic d = expectError(*loadRun(kSource + "/configs/runs/scenario1.yaml").scene,
-                                   KnowledgeConfig{kOntology, kRules, path});
-  CHECK(d.file == path);
-  // The RDF parser records the line of the individual's element, which holds the literal.
-  CHECK(d.line > 0);
-  CHECK(d.line <= line);
-  CHECK(line - d.line < 10);
-  CHECK_THAT(d.message, Catch::Contains("hasLength") && Catch::Contains("long"));
+  // "NaN" and "INF" too: SWI-Prolog's RDF store silently replaced them by an earlier literal's
+  // number (a 1 cm half extent became 15 cm), so they are refused in the file's text.
+  for (const char* bad : {"long", "NaN", "-INF", "0x1p-3"}) {
+    INFO("literal " << bad);
+    const std::string path = editedIndividuals(
+        scratchDir("literals"),
+        {{good, std::string("<kpmp:hasLength rdf:datatype=\"&xsd;double\">") + bad + "</kpmp:hasLength>"}});
+    const Diagnostic d = expectError(*loadRun(kSource + "/configs/runs/scenario1.yaml").scene,
+                                     KnowledgeConfig{kOntology, kRules, path});
+    CHECK(d.file == path);
+    CHECK(d.key == "knowledge.individuals");
+    CHECK(d.line == line);
+    CHECK_THAT(d.message, Catch::Contains("kpmp:hasLength") && Catch::Contains(bad));
+  }
 }
 
 TEST_CASE("an individual whose role contradicts the scene's is rejected in the individuals file",

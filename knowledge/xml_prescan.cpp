@@ -1,6 +1,9 @@
-#include "knowledge/xml_entities.h"
+#include "knowledge/xml_prescan.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -71,10 +74,18 @@ class Expansion {
 
 }  // namespace
 
-void checkEntityExpansion(const std::string& path, const std::string& key) {
+namespace {
+bool readText(const std::string& path, std::string* text) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) return;
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in) return false;
+  text->assign((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return true;
+}
+}  // namespace
+
+void checkEntityExpansion(const std::string& path, const std::string& key) {
+  std::string text;
+  if (!readText(path, &text)) return;
   const auto doctype = text.find("<!DOCTYPE");
   if (doctype == std::string::npos) return;
   const auto open = text.find('[', doctype);
@@ -97,6 +108,42 @@ void checkEntityExpansion(const std::string& path, const std::string& key) {
   }
   Expansion expansion(declarations, path, key);
   for (const auto& [k, d] : declarations) expansion.size(k);
+}
+
+void checkNumericLiterals(const std::string& path, const std::string& key) {
+  std::string text;
+  if (!readText(path, &text)) return;
+  static const std::regex typed(R"re(<([^\s>/!?]+)[^>]*?\srdf:datatype\s*=\s*["'][^"']*[#;](double|float|decimal|integer|int|long|short|byte|nonNegativeInteger|positiveInteger|negativeInteger|nonPositiveInteger|unsignedInt|unsignedLong|unsignedShort|unsignedByte)["'][^>]*>([^<]*)<)re");
+  int line = 1;
+  auto counted = text.cbegin();
+  for (std::sregex_iterator m(text.cbegin(), text.cend(), typed), end; m != end; ++m) {
+    std::string lexical = (*m)[3];
+    const auto b = lexical.find_first_not_of(" \t\r\n");
+    const auto e = lexical.find_last_not_of(" \t\r\n");
+    lexical = b == std::string::npos ? "" : lexical.substr(b, e - b + 1);
+    if (lexical.find('&') != std::string::npos) continue;
+    const bool integral = (*m)[2] != "double" && (*m)[2] != "float" && (*m)[2] != "decimal";
+    // XML Schema spells numbers with digits, a sign, a point and an exponent: anything strtod
+    // reads beyond that (nan, inf, hex) is not one.
+    bool ok = !lexical.empty() &&
+              lexical.find_first_not_of(integral ? "+-0123456789" : "+-0123456789.eE") == std::string::npos;
+    if (ok) {
+      errno = 0;
+      char* stop = nullptr;
+      const double v = std::strtod(lexical.c_str(), &stop);
+      ok = stop == lexical.c_str() + lexical.size() && std::isfinite(v) && errno != ERANGE;
+    }
+    if (ok) continue;
+    const auto at = text.cbegin() + m->position();
+    line += static_cast<int>(std::count(counted, at, '\n'));
+    counted = at;
+    Diagnostic d;
+    d.file = path;
+    d.line = line;
+    d.key = key;
+    d.message = (*m)[1].str() + " is \"" + lexical.substr(0, 40) + "\", not a finite xsd:" + (*m)[2].str();
+    throw Error(d);
+  }
 }
 
 }  // namespace kpmp
