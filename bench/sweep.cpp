@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 const std::vector<SweepParameter>& sweepParameters() {
   static const std::vector<SweepParameter> params = {
       {"bias", false, 0.0, 1.0, "B, probability of sampling in the target region"},
-      {"robustness_threshold", false, 0.0, 1.0, "R_threshold, minimum confidence index"},
+      {"robustness_threshold", false, 0.0, 1.0, "R_threshold, minimum confidence index", true},
       {"confidence_samples", true, 1, 1000, "n, trials of the confidence index"},
       {"control_samples", true, 1, 1000, "k, controls tried per expansion"},
       {"velocity_scale", false, 1e-6, 1.0, "fraction of the URDF joint velocity limits"},
@@ -472,10 +472,10 @@ class SweepReader {
                std::string(param->meaning) + ": expected a whole number, got " + value.Scalar());
       return false;
     }
-    if (out < param->min || out > param->max) {
+    if (out < param->min || out > param->max || (param->maxExcluded && out == param->max)) {
       p_.error(value, key,
                std::string(param->meaning) + ": " + value.Scalar() + " is outside [" +
-                   formatNumber(param->min) + ", " + formatNumber(param->max) + "]");
+                   formatNumber(param->min) + ", " + formatNumber(param->max) + (param->maxExcluded ? ")" : "]"));
       return false;
     }
     return true;

@@ -51,6 +51,7 @@ struct SweepParameter {
   double min;
   double max;
   const char* meaning;  ///< one line for error messages and docs
+  bool maxExcluded = false;  ///< values must stay below max (robustness_threshold: c > R keeps an edge)
 };
 
 /// Every parameter set/vary accepts, in the fixed order the CSV lists them.

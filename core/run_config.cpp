@@ -269,6 +269,9 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
   // Beyond 0.1 s a rigid-body step cannot resolve a push at all; it is surely a unit mistake.
   if (std::isfinite(ph.timeStep) && ph.timeStep > 0.1)
     add("physics.time_step", "time step " + fmt(ph.timeStep) + " s is too large (at most 0.1 s)");
+  else if (std::isfinite(ph.timeStep) && ph.timeStep > 0.0 && ph.timeStep < kMinTimeStep)
+    add("physics.time_step", "time step " + fmt(ph.timeStep) + " s is too small (at least " + fmt(kMinTimeStep) +
+                                 " s: every planned second would take more than 10000 steps)");
   if (ph.solverIterations < 1)
     add("physics.solver_iterations",
         "must be at least 1, got " + std::to_string(ph.solverIterations));
@@ -306,7 +309,10 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
   }
   positive("planner.max_time", p.maxTime, "s");
   unitInterval("planner.bias", p.bias);
-  unitInterval("planner.robustness_threshold", p.robustnessThreshold);
+  // An edge is kept when its confidence c > R_threshold (Alg. 4), so R = 1 would keep none.
+  if (!(p.robustnessThreshold >= 0.0 && p.robustnessThreshold < 1.0))
+    add("planner.robustness_threshold",
+        "must lie in [0, 1) (an edge is kept when its confidence exceeds it), got " + fmt(p.robustnessThreshold));
   // Upper bounds as for a sweep's set/vary (bench/sweep.cpp): beyond them a run cannot finish
   // (each confidence sample and control is a simulation) or its buffers cannot be allocated.
   if (p.confidenceSamples < 1)
@@ -327,6 +333,9 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
     add("planner.control_duration", "reversed duration range [" + std::to_string(dmin) + ", " +
                                         std::to_string(dmax) + "]; expected [min, max]");
   // One control is simulated to its end before T_max is looked at again: keep it short.
+  else if (dmax > kMaxControlSteps)
+    add("planner.control_duration", "a control of " + std::to_string(dmax) + " steps is too long (at most " +
+                                        std::to_string(kMaxControlSteps) + " propagation steps)");
   else if (std::isfinite(ph.timeStep) && ph.timeStep > 0.0 && dmax * ph.timeStep > kMaxControlSeconds)
     add("planner.control_duration", "a control of " + std::to_string(dmax) + " steps lasts " +
                                         fmt(dmax * ph.timeStep) + " s; at most " + fmt(kMaxControlSeconds) +

@@ -49,6 +49,11 @@ constexpr int kMaxThreads = 256;
 /// s of motion one control may last (planner.control_duration's maximum x physics.time_step): a
 /// control is simulated to its end before the time limit is checked again.
 constexpr double kMaxControlSeconds = 60.0;
+/// Longest control in propagation steps (planner.control_duration's maximum): KRRT simulates a
+/// control to its end before it looks at T_max again, so a longer one would overrun the limit.
+constexpr int kMaxControlSteps = 10000;
+/// Shortest physics.time_step (s): 10 kHz, beyond which no planning budget covers a motion.
+constexpr double kMinTimeStep = 1e-4;
 
 /// KRRT and baseline parameters; names in comments are the paper's.
 struct PlannerConfig {

@@ -426,6 +426,28 @@ TEST_CASE("validateRunParameters checks every range", "[config]") {
   const auto ds = validateRunParameters(reversed);
   REQUIRE(ds.size() == 1);
   CHECK(ds[0].message.find("reversed") != std::string::npos);
+
+  // Values that pass a plain range check but cannot make a plan, or overrun every time limit.
+  auto only = [&](RunConfig r, const char* key) {
+    const auto found = validateRunParameters(r);
+    INFO(key << ": " << (found.empty() ? std::string("accepted") : found[0].message));
+    REQUIRE(found.size() == 1);
+    CHECK(found[0].key == key);
+  };
+  RunConfig all = run;
+  all.planner.robustnessThreshold = 1.0;  // c > R keeps an edge: none would be kept
+  only(all, "planner.robustness_threshold");
+  all = run;
+  all.physics.timeStep = 1e-6;  // a second of motion would be a million steps
+  only(all, "physics.time_step");
+  all = run;
+  all.planner.controlDuration = {{5, kMaxControlSteps + 1}};
+  only(all, "planner.control_duration");
+  all = run;
+  all.planner.robustnessThreshold = 0.99;
+  all.physics.timeStep = kMinTimeStep;
+  all.planner.controlDuration = {{5, kMaxControlSteps}};
+  CHECK(validateRunParameters(all).empty());
 }
 
 TEST_CASE("validateScene accepts a clean inline scene", "[config]") {
