@@ -3,6 +3,8 @@
 // Planner Arena database, the plots and summary.md from the CSV(s) in DIR.
 #include <CLI/CLI.hpp>
 
+#include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -16,9 +18,30 @@
 #include "core/error.h"
 #include "engines/builtin.h"
 
+#include <sys/prctl.h>
+#include <unistd.h>
+
 namespace kpmp::cli {
 
 namespace {
+
+/// The sweep's --out directory, for the message of an interrupted sweep (set before it runs).
+std::string& interruptedOut() {
+  static std::string out;
+  return out;
+}
+
+/// SIGINT/SIGTERM during a sweep: say that the finished runs are kept and how to go on, then end
+/// as the signal would (only async-signal-safe calls: write, signal, raise).
+extern "C" void sayHowToResume(int sig) {
+  const char* a = "\nkpmp bench: interrupted; the finished runs are kept in ";
+  const char* b = "/results.csv; run the same command with --resume to go on\n";
+  (void)!::write(STDERR_FILENO, a, std::strlen(a));
+  (void)!::write(STDERR_FILENO, interruptedOut().data(), interruptedOut().size());
+  (void)!::write(STDERR_FILENO, b, std::strlen(b));
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
 
 struct BenchArgs {
   std::string sweep;
@@ -64,6 +87,10 @@ CommandRunner addBenchCommand(CLI::App& app) {
 
     if (!a->worker.empty()) {
       if (a->workerOut.empty()) throw Error("--worker needs --worker-out");
+      // A worker ends with its sweep: Ctrl-C reaches the whole process group, but a signal to
+      // the parent alone left the worker running to write a row nobody would read.
+      ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+      if (::getppid() == 1) return kExitFailure;
       context.exitOnReasoningOverrun = true;  // the parent records a dead worker as a crash
       bench::runWorker(sweep, a->worker, a->workerOut, context);
       return kExitOk;
@@ -83,7 +110,12 @@ CommandRunner addBenchCommand(CLI::App& app) {
       options.workerArgv = {"/proc/self/exe", "bench",
                             std::filesystem::absolute(a->sweep).string()};
       if (!a->only.empty()) options.only = {a->only};
+      interruptedOut() = out;
+      std::signal(SIGINT, sayHowToResume);
+      std::signal(SIGTERM, sayHowToResume);
       const auto result = bench::runSweep(sweep, options, context);
+      std::signal(SIGINT, SIG_DFL);
+      std::signal(SIGTERM, SIG_DFL);
       std::cout << "sweep '" << sweep.name << "': " << result.ran << " run(s) done";
       if (result.skipped) std::cout << ", " << result.skipped << " already done";
       if (result.failed)

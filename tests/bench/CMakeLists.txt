@@ -32,6 +32,15 @@ if(TARGET kpmp::bench)
     COMMAND sh -c "for d in logs_file work_file db_dir; do $<TARGET_FILE:kpmp> bench ${PROJECT_SOURCE_DIR}/configs/bench/smoke.yaml --jobs 2 --out ${_bad_out}/$d 2>${_bad_out}/$d.err; test $? -eq 2 || exit 1; grep -q \"${_bad_out}/$d/\" ${_bad_out}/$d.err || exit 1; test ! -e ${_bad_out}/$d/results.csv || exit 1; done")
 endif()
 
+if(TARGET kpmp::bench)
+  # kill -INT of the bench process alone: its worker ends too, the message says how to resume,
+  # and --resume finishes the sweep.
+  add_test(NAME bench_cli_interrupted_sweep_ends_its_worker_and_resumes
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_interrupted_sweep.sh $<TARGET_FILE:kpmp> ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/interrupted_sweep)
+  set_tests_properties(bench_cli_interrupted_sweep_ends_its_worker_and_resumes PROPERTIES TIMEOUT 600 LABELS "bench")
+endif()
+
 if(TARGET planner_bench)
   # Every benchmark runs once in CI with a tiny budget so it cannot rot (timings are not checked).
   add_test(NAME planner_bench_once
