@@ -110,7 +110,8 @@ CommandRunner addExecuteCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("execute", "Replay a plan open-loop under pose uncertainty");
   sub->add_option("plan", args->plan, "Plan file written by kpmp plan --out")->required();
   sub->add_option("--run", args->run, "Run file (default: the one recorded in the plan)");
-  sub->add_option("--engine", args->engine, "Engine to execute in (default: the planning engine)");
+  sub->add_option("--engine", args->engine, "Engine to execute in (default: the planning engine)")
+      ->check(nonEmptyEngine());
   sub->add_option("--trials", args->trials, "Number of perturbed executions")->check(integerIn(1, 1000000));
   sub->add_option("--sigma", args->sigma, "Std. dev. of x, y (m) and yaw (rad) instead of the scene's (<= 1)")
       ->check(nonNegativeFinite(1.0));

@@ -159,7 +159,8 @@ CommandRunner addPlanCommand(CLI::App& app) {
   auto args = std::make_shared<PlanArgs>();
   CLI::App* sub = app.add_subcommand("plan", "Plan the grasp approach of a run file (KRRT or a baseline)");
   sub->add_option("run", args->run, "Run file (configs/runs/*.yaml)")->required();
-  sub->add_option("--engine", args->engine, "Physics engine (overrides the run file)");
+  sub->add_option("--engine", args->engine, "Physics engine (overrides the run file)")
+      ->check(nonEmptyEngine());
   args->seedOption =
       sub->add_option("--seed", args->seed, "Random seed (overrides planner.seed)")->check(unsignedInteger());
   sub->add_option("--time", args->time, "Time limit T_max in s (overrides planner.max_time)")

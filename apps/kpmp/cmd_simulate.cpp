@@ -159,7 +159,8 @@ CommandRunner addSimulateCommand(CLI::App& app) {
       "Run a scene forward under a constant joint-velocity command and report object motion");
   sub->add_option("run", options->runFile, "run file (configs/runs/*.yaml)")->required();
   sub->add_option("--engine", options->engine,
-                  "physics engine, overriding the run file's (ode, bullet)");
+                  "physics engine, overriding the run file's (ode, bullet)")
+      ->check(nonEmptyEngine());
   sub->add_option("--seconds", options->seconds, "simulated time in s (default 2, at most 3600)")
       ->check(positiveFinite(3600));
   sub->add_option(

@@ -25,6 +25,13 @@ inline void requireEngine(const std::string& name) {
                          "unknown or not compiled engine '" + name + "' (this build has: " + known + ")"});
 }
 
+/// An engine name that is not the empty string (`--engine ''` used to mean the run file's engine).
+inline CLI::Validator nonEmptyEngine() {
+  return CLI::Validator(
+      [](std::string& v) { return v.empty() ? std::string("is empty: name an engine (ode, bullet)") : std::string(); },
+      "ENGINE", "non-empty");
+}
+
 /// A path that is not the empty string (`--out ''` would otherwise mean "no file" or a default).
 inline CLI::Validator nonEmptyPath() {
   return CLI::Validator([](std::string& v) { return v.empty() ? std::string("is empty: name a path") : std::string(); },

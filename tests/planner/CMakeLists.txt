@@ -32,7 +32,7 @@ if(TARGET kpmp)
     # Bad flags are bad input (exit 2) before any planning, never a silent fallback to the run file.
     set(_run ${PROJECT_SOURCE_DIR}/configs/runs/scenario1.yaml)
     foreach(_flags "--time -1" "--time nan" "--threads 0" "--threads 100000" "--seed -1" "--iterations -1"
-                   "--engine physx" "--out /nonexistent_dir/plan.json" "--out /dev/null" "--out ${CMAKE_CURRENT_BINARY_DIR}" "--out ''"
+                   "--engine physx" "--engine ''" "--out /nonexistent_dir/plan.json" "--out /dev/null" "--out ${CMAKE_CURRENT_BINARY_DIR}" "--out ''"
                    "--planner rrt --full-trials" "--planner sst --eager-confidence")
       string(MAKE_C_IDENTIFIER "${_flags}" _name)
       add_test(NAME planner_cli_plan_rejects${_name}
