@@ -97,6 +97,17 @@ ExecutionReport executePlan(const Plan& plan, const RunConfig& runIn, const Mani
                              "has " + std::to_string(plan.edges[i].control.size()) +
                                  " joint velocities, the robot of the scene " + std::to_string(context.controlLimits().size()) +
                                  " arm joints"});
+  // No planner makes a control faster than the URDF allows (the run's velocity_scale of it):
+  // a faster one is an edited plan, and would only blow the simulation up.
+  for (std::size_t i = 0; i < plan.edges.size(); ++i)
+    for (std::size_t j = 0; j < plan.edges[i].control.size(); ++j) {
+      const double limit = context.controlLimits()[j] / run.planner.velocityScale;
+      const double u = plan.edges[i].control[j];
+      if (!(std::abs(u) <= limit * (1.0 + 1e-9)))
+        throw Error(Diagnostic{planFile, 0, 0, "edges[" + std::to_string(i) + "].control[" + std::to_string(j) + "]",
+                               "is " + std::to_string(u) + " rad/s, beyond the joint's URDF velocity limit " +
+                                   std::to_string(limit) + " rad/s (an edited plan file?)"});
+    }
 
   ExecutionReport report;
   report.engine = engine;

@@ -299,7 +299,9 @@ WorldState worldState(const json& j, const std::string& key) {
     s.bodies.push_back(bs);
   }
   // The recorded hash is the written state's: an edit of any value shows.
-  if (const auto h = j.find("hash"); h != j.end() && hashToString(s.hash()) != text(*h, key + ".hash"))
+  const auto h = j.find("hash");
+  if (h == j.end()) throw BadField{key + ".hash", "is missing (it shows whether the state was edited)"};
+  if (hashToString(s.hash()) != text(*h, key + ".hash"))
     throw BadField{key + ".hash", "does not match the state recorded with it (an edited plan file?)"};
   return s;
 }

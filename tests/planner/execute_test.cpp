@@ -152,6 +152,19 @@ TEST_CASE("execute names the plan file and edges[i].control when a control does 
   CHECK(d.message.find(std::to_string(plan.edges[last].control.size()) + " joint velocities") != std::string::npos);
 }
 
+TEST_CASE("execute refuses a control faster than the URDF allows and names it", "[execute]") {
+  auto scene = makeFreeScene();
+  Plan plan = solvedPlan(scene);
+  REQUIRE_FALSE(plan.edges.empty());
+  plan.sourcePath = "edited.json";
+  plan.edges[0].control[2] = 1e300;
+  const Diagnostic d = executeError(plan, scene);
+  INFO(d.format());
+  CHECK(d.file == "edited.json");
+  CHECK(d.key == "edges[0].control[2]");
+  CHECK(d.message.find("URDF velocity limit") != std::string::npos);
+}
+
 TEST_CASE("execute refuses a plan whose knowledge files changed, or that the run's files do not match",
           "[execute]") {
   const std::string rules = std::string(KPMP_BINARY_DIR) + "/planner_test_rules.pl";

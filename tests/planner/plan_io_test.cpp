@@ -187,6 +187,7 @@ TEST_CASE("a plan file with a bad edge or bad recorded parameters is rejected at
       {"start_objects[0].mean", [](nlohmann::json& j) { j["start_objects"][0]["mean"] = 1; }},
       // The start state, its objects and each edge's values are checked, not only read.
       {"start.hash", [](nlohmann::json& j) { j["start"]["q"][0] = j["start"]["q"][0].get<double>() + 0.1; }},
+      {"start.hash", [](nlohmann::json& j) { j["start"].erase("hash"); }},
       {"start.qd", [](nlohmann::json& j) { j["start"]["qd"].erase(0); }},
       {"start.bodies[0].pose.quat", [](nlohmann::json& j) { j["start"]["bodies"][0]["pose"]["quat"] = {1, 1, 0, 0}; }},
       {"start_objects[0].sigma", [](nlohmann::json& j) { j["start_objects"][0]["sigma"] = {0.01, -0.01, 0.05}; }},
