@@ -82,8 +82,14 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
 
   const WorldState& start = context.startState();
   const Validity startVerdict = context.checker().checkWithoutContacts(start, context.startTargetPose());
+  // The scene file is what a user edits to fix a start: name it, and the key at fault.
+  const std::string startKey = [&](Validity v) {
+    return v == Validity::JointLimit || v == Validity::SelfCollision ? std::string("robot.initial_joints")
+                                                                     : std::string("objects");
+  }(startVerdict);
   if (startVerdict != Validity::Valid)
-    throw Error(std::string("the start state is invalid: ") + toString(startVerdict));
+    throw Error(Diagnostic{run.scene->sourcePath, 0, 0, startKey,
+                           std::string("the start state is invalid: ") + toString(startVerdict)});
   // A start whose contacts are already invalid (an object on the target, the arm in a fixed
   // body) would fail every propagation at its first step, and the search would spin until T_max.
   {
@@ -106,7 +112,8 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
       if (index >= 0)
         throw Error(Diagnostic{run.scene->sourcePath, run.scene->objects[static_cast<std::size_t>(index)].sourceLine, 0,
                                "objects[" + std::to_string(index) + "].pose", what});
-      throw Error(what);
+      const bool robotOnly = table[c.a].linkIndex >= 0 && table[c.b].linkIndex >= 0;
+      throw Error(Diagnostic{run.scene->sourcePath, 0, 0, robotOnly ? "robot.initial_joints" : "robot", what});
     }
   }
 

@@ -589,3 +589,25 @@ TEST_CASE("a start whose contacts are invalid is bad input naming the object, no
     CHECK_THAT(d.message, Catch::Contains("object_hit_target"));
   }
 }
+
+TEST_CASE("a start outside the joint limits is bad input naming the scene file and robot.initial_joints",
+          "[krrt][start]") {
+  auto scene = makeBlockedScene();
+  scene->sourcePath = "blocked.yaml";
+  // Past the joint's upper limit (a scene file's joints are checked when it is loaded; an edited
+  // scene in memory is not).
+  const auto& joint = scene->robotModel->joints()[static_cast<std::size_t>(scene->robotModel->armJoints()[0])];
+  scene->robot.initialJoints[0] = joint.limits.upper + 0.5;
+  RunConfig run = makeRun(scene);
+  PlanOptions options;
+  options.engines = mockRegistry();
+  try {
+    planRun(run, makeKnowledge(*scene), options);
+    FAIL("planned from an invalid start");
+  } catch (const Error& e) {
+    const Diagnostic& d = e.diagnostics().front();
+    CHECK(d.file == "blocked.yaml");
+    CHECK(d.key == "robot.initial_joints");
+    CHECK_THAT(d.message, Catch::Contains("joint_limit"));
+  }
+}
