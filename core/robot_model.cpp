@@ -277,6 +277,13 @@ std::shared_ptr<const RobotModel> RobotModel::fromUrdfString(const std::string& 
             l.effort >= 0.0))
         fail(sourceName,
              "joint '" + uj.name + "' has a negative or non-finite velocity or effort limit");
+      // Both engines drive a moving joint by a velocity motor of at most its effort: zero (URDF's
+      // default when a limit is left out) would be a joint that never moves.
+      if (joint.type != JointType::Fixed && !(l.effort > 0.0 && l.velocity > 0.0))
+        fail(sourceName,
+             "joint '" + uj.name + "' has a zero " + (l.effort > 0.0 ? "velocity" : "effort") +
+                 " limit; kpmp drives every moving joint by a velocity motor within <limit effort=... velocity=...>",
+             elementLine(xml, "joint", uj.name));
       link.parentJoint = static_cast<int>(model->joints_.size());
       if (joint.type == JointType::Revolute || joint.type == JointType::Continuous) {
         // Prismatic joints are the gripper's fingers: one with the arm continuing below it would

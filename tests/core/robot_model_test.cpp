@@ -459,6 +459,16 @@ TEST_CASE("URDFs no engine can simulate are rejected at the link or joint's line
   CHECK(lineOf(urdf("<inertial><mass value='1'/><inertia ixx='-1' iyy='0.1' izz='0.1' ixy='0' ixz='0' iyz='0'/></inertial>",
                     "0 0 0.1")) == 7);      // an inertia that is not positive semi-definite
   CHECK(lineOf(urdf(good, "0 0 1e300")) == 3);  // a joint offset far beyond any robot
+  // A moving joint with a zero effort or velocity limit (URDF's default for a left-out one):
+  // ODE and Bullet refused it only when a world was built, so kpmp check passed it.
+  auto withLimit = [&](const std::string& limit) {
+    std::string xml = urdf(good, "0 0 0.1");
+    const std::string stock = "velocity='1' effort='1'";
+    xml.replace(xml.find(stock), stock.size(), limit);
+    return xml;
+  };
+  CHECK(lineOf(withLimit("velocity='1' effort='0'")) == 3);
+  CHECK(lineOf(withLimit("velocity='0' effort='1'")) == 3);
   // An exported tensor rounded to 5 digits (a thin rod turned 45 deg): its smallest principal
   // moment comes out at -1e-7, rounding, not a bad inertia.
   CHECK(lineOf(urdf("<inertial><mass value='1'/><inertia ixx='0.00294' iyy='0.0010416' izz='0.0010416' ixy='0' ixz='0' iyz='0.0010417'/></inertial>",
