@@ -278,6 +278,11 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
   else if (ph.solverIterations > 10000)
     add("physics.solver_iterations", "at most 10000, got " + std::to_string(ph.solverIterations));
   positive("physics.max_speed", ph.maxSpeed, "m/s");
+  // The speed beyond which a body counts as blown up: below the arm's own speeds every step of
+  // every motion would be a blow-up.
+  if (std::isfinite(ph.maxSpeed) && ph.maxSpeed > 0.0 && ph.maxSpeed < 1.0)
+    add("physics.max_speed", "a blow-up speed of " + fmt(ph.maxSpeed) +
+                                 " m/s is below the arm's own speeds (at least 1 m/s; the default is 50)");
   positive("physics.motor_gain", ph.motorGain, "dimensionless");
 
   if (run.knowledge.ontology.empty()) add("knowledge.ontology", "no ontology file given");

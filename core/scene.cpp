@@ -259,6 +259,9 @@ class Checker {
       add("uncertainty.yaw_sigma",
           "must be a finite standard deviation >= 0 (rad), got " + fmt(u.yawSigma));
     if (!broken("gravity") && !finite(scene_.gravity)) add("gravity", "gravity must be finite");
+    // Beyond 10 g no push stays slow enough to check: every step of a planning run blew up.
+    else if (!broken("gravity") && scene_.gravity.norm() > 100.0)
+      add("gravity", "gravity of " + std::to_string(scene_.gravity.norm()) + " m/s^2 is beyond 10 g (at most 100 m/s^2)");
   }
 
   bool jointsUsable() const {

@@ -444,6 +444,9 @@ TEST_CASE("validateRunParameters checks every range", "[config]") {
   all.planner.controlDuration = {{5, kMaxControlSteps + 1}};
   only(all, "planner.control_duration");
   all = run;
+  all.physics.maxSpeed = 1e-9;  // every step of every motion would count as a blow-up
+  only(all, "physics.max_speed");
+  all = run;
   all.planner.robustnessThreshold = 0.99;
   all.physics.timeStep = kMinTimeStep;
   all.planner.controlDuration = {{5, kMaxControlSteps}};
@@ -455,6 +458,17 @@ TEST_CASE("validateScene accepts a clean inline scene", "[config]") {
   const auto ds = validateScene(scene);
   INFO(describe(ds));
   CHECK(ds.empty());
+}
+
+TEST_CASE("validateScene refuses gravity beyond 10 g", "[config]") {
+  auto scene = inlineScene();
+  scene.gravity = Vec3(0, 0, -1e12);
+  const auto ds = validateScene(scene);
+  INFO(describe(ds));
+  REQUIRE(ds.size() == 1);
+  CHECK(ds[0].key == "gravity");
+  scene.gravity = Vec3(0, 0, -9.81);
+  CHECK(validateScene(scene).empty());
 }
 
 TEST_CASE("validateScene catches interpenetrating objects built inline", "[config]") {
