@@ -307,6 +307,19 @@ class Checker {
       else if (!names.empty())
         message += "; its last frame is '" + names.back() + "'";
       add("robot.end_effector", message);
+    } else if (!broken("robot.end_effector") && !model->armJoints().empty()) {
+      // The goal is a pose of the gripper: its frame must move with the last arm joint.
+      bool belowLast = false;
+      for (int link = model->findLink(r.endEffector); link >= 0;) {
+        const int joint = model->links()[static_cast<std::size_t>(link)].parentJoint;
+        if (joint < 0) break;
+        if (joint == model->armJoints().back()) belowLast = true;
+        link = model->joints()[static_cast<std::size_t>(joint)].parentLink;
+      }
+      if (!belowLast)
+        add("robot.end_effector", "end-effector frame '" + r.endEffector + "' does not move with the last arm joint '" +
+                                      model->joints()[static_cast<std::size_t>(model->armJoints().back())].name +
+                                      "'; name the gripper's frame (e.g. its TCP link)");
     }
 
     if (!broken("robot.initial_joints")) {

@@ -460,6 +460,16 @@ TEST_CASE("validateScene accepts a clean inline scene", "[config]") {
   CHECK(ds.empty());
 }
 
+TEST_CASE("validateScene refuses an end effector that the last arm joint does not move", "[config]") {
+  auto scene = inlineScene();
+  scene.robot.endEffector = scene.robotModel->links().front().name;  // the base link
+  const auto ds = validateScene(scene);
+  INFO(describe(ds));
+  REQUIRE(ds.size() == 1);
+  CHECK(ds[0].key == "robot.end_effector");
+  CHECK(ds[0].message.find("does not move with the last arm joint") != std::string::npos);
+}
+
 TEST_CASE("validateScene refuses gravity beyond 10 g", "[config]") {
   auto scene = inlineScene();
   scene.gravity = Vec3(0, 0, -1e12);
