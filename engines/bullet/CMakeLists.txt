@@ -5,6 +5,7 @@ kpmp_add_library(kpmp_engine_bullet kpmp::engine_bullet
   SOURCES
     bullet_world.cpp
     bullet_build.cpp
+    motor_block_solver.cpp
   PUBLIC_LIBS
     kpmp::core
   PRIVATE_LIBS

@@ -53,7 +53,7 @@ btCollisionShape* BulletWorld::makePrimitive(const Shape& shape) {
       break;
   }
   // Spheres and capsules are their margin (the radius); boxes and cylinders keep their full
-  // extents when the margin shrinks, so a 1 mm margin only rounds their edges by 1 mm.
+  // extents when the margin shrinks, so the margin only rounds their edges (by kCollisionMargin).
   if (shape.type == ShapeType::Box || shape.type == ShapeType::Cylinder)
     made->setMargin(kCollisionMargin);
   shapes_.push_back(std::move(made));
@@ -94,7 +94,9 @@ void BulletWorld::buildWorld() {
       if (collisionConfig_->getCollisionAlgorithmCreateFunc(a, b) == gjk)
         dispatcher_->registerCollisionCreateFunc(a, b, convexCreateFunc_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
-  solver_ = std::make_unique<btMultiBodyConstraintSolver>();
+  // The arm's motors solved as one block each sweep (motor_block_solver.h: plain Gauss-Seidel
+  // lags the command where ODE does not, and plans did not transfer).
+  solver_ = std::make_unique<MotorBlockSolver>();
   world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
                                                       solver_.get(), collisionConfig_.get());
   world_->setGravity(toBt(scene_->gravity));

@@ -333,7 +333,11 @@ void BulletWorld::refreshContacts() {
       const btVector3 pA = trA * pt.m_localPointA;
       const btVector3 pB = trB * pt.m_localPointB;
       const double distance = (pA - pB).dot(pt.m_normalWorldOnB);
-      if (distance > kContactReportDistance) continue;
+      // A point the solver pushed on this step is a touch even where it left a gap: Bullet's
+      // speculative contact rows stop an approaching body at distance ~+1e-6 m, so a wrist
+      // could lean on the table with hundreds of newtons and never be reported (ODE resolves
+      // only penetration, and reported every such push as a hit).
+      if (distance > kContactReportDistance && !(pt.getAppliedImpulse() > 0.0)) continue;
       Contact c;
       c.a = a;
       c.b = b;

@@ -10,10 +10,14 @@
 //    parent, self-collision between non-adjacent links on;
 //  - the table and fixed objects as static btRigidBody, manipulatable objects and the target as
 //    dynamic btRigidBody with their mass and the core's shape inertia;
-//  - collision margins of 1 mm (Bullet's 4 cm default is larger than the objects); per-body
+//  - collision margins of 0.1 mm (Bullet's 4 cm default is larger than the objects); per-body
 //    friction sqrt(mu) because Bullet multiplies the two coefficients of a pair, so a pair gets
 //    the geometric mean the contract asks for (restitution is mapped the same way);
 //  - deactivation disabled, m_deterministicOverlappingPairs on, one fixed sub-step per step().
+//  - Bullet's multibody Gauss-Seidel solver, with the joint motors solved as one exact block
+//    after every sweep (motor_block_solver.h): plain sweeps left the arm lagging each command
+//    change by up to 5e-3 rad, where ODE's direct solver does not, and plans made in Bullet
+//    missed in ODE by that much.
 //
 // Determinism after setState: every contact manifold is emptied (points and warm-start impulses),
 // so a restored run never sees contacts of whatever ran before; with the deterministic pair and
@@ -28,8 +32,9 @@
 // empty manifolds, so a clone continues exactly like the original after setState(state()).
 //
 // Contacts: the points of Bullet's manifolds after the step, re-evaluated at the new poses and
-// reported when the surfaces are within 0.5 mm (Bullet also keeps speculative points up to ~1 cm
-// apart). a < b always. normalVelocity is the approach speed the step resolved: the relative
+// reported when the surfaces meet or overlap, or when the solver applied an impulse on the point
+// in the step (Bullet also keeps speculative points up to ~1 cm apart; one that holds an
+// approaching body a hair off another is a touch). a < b always. normalVelocity is the approach speed the step resolved: the relative
 // velocity along the normal with which the bodies entered the step (after the solve it is ~0 for
 // every contact, which would hide impacts from the validity checker).
 //

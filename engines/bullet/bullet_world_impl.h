@@ -20,6 +20,7 @@
 
 #include "core/physics_world.h"
 #include "core/robot_collision.h"
+#include "engines/bullet/motor_block_solver.h"
 
 #ifndef BT_USE_DOUBLE_PRECISION
 #error "kpmp's Bullet backend needs Bullet's float64 build (pkg-config bullet-float64)"
@@ -35,13 +36,17 @@ inline btTransform toBt(const Pose& p) { return btTransform(toBt(p.orientation),
 inline Pose fromBt(const btTransform& t) { return Pose(fromBt(t.getOrigin()), fromBt(t.getRotation())); }
 
 /// Collision margin of every convex shape (m). Bullet's default 0.04 m is larger than the objects;
-/// box and cylinder shapes keep their full extents (the margin is taken from inside).
-constexpr double kCollisionMargin = 0.001;
+/// box and cylinder shapes keep their full extents (the margin is taken from inside), but their
+/// edges are rounded by it. At 1 mm two rounded rims met ~0.8 mm later than ODE's sharp ones:
+/// a wrist that touched itself in ODE (lwr_link_5 on lwr_link_7, checked by sampling the two
+/// cylinders) was 1 mm clear in Bullet, so Bullet plans failed in ODE at that edge every time.
+constexpr double kCollisionMargin = 0.0001;
 // m, rolling resistance of the round shapes (bullet_build.cpp, buildObjects).
 constexpr double kRollingFriction = 0.001;
 
 /// A manifold point counts as a reported contact when the surfaces meet or overlap (distance <= 0,
-/// m), the meaning ODE's contacts have. Bullet also keeps speculative points with a gap, up to its
+/// m), the meaning ODE's contacts have, or when the solver applied an impulse on it in the step
+/// (a speculative point holding two bodies a hair apart is a touch too). Bullet also keeps speculative points with a gap, up to its
 /// breaking threshold (~cm); those are not touches. Reporting points within even 0.5 mm made a
 /// plan made in ODE fail in Bullet on grazing link pairs ODE never reports (lwr_link_5 against
 /// lwr_link_7 at distance ~0).

@@ -211,6 +211,45 @@ TEST_CASE("joint velocities track the command within 2% after 0.1 s in free spac
   }
 }
 
+TEST_CASE("every engine follows the same changing commands along the same joint path in free space",
+          "[engines][control][cross-engine]") {
+  // A plan made in one engine is replayed in another: the arm must end where it did. Each command
+  // change asks for an acceleration the motors reach in one step (or saturate their effort) in an
+  // exact solve; an engine whose motors lag behind that drifts from the others by the lag.
+  const auto names = engineNames();
+  if (names.size() < 2) SUCCEED("one engine in this build: nothing to compare");
+  std::vector<std::vector<WorldState>> paths;
+  for (const std::string& engine : names) {
+    auto world = makeWorld(engine, test::makeTestScene({}));
+    std::vector<WorldState> path;
+    const std::size_t dof = world->scene().robotModel->dof();
+    for (int i = 0; i < 200; ++i) {
+      if (i % 20 == 0) {
+        std::vector<double> u(dof);
+        for (std::size_t j = 0; j < dof; ++j) u[j] = 0.6 * std::sin(1.3 * static_cast<double>(i / 20 + 3 * j));
+        world->setJointVelocityCommand(u);
+      }
+      REQUIRE(world->step() == StepStatus::Ok);
+      for (const Contact& c : world->contacts()) {
+        INFO(engine << " contact " << world->bodies()[c.a].name << " - " << world->bodies()[c.b].name);
+        REQUIRE(world->bodies()[c.a].role != BodyRole::Robot);
+        REQUIRE(world->bodies()[c.b].role != BodyRole::Robot);
+      }
+      path.push_back(world->state());
+    }
+    paths.push_back(std::move(path));
+  }
+  for (std::size_t e = 1; e < names.size(); ++e) {
+    double worst = 0.0;
+    for (std::size_t i = 0; i < paths[0].size(); ++i)
+      for (std::size_t j = 0; j < paths[0][i].q.size(); ++j)
+        worst = std::max(worst, std::abs(paths[e][i].q[j] - paths[0][i].q[j]));
+    INFO(names[e] << " against " << names[0] << ": largest joint difference " << worst << " rad");
+    // 1e-4 rad is 0.1 mm at the TCP of a 1 m arm.
+    CHECK(worst < 1e-4);
+  }
+}
+
 TEST_CASE("setState resets the joint-velocity command to zero", "[engines][control]") {
   const std::string engine = GENERATE(from_range(engineNames()));
   INFO("engine " << engine);

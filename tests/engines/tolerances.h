@@ -39,7 +39,10 @@ inline EngineTolerances tolerancesFor(const std::string& engine) {
     // semi-implicit Euler lag), v error < 1e-15; resting drift 1.2e-6 m in 2 s (3.7e-6 m in 10 s);
     // tracking error < 0.09 % after 0.1 s; sag 1e-8 rad in 1 s at the waiting pose (1e-7 in 10 s;
     // 3e-5 rad in 2 s with the DESIGN.md start joints, the worst pose tried): the velocity motors'
-    // rows are solved iteratively with the contacts, so a small residual remains.
+    // rows are solved iteratively with the contacts, so a small residual remains. Since the motors
+    // are solved as one block (session 12, motor_block_solver.h) the sag at the waiting pose is 0
+    // to the printed digits and a 1 s free motion of changing commands stays within 5.3e-7 rad of
+    // ODE's joint path (1.6e-3 rad before); the bound is kept for the worse poses.
     t.sag = 1e-4;
   }
   return t;
