@@ -225,7 +225,7 @@ StepStatus BulletWorld::step() {
     contacts_.clear();
     return StepStatus::BlownUp;
   }
-  refreshContacts();
+  refreshContacts(true);
   return StepStatus::Ok;
 }
 
@@ -237,7 +237,7 @@ const std::vector<Contact>& BulletWorld::detectContacts() {
   preStepTwist_ = comTwist_;
   preStepComPosition_ = comPosition_;
   world_->performDiscreteCollisionDetection();
-  refreshContacts();
+  refreshContacts(false);
   // The manifolds just filled must not warm-start the next step: empty them as setState does.
   std::vector<Contact> found = std::move(contacts_);
   clearContactCaches();
@@ -309,7 +309,7 @@ bool BulletWorld::blownUp() const {
   return false;
 }
 
-void BulletWorld::refreshContacts() {
+void BulletWorld::refreshContacts(bool solved) {
   contacts_.clear();
   auto velocityAt = [&](BodyId id, const Vec3& p) -> Vec3 {
     const Twist& t = preStepTwist_[static_cast<std::size_t>(id)];
@@ -337,7 +337,7 @@ void BulletWorld::refreshContacts() {
       // speculative contact rows stop an approaching body at distance ~+1e-6 m, so a wrist
       // could lean on the table with hundreds of newtons and never be reported (ODE resolves
       // only penetration, and reported every such push as a hit).
-      if (distance > kContactReportDistance && !(pt.getAppliedImpulse() > 0.0)) continue;
+      if (distance > kContactReportDistance && !(solved && pt.getAppliedImpulse() > 0.0)) continue;
       Contact c;
       c.a = a;
       c.b = b;

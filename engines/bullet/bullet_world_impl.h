@@ -142,7 +142,9 @@ class BulletWorld final : public IPhysicsWorld {
   void clearContactCaches();
   void applyCommand();
   void refreshCache();
-  void refreshContacts();
+  /// `solved`: after a step, whose solver impulses make a touch of a point with a gap; not after
+  /// collision detection alone, where a point's impulse is the last step's.
+  void refreshContacts(bool solved);
   bool blownUp() const;
 
   SceneHandle scene_;

@@ -22,7 +22,8 @@ btScalar MotorBlockSolver::solveGroupCacheFriendlySetup(btCollisionObject** bodi
   rows_.clear();
   for (int i = 0; i < m_multiBodyNonContactConstraints.size(); ++i) {
     const btMultiBodySolverConstraint& c = m_multiBodyNonContactConstraints[i];
-    if (c.m_orgConstraint && c.m_multiBodyA &&
+    // A row Bullet disabled (diagonal below SIMD_EPSILON, jacDiagABInv 0) stays out of the block.
+    if (c.m_orgConstraint && c.m_multiBodyA && c.m_jacDiagABInv > 0.0 && std::isfinite(c.m_jacDiagABInv) &&
         c.m_orgConstraint->getConstraintType() == MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR)
       rows_.push_back(i);
   }
@@ -52,7 +53,8 @@ btScalar MotorBlockSolver::solveGroupCacheFriendlySetup(btCollisionObject** bodi
       }
       a_(i, j) = sum;
     }
-    // The regularisation Gauss-Seidel converges to (the row's cfm in velocity units).
+    // The regularisation Gauss-Seidel converges to (the row's cfm in velocity units; Bullet gives
+    // motor rows none today, so this adds 0).
     a_(i, i) += ci.m_cfm / ci.m_jacDiagABInv;
   }
   full_.compute(a_);
@@ -116,10 +118,11 @@ btScalar MotorBlockSolver::solveMotors() {
     inside = next >= c.m_lowerLimit && next <= c.m_upperLimit;
   }
   if (!inside) solveClamped();
+  // A block that did not solve (a singular matrix) leaves the sweep's impulses as they are.
+  if (!delta_.allFinite()) return 0;
   btScalar squared = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double d = delta_[static_cast<Eigen::Index>(i)];
-    if (!std::isfinite(d)) continue;
     apply(m_multiBodyNonContactConstraints[rows_[i]], d);
     squared += d * d;
   }
@@ -168,8 +171,10 @@ void MotorBlockSolver::solveClamped() {
       const btMultiBodySolverConstraint& c = m_multiBodyNonContactConstraints[rows_[clampRow]];
       const double lambda = c.m_appliedImpulse;
       const double next = lambda + delta_[static_cast<Eigen::Index>(clampRow)];
-      delta_[static_cast<Eigen::Index>(clampRow)] = (next < c.m_lowerLimit ? c.m_lowerLimit : c.m_upperLimit) - lambda;
-      clamped_[clampRow] = 1;
+      const bool below = next < c.m_lowerLimit;
+      delta_[static_cast<Eigen::Index>(clampRow)] = (below ? c.m_lowerLimit : c.m_upperLimit) - lambda;
+      // The bound is kept, not read back: lambda + (U - lambda) need not round to U.
+      clamped_[clampRow] = below ? -1 : 1;
       continue;
     }
     // A clamped row whose remaining velocity error points back into its bounds is freed.
@@ -178,9 +183,7 @@ void MotorBlockSolver::solveClamped() {
     std::size_t freeRow = n;
     for (std::size_t i = 0; i < n; ++i) {
       if (!clamped_[i]) continue;
-      const btMultiBodySolverConstraint& c = m_multiBodyNonContactConstraints[rows_[i]];
-      const double at = static_cast<double>(c.m_appliedImpulse) + delta_[static_cast<Eigen::Index>(i)];
-      const bool atUpper = at >= c.m_upperLimit;
+      const bool atUpper = clamped_[i] > 0;
       const double wrong = atUpper ? -w[static_cast<Eigen::Index>(i)] : w[static_cast<Eigen::Index>(i)];
       if (wrong > pull) {
         pull = wrong;
@@ -189,6 +192,13 @@ void MotorBlockSolver::solveClamped() {
     }
     if (freeRow == n) break;
     clamped_[freeRow] = 0;
+  }
+  // Should the passes run out (an active-set rule may cycle), no motor leaves its effort bounds.
+  for (std::size_t i = 0; i < n; ++i) {
+    const btMultiBodySolverConstraint& c = m_multiBodyNonContactConstraints[rows_[i]];
+    const double lambda = c.m_appliedImpulse;
+    const double next = std::min<double>(c.m_upperLimit, std::max<double>(c.m_lowerLimit, lambda + delta_[static_cast<Eigen::Index>(i)]));
+    delta_[static_cast<Eigen::Index>(i)] = next - lambda;
   }
 }
 

@@ -36,7 +36,8 @@ class MotorBlockSolver final : public btMultiBodyConstraintSolver {
                                 btIDebugDraw* debugDrawer) override;
 
  private:
-  /// Solves the motor block once; returns the squared impulse change (Bullet's residual).
+  /// Solves the motor block once; returns the sum of squared impulse changes, added to the
+  /// sweep's residual (only read by Bullet when a residual threshold is set, which kpmp never does).
   btScalar solveMotors();
   /// solveMotors' box-constrained case: some motor at its effort limit (writes delta_).
   void solveClamped();
@@ -49,7 +50,7 @@ class MotorBlockSolver final : public btMultiBodyConstraintSolver {
   Eigen::LDLT<Eigen::MatrixXd> full_;  ///< of a_
   // Scratch, kept to avoid allocating every sweep.
   Eigen::VectorXd r_, delta_;
-  std::vector<char> clamped_;
+  std::vector<signed char> clamped_;  ///< solveClamped: 0 free, -1 / +1 held at the lower / upper bound
 };
 
 }  // namespace kpmp

@@ -174,7 +174,7 @@ TEST_CASE("KRRT plans every shipped scene in both engines, and the plans execute
       {"real_robot.yaml", "ode", 0.6, 3, 2300, 11, 12},     // 2096, 11/20 (12/20)
       {"real_robot.yaml", "bullet", 0.6, 2, 1210, 5, 14},   // 1104, 5/20 (14/20; session 12's Bullet)
       {"scenario3.yaml", "ode", 0.6, 3, 600, 5, 12},        // 541, 5/20 (12/20)
-      {"scenario3.yaml", "bullet", 0.6, 4, 190, 12, 16},    // 173, 12/20 (16/20; session 12's Bullet)
+      {"scenario3.yaml", "bullet", 0.6, 4, 190, 13, 15},    // 173, 13/20 (15/20; session 12's Bullet)
       {"scenario3.yaml", "ode", 0.9, 1, 7570, 14, 15},      // 6878, 14/20 (15/20)
       {"scenario3.yaml", "bullet", 0.9, 4, 480, 18, 20},    // 436, 18/20 (20/20; session 12's Bullet)
       {"scenario2.yaml", "ode", 0.6, 2, 3340, 7, 16},       // 3036, 7/20 (16/20)

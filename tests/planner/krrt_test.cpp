@@ -565,6 +565,22 @@ TEST_CASE("path confidence carries the root's trials: c counts the trials that s
   }
 }
 
+namespace {
+/// The diagnostic planRun must throw for `scene`'s invalid start (in the mock world).
+Diagnostic startError(const std::shared_ptr<SceneDescription>& scene) {
+  RunConfig run = makeRun(scene);
+  PlanOptions options;
+  options.engines = mockRegistry();
+  try {
+    planRun(run, makeKnowledge(*scene), options);
+  } catch (const Error& e) {
+    return e.diagnostics().front();
+  }
+  FAIL("planned from an invalid start");
+  return {};
+}
+}  // namespace
+
 TEST_CASE("a start whose contacts are invalid is bad input naming the object, not a search until T_max",
           "[krrt][start]") {
   auto scene = makeBlockedScene();
@@ -575,19 +591,11 @@ TEST_CASE("a start whose contacts are invalid is bad input naming the object, no
   scene->sourcePath = "blocked.yaml";
   // The blocker's face 5 mm inside the target's bounding box.
   b.pose.position.x() = target.pose.position.x() - target.shape.radius - 0.5 * b.shape.size.x() + 0.005;
-  RunConfig run = makeRun(scene);
-  PlanOptions options;
-  options.engines = mockRegistry();
-  try {
-    planRun(run, makeKnowledge(*scene), options);
-    FAIL("planned from an invalid start");
-  } catch (const Error& e) {
-    const Diagnostic& d = e.diagnostics().front();
-    CHECK(d.file == "blocked.yaml");
-    CHECK(d.line == 17);
-    CHECK(d.key == "objects[" + std::to_string(blocker) + "].pose");
-    CHECK_THAT(d.message, Catch::Contains("object_hit_target"));
-  }
+  const Diagnostic d = startError(scene);
+  CHECK(d.file == "blocked.yaml");
+  CHECK(d.line == 17);
+  CHECK(d.key == "objects[" + std::to_string(blocker) + "].pose");
+  CHECK_THAT(d.message, Catch::Contains("object_hit_target"));
 }
 
 TEST_CASE("a start outside the joint limits is bad input naming the scene file and robot.initial_joints",
@@ -598,16 +606,8 @@ TEST_CASE("a start outside the joint limits is bad input naming the scene file a
   // scene in memory is not).
   const auto& joint = scene->robotModel->joints()[static_cast<std::size_t>(scene->robotModel->armJoints()[0])];
   scene->robot.initialJoints[0] = joint.limits.upper + 0.5;
-  RunConfig run = makeRun(scene);
-  PlanOptions options;
-  options.engines = mockRegistry();
-  try {
-    planRun(run, makeKnowledge(*scene), options);
-    FAIL("planned from an invalid start");
-  } catch (const Error& e) {
-    const Diagnostic& d = e.diagnostics().front();
-    CHECK(d.file == "blocked.yaml");
-    CHECK(d.key == "robot.initial_joints");
-    CHECK_THAT(d.message, Catch::Contains("joint_limit"));
-  }
+  const Diagnostic d = startError(scene);
+  CHECK(d.file == "blocked.yaml");
+  CHECK(d.key == "robot.initial_joints");
+  CHECK_THAT(d.message, Catch::Contains("joint_limit"));
 }
