@@ -548,13 +548,21 @@ check_role(File, Name, Iri, Role) :-
 %   The rules compute K_m from the individuals' shape and pose, the physics simulates the scene's:
 %   the two must describe the same object, or the manipulation regions and the target region's
 %   members belong to another geometry and the plan is silently wrong. Values the file gives must
-%   agree with the scene's within a millimetre (sizes), a centimetre (position) and 0.05 rad
-%   (orientation); values it leaves out are the rules' business.
+%   agree with the scene's within a millimetre (sizes), a centimetre (position), 0.05 rad
+%   (orientation), 1 % or a gram (mass, of movable objects) and 0.01 (friction); values it leaves
+%   out are the rules' business.
 check_geometry('', _, _, _) :- !.
 check_geometry(File, SceneFile, ObjectFacts, Pairs) :-
     forall(( member(F, ObjectFacts), arg(1, F, Name), arg(4, F, Shape), arg(5, F, Pose), arg(8, F, SLine),
              memberchk(Name-Iri-_, Pairs) ),
-           ( check_shape_type(File, SceneFile, SLine, Name, Iri, Shape),
+           ( arg(6, F, Mass), arg(7, F, Friction),
+             (   Mass > 0.0
+             ->  MassTolerance is max(0.001, 0.01 * Mass),
+                 check_value(File, SceneFile, SLine, Name, Iri, hasMass, Mass, MassTolerance)
+             ;   true   % a fixed object: the scene gives it no mass
+             ),
+             check_value(File, SceneFile, SLine, Name, Iri, hasFriction, Friction, 0.01),
+             check_shape_type(File, SceneFile, SLine, Name, Iri, Shape),
              shape_values(Shape, Sizes),
              forall(member(P-V, Sizes), check_value(File, SceneFile, SLine, Name, Iri, P, V, 0.001)),
              Pose = pose(X, Y, Z, QX, QY, QZ, QW),

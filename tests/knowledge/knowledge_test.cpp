@@ -658,6 +658,15 @@ TEST_CASE("an individual whose shape or pose disagrees with its scene object is 
                                                          "<kpmp:hasShapeType>box</kpmp:hasShapeType>"}})});
     CHECK_THAT(d.message, Catch::Contains("hasShapeType") && Catch::Contains("is a cylinder"));
   }
+  {
+    // A mass 100 times the scene's: the physics pushes a 0.3 kg box the rules think weighs 30 kg.
+    const Diagnostic d = expectError(
+        *scene, KnowledgeConfig{kOntology, kRules,
+                                editedIndividuals(dir, {{"<kpmp:hasMass rdf:datatype=\"&xsd;double\">0.3</kpmp:hasMass>",
+                                                         "<kpmp:hasMass rdf:datatype=\"&xsd;double\">30</kpmp:hasMass>"}})});
+    CHECK(d.line > 0);
+    CHECK_THAT(d.message, Catch::Contains("hasMass") && Catch::Contains("'blocker'"));
+  }
   // Within the tolerances (a millimetre, a centimetre) the file's own values are used.
   CHECK_NOTHROW(reason(*scene, KnowledgeConfig{kOntology, kRules,
                                                editedIndividuals(dir, {{radius, "<kpmp:hasRadius rdf:datatype=\"&xsd;double\">0.0255</kpmp:hasRadius>"}})}));
