@@ -1,13 +1,76 @@
 #include "core/yaml_document.h"
 
+#include <cstdio>
 #include <map>
+#include <optional>
 
 #include "core/yaml_util.h"
 
 namespace kpmp {
+namespace {
+
+/// Where `text` first holds a character YAML 1.2 (sec. 5.1) does not allow in a stream: invalid
+/// UTF-8, a C0 control other than tab, LF and CR, DEL, a C1 control other than NEL, U+FFFE or
+/// U+FFFF. yaml-cpp keeps such bytes inside scalars, so a NUL would cut an object's name short in
+/// every C string and an invalid byte would reach the plan file's JSON. Empty when there is none.
+std::optional<Diagnostic> unprintableCharacter(const std::string& text, const std::string& file) {
+  int line = 1;
+  int column = 1;
+  const auto* bytes = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t n = text.size();
+  auto fail = [&](const std::string& what) {
+    return Diagnostic{file, line, column, "", what + " is not allowed in a YAML file"};
+  };
+  auto hex = [](unsigned value) {
+    char buffer[16];
+    std::snprintf(buffer, sizeof buffer, "U+%04X", value);
+    return std::string(buffer);
+  };
+  for (std::size_t i = 0; i < n;) {
+    const unsigned char c = bytes[i];
+    unsigned code = c;
+    std::size_t length = 1;
+    if (c >= 0x80) {
+      // Lead byte: its length, and the smallest code point that length may encode (no overlongs).
+      unsigned minimum = 0;
+      if ((c & 0xE0) == 0xC0) { length = 2; code = c & 0x1F; minimum = 0x80; }
+      else if ((c & 0xF0) == 0xE0) { length = 3; code = c & 0x0F; minimum = 0x800; }
+      else if ((c & 0xF8) == 0xF0) { length = 4; code = c & 0x07; minimum = 0x10000; }
+      else {
+        char byte[8];
+        std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned>(c));
+        return fail(std::string("the byte ") + byte + " (not UTF-8)");
+      }
+      if (i + length > n) return fail("a UTF-8 sequence cut short by the end of the file");
+      for (std::size_t k = 1; k < length; ++k) {
+        if ((bytes[i + k] & 0xC0) != 0x80) return fail("an invalid UTF-8 sequence");
+        code = (code << 6) | (bytes[i + k] & 0x3F);
+      }
+      if (code < minimum || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF))
+        return fail("an invalid UTF-8 sequence");
+    }
+    const bool printable = code == '\t' || code == '\n' || code == '\r' || (code >= 0x20 && code < 0x7F) ||
+                           code == 0x85 || (code >= 0xA0 && code != 0xFFFE && code != 0xFFFF);
+    if (!printable) return fail("the control character " + hex(code));
+    if (code == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+    i += length;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
 
 YAML::Node parseSingleYamlDocument(const std::string& text, const std::string& file,
                                    std::vector<Diagnostic>& problems) {
+  if (auto bad = unprintableCharacter(text, file)) {
+    problems.push_back(std::move(*bad));
+    return YAML::Node();
+  }
   try {
     // A second document (after a `---` line) would be ignored silently: refuse it instead.
     std::vector<YAML::Node> docs = YAML::LoadAll(text);

@@ -234,13 +234,16 @@ reason(request(Ontology, Individuals, SceneFile, Rules, TimeLimit, Facts, Target
         Source = SceneFile
     ;   load_rdf_file(Individuals, individuals),
         check_literals(Individuals),
+        check_functional(Individuals),
         % A file that describes only the objects still gets the robot (and table) of the scene.
-        (   rdfs_individual_of(_, kpmp:'Robot') -> true
+        (   rdfs_individual_of(_, kpmp:'Robot')
+        ->  check_robot_individual(Individuals, Facts)
         ;   forall(member(F, Facts), ( functor(F, robot, _) -> assert_fact(F, scene) ; true ))
         ),
         Source = Individuals
     ),
     maplist(resolve_object(Source, Individuals), ObjectFacts, Pairs),
+    check_distinct_individuals(Source, Pairs),
     check_no_extra_objects(Individuals, Pairs),
     check_roles(Individuals, ObjectFacts, Pairs),
     check_geometry(Individuals, SceneFile, ObjectFacts, Pairs),
@@ -493,6 +496,58 @@ resolve_object(Source, _, Fact, Name-Iri-0) :-
                   [Name, Name])
     ).
 
+%   Two scene objects described by one individual would share one pose, shape and set of regions
+%   in the rules while the physics moves two bodies.
+check_distinct_individuals(Source, Pairs) :-
+    forall(( select(N1-I-_, Pairs, Rest), memberchk(N2-I-_, Rest), N1 @< N2 ),
+           fail_with(Source, 0, "scene objects '~w' and '~w' are both the individual ~w; each needs its own",
+                     [N1, N2, I])).
+
+%   A property the ontology declares owl:FunctionalProperty (hasName, a pose or size component,
+%   a mass...) takes one value per individual; with two, the rules would read whichever comes
+%   first and name the individual after one scene object while sizing it after another.
+check_functional(File) :-
+    forall(( rdf(P, rdf:type, owl:'FunctionalProperty'),
+             rdf(S, P, literal(L1), individuals:Line1),
+             rdf(S, P, literal(L2), individuals:Line2),
+             literal_key(L1, K1), literal_key(L2, K2), K1 @< K2 ),
+           (   short_iri(S, SS), short_iri(P, SP),
+               literal_text(literal(L1), T1), literal_text(literal(L2), T2),
+               Line is max(Line1, Line2),   % the element of the individual that gives the second
+               fail_with(File, Line,
+                         "~w has two values of ~w, \"~w\" and \"~w\"; the ontology declares it an owl:FunctionalProperty, one value per individual",
+                         [SS, SP, T1, T2])
+           )).
+
+%   Numbers compare by value ("0.1" and "0.10" are one value), other literals by their text.
+literal_key(L, Key) :-
+    literal_text(literal(L), Text),
+    (   catch(atom_number(Text, N), _, fail) -> Key is float(N) ; atom_string(Text, Key) ).
+
+%   The rules size the target region by the gripper, and the goal region and the physics use the
+%   robot of the scene (URDF and run file): a robot individual of the file must be that robot.
+%   Its gripper values must agree within a millimetre, its base position within a centimetre.
+check_robot_individual(File, Facts) :-
+    findall(R, rdfs_individual_of(R, kpmp:'Robot'), Rs0),
+    sort(Rs0, Rs),
+    (   Rs = [A, B | _]
+    ->  fail_with(File, 0, "individuals ~w and ~w are both a kpmp:Robot; the scene has one robot", [A, B])
+    ;   true
+    ),
+    Rs = [R],
+    (   member(robot(Name, pose(X, Y, Z, _, _, _, _), gripper(Ap, MaxAp, FL, FW, FT), _, _), Facts)
+    ->  format(atom(What), "the scene's robot '~w' (its URDF and scene file)", [Name]),
+        forall(member(P-V, [hasPositionX-X, hasPositionY-Y, hasPositionZ-Z]),
+               check_value(File, What, R, P, V, 0.01)),
+        kpmp(hasGripper, HG),
+        forall(rdf(R, HG, G),
+               forall(( member(P-V, [hasAperture-Ap, hasMaxAperture-MaxAp, hasFingerLength-FL,
+                                     hasFingerWidth-FW, hasFingerThickness-FT]),
+                        V \== none ),
+                      check_value(File, What, G, P, V, 0.001)))
+    ;   true
+    ).
+
 %   An individual of the file is a scene object by its kpmp:hasName, else by its IRI's local name.
 named_individual(Name, Iri) :-
     kpmp(hasName, P),
@@ -595,14 +650,19 @@ check_shape_type(File, SceneFile, SLine, Name, Iri, Shape) :-
     ).
 
 check_value(File, SceneFile, SLine, Name, Iri, Prop, Want, Tolerance) :-
+    scene_ref(SceneFile, SLine, Ref),
+    format(atom(What), "scene object '~w'~w", [Name, Ref]),
+    check_value(File, What, Iri, Prop, Want, Tolerance).
+
+%   What names the scene's side, e.g. "scene object 'can1' (scene.yaml:12)".
+check_value(File, What, Iri, Prop, Want, Tolerance) :-
     kpmp(Prop, P),
     forall(( rdf(Iri, P, literal(L), individuals:Line),
              literal_text(literal(L), Text),
              atom_number(Text, Got),
              abs(Got - Want) > Tolerance ),
-           ( scene_ref(SceneFile, SLine, Ref),
-             fail_with(File, Line, "kpmp:~w of ~w is ~w, but scene object '~w'~w has ~w (they must agree within ~w)",
-                       [Prop, Iri, Got, Name, Ref, Want, Tolerance]) )).
+           fail_with(File, Line, "kpmp:~w of ~w is ~w, but ~w has ~w (they must agree within ~w)",
+                     [Prop, Iri, Got, What, Want, Tolerance])).
 
 check_orientation(File, SceneFile, SLine, Name, Iri, Want) :-
     Props = [hasOrientationX, hasOrientationY, hasOrientationZ, hasOrientationW],
@@ -644,7 +704,23 @@ check_classes(Source, Ontology, FromScene, Name-Iri-Line) :-
                fail_with(Source, Line, "object '~w': class ~w is not a class of the ontology ~w",
                          [Name, Short, Ontology])
            )),
-    (   FromScene == true -> check_shape_class(Source, Name, Iri, Line) ; true ).
+    (   FromScene == true -> check_shape_class(Source, Name, Iri, Line) ; true ),
+    check_one_shape_class(Source, Name, Iri, Line).
+
+%   object_class/2 answers one class: two shape classes neither of which specialises the other
+%   (a Box that is also a Cylinder) leave the object's regions to whichever sorts first.
+check_one_shape_class(Source, Name, Iri, Line) :-
+    kpmp('ShapedObject', Shaped),
+    findall(C, ( rdf(Iri, rdf:type, C), C \== Shaped, rdfs_subclass_of(C, Shaped) ), Cs0),
+    sort(Cs0, Cs),
+    forall(( select(C1, Cs, Rest), member(C2, Rest), C1 @< C2,
+             \+ rdfs_subclass_of(C1, C2), \+ rdfs_subclass_of(C2, C1) ),
+           (   short_iri(C1, S1), short_iri(C2, S2),
+               (   rdf(Iri, rdf:type, C2, individuals:L2) -> At = L2 ; At = Line ),
+               fail_with(Source, At,
+                         "object '~w': classes ~w and ~w are two shape classes, neither a subclass of the other; an object has one shape class",
+                         [Name, S1, S2])
+           )).
 
 check_shape_class(Source, Name, Iri, Line) :-
     forall(( rdf(Iri, rdf:type, C),

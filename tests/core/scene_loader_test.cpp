@@ -331,6 +331,30 @@ TEST_CASE("document markers are accepted around the one document but a second do
   CHECK_FALSE(diagnosticsOf(dir.write("two.yaml", urdfFixed + "---\nname: second\n")).empty());
 }
 
+TEST_CASE("a control character or invalid UTF-8 in a YAML file is refused at its line and column", "[config]") {
+  // yaml-cpp keeps such bytes inside scalars: a NUL would cut an object's name short.
+  TempDir dir;
+  struct Case {
+    std::string bytes;
+    std::string message;
+  };
+  for (const Case& c : {Case{std::string("na\0me", 5), "U+0000"}, Case{"na\x1bme", "U+001B"},
+                        Case{"na\x7fme", "U+007F"}, Case{"na\xffme", "0xFF"}, Case{"na\xc3(me", "invalid UTF-8"},
+                        Case{"na\xc0\xafme", "invalid UTF-8"}}) {
+    INFO(c.message);
+    const auto path = dir.write("control.yaml", "# a scene\nname: " + c.bytes + "\n");
+    const auto ds = diagnosticsOf(path);
+    REQUIRE(ds.size() == 1);
+    CHECK(ds.front().file == path);
+    CHECK(ds.front().line == 2);
+    CHECK(ds.front().column == 9);
+    CHECK_THAT(ds.front().message, Catch::Contains(c.message) && Catch::Contains("not allowed"));
+  }
+  // Tabs, CRLF line ends and non-ASCII text are YAML.
+  const auto ds = diagnosticsOf(dir.write("fine.yaml", "# caf\xc3\xa9 \xe2\x80\x94 ok\r\nname:\tscene\r\n"));
+  for (const auto& d : ds) CHECK_THAT(d.message, !Catch::Contains("not allowed"));
+}
+
 TEST_CASE("run files are told apart from scene files by their scene key", "[config]") {
   CHECK(isRunFile(sourceDir() + "/configs/runs/scenario1.yaml"));
   CHECK_FALSE(isRunFile(sourceDir() + "/configs/scenes/scenario1.yaml"));

@@ -681,6 +681,96 @@ TEST_CASE("two individuals with the name of one scene object are rejected", "[kn
   CHECK_THAT(d.message, Catch::Contains("#box7") && Catch::Contains("#wall") && Catch::Contains("\"blocker\""));
 }
 
+TEST_CASE("an individual with two values of a functional property is rejected", "[knowledge][errors]") {
+  // The wall would be named after two scene objects; the rules read whichever name comes first.
+  const std::string dir = scratchDir("functional");
+  const std::string path = editedIndividuals(
+      dir, {{"<kpmp:hasName>wall</kpmp:hasName>", "<kpmp:hasName>wall</kpmp:hasName>\n    <kpmp:hasName>blocker</kpmp:hasName>"}});
+  const std::string owl = readFile(path);
+  const auto line = 1 + std::count(owl.begin(), owl.begin() + static_cast<std::ptrdiff_t>(owl.find("<kpmp:hasName>blocker</kpmp:hasName>\n    <kpmp:hasShapeType>box</kpmp:hasShapeType>\n    <kpmp:hasSizeX rdf:datatype=\"&xsd;double\">0.12")), '\n');
+  const Diagnostic d = expectError(*loadRun(kSource + "/configs/runs/scenario1.yaml").scene,
+                                   KnowledgeConfig{kOntology, kRules, path});
+  CHECK(d.file == path);
+  // The RDF store knows the line of the element describing an individual, not of each property.
+  CHECK(d.line > 0);
+  CHECK(d.line <= line);
+  CHECK_THAT(d.message, Catch::Contains("kpmp:hasName") && Catch::Contains("FunctionalProperty") &&
+                            Catch::Contains("\"wall\"") && Catch::Contains("\"blocker\""));
+  // One value written twice, or as another text of the same number, is one value.
+  const std::string radius = "<kpmp:hasRadius rdf:datatype=\"&xsd;double\">0.025</kpmp:hasRadius>";
+  CHECK_NOTHROW(reason(*loadRun(kSource + "/configs/runs/scenario1.yaml").scene,
+                       KnowledgeConfig{kOntology, kRules,
+                                       editedIndividuals(dir, {{radius, radius + "<kpmp:hasRadius rdf:datatype=\"&xsd;double\">0.0250</kpmp:hasRadius>"}})}));
+}
+
+TEST_CASE("two scene objects resolved to one individual are rejected", "[knowledge][errors]") {
+  // 'blocker' by the wall's kpmp:hasName, 'wall' by the IRI's local name: one individual, two bodies.
+  const std::string path = editedIndividuals(scratchDir("one_individual"),
+                                             {{"<kpmp:hasName>blocker</kpmp:hasName>", ""},
+                                              {"<kpmp:hasName>wall</kpmp:hasName>", "<kpmp:hasName>blocker</kpmp:hasName>"}});
+  const Diagnostic d = expectError(*loadRun(kSource + "/configs/runs/scenario1.yaml").scene,
+                                   KnowledgeConfig{kOntology, kRules, path});
+  CHECK(d.file == path);
+  CHECK_THAT(d.message, Catch::Contains("'blocker'") && Catch::Contains("'wall'") && Catch::Contains("#wall"));
+}
+
+TEST_CASE("an individual of two unrelated shape classes is rejected", "[knowledge][errors]") {
+  const std::string tall = "<rdf:type rdf:resource=\"http://kpmp.org/ontology/kpmp.owl#TallThinObject\"/>";
+  const std::string path = editedIndividuals(
+      scratchDir("two_shapes"),
+      {{tall, tall + "\n    <rdf:type rdf:resource=\"http://kpmp.org/ontology/kpmp.owl#LowWideBox\"/>"}});
+  const std::string owl = readFile(path);
+  const auto line = 1 + std::count(owl.begin(), owl.begin() + static_cast<std::ptrdiff_t>(owl.find("#LowWideBox")), '\n');
+  const Diagnostic d = expectError(*loadRun(kSource + "/configs/runs/scenario1.yaml").scene,
+                                   KnowledgeConfig{kOntology, kRules, path});
+  CHECK(d.file == path);
+  CHECK(d.line > 0);
+  CHECK(d.line <= line);
+  CHECK_THAT(d.message, Catch::Contains("'target'") && Catch::Contains("LowWideBox") && Catch::Contains("TallThinObject"));
+}
+
+TEST_CASE("a robot individual whose gripper is not the scene's is rejected", "[knowledge][errors]") {
+  // A 5 m aperture would make the target region (aperture + finger beyond the target) cover the table.
+  const std::string robot =
+      "  <kpmp:Robot rdf:about=\"#arm\">\n"
+      "    <kpmp:hasGripper>\n"
+      "      <kpmp:Gripper rdf:about=\"#arm_gripper\">\n"
+      "        <kpmp:hasAperture rdf:datatype=\"&xsd;double\">5</kpmp:hasAperture>\n"
+      "      </kpmp:Gripper>\n"
+      "    </kpmp:hasGripper>\n"
+      "  </kpmp:Robot>\n"
+      "</rdf:RDF>";
+  const std::string path = editedIndividuals(scratchDir("robot_gripper"), {{"</rdf:RDF>", robot}});
+  const std::string owl = readFile(path);
+  const auto line = 1 + std::count(owl.begin(), owl.begin() + static_cast<std::ptrdiff_t>(owl.find("<kpmp:hasAperture")), '\n');
+  const Diagnostic d = expectError(*loadRun(kSource + "/configs/runs/scenario1.yaml").scene,
+                                   KnowledgeConfig{kOntology, kRules, path});
+  CHECK(d.file == path);
+  CHECK(d.line > 0);
+  CHECK(d.line <= line);
+  CHECK_THAT(d.message, Catch::Contains("hasAperture") && Catch::Contains("robot"));
+
+  // The scene's own gripper, written out, is accepted and sizes the same target region.
+  const auto scene = loadRun(kSource + "/configs/runs/scenario1.yaml").scene;
+  const GripperGeometry g = gripperGeometry(*scene->robotModel);
+  auto value = [](const char* property, double v) {
+    std::ostringstream out;
+    out.precision(17);
+    out << "        <kpmp:" << property << " rdf:datatype=\"&xsd;double\">" << v << "</kpmp:" << property << ">\n";
+    return out.str();
+  };
+  const std::string same = "  <kpmp:Robot rdf:about=\"#arm\">\n    <kpmp:hasGripper>\n      <kpmp:Gripper rdf:about=\"#arm_gripper\">\n" +
+                           value("hasAperture", scene->robot.gripperOpening) + value("hasMaxAperture", g.maxAperture) +
+                           value("hasFingerLength", g.fingerLength) + value("hasFingerWidth", g.fingerWidth) +
+                           value("hasFingerThickness", g.fingerThickness) +
+                           "      </kpmp:Gripper>\n    </kpmp:hasGripper>\n  </kpmp:Robot>\n</rdf:RDF>";
+  const ManipulationKnowledge withRobot =
+      reason(*scene, KnowledgeConfig{kOntology, kRules, editedIndividuals(scratchDir("robot_gripper_same"), {{"</rdf:RDF>", same}})});
+  const ManipulationKnowledge fromScene = reason(*scene, KnowledgeConfig{kOntology, kRules, kExampleIndividuals});
+  CHECK(withRobot.objectsInTargetRegion == fromScene.objectsInTargetRegion);
+  CHECK(withRobot.targetRegion.halfExtents.isApprox(fromScene.targetRegion.halfExtents, 1e-9));
+}
+
 TEST_CASE("a robot with a continuous joint is described without position limits", "[knowledge]") {
   // Its +-infinite limits have no xsd:double literal; they used to overflow in the bridge.
   auto scene = clutteredScene();
