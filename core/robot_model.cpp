@@ -1,12 +1,14 @@
 #include "core/robot_model.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <mutex>
 #include <sstream>
+#include <cstring>
 
 #include <Eigen/Eigenvalues>
 #include <console_bridge/console.h>
@@ -78,14 +80,38 @@ class CapturingHandler : public console_bridge::OutputHandler {
   };
   std::vector<Message> messages;
 
-  std::string errors() const {
+  std::string errors(console_bridge::LogLevel least = console_bridge::CONSOLE_BRIDGE_LOG_WARN) const {
     std::string out;
     for (const auto& m : messages) {
-      if (m.level < console_bridge::CONSOLE_BRIDGE_LOG_WARN) continue;
+      if (m.level < least) continue;
       if (!out.empty()) out += "; ";
       out += m.text;
     }
     return out;
+  }
+
+  bool hasErrors() const {
+    for (const auto& m : messages)
+      if (m.level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) return true;
+    return false;
+  }
+
+  // urdfdom names the element it failed on as "Link [NAME]" or "joint [NAME]": the line of the
+  // first such element in `xml`, or 0.
+  int elementLine(const std::string& xml) const {
+    for (const auto& m : messages) {
+      std::string lower = m.text;
+      std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+      for (const char* tag : {"link", "joint"}) {
+        const std::size_t at = lower.find(std::string(tag) + " [");
+        if (at == std::string::npos) continue;
+        const std::size_t open = at + std::strlen(tag) + 2;
+        const std::size_t close = m.text.find(']', open);
+        if (close == std::string::npos) continue;
+        if (int line = kpmp::elementLine(xml, tag, m.text.substr(open, close - open))) return line;
+      }
+    }
+    return 0;
   }
 };
 
@@ -110,8 +136,13 @@ urdf::ModelInterfaceSharedPtr parseCapturing(const std::string& xml, const std::
   if (!model) {
     std::string why = capture.errors();
     if (!thrown.empty()) why += (why.empty() ? "" : "; ") + thrown;
-    fail(file, "not a valid URDF" + (why.empty() ? std::string() : ": " + why));
+    fail(file, "not a valid URDF" + (why.empty() ? std::string() : ": " + why), capture.elementLine(xml));
   }
+  // urdfdom logs an element it could not parse as an error and goes on without it: a link whose
+  // <inertial> lacks its <mass> keeps mass 0 and vanishes from the dynamics. That is a bad file.
+  if (capture.hasErrors())
+    fail(file, "not a valid URDF: " + capture.errors(console_bridge::CONSOLE_BRIDGE_LOG_ERROR),
+         capture.elementLine(xml));
   if (previous) {
     for (const auto& m : capture.messages)
       if (m.level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN)

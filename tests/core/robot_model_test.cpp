@@ -459,6 +459,21 @@ TEST_CASE("URDFs no engine can simulate are rejected at the link or joint's line
   CHECK(lineOf(urdf("<inertial><mass value='1'/><inertia ixx='-1' iyy='0.1' izz='0.1' ixy='0' ixz='0' iyz='0'/></inertial>",
                     "0 0 0.1")) == 7);      // an inertia that is not positive semi-definite
   CHECK(lineOf(urdf(good, "0 0 1e300")) == 3);  // a joint offset far beyond any robot
+  // An element urdfdom cannot parse: it logs an error and goes on without it (an <inertial>
+  // without <mass> left the link massless). Refused at the link, with urdfdom's reason only.
+  auto messageOf = [](const std::string& xml) {
+    try {
+      kpmp::RobotModel::fromUrdfString(xml, "r.urdf");
+    } catch (const kpmp::Error& e) {
+      return e.diagnostics().front().message;
+    }
+    return std::string();
+  };
+  const std::string massless = "<inertial><inertia ixx='0.1' iyy='0.1' izz='0.1' ixy='0' ixz='0' iyz='0'/></inertial>";
+  CHECK(lineOf(urdf(massless, "0 0 0.1")) == 7);
+  CHECK_THAT(messageOf(urdf(massless, "0 0 0.1")),
+             Catch::Contains("mass element") && Catch::Contains("Link [arm]") && !Catch::Contains("link.cpp"));
+  CHECK(lineOf(urdf("<inertial><mass value='1'/></inertial>", "0 0 0.1")) == 7);  // no <inertia>
   // A moving joint with a zero effort or velocity limit (URDF's default for a left-out one):
   // ODE and Bullet refused it only when a world was built, so kpmp check passed it.
   auto withLimit = [&](const std::string& limit) {
