@@ -4,8 +4,12 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -207,6 +211,34 @@ void printRun(const RunConfig& run, std::ostream& out) {
       << (p.predictedCandidates ? "in predicted order until one is valid" : "all k propagated (the paper)") << "\n";
 }
 
+// A URDF by its name or, for a robot description under another name, by its first character:
+// YAML cannot begin with '<', so nothing `kpmp check` reads as YAML is taken for one.
+bool isUrdfFile(const std::string& path) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension == ".urdf") return true;
+  if (!inputFileProblem(path).empty()) return false;
+  std::ifstream in(path, std::ios::binary);
+  char c = 0;
+  while (in.get(c) && std::isspace(static_cast<unsigned char>(c))) {
+  }
+  return in && c == '<';
+}
+
+void printRobotModel(const RobotModel& robot, std::ostream& out) {
+  double mass = 0.0;
+  for (const auto& link : robot.links())
+    if (link.inertial) mass += link.inertial->mass;
+  out << "  robot '" << robot.name() << "': " << robot.links().size() << " links, "
+      << robot.joints().size() << " joints, total mass " << num(mass) << " kg\n";
+  out << "    arm joints (" << robot.dof() << "):";
+  for (int j : robot.armJoints()) out << " " << robot.joints()[static_cast<std::size_t>(j)].name;
+  out << "\n    finger joints (" << robot.fingerJoints().size() << "):";
+  for (int j : robot.fingerJoints()) out << " " << robot.joints()[static_cast<std::size_t>(j)].name;
+  out << "\n";
+}
+
 bool isSweepFile(const std::string& path) {
   if (!inputFileProblem(path).empty()) return false;
   try {
@@ -296,9 +328,9 @@ CommandRunner addCheckCommand(CLI::App& app) {
   auto files = std::make_shared<std::vector<std::string>>();
   auto quiet = std::make_shared<bool>(false);
   auto* sub = app.add_subcommand(
-      "check", "Validate scene, run and sweep files; report every error, print a summary of each");
+      "check", "Validate scene, run, sweep and URDF files; report every error, print a summary of each");
   sub->add_option("files", *files,
-                  "scene, run or sweep YAML files (a run file has a 'scene:' key, a sweep file a 'runs:' key)")
+                  "scene, run or sweep YAML files (a run file has a 'scene:' key, a sweep file a 'runs:' key), or URDF files")
       ->required();
   sub->add_flag("-q,--quiet", *quiet, "print only errors");
   return [files, quiet]() {
@@ -328,6 +360,12 @@ CommandRunner addCheckCommand(CLI::App& app) {
             std::cout << file << ": run OK\n";
             printRun(run, std::cout);
             printScene(*run.scene, std::cout);
+          }
+        } else if (isUrdfFile(file)) {
+          const auto robot = RobotModel::loadUrdf(file);
+          if (!*quiet) {
+            std::cout << file << ": URDF OK\n";
+            printRobotModel(*robot, std::cout);
           }
         } else {
           const SceneHandle scene = loadScene(file);

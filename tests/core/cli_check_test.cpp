@@ -122,6 +122,36 @@ TEST_CASE("kpmp check exits 0 on the shipped run files and prints the run parame
                 "duration [5, 40] steps", "time step 0.005 s"});
 }
 
+TEST_CASE("kpmp check reads a URDF as a robot and names the line of a bad link", "[cli]") {
+  const std::string shipped = sourceDir() + "/configs/robots/kuka_lwr_gripper.urdf";
+  const Result good = runCheck({shipped});
+  INFO(good.output);
+  CHECK(good.exitCode == 0);
+  CHECK(good.output.find("URDF OK") != std::string::npos);
+  CHECK(good.output.find("arm joints (7)") != std::string::npos);
+  // An <inertial> without <mass>, in a file not named .urdf: urdfdom's error, at the link.
+  std::ifstream in(shipped);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string urdf = text.str();
+  const auto at = urdf.find("<mass ");
+  REQUIRE(at != std::string::npos);
+  urdf.erase(at, urdf.find("/>", at) + 2 - at);
+  const auto linkLine = 1 + std::count(urdf.begin(), urdf.begin() + static_cast<std::ptrdiff_t>(urdf.rfind("<link ", at)), '\n');
+  const auto dir = std::filesystem::temp_directory_path() / ("kpmp_check_urdf_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string bad = (dir / "robot.xml").string();
+  std::ofstream(bad) << urdf;
+  const Result r = runCheck({bad});
+  std::filesystem::remove_all(dir);
+  INFO(r.output);
+  CHECK(r.exitCode == 2);
+  CHECK(r.output.find("robot.xml:" + std::to_string(linkLine) +
+                      ": urdf: not a valid URDF: Inertial element must have a mass element") != std::string::npos);
+  CHECK(r.output.find("link.cpp") == std::string::npos);
+  CHECK(r.output.find("YAML") == std::string::npos);
+}
+
 TEST_CASE("kpmp check on a missing file is bad input", "[cli]") {
   const Result r = runCheck({sourceDir() + "/no/such/scene.yaml"});
   INFO(r.output);
