@@ -1,7 +1,7 @@
 // The plan file (JSON). Layout (format_version 1), documented in the README:
 // { "format": "kpmp-plan", "format_version": 1,
 //   "run": {"path", "hash"}, "scene": {"path", "hash"}, "engine", "seed", "planner",
-//   "config": {physics, goal, validity, planner, knowledge},
+//   "config": {physics, goal, validity, planner, knowledge}, "config_hash",
 //   "solved", "statistics": {...},
 //   "start": {time, q, qd, fingers, fingers_vel, bodies: [{pose, twist}], hash},
 //   "start_objects": [{name, pose, sigma: [x, y, yaw]}],
@@ -50,6 +50,16 @@ std::string fileHashField(const json& value, const std::string& field, const std
     throw BadField{field, "must be the 16 hex digits of " + what + ", got '" + h + "'"};
   for (char& ch : h) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   return h;
+}
+
+/// FNV-1a over a text, as 16 hex digits (the hash kpmp records for files and for "config").
+std::string textHash(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (const char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ULL;
+  }
+  return hashToString(h);
 }
 
 /// json::parse, refusing an object that names a key twice (nlohmann keeps the last one, so a
@@ -470,6 +480,10 @@ void writePlanJson(const Plan& plan, const std::string& path) {
   j["seed"] = plan.seed;
   j["planner"] = plan.plannerType;
   j["config"] = configJson(plan.config);
+  // The replay runs with these values (time step, tolerances), so an edit of one must show.
+  // nlohmann dumps object keys sorted and numbers so that they read back the same: the hash is
+  // of the values, not of the file's layout.
+  j["config_hash"] = textHash(j["config"].dump());
   j["solved"] = plan.stats.solved;
   j["statistics"] = statsJson(plan.stats);
   j["start"] = toJson(plan.start);
@@ -501,6 +515,8 @@ Plan readPlanJson(const std::string& path) {
   Plan plan;
   plan.sourcePath = path;
   bool solvedAtTop = false;
+  std::string recordedConfigHash;
+  std::string configHash;
   // The key being read, so a wrong type or a missing field is reported where it is.
   std::string where;
   try {
@@ -508,7 +524,7 @@ Plan readPlanJson(const std::string& path) {
     if (!j.is_object() || j.value("format", "") != "kpmp-plan")
       throw Error(Diagnostic{path, 0, 0, "format", "not a kpmp plan file"});
     onlyKeys(j, "", {"format", "format_version", "run", "scene", "knowledge_hashes", "engine", "seed", "planner",
-                     "config", "statistics", "solved", "start", "start_objects", "edges"});
+                     "config", "config_hash", "statistics", "solved", "start", "start_objects", "edges"});
     where = "format_version";
     plan.formatVersion = intAt(j, "", "format_version");
     if (plan.formatVersion != Plan::kFormatVersion)
@@ -549,6 +565,11 @@ Plan readPlanJson(const std::string& path) {
     plan.plannerType = textAt(j, "", "planner");
     where = "config";
     readConfig(member(j, "config", "config"), plan.config);
+    where = "config_hash";
+    if (const auto h = j.find("config_hash"); h != j.end()) {  // absent in plans of an earlier kpmp
+      recordedConfigHash = fileHashField(*h, "config_hash", "the config's hash");
+      configHash = textHash(member(j, "config", "config").dump());
+    }
     plan.config.sourcePath = plan.runPath;
     plan.config.scenePath = plan.scenePath;
     where = "statistics";
@@ -643,6 +664,10 @@ Plan readPlanJson(const std::string& path) {
     d.key = "config." + d.key;
     problems.push_back(std::move(d));
   }
+  if (recordedConfigHash != configHash)
+    problems.push_back(Diagnostic{path, 0, 0, "config_hash",
+                                  "does not match the config recorded with it (an edited plan file?); the replay "
+                                  "would not run with the values the plan was made with, so plan again"});
   if (!problems.empty()) throw Error(std::move(problems));
   return plan;
 }

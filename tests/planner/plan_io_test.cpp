@@ -96,9 +96,11 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   std::ifstream leftover(path + ".tmp." + std::to_string(::getpid()));
   CHECK_FALSE(leftover.good());
 
-  // A file from before push sampling and path confidence existed reads them as off.
+  // A file from before push sampling and path confidence existed reads them as off (it has no
+  // config_hash either: that came later still).
   nlohmann::json j;
   std::ifstream(path) >> j;
+  j.erase("config_hash");
   j["config"]["planner"].erase("push_bias");
   j["config"]["planner"].erase("path_confidence");
   std::ofstream(path) << j.dump();
@@ -188,6 +190,11 @@ TEST_CASE("a plan file with a bad edge or bad recorded parameters is rejected at
       // The start state, its objects and each edge's values are checked, not only read.
       {"start.hash", [](nlohmann::json& j) { j["start"]["q"][0] = j["start"]["q"][0].get<double>() + 0.1; }},
       {"start.hash", [](nlohmann::json& j) { j["start"].erase("hash"); }},
+      // An in-range edit of a recorded parameter: the replay would run another physics.
+      {"config_hash", [](nlohmann::json& j) { j["config"]["physics"]["solver_iterations"] = 20; }},
+      {"config_hash", [](nlohmann::json& j) { j["config"]["goal"]["position_tolerance"] = 0.5; }},
+      {"config_hash", [](nlohmann::json& j) { j["config_hash"] = "0123456789abcdef"; }},
+      {"config_hash", [](nlohmann::json& j) { j["config_hash"] = "edited"; }},
       {"start.qd", [](nlohmann::json& j) { j["start"]["qd"].erase(0); }},
       {"start.bodies[0].pose.quat", [](nlohmann::json& j) { j["start"]["bodies"][0]["pose"]["quat"] = {1, 1, 0, 0}; }},
       {"start_objects[0].sigma", [](nlohmann::json& j) { j["start_objects"][0]["sigma"] = {0.01, -0.01, 0.05}; }},
