@@ -125,6 +125,13 @@ std::string editedIndividuals(const std::string& dir,
   return writeFile(dir, "individuals.owl", owl);
 }
 
+/// 1-based line of the first `needle` in `text`.
+int lineOf(const std::string& text, const std::string& needle) {
+  const auto at = text.find(needle);
+  REQUIRE(at != std::string::npos);
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+}
+
 Diagnostic expectError(const SceneDescription& scene, const KnowledgeConfig& config,
                        const ReasonerOptions& options = {}) {
   try {
@@ -136,6 +143,12 @@ Diagnostic expectError(const SceneDescription& scene, const KnowledgeConfig& con
   }
   FAIL("reason() did not throw");
   return {};
+}
+
+/// The first error of reasoning over scenario1 with the given individuals file.
+Diagnostic individualsError(const std::string& individuals) {
+  return expectError(*loadRun(kSource + "/configs/runs/scenario1.yaml").scene,
+                     KnowledgeConfig{kOntology, kRules, individuals});
 }
 
 }  // namespace
@@ -686,10 +699,8 @@ TEST_CASE("an individual with two values of a functional property is rejected", 
   const std::string dir = scratchDir("functional");
   const std::string path = editedIndividuals(
       dir, {{"<kpmp:hasName>wall</kpmp:hasName>", "<kpmp:hasName>wall</kpmp:hasName>\n    <kpmp:hasName>blocker</kpmp:hasName>"}});
-  const std::string owl = readFile(path);
-  const auto line = 1 + std::count(owl.begin(), owl.begin() + static_cast<std::ptrdiff_t>(owl.find("<kpmp:hasName>blocker</kpmp:hasName>\n    <kpmp:hasShapeType>box</kpmp:hasShapeType>\n    <kpmp:hasSizeX rdf:datatype=\"&xsd;double\">0.12")), '\n');
-  const Diagnostic d = expectError(*loadRun(kSource + "/configs/runs/scenario1.yaml").scene,
-                                   KnowledgeConfig{kOntology, kRules, path});
+  const int line = lineOf(readFile(path), "<kpmp:hasName>blocker</kpmp:hasName>\n    <kpmp:hasShapeType>box</kpmp:hasShapeType>\n    <kpmp:hasSizeX rdf:datatype=\"&xsd;double\">0.12");
+  const Diagnostic d = individualsError(path);
   CHECK(d.file == path);
   // The RDF store knows the line of the element describing an individual, not of each property.
   CHECK(d.line > 0);
@@ -708,8 +719,7 @@ TEST_CASE("two scene objects resolved to one individual are rejected", "[knowled
   const std::string path = editedIndividuals(scratchDir("one_individual"),
                                              {{"<kpmp:hasName>blocker</kpmp:hasName>", ""},
                                               {"<kpmp:hasName>wall</kpmp:hasName>", "<kpmp:hasName>blocker</kpmp:hasName>"}});
-  const Diagnostic d = expectError(*loadRun(kSource + "/configs/runs/scenario1.yaml").scene,
-                                   KnowledgeConfig{kOntology, kRules, path});
+  const Diagnostic d = individualsError(path);
   CHECK(d.file == path);
   CHECK_THAT(d.message, Catch::Contains("'blocker'") && Catch::Contains("'wall'") && Catch::Contains("#wall"));
 }
@@ -719,10 +729,8 @@ TEST_CASE("an individual of two unrelated shape classes is rejected", "[knowledg
   const std::string path = editedIndividuals(
       scratchDir("two_shapes"),
       {{tall, tall + "\n    <rdf:type rdf:resource=\"http://kpmp.org/ontology/kpmp.owl#LowWideBox\"/>"}});
-  const std::string owl = readFile(path);
-  const auto line = 1 + std::count(owl.begin(), owl.begin() + static_cast<std::ptrdiff_t>(owl.find("#LowWideBox")), '\n');
-  const Diagnostic d = expectError(*loadRun(kSource + "/configs/runs/scenario1.yaml").scene,
-                                   KnowledgeConfig{kOntology, kRules, path});
+  const int line = lineOf(readFile(path), "#LowWideBox");
+  const Diagnostic d = individualsError(path);
   CHECK(d.file == path);
   CHECK(d.line > 0);
   CHECK(d.line <= line);
@@ -741,10 +749,8 @@ TEST_CASE("a robot individual whose gripper is not the scene's is rejected", "[k
       "  </kpmp:Robot>\n"
       "</rdf:RDF>";
   const std::string path = editedIndividuals(scratchDir("robot_gripper"), {{"</rdf:RDF>", robot}});
-  const std::string owl = readFile(path);
-  const auto line = 1 + std::count(owl.begin(), owl.begin() + static_cast<std::ptrdiff_t>(owl.find("<kpmp:hasAperture")), '\n');
-  const Diagnostic d = expectError(*loadRun(kSource + "/configs/runs/scenario1.yaml").scene,
-                                   KnowledgeConfig{kOntology, kRules, path});
+  const int line = lineOf(readFile(path), "<kpmp:hasAperture");
+  const Diagnostic d = individualsError(path);
   CHECK(d.file == path);
   CHECK(d.line > 0);
   CHECK(d.line <= line);
