@@ -6,6 +6,9 @@ judged by the task's failures (kpmp execute's default) with, in brackets, the sh
 every planning rule; sweeps recorded before the task columns show the rules' judgement alone.
 
     python3 bench/planner_table.py bench/results/planner_table/results.csv > table.md
+
+Given several CSVs, a run of a later one replaces the run with the same id in an earlier one
+(a sweep that re-records some cells: planner_table_task.csv planner_table_bullet.csv).
 """
 import csv
 import statistics
@@ -13,8 +16,13 @@ import sys
 from collections import defaultdict
 
 
-def main(path):
-    rows = [r for r in csv.DictReader(open(path)) if r["id"] != "id"]
+def main(paths):
+    by_id = {}
+    for path in paths:
+        for r in csv.DictReader(open(path)):
+            if r["id"] != "id":
+                by_id[r["id"]] = r
+    rows = list(by_id.values())
     groups = defaultdict(list)
     for r in rows:
         groups[(r["scene"], r["engine"], float(r["robustness_threshold"]))].append(r)
@@ -49,4 +57,4 @@ def main(path):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    main(sys.argv[1:])

@@ -63,6 +63,12 @@ int elementLine(const std::string& raw, const std::string& tag, const std::strin
 // precision at such distances.
 constexpr double kMaxJointOffset = 100.0;
 
+// A link a joint moves, with the links fixed to it: a gram (a sensor bracket) to 10 t (an
+// industrial arm's base axis); its own largest principal moment at least that of a 1 g, 1 cm part.
+constexpr double kMinMovingLinkMass = 1e-3;
+constexpr double kMaxMovingLinkMass = 1e4;
+constexpr double kMinMovingLinkInertia = 1e-9;
+
 // urdfdom reports why it rejected a file only through console_bridge. While we parse, collect
 // those messages so the Error can carry them; on success, pass warnings on to whoever was
 // listening before. console_bridge's handler is process-global, hence the lock.
@@ -390,6 +396,24 @@ std::shared_ptr<const RobotModel> RobotModel::fromUrdfString(const std::string& 
            "link '" + l.name + "' is moved by joint '" + j.name +
                "' but has no mass (nor has any link fixed to it); give it an <inertial> with mass > 0",
            elementLine(xml, "link", l.name));
+    } else if (groupMass[i] < kMinMovingLinkMass || groupMass[i] > kMaxMovingLinkMass) {
+      // ODE aborted on a 1e-20 kg link (its quaternion could not be normalised) and blew up
+      // at 1e12 kg against the gram-to-tonne objects.
+      std::ostringstream m;
+      m << "link '" << l.name << "' is moved by joint '" << j.name << "' and weighs " << groupMass[i]
+        << " kg (with the links fixed to it); a moving link weighs " << kMinMovingLinkMass << " to "
+        << kMaxMovingLinkMass << " kg";
+      fail(sourceName, m.str(), elementLine(xml, "link", l.name));
+    } else if (l.inertial) {
+      const Eigen::SelfAdjointEigenSolver<Mat3> eig(l.inertial->inertia);
+      // The largest moment: a thin rod's axial one may round to 0 (or just below) in an export.
+      if (eig.eigenvalues().maxCoeff() < kMinMovingLinkInertia) {
+        std::ostringstream m;
+        m << "link '" << l.name << "' is moved by joint '" << j.name << "' but its largest principal moment of inertia is "
+          << eig.eigenvalues().maxCoeff() << " kg m^2; a moving link needs at least " << kMinMovingLinkInertia
+          << " kg m^2 (ODE cannot integrate a body without rotational inertia)";
+        fail(sourceName, m.str(), elementLine(xml, "link", l.name));
+      }
     }
   }
   return model;

@@ -474,6 +474,18 @@ TEST_CASE("URDFs no engine can simulate are rejected at the link or joint's line
   CHECK_THAT(messageOf(urdf(massless, "0 0 0.1")),
              Catch::Contains("mass element") && Catch::Contains("Link [arm]") && !Catch::Contains("link.cpp"));
   CHECK(lineOf(urdf("<inertial><mass value='1'/></inertial>", "0 0 0.1")) == 7);  // no <inertia>
+  // Masses and inertias the engines cannot integrate: ODE aborted on 1e-20 kg or 1e-20 kg m^2
+  // (exit 134), blew up at 1e12 kg, and refused a zero inertia naming no file.
+  auto inertial = [](const char* mass, const char* moment) {
+    return std::string("<inertial><mass value='") + mass + "'/><inertia ixx='" + moment + "' iyy='" + moment +
+           "' izz='" + moment + "' ixy='0' ixz='0' iyz='0'/></inertial>";
+  };
+  CHECK(lineOf(urdf(inertial("1e-20", "0.1"), "0 0 0.1")) == 7);
+  CHECK(lineOf(urdf(inertial("1e12", "0.1"), "0 0 0.1")) == 7);
+  CHECK(lineOf(urdf(inertial("1", "1e-20"), "0 0 0.1")) == 7);
+  CHECK(lineOf(urdf(inertial("1", "0"), "0 0 0.1")) == 7);
+  CHECK_THAT(messageOf(urdf(inertial("1", "0"), "0 0 0.1")), Catch::Contains("principal moment"));
+  CHECK(lineOf(urdf(inertial("0.001", "1e-9"), "0 0 0.1")) == -1);  // a gram, the smallest allowed
   // A moving joint with a zero effort or velocity limit (URDF's default for a left-out one):
   // ODE and Bullet refused it only when a world was built, so kpmp check passed it.
   auto withLimit = [&](const std::string& limit) {
