@@ -4,6 +4,10 @@
 
 #include <algorithm>
 #include <array>
+#include <csetjmp>
+#include <cstdarg>
+#include <cstdlib>
+#include <cstdio>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -24,11 +28,47 @@ void quietMessage(int, const char*, va_list) {
   // they are not failures (a real blow-up is reported through StepStatus), so keep stderr clean.
 }
 
+// An internal assertion of ODE (Debian builds it with them on), e.g. "d[i] != 0" in the LCP
+// solver's LDLT update for a degenerate set of contacts between light bodies: ODE's default
+// handler aborts the process. While a world steps or collides, the handler jumps back to it
+// instead (a C++ exception cannot cross ODE's job dispatcher, which terminates on it); the step
+// reports BlownUp, so the planner drops that propagation, and the world is rebuilt from its plan
+// before its next state is set: the jump skipped ODE's bookkeeping of that step (its memory
+// arena, its job records), which belong to the world and its threading instance.
+thread_local std::jmp_buf* tOdeFaultJump = nullptr;
+
+void odeFault(int errnum, const char* format, va_list args) {
+  if (tOdeFaultJump) std::longjmp(*tOdeFaultJump, 1);
+  // Outside a guarded call: as ODE's own handler does.
+  std::fprintf(stderr, "ODE INTERNAL ERROR %d: ", errnum);
+  std::vfprintf(stderr, format, args);
+  std::fprintf(stderr, "\n");
+  std::abort();
+}
+
+/// Collides and steps `world`; false when ODE failed an internal check on the way. No object
+/// with a destructor lives in this frame: the jump back into it skips nothing of ours.
+bool guardedCollideAndStep(dSpaceID space, void* data, dNearCallback* callback, dWorldID world, double dt) {
+  std::jmp_buf here;
+  std::jmp_buf* const outer = tOdeFaultJump;
+  tOdeFaultJump = &here;
+  if (setjmp(here) != 0) {
+    tOdeFaultJump = outer;
+    return false;
+  }
+  dSpaceCollide(space, data, callback);
+  if (world) dWorldStep(world, dt);
+  tOdeFaultJump = outer;
+  return true;
+}
+
 void ensureOdeForThisThread() {
   static std::once_flag once;
   std::call_once(once, [] {
     dInitODE2(0);
     dSetMessageHandler(&quietMessage);
+    dSetDebugHandler(&odeFault);
+    dSetErrorHandler(&odeFault);
   });
   // ODE keeps per-thread collision data; each thread that touches a world allocates its own once.
   thread_local const bool allocated = dAllocateODEDataForThread(dAllocateMaskAll) != 0;
@@ -107,7 +147,10 @@ class OdeWorld final : public IPhysicsWorld {
       dWorldSetStepThreadingImplementation(world_, nullptr, nullptr);
       dWorldDestroy(world_);
     }
-    if (threading_) dThreadingFreeImplementation(threading_);
+    // After a fault the threading instance still holds the interrupted step's job records, and
+    // freeing it fails ODE's check that none is left (an abort): it is left allocated, a few
+    // hundred bytes per fault.
+    if (threading_ && !faulted_) dThreadingFreeImplementation(threading_);
     contactGroup_ = nullptr;
     space_ = nullptr;
     world_ = nullptr;
@@ -159,6 +202,7 @@ class OdeWorld final : public IPhysicsWorld {
   std::vector<Contact> contacts_;
   double time_ = 0.0;
   bool blownUp_ = false;
+  bool faulted_ = false;  ///< ODE failed an internal check: rebuild before the next setState
   // The state last set, reported by state() until the next step(): ODE holds the centre of mass,
   // so converting back to link frames would differ from what was set in the last bits.
   WorldState restored_;
@@ -342,6 +386,15 @@ WorldState OdeWorld::state() const {
 
 void OdeWorld::setState(const WorldState& s) {
   ensureOdeForThisThread();
+  if (faulted_) {
+    release();
+    groupBody_.clear();
+    geoms_.clear();
+    arm_.clear();
+    fingers_.clear();
+    build();
+    faulted_ = false;
+  }
   const Plan& plan = *plan_;
   const std::size_t n = plan.bodies.size();
   if (s.bodies.size() != n)
@@ -543,8 +596,11 @@ StepStatus OdeWorld::step() {
     dJointSetSliderParam(fingers_[i], dParamVel, std::clamp(gain * error, -limit, limit));
   }
   contacts_.clear();
-  dSpaceCollide(space_, this, &OdeWorld::nearCallback);
-  dWorldStep(world_, plan_->options.timeStep);
+  if (!guardedCollideAndStep(space_, this, &OdeWorld::nearCallback, world_, plan_->options.timeStep)) {
+    faulted_ = blownUp_ = true;
+    time_ += plan_->options.timeStep;
+    return StepStatus::BlownUp;
+  }
   dJointGroupEmpty(contactGroup_);
   time_ += plan_->options.timeStep;
   blownUp_ = checkBlownUp();
@@ -557,7 +613,11 @@ const std::vector<Contact>& OdeWorld::detectContacts() {
   if (blownUp_) return contacts_;
   // The near callback records each contact and makes its joint; emptying the group drops the
   // joints before any step could use them.
-  dSpaceCollide(space_, this, &OdeWorld::nearCallback);
+  if (!guardedCollideAndStep(space_, this, &OdeWorld::nearCallback, nullptr, 0.0)) {
+    faulted_ = blownUp_ = true;
+    contacts_.clear();
+    return contacts_;
+  }
   dJointGroupEmpty(contactGroup_);
   return contacts_;
 }

@@ -307,6 +307,42 @@ TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that 
   CHECK(r.task.successes >= c.minTaskSuccesses);
 }
 
+TEST_CASE("an internal error of ODE's LCP solver is a blown-up step and the planner goes on", "[engine][ode]") {
+  // Seven 10 g, 2 cm boxes resting on the table behind the target: in the confidence trials of
+  // the first iterations ODE's Dantzig solver meets a zero pivot ("d[i] != 0" in dxLDLTRemove)
+  // and its default handler aborted the process (exit 134).
+  Shipped s = scenario1();
+  auto scene = std::make_shared<SceneDescription>(*s.run.scene);
+  const ObjectDescription target = scene->objects[static_cast<std::size_t>(scene->targetIndex())];
+  scene->objects = {target};
+  const double boxes[7][2] = {{0.85, -0.05}, {0.85, 0.0}, {0.85, 0.15}, {0.88, -0.2},
+                              {0.88, -0.15}, {0.88, -0.1}, {0.88, -0.05}};
+  for (const auto& xy : boxes) {
+    ObjectDescription box;
+    box.name = "box" + std::to_string(scene->objects.size());
+    box.shape = Shape::box(Vec3(0.02, 0.02, 0.02));
+    box.pose = Pose(Vec3(xy[0], xy[1], 0.41), Quat::Identity());
+    box.mass = 0.01;
+    scene->objects.push_back(box);
+  }
+  s.run.scene = scene;
+  s.run.knowledge.individuals.clear();
+  s.km = reason(s.run);
+  PlanOptions options;
+  options.engines = builtinEngines();
+  options.engine = "ode";
+  options.threads = 1;
+  const Plan plan = planRun(budgeted(s.run, 1, 20), s.km, options);
+  CHECK(plan.stats.iterations == 20);
+  // The failed step was counted as a blow-up: this scene does reach the fault.
+  REQUIRE(plan.stats.rejections.count("blown_up"));
+  CHECK(plan.stats.rejections.at("blown_up") >= 1);
+  // The world that faulted was rebuilt: the same budget plans the same tree again.
+  const Plan again = planRun(budgeted(s.run, 1, 20), s.km, options);
+  CHECK(again.stats.treeSize == plan.stats.treeSize);
+  CHECK(again.stats.propagations == plan.stats.propagations);
+}
+
 TEST_CASE("OMPL baselines run on the real engines without crashing", "[engine][baselines]") {
   const auto engine = GENERATE(from_range(builtinEngines().names()));
   const Shipped& s = scenario1();
