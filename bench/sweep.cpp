@@ -586,6 +586,22 @@ SweepSpec parseSweep(const std::string& yaml, const std::string& sourceName,
   SweepReader reader(sourceName, fs::absolute(base), knownEngines);
   auto spec = reader.read(root);
   spec.sourcePath = sourceName;
+  if (const double count = spec.runCount(); count > kMaxSweepRuns) {
+    const ExperimentSpec* largest = &spec.experiments.front();
+    double most = 0;
+    for (const auto& e : spec.experiments) {
+      SweepSpec one;
+      one.experiments = {e};
+      if (const double n = one.runCount(); n > most) {
+        most = n;
+        largest = &e;
+      }
+    }
+    char text[200];
+    std::snprintf(text, sizeof text, "the sweep expands to %.4g runs (experiment '%s' to %.4g); kpmp bench runs at most %.0f",
+                  count, largest->name.c_str(), most, kMaxSweepRuns);
+    throw Error(Diagnostic{sourceName, largest->line, 0, "experiments", text});
+  }
   const auto runs = spec.expand();  // duplicate ids are a file error, found at load time
   // Log file names replace unsafe characters by '_': two configurations whose names differ only
   // there ("a,b" and "a_b") would write one log, the second silently replacing the first.
@@ -618,6 +634,17 @@ SweepSpec loadSweep(const std::string& path, const std::vector<std::string>& kno
   std::error_code ec;
   const auto absolute = fs::absolute(path, ec).lexically_normal().string();
   return parseSweep(text.str(), absolute, knownEngines);
+}
+
+double SweepSpec::runCount() const {
+  double total = 0;
+  for (const auto& e : experiments) {
+    double n = static_cast<double>(e.seeds.size()) * static_cast<double>(e.runFiles.size()) *
+               static_cast<double>(e.engines.size()) * static_cast<double>(e.planners.size());
+    for (const auto& v : e.vary) n *= static_cast<double>(v.second.size());
+    total += n;
+  }
+  return total;
 }
 
 std::vector<RunSpec> SweepSpec::expand() const {

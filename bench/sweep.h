@@ -43,6 +43,9 @@ namespace kpmp::bench {
 constexpr double kMaxTimeLimit = 1e7;
 /// Largest execution.trials (replays per engine and plan).
 constexpr long long kMaxExecutionTrials = 100000;
+/// Most runs one sweep may expand to (each takes a few kB before it runs, and seconds to
+/// minutes when it does): a Cartesian product of many `vary` lists is refused before it is built.
+constexpr double kMaxSweepRuns = 100000;
 
 /// One parameter a sweep may set or vary, with its legal range (inclusive).
 struct SweepParameter {
@@ -115,6 +118,8 @@ struct SweepSpec {
   /// cut short (or a --shard of it) still covers every configuration with fewer seeds.
   /// Throws Error if two runs get the same id.
   std::vector<RunSpec> expand() const;
+  /// How many runs expand() gives (a double: a product of vary lists may exceed any integer).
+  double runCount() const;
   /// Every engine any run executes in (plan engines when execution.engines is empty), sorted.
   std::vector<std::string> executionEngines() const;
 };

@@ -321,6 +321,22 @@ TEST_CASE("duplicate keys in a sweep file are errors naming both lines", "[bench
   }
 }
 
+TEST_CASE("a sweep expanding to more runs than kpmp bench takes is refused before it is built", "[bench][sweep]") {
+  // Six varied parameters of ten values: 10^6 runs took 29 s and 4.5 GB to build, eight 10.8 GB.
+  Fixture f;
+  std::string vary = "    vary:\n";
+  for (const char* key : {"bias", "goal_bias", "push_bias", "rotation_weight", "velocity_scale", "validation_success"})
+    vary += std::string("      ") + key + ": [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95]\n";
+  const auto ds = f.errors(kMinimal + "experiments:\n  - name: grid\n" + vary);
+  REQUIRE(ds.size() == 1);
+  CHECK(ds.front().key == "experiments");
+  CHECK(ds.front().line == 7);
+  CHECK_THAT(ds.front().message, Catch::Contains("1e+06 runs") && Catch::Contains("'grid'") && Catch::Contains("100000"));
+  // Four of them (10^4 runs) are a sweep kpmp bench runs.
+  const std::string four = vary.substr(0, vary.find("      velocity_scale"));
+  CHECK(f.parse(kMinimal + "experiments:\n  - name: grid\n" + four).runCount() == 10000);
+}
+
 TEST_CASE("a second YAML document in a sweep file is refused as in scene files", "[bench][sweep]") {
   Fixture f;
   const auto ds = f.errors(kMinimal + "---\nname: other\n");
