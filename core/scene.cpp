@@ -583,18 +583,20 @@ class Checker {
         .overlaps(shrunkBox(b.pose, b.shape, 0.5 * kOverlapTolerance));
   }
 
+  // One diagnostic per object, at the first earlier object it overlaps: 3000 copies of one
+  // object gave 4.5 million lines, one per pair.
   void checkOverlaps() {
-    for (std::size_t i = 0; i < scene_.objects.size(); ++i) {
-      if (!objectUsable(i)) continue;
-      for (std::size_t j = i + 1; j < scene_.objects.size(); ++j) {
-        if (!objectUsable(j)) continue;
+    for (std::size_t j = 1; j < scene_.objects.size(); ++j) {
+      if (!objectUsable(j)) continue;
+      for (std::size_t i = 0; i < j; ++i) {
+        if (!objectUsable(i)) continue;
         const auto& a = scene_.objects[i];
         const auto& b = scene_.objects[j];
-        if (objectsOverlap(a, b))
-          add(objectKey(j) + ".pose", "'" + b.name + "' interpenetrates '" + a.name + "' (" +
-                                          objectKey(i) + ") at the start; objects may touch " +
-                                          "but not overlap by more than " +
-                                          fmt(kOverlapTolerance * 1000, 0) + " mm");
+        if (!objectsOverlap(a, b)) continue;
+        add(objectKey(j) + ".pose", "'" + b.name + "' interpenetrates '" + a.name + "' (" + objectKey(i) +
+                                        ") at the start; objects may touch but not overlap by more than " +
+                                        fmt(kOverlapTolerance * 1000, 0) + " mm");
+        break;
       }
     }
   }

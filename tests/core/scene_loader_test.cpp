@@ -519,6 +519,22 @@ TEST_CASE("validateScene catches interpenetrating objects built inline", "[confi
   CHECK(validateScene(scene).empty());
 }
 
+TEST_CASE("validateScene reports an object overlapping many others once", "[config]") {
+  // 300 copies of one box: one diagnostic per copy (at the first object it cuts into), not one
+  // per pair (44850).
+  auto scene = inlineScene();
+  const ObjectDescription box = scene.objects[1];
+  for (int i = 0; i < 300; ++i) {
+    ObjectDescription copy = box;
+    copy.name = "copy" + std::to_string(i);
+    scene.objects.push_back(copy);
+  }
+  const auto ds = validateScene(scene);
+  REQUIRE(ds.size() == 300);
+  CHECK(ds.back().key == "objects[" + std::to_string(scene.objects.size() - 1) + "].pose");
+  CHECK_THAT(ds.back().message, Catch::Contains("interpenetrates '" + box.name + "'"));
+}
+
 TEST_CASE("validateScene tests cylinders against boxes exactly, not by bounding box", "[config]") {
   auto scene = inlineScene();
   // The box's corner lies inside the cylinder's bounding square but outside the cylinder.
