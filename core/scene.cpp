@@ -72,6 +72,10 @@ bool finite(const Pose& p) { return p.position.allFinite() && p.orientation.coef
 // (about 1.4 mrad).
 constexpr double kVerticalCos = 1.0 - 1e-6;
 constexpr double kHorizontalCos = 1.4e-3;
+// Gravity: at least this much (m/s^2; the Moon has 1.6), tilted from -z by at most atan of this
+// (5 deg).
+constexpr double kMinGravity = 0.5;
+constexpr double kGravityTilt = 0.0875;
 
 class Checker {
  public:
@@ -106,8 +110,28 @@ class Checker {
 
   static std::string objectKey(std::size_t i) { return "objects[" + std::to_string(i) + "]"; }
 
+  // A name is printed, written into plan files and CSVs and made an IRI: a NUL would cut it short,
+  // a newline split a report line, an escape sequence recolour the terminal. YAML's escapes
+  // ("a\0b", "a\nb", "a\e[31m") put them past the stream's own check.
+  static std::string controlCharacter(const std::string& name) {
+    for (std::size_t i = 0; i < name.size(); ++i) {
+      const auto c = static_cast<unsigned char>(name[i]);
+      const bool c1 = c == 0xC2 && i + 1 < name.size() && static_cast<unsigned char>(name[i + 1]) >= 0x80 &&
+                      static_cast<unsigned char>(name[i + 1]) <= 0x9F;
+      if (c < 0x20 || c == 0x7F || c1) {
+        char code[16];
+        std::snprintf(code, sizeof code, "U+%04X", c1 ? static_cast<unsigned char>(name[i + 1]) : c);
+        return std::string("holds the control character ") + code + " (at byte " + std::to_string(i + 1) +
+               "); names are printable text";
+      }
+    }
+    return {};
+  }
+
   void checkName() {
     if (scene_.name.empty() && !broken("name")) add("name", "the scene needs a non-empty name");
+    if (const std::string bad = controlCharacter(scene_.name); !bad.empty() && !broken("name"))
+      add("name", "the scene's name " + bad);
   }
 
   void checkTable() {
@@ -234,6 +258,12 @@ class Checker {
         add(key, "'table' is reserved for the table body");
         continue;
       }
+      if (const std::string bad = controlCharacter(name); !bad.empty()) {
+        add(key, "the name " + bad);
+        continue;
+      }
+      if (const std::string bad = controlCharacter(scene_.objects[i].objectClass); !bad.empty())
+        add(objectKey(i) + ".class", "the class " + bad);
       if (scene_.robotModel && scene_.robotModel->findLink(name) >= 0) {
         add(key, "'" + name + "' is also the name of a robot link; body names must be unique");
         continue;
@@ -262,6 +292,14 @@ class Checker {
     // Beyond 10 g no push stays slow enough to check: every step of a planning run blew up.
     else if (!broken("gravity") && scene_.gravity.norm() > 100.0)
       add("gravity", "gravity of " + std::to_string(scene_.gravity.norm()) + " m/s^2 is beyond 10 g (at most 100 m/s^2)");
+    // The table is level and the objects rest on it: a fall, a topple and "on the table" are
+    // measured along z. Upward gravity let objects fly 5 m while "on table" still said yes.
+    else if (!broken("gravity") &&
+             !(scene_.gravity.z() <= -kMinGravity &&
+               scene_.gravity.head<2>().norm() <= kGravityTilt * -scene_.gravity.z()))
+      add("gravity", "gravity must point down (-z, within 5 deg) with at least " + fmt(kMinGravity, 1) +
+                         " m/s^2: the table is level and the objects rest on it; got [" + fmt(scene_.gravity.x()) +
+                         ", " + fmt(scene_.gravity.y()) + ", " + fmt(scene_.gravity.z()) + "]");
   }
 
   bool jointsUsable() const {

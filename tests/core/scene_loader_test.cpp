@@ -505,6 +505,39 @@ TEST_CASE("validateScene refuses gravity beyond 10 g", "[config]") {
   CHECK(validateScene(scene).empty());
 }
 
+TEST_CASE("validateScene refuses gravity that does not point down", "[config]") {
+  // Objects rest on a level table and falls are measured along z: upward gravity let objects
+  // fly 5 m while "on table" said yes.
+  auto scene = inlineScene();
+  for (const Vec3& g : {Vec3(0, 0, 9.81), Vec3(9.81, 0, 0), Vec3(0, 0, 0), Vec3(1.5, 0, -9.81), Vec3(0, 0, -0.1)}) {
+    INFO(g.transpose());
+    scene.gravity = g;
+    const auto ds = validateScene(scene);
+    REQUIRE(ds.size() == 1);
+    CHECK(ds[0].key == "gravity");
+    CHECK_THAT(ds[0].message, Catch::Contains("must point down"));
+  }
+  for (const Vec3& g : {Vec3(0, 0, -1.62), Vec3(0.5, 0, -9.81), Vec3(0, 0, -9.81)}) {
+    scene.gravity = g;
+    CHECK(validateScene(scene).empty());
+  }
+}
+
+TEST_CASE("validateScene refuses control characters in names", "[config]") {
+  // YAML escapes put them past the file's own check: "blo\0cker", "blo\ncker", "\e[31m".
+  auto scene = inlineScene();
+  for (const std::string bad : {std::string("blo\0cker", 8), std::string("blo\ncker"), std::string("\x1b[31mred"),
+                                std::string("c1\xc2\x85")}) {
+    scene.objects[1].name = bad;
+    const auto ds = validateScene(scene);
+    REQUIRE(ds.size() == 1);
+    CHECK(ds[0].key == "objects[1].name");
+    CHECK_THAT(ds[0].message, Catch::Contains("control character"));
+  }
+  scene.objects[1].name = "bl\xc3\xb6cker";  // non-ASCII text is fine
+  CHECK(validateScene(scene).empty());
+}
+
 TEST_CASE("validateScene catches interpenetrating objects built inline", "[config]") {
   auto scene = inlineScene();
   scene.objects[1].pose.position.x() = 0.69;  // box x in [0.66, 0.72] cuts into the target
