@@ -29,6 +29,13 @@ void writeAll(int fd, const std::string& data, const std::string& path, const st
     done += static_cast<std::size_t>(n);
   }
 }
+
+// The temporary file a write of `path` goes through: hidden, in the same directory (so the
+// rename is atomic), named by the process.
+fs::path temporaryPath(const std::string& path) {
+  const fs::path target(path);
+  return target.parent_path() / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()));
+}
 }  // namespace
 
 void requireWritableFile(const std::string& path, const std::string& what) {
@@ -41,9 +48,22 @@ void requireWritableFile(const std::string& path, const std::string& what) {
   fs::path dir = fs::path(path).parent_path();
   if (dir.empty()) dir = ".";
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) fail(path, what, "directory '" + dir.string() + "' does not exist");
+  if (!fs::is_directory(dir, ec))
+    fail(path, what,
+         fs::exists(dir, ec) ? "'" + dir.string() + "' is not a directory" : "directory '" + dir.string() + "' does not exist");
   if (::access(dir.c_str(), W_OK) != 0)
     fail(path, what, "directory '" + dir.string() + "' is not writable: " + std::strerror(errno));
+  // access() says yes to root on /proc and /sys, and does not see a name too long for the file
+  // system: create (and remove) the temporary file writeFileAtomically will use, so a command
+  // finds out before hours of planning, not after.
+  const fs::path probe = temporaryPath(path);
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    if (errno == EEXIST) return;  // another writer of this process's temporary: the directory takes files
+    fail(path, what, std::string("cannot create a file in '") + dir.string() + "': " + std::strerror(errno));
+  }
+  ::close(fd);
+  ::unlink(probe.c_str());
 }
 
 void requireNotAnInput(const std::string& path, const std::string& what, const std::vector<InputFile>& inputs) {
@@ -61,12 +81,13 @@ void requireNotAnInput(const std::string& path, const std::string& what, const s
 void writeFileAtomically(const std::string& path, const std::string& text, const std::string& what) {
   requireWritableFile(path, what);
   const fs::path target(path);
-  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()));
+  const fs::path tmp = temporaryPath(path);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail(tmp.string(), what, std::string("cannot create: ") + std::strerror(errno));
+  if (fd < 0)
+    fail(path, what, std::string("cannot create its temporary file '") + tmp.string() + "': " + std::strerror(errno));
   try {
-    writeAll(fd, text, tmp.string(), what);
-    if (::fsync(fd) != 0) fail(tmp.string(), what, std::string("fsync failed: ") + std::strerror(errno));
+    writeAll(fd, text, path, what);
+    if (::fsync(fd) != 0) fail(path, what, std::string("fsync failed: ") + std::strerror(errno));
   } catch (...) {
     ::close(fd);
     ::unlink(tmp.c_str());

@@ -53,6 +53,40 @@ TEST_CASE("an output file is replaced whole, and never over a directory or a dev
   fs::remove_all(dir);
 }
 
+TEST_CASE("an output the file system would refuse is found before anything runs", "[output]") {
+  // access() says yes to root in /proc, and misses a name too long for the file system: a plan
+  // was refused only when written, after the whole planning time, naming its temporary file.
+  auto diagnostic = [](const std::string& path) {
+    try {
+      requireWritableFile(path, "--out");
+    } catch (const Error& e) {
+      return e.diagnostics().front();
+    }
+    return Diagnostic{};
+  };
+  const fs::path dir = fs::temp_directory_path() / ("kpmp_output_fs_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string tooLong = (dir / (std::string(300, 'x') + ".json")).string();
+  for (const std::string& path : {std::string("/proc/kpmp_plan.json"), tooLong}) {
+    INFO(path);
+    const Diagnostic d = diagnostic(path);
+    CHECK(d.key == "--out");
+    CHECK(d.file == path);
+    // (Not root: access() already refuses /proc.)
+    CHECK_THAT(d.message, Catch::Contains("cannot create a file in") || Catch::Contains("is not writable"));
+  }
+  CHECK_THAT(diagnostic(tooLong).message, Catch::Contains("File name too long"));
+  // A path through a regular file says so.
+  std::ofstream(dir / "afile") << "x";
+  CHECK_THAT(diagnostic((dir / "afile" / "x.json").string()).message, Catch::Contains("is not a directory"));
+  // The check leaves nothing behind.
+  CHECK(diagnostic((dir / "fine.json").string()).key.empty());
+  std::size_t entries = 0;
+  for (const auto& e : fs::directory_iterator(dir)) entries += e.is_regular_file() ? 1 : 0;
+  CHECK(entries == 1);  // afile
+  fs::remove_all(dir);
+}
+
 TEST_CASE("an output that is one of the command's input files is refused", "[output]") {
   const fs::path dir = fs::temp_directory_path() / ("kpmp_output_inputs_" + std::to_string(::getpid()));
   fs::create_directories(dir / "sub");
