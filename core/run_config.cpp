@@ -34,11 +34,6 @@ using detail::MapReader;
 using detail::Need;
 using detail::Reader;
 
-const std::vector<std::string>& plannerTypes() {
-  static const std::vector<std::string> types{"krrt", "rrt", "kpiece", "sst", "est", "pdst"};
-  return types;
-}
-
 std::string fmt(double value) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%g", value);
@@ -200,6 +195,11 @@ RunConfig loadRunImpl(const std::string& path, const std::vector<std::string>* e
 }
 
 }  // namespace
+
+const std::vector<std::string>& plannerTypes() {
+  static const std::vector<std::string> types{"krrt", "rrt", "kpiece", "sst", "est", "pdst"};
+  return types;
+}
 
 RunConfig loadRun(const std::string& path) { return loadRunImpl(path, nullptr); }
 

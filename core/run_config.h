@@ -93,6 +93,9 @@ struct RunConfig {
 };
 
 /// Loads a run file and the scene it names, validating both. Throws Error with every problem.
+/// The planner.type values: KRRT and the OMPL baselines.
+const std::vector<std::string>& plannerTypes();
+
 RunConfig loadRun(const std::string& path);
 
 /// As loadRun, and also reports an `engine:` that is not one of `availableEngines` (with its

@@ -39,11 +39,6 @@ class Seeded : public P {
   }
 };
 
-const std::vector<std::string>& plannerTypes() {
-  static const std::vector<std::string> types{"krrt", "rrt", "kpiece", "sst", "est", "pdst"};
-  return types;
-}
-
 void fillStats(PlanStatistics& stats, const ProfileCounters& total) {
   stats.propagations = total.propagations;
   stats.steps = total.steps;

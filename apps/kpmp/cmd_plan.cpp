@@ -168,7 +168,8 @@ CommandRunner addPlanCommand(CLI::App& app) {
   args->iterationsOption =
       sub->add_option("--iterations", args->iterations, "Iteration budget (overrides planner.max_iterations; 0 = until T_max)")
           ->check(unsignedInteger());
-  sub->add_option("--planner", args->planner, "krrt | rrt | kpiece | sst | est | pdst (overrides planner.type)");
+  sub->add_option("--planner", args->planner, "krrt | rrt | kpiece | sst | est | pdst (overrides planner.type)")
+      ->check(plannerType());
   sub->add_option("--out", args->out, "Write the plan file (JSON) here")
       ->check(nonEmptyPath());
   sub->add_option("--threads", args->threads, "Worker threads (overrides planner.threads)")

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/run_config.h"
 #include "engines/builtin.h"
 
 namespace kpmp::cli {
@@ -30,6 +31,19 @@ inline CLI::Validator nonEmptyEngine() {
   return CLI::Validator(
       [](std::string& v) { return v.empty() ? std::string("is empty: name an engine (ode, bullet)") : std::string(); },
       "ENGINE", "non-empty");
+}
+
+/// A planner.type value (`--planner`).
+inline CLI::Validator plannerType() {
+  return CLI::Validator(
+      [](std::string& v) {
+        for (const auto& t : plannerTypes())
+          if (t == v) return std::string();
+        std::string known;
+        for (const auto& t : plannerTypes()) known += (known.empty() ? "" : ", ") + t;
+        return "unknown planner type '" + v + "' (expected " + known + ")";
+      },
+      "PLANNER", "planner type");
 }
 
 /// A path that is not the empty string (`--out ''` would otherwise mean "no file" or a default).

@@ -33,11 +33,15 @@ if(TARGET kpmp)
     set(_run ${PROJECT_SOURCE_DIR}/configs/runs/scenario1.yaml)
     foreach(_flags "--time -1" "--time nan" "--threads 0" "--threads 100000" "--seed -1" "--iterations -1"
                    "--engine physx" "--engine ''" "--out /nonexistent_dir/plan.json" "--out /dev/null" "--out ${CMAKE_CURRENT_BINARY_DIR}" "--out ''"
-                   "--planner rrt --full-trials" "--planner sst --eager-confidence")
+                   "--planner rrt --full-trials" "--planner sst --eager-confidence" "--planner nonsense"
+                   "--out /proc/kpmp_plan.json")
       string(MAKE_C_IDENTIFIER "${_flags}" _name)
       add_test(NAME planner_cli_plan_rejects${_name}
         COMMAND sh -c "$<TARGET_FILE:kpmp> plan ${_run} --iterations 50 --quiet ${_flags}; test $? -eq 2")
     endforeach()
+    # A bad flag's message names the flag (an unknown planner used to say "<input>").
+    add_test(NAME planner_cli_plan_unknown_planner_names_the_flag
+      COMMAND sh -c "$<TARGET_FILE:kpmp> plan ${_run} --planner nonsense 2>&1 | grep -q -- '--planner: unknown planner type .nonsense.'")
     # --out naming one of the plan's own inputs is refused before planning (script says how).
     add_test(NAME planner_cli_plan_refuses_out_that_is_an_input
       COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_out_is_input.sh $<TARGET_FILE:kpmp> ${PROJECT_SOURCE_DIR}
