@@ -1,5 +1,6 @@
 // executePlan: open-loop replay of a plan from perturbed initial states, in any engine.
 #include <algorithm>
+#include <filesystem>
 #include <utility>
 
 #include "planner/context.h"
@@ -41,10 +42,18 @@ ExecutionReport executePlan(const Plan& plan, const RunConfig& runIn, const Mani
                                "; re-plan"});
   if (!plan.sceneHash.empty() && !scenePath.empty()) {
     const std::string now = fileHash(scenePath);
-    if (now != plan.sceneHash)
-      throw Error(Diagnostic{scenePath, 0, 0, "",
-                             "scene file changed since the plan " + planFile + " was made (hash " + now + ", plan has " +
-                                 plan.sceneHash + "); re-plan"});
+    if (now != plan.sceneHash) {
+      // Another scene file (--run naming another run) is not an edit of the plan's own.
+      std::error_code ec;
+      const bool same = plan.scenePath.empty() || std::filesystem::equivalent(plan.scenePath, scenePath, ec);
+      throw Error(Diagnostic{
+          scenePath, 0, 0, "",
+          same ? "scene file changed since the plan " + planFile + " was made (hash " + now + ", plan has " +
+                     plan.sceneHash + "); re-plan"
+               : "is not the scene the plan " + planFile + " was made for (" + plan.scenePath +
+                     ", hash " + plan.sceneHash + "; this one has " + now +
+                     "); pass --run with the run file the plan was made with, or re-plan"});
+    }
   }
   // K_m is reasoned again from the run's knowledge files: with other rules (or another ontology
   // or individuals file) the replay would be judged by regions the plan was not made for.

@@ -105,6 +105,25 @@ TEST_CASE("execute refuses a plan whose scene file changed", "[execute]") {
     out << "# edited\n";
   }
   CHECK_THROWS_AS(executePlan(plan, makeRun(scene), makeKnowledge(*scene), options), Error);
+  try {
+    executePlan(plan, makeRun(scene), makeKnowledge(*scene), options);
+  } catch (const Error& e) {
+    CHECK_THAT(e.diagnostics().front().message, Catch::Contains("changed since the plan"));
+  }
+  // Another scene file (a --run for another scene) is named as such, not as an edit.
+  const std::string other = std::string(KPMP_BINARY_DIR) + "/planner_test_other_scene.yaml";
+  std::ofstream(other) << "# another scene\n";
+  auto elsewhere = makeFreeScene();
+  elsewhere->sourcePath = other;
+  try {
+    executePlan(plan, makeRun(elsewhere), makeKnowledge(*elsewhere), options);
+    FAIL("a plan for another scene was executed");
+  } catch (const Error& e) {
+    CHECK(e.diagnostics().front().file == other);
+    CHECK_THAT(e.diagnostics().front().message,
+               Catch::Contains("is not the scene the plan") && Catch::Contains(path) && Catch::Contains("--run"));
+  }
+  std::remove(other.c_str());
   std::remove(path.c_str());
 }
 
