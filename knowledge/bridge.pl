@@ -247,6 +247,7 @@ reason(request(Ontology, Individuals, SceneFile, Rules, TimeLimit, Facts, Target
     check_no_extra_objects(Individuals, Pairs),
     check_roles(Individuals, ObjectFacts, Pairs),
     check_geometry(Individuals, SceneFile, ObjectFacts, Pairs),
+    check_asserted_regions(Individuals, ObjectFacts, Pairs),
     (   Individuals == '' -> FromScene = true ; FromScene = false ),
     maplist(check_classes(Source, Ontology, FromScene), Pairs),
     memberchk(TargetName-TargetIri-_, Pairs),
@@ -624,6 +625,51 @@ check_geometry(File, SceneFile, ObjectFacts, Pairs) :-
              forall(member(P-V, [hasPositionX-X, hasPositionY-Y, hasPositionZ-Z]),
                     check_value(File, SceneFile, SLine, Name, Iri, P, V, 0.01)),
              check_orientation(File, SceneFile, SLine, Name, Iri, [QX, QY, QZ, QW]) )).
+
+%   A manipulation region the file asserts is a box in the object's frame where the robot may
+%   touch it. On a fixed object or the target it contradicts the validity rules (the rules used
+%   to drop it without a word); with a negative half extent it is no box (the error blamed the
+%   rules file); and one that does not come within 5 cm of the object's shape is a typo (a 5 m
+%   centre was accepted).
+check_asserted_regions('', _, _) :- !.
+check_asserted_regions(File, ObjectFacts, Pairs) :-
+    kpmp(hasManipulationRegion, HR),
+    forall(( member(F, ObjectFacts), arg(1, F, Name), arg(2, F, Role), arg(4, F, Shape),
+             memberchk(Name-Iri-_, Pairs), rdf(Iri, HR, R, individuals:Line) ),
+           check_asserted_region(File, Name, Role, Shape, R, Line)).
+
+check_asserted_region(File, Name, Role, _, R, Line) :-
+    Role \== 'ManipulatableObject', !,
+    short_iri(R, SR),
+    fail_with(File, Line, "scene object '~w' is a ~w but has the manipulation region ~w; the robot may touch only manipulatable objects other than the target",
+              [Name, Role, SR]).
+check_asserted_region(File, Name, _, Shape, R, _) :-
+    short_iri(R, SR),
+    Axes = [x-hasCentreX-hasHalfExtentX, y-hasCentreY-hasHalfExtentY, z-hasCentreZ-hasHalfExtentZ],
+    shape_half_extents(Shape, Half),
+    forall(( nth1(I, Axes, Axis-CP-HP), nth1(I, Half, OH) ),
+           (   region_value(R, CP, C, LC), region_value(R, HP, H, LH)
+           ->  (   H < 0
+               ->  fail_with(File, LH, "kpmp:~w of the manipulation region ~w of scene object '~w' is ~w; a half extent is >= 0 (m)",
+                             [HP, SR, Name, H])
+               ;   Gap is abs(C) - H, Gap > OH + 0.05
+               ->  fail_with(File, LC, "the manipulation region ~w of scene object '~w' begins ~3f m from the object's centre along its ~w axis, beyond its ~3f m half size plus 5 cm (regions are in the object's frame, m)",
+                             [SR, Name, Gap, Axis, OH])
+               ;   true
+               )
+           ;   true   % a value left out: the rules report it
+           )).
+
+region_value(R, Local, Value, Line) :-
+    kpmp(Local, P),
+    rdf(R, P, literal(L), individuals:Line), !,
+    literal_text(literal(L), Text),
+    atom_number(Text, Value).
+
+shape_half_extents(box(SX, SY, SZ), [HX, HY, HZ]) :- HX is SX / 2, HY is SY / 2, HZ is SZ / 2.
+shape_half_extents(cylinder(R, L), [R, R, HL]) :- HL is L / 2.
+shape_half_extents(capsule(R, L), [R, R, HL]) :- HL is L / 2 + R.
+shape_half_extents(sphere(R), [R, R, R]).
 
 scene_ref(SceneFile, SLine, Ref) :-
     (   SceneFile \== '', SLine > 0

@@ -777,6 +777,39 @@ TEST_CASE("a robot individual whose gripper is not the scene's is rejected", "[k
   CHECK(withRobot.targetRegion.halfExtents.isApprox(fromScene.targetRegion.halfExtents, 1e-9));
 }
 
+TEST_CASE("an asserted manipulation region that is no region of a manipulatable object is rejected in the individuals file",
+          "[knowledge][errors]") {
+  const std::string half = "<kpmp:hasHalfExtentX rdf:datatype=\"&xsd;double\">0.01</kpmp:hasHalfExtentX>";
+  const std::string centre = "<kpmp:hasCentreX rdf:datatype=\"&xsd;double\">-0.03</kpmp:hasCentreX>";
+  const std::string dir = scratchDir("asserted_regions");
+  {
+    // A negative half extent: the error used to blame the rules file.
+    const std::string path = editedIndividuals(dir, {{half, "<kpmp:hasHalfExtentX rdf:datatype=\"&xsd;double\">-0.01</kpmp:hasHalfExtentX>"}});
+    const Diagnostic d = individualsError(path);
+    CHECK(d.file == path);
+    CHECK(d.line > 0);
+    CHECK_THAT(d.message, Catch::Contains("hasHalfExtentX") && Catch::Contains("'blocker'"));
+  }
+  {
+    // A centre 5 m from the box (regions are in the object's frame).
+    const std::string path = editedIndividuals(dir, {{centre, "<kpmp:hasCentreX rdf:datatype=\"&xsd;double\">5</kpmp:hasCentreX>"}});
+    const Diagnostic d = individualsError(path);
+    CHECK(d.file == path);
+    CHECK_THAT(d.message, Catch::Contains("'blocker'") && Catch::Contains("x axis"));
+  }
+  {
+    // A region on the fixed wall: the rules dropped it without a word.
+    const std::string region =
+        "    <kpmp:hasManipulationRegion>\n      <kpmp:ManipulationRegion rdf:about=\"#wall_face\">\n"
+        "        <kpmp:hasCentreX rdf:datatype=\"&xsd;double\">0</kpmp:hasCentreX>\n"
+        "      </kpmp:ManipulationRegion>\n    </kpmp:hasManipulationRegion>\n  </kpmp:FixedObject>";
+    const std::string path = editedIndividuals(dir, {{"  </kpmp:FixedObject>", region}});
+    const Diagnostic d = individualsError(path);
+    CHECK(d.file == path);
+    CHECK_THAT(d.message, Catch::Contains("'wall'") && Catch::Contains("FixedObject") && Catch::Contains("wall_face"));
+  }
+}
+
 TEST_CASE("a robot with a continuous joint is described without position limits", "[knowledge]") {
   // Its +-infinite limits have no xsd:double literal; they used to overflow in the bridge.
   auto scene = clutteredScene();
