@@ -72,6 +72,22 @@ void parseKnowledge(MapReader& top, KnowledgeConfig& knowledge) {
   map.existingFile("ontology", knowledge.ontology, Need::Required);
   map.existingFile("rules", knowledge.rules, Need::Required);
   map.existingFile("individuals", knowledge.individuals, Need::Optional);
+  // One file in two roles is a slip, and its errors could not say which role they are about.
+  const std::pair<const char*, const std::string*> files[] = {
+      {"ontology", &knowledge.ontology}, {"rules", &knowledge.rules}, {"individuals", &knowledge.individuals}};
+  for (std::size_t i = 1; i < 3; ++i)
+    for (std::size_t j = 0; j < i; ++j) {
+      std::error_code ec;
+      if (files[i].second->empty() || files[j].second->empty() ||
+          !std::filesystem::equivalent(*files[i].second, *files[j].second, ec))
+        continue;
+      const YAML::Node* at = map.get(files[i].first, Need::Optional);
+      if (at)
+        map.reader().error(*at, map.keyPath(files[i].first),
+                           std::string("names the same file as knowledge.") + files[j].first + " (" + *files[j].second +
+                               "); the ontology, rules and individuals are three files");
+      break;
+    }
 }
 
 void parseGoal(MapReader& top, GoalConfig& goal) {

@@ -314,6 +314,22 @@ TEST_CASE("a missing relative path says how it was resolved", "[config]") {
   CHECK(hasDiagnostic(ds, "knowledge.rules", "does not exist"));
 }
 
+TEST_CASE("a run file naming one knowledge file in two roles is refused at the second", "[config]") {
+  // Its errors could not say which role they were about (an XML error of the rules file as the
+  // ontology was reported under knowledge.rules).
+  TempDir dir;
+  dir.write("rules.pl", "% rules\n");
+  const auto path = dir.write("run.yaml",
+                              "scene: " + sourceDir() + "/configs/scenes/scenario1.yaml\n"
+                              "knowledge:\n  ontology: rules.pl\n  rules: rules.pl\n"
+                              "planner: {type: krrt}\n");
+  const auto ds = diagnosticsOf(path);
+  INFO(describe(ds));
+  REQUIRE(hasDiagnostic(ds, "knowledge.rules", "names the same file as knowledge.ontology"));
+  for (const auto& d : ds)
+    if (d.key == "knowledge.rules") CHECK(d.line == 4);
+}
+
 TEST_CASE("document markers are accepted around the one document but a second document is not", "[config]") {
   TempDir dir;
   std::ifstream in(sourceDir() + "/configs/scenes/scenario1.yaml");
