@@ -26,7 +26,11 @@ def main(paths):
     groups = defaultdict(list)
     for r in rows:
         groups[(r["scene"], r["engine"], float(r["robustness_threshold"]))].append(r)
-    engines = sorted({r["engine"] for r in rows})
+    # Execution columns: every engine some plan was executed in (a sweep of one planning engine
+    # may execute its plans in both).
+    engines = sorted({k[len("exec_"):-len("_trials")] for r in rows for k, v in r.items()
+                      if k.startswith("exec_") and k.endswith("_trials") and v not in ("", "0")}
+                     | {r["engine"] for r in rows})
     print("| scene | engine | R | solved | median time, solved (s) | median time, all (s) | "
           + " | ".join(f"exec in {e}" for e in engines) + " |")
     print("|---|---|---|---|---|---|" + "---|" * len(engines))
