@@ -1,7 +1,7 @@
 // The plan file (JSON). Layout (format_version 1), documented in the README:
 // { "format": "kpmp-plan", "format_version": 1,
 //   "run": {"path", "hash"}, "scene": {"path", "hash"}, "engine", "seed", "planner",
-//   "config": {physics, goal, validity, planner, knowledge}, "config_hash",
+//   "config": {physics, goal, validity, planner, knowledge}, "content_hash",
 //   "solved", "statistics": {...},
 //   "start": {time, q, qd, fingers, fingers_vel, bodies: [{pose, twist}], hash},
 //   "start_objects": [{name, pose, sigma: [x, y, yaw]}],
@@ -60,6 +60,20 @@ std::string textHash(const std::string& text) {
     h *= 1099511628211ULL;
   }
   return hashToString(h);
+}
+
+/// The keys of a plan file content_hash covers: what the replay runs with and reports (the
+/// config, the start objects, the edges' controls and recorded outcomes, the statistics, the
+/// engine, seed and planner). Not the paths and file hashes, which execute checks on their own.
+const char* const kHashedKeys[] = {"engine", "seed", "planner", "config", "solved", "statistics", "start_objects", "edges"};
+
+/// FNV-1a of the hashed keys' values. nlohmann dumps object keys sorted and numbers so that they
+/// read back the same: the hash is of the values, not of the file's layout.
+std::string contentHash(const json& plan) {
+  json hashed = json::object();
+  for (const char* key : kHashedKeys)
+    if (const auto it = plan.find(key); it != plan.end()) hashed[key] = *it;
+  return textHash(hashed.dump());
 }
 
 /// json::parse, refusing an object that names a key twice (nlohmann keeps the last one, so a
@@ -480,10 +494,6 @@ void writePlanJson(const Plan& plan, const std::string& path) {
   j["seed"] = plan.seed;
   j["planner"] = plan.plannerType;
   j["config"] = configJson(plan.config);
-  // The replay runs with these values (time step, tolerances), so an edit of one must show.
-  // nlohmann dumps object keys sorted and numbers so that they read back the same: the hash is
-  // of the values, not of the file's layout.
-  j["config_hash"] = textHash(j["config"].dump());
   j["solved"] = plan.stats.solved;
   j["statistics"] = statsJson(plan.stats);
   j["start"] = toJson(plan.start);
@@ -500,6 +510,7 @@ void writePlanJson(const Plan& plan, const std::string& path) {
                      {"state_hash", hashToString(e.stateHash)}, {"objects", objects}});
   }
   j["edges"] = edges;
+  j["content_hash"] = contentHash(j);
 
   writeFileAtomically(path, j.dump(1) + "\n", "plan file");
 }
@@ -515,8 +526,8 @@ Plan readPlanJson(const std::string& path) {
   Plan plan;
   plan.sourcePath = path;
   bool solvedAtTop = false;
-  std::string recordedConfigHash;
-  std::string configHash;
+  std::string recordedContentHash;
+  std::string contentHashNow;
   // The key being read, so a wrong type or a missing field is reported where it is.
   std::string where;
   try {
@@ -524,7 +535,7 @@ Plan readPlanJson(const std::string& path) {
     if (!j.is_object() || j.value("format", "") != "kpmp-plan")
       throw Error(Diagnostic{path, 0, 0, "format", "not a kpmp plan file"});
     onlyKeys(j, "", {"format", "format_version", "run", "scene", "knowledge_hashes", "engine", "seed", "planner",
-                     "config", "config_hash", "statistics", "solved", "start", "start_objects", "edges"});
+                     "config", "content_hash", "statistics", "solved", "start", "start_objects", "edges"});
     where = "format_version";
     plan.formatVersion = intAt(j, "", "format_version");
     if (plan.formatVersion != Plan::kFormatVersion)
@@ -565,10 +576,10 @@ Plan readPlanJson(const std::string& path) {
     plan.plannerType = textAt(j, "", "planner");
     where = "config";
     readConfig(member(j, "config", "config"), plan.config);
-    where = "config_hash";
-    if (const auto h = j.find("config_hash"); h != j.end()) {  // absent in plans of an earlier kpmp
-      recordedConfigHash = fileHashField(*h, "config_hash", "the config's hash");
-      configHash = textHash(member(j, "config", "config").dump());
+    where = "content_hash";
+    if (const auto h = j.find("content_hash"); h != j.end()) {  // absent in plans of an earlier kpmp
+      recordedContentHash = fileHashField(*h, "content_hash", "the plan's content hash");
+      contentHashNow = contentHash(j);
     }
     plan.config.sourcePath = plan.runPath;
     plan.config.scenePath = plan.scenePath;
@@ -664,10 +675,10 @@ Plan readPlanJson(const std::string& path) {
     d.key = "config." + d.key;
     problems.push_back(std::move(d));
   }
-  if (recordedConfigHash != configHash)
-    problems.push_back(Diagnostic{path, 0, 0, "config_hash",
-                                  "does not match the config recorded with it (an edited plan file?); the replay "
-                                  "would not run with the values the plan was made with, so plan again"});
+  if (recordedContentHash != contentHashNow)
+    problems.push_back(Diagnostic{path, 0, 0, "content_hash",
+                                  "does not match the plan recorded with it (an edited config, edge or statistic?); "
+                                  "the replay would not be the plan that was made, so plan again"});
   if (!problems.empty()) throw Error(std::move(problems));
   return plan;
 }

@@ -97,10 +97,10 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   CHECK_FALSE(leftover.good());
 
   // A file from before push sampling and path confidence existed reads them as off (it has no
-  // config_hash either: that came later still).
+  // content_hash either: that came later still).
   nlohmann::json j;
   std::ifstream(path) >> j;
-  j.erase("config_hash");
+  j.erase("content_hash");
   j["config"]["planner"].erase("push_bias");
   j["config"]["planner"].erase("path_confidence");
   std::ofstream(path) << j.dump();
@@ -191,10 +191,17 @@ TEST_CASE("a plan file with a bad edge or bad recorded parameters is rejected at
       {"start.hash", [](nlohmann::json& j) { j["start"]["q"][0] = j["start"]["q"][0].get<double>() + 0.1; }},
       {"start.hash", [](nlohmann::json& j) { j["start"].erase("hash"); }},
       // An in-range edit of a recorded parameter: the replay would run another physics.
-      {"config_hash", [](nlohmann::json& j) { j["config"]["physics"]["solver_iterations"] = 20; }},
-      {"config_hash", [](nlohmann::json& j) { j["config"]["goal"]["position_tolerance"] = 0.5; }},
-      {"config_hash", [](nlohmann::json& j) { j["config_hash"] = "0123456789abcdef"; }},
-      {"config_hash", [](nlohmann::json& j) { j["config_hash"] = "edited"; }},
+      {"content_hash", [](nlohmann::json& j) { j["config"]["physics"]["solver_iterations"] = 20; }},
+      {"content_hash", [](nlohmann::json& j) { j["config"]["goal"]["position_tolerance"] = 0.5; }},
+      {"content_hash", [](nlohmann::json& j) { j["content_hash"] = "0123456789abcdef"; }},
+      {"content_hash", [](nlohmann::json& j) { j["content_hash"] = "edited"; }},
+      // Edges and start objects that still parse: duplicated edges replayed twice, joint values
+      // far beyond the limits, renamed objects, huge sigmas, a negative planning time.
+      {"content_hash", [](nlohmann::json& j) { j["edges"].push_back(j["edges"][0]); }},
+      {"content_hash", [](nlohmann::json& j) { j["edges"][0]["q"][0] = 100.0; }},
+      {"content_hash", [](nlohmann::json& j) { j["edges"][0]["control"][0] = j["edges"][0]["control"][0].get<double>() * 0.5; }},
+      {"content_hash", [](nlohmann::json& j) { j["start_objects"][0]["sigma"] = {0.5, 0.5, 0.5}; }},
+      {"content_hash", [](nlohmann::json& j) { j["statistics"]["planning_time"] = 1e9; }},
       {"start.qd", [](nlohmann::json& j) { j["start"]["qd"].erase(0); }},
       {"start.bodies[0].pose.quat", [](nlohmann::json& j) { j["start"]["bodies"][0]["pose"]["quat"] = {1, 1, 0, 0}; }},
       {"start_objects[0].sigma", [](nlohmann::json& j) { j["start_objects"][0]["sigma"] = {0.01, -0.01, 0.05}; }},
