@@ -374,8 +374,14 @@ class Checker {
             add(key, "joint position must be finite");
           } else if (j.type != JointType::Continuous &&
                      (q[i] < j.limits.lower || q[i] > j.limits.upper)) {
-            add(key, fmt(q[i]) + " rad (" + deg(q[i]) + " deg) is outside the limits of joint '" +
-                         j.name + "': [" + fmt(j.limits.lower) + ", " + fmt(j.limits.upper) +
+            // Digits enough to show the overshoot: 2.96706 past a limit of 2.96706 read
+            // "2.9671 is outside [-2.9671, 2.9671]".
+            int digits = 4;
+            while (digits < 12 && (fmt(q[i], digits) == fmt(j.limits.lower, digits) ||
+                                   fmt(q[i], digits) == fmt(j.limits.upper, digits)))
+              ++digits;
+            add(key, fmt(q[i], digits) + " rad (" + deg(q[i]) + " deg) is outside the limits of joint '" +
+                         j.name + "': [" + fmt(j.limits.lower, digits) + ", " + fmt(j.limits.upper, digits) +
                          "] rad ([" + deg(j.limits.lower) + ", " + deg(j.limits.upper) + "] deg)");
           }
         }

@@ -231,7 +231,9 @@ MapReader::MapReader(Reader& reader, const YAML::Node& node, std::string path,
     if (std::find(knownKeys.begin(), knownKeys.end(), e.name) == knownKeys.end()) {
       std::string message = "unknown key '" + e.name + "'";
       const std::string suggestion = closestMatch(e.name, knownKeys);
-      if (!suggestion.empty())
+      if (e.name == "<<")  // yaml-cpp reads a merge key as a plain key
+        message += ": YAML merge keys are not supported; write the keys out (anchors and aliases of whole values work)";
+      else if (!suggestion.empty())
         message += "; did you mean '" + suggestion + "'?";
       else {
         std::string list;

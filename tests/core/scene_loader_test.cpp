@@ -371,6 +371,29 @@ TEST_CASE("a control character or invalid UTF-8 in a YAML file is refused at its
   for (const auto& d : ds) CHECK_THAT(d.message, !Catch::Contains("not allowed"));
 }
 
+TEST_CASE("a YAML merge key is named as unsupported", "[config]") {
+  TempDir dir;
+  const auto ds = diagnosticsOf(dir.write("merge.yaml", "base: &b {name: x}\n<<: *b\n"));
+  INFO(describe(ds));
+  CHECK(std::any_of(ds.begin(), ds.end(), [](const Diagnostic& d) {
+    return d.message.find("merge keys are not supported") != std::string::npos && d.line == 2;
+  }));
+}
+
+TEST_CASE("an initial joint just past its limit is printed with the digits that show it", "[config]") {
+  auto scene = inlineScene();
+  const auto& joint = scene.robotModel->joints()[static_cast<std::size_t>(scene.robotModel->armJoints()[0])];
+  scene.robot.initialJoints[0] = joint.limits.upper + 2e-6;
+  const auto ds = validateScene(scene);
+  REQUIRE(ds.size() == 1);
+  CHECK(ds[0].key == "robot.initial_joints[0]");
+  // "2.967062 rad ... [-2.967060, 2.967060]", not "2.9671 ... [-2.9671, 2.9671]".
+  const std::string& m = ds[0].message;
+  const std::string value = m.substr(0, m.find(' '));
+  const std::string upper = m.substr(m.find(", ") + 2, m.find("] rad") - m.find(", ") - 2);
+  CHECK(value != upper);
+}
+
 TEST_CASE("run files are told apart from scene files by their scene key", "[config]") {
   CHECK(isRunFile(sourceDir() + "/configs/runs/scenario1.yaml"));
   CHECK_FALSE(isRunFile(sourceDir() + "/configs/scenes/scenario1.yaml"));
