@@ -1,5 +1,6 @@
 // executePlan: open-loop replay of a plan from perturbed initial states, in any engine.
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <utility>
 
@@ -112,10 +113,12 @@ ExecutionReport executePlan(const Plan& plan, const RunConfig& runIn, const Mani
     for (std::size_t j = 0; j < plan.edges[i].control.size(); ++j) {
       const double limit = context.controlLimits()[j] / run.planner.velocityScale;
       const double u = plan.edges[i].control[j];
-      if (!(std::abs(u) <= limit * (1.0 + 1e-9)))
-        throw Error(Diagnostic{planFile, 0, 0, "edges[" + std::to_string(i) + "].control[" + std::to_string(j) + "]",
-                               "is " + std::to_string(u) + " rad/s, beyond the joint's URDF velocity limit " +
-                                   std::to_string(limit) + " rad/s (an edited plan file?)"});
+      if (!(std::abs(u) <= limit * (1.0 + 1e-9))) {
+        char text[160];  // %g: a control of 1e300 was printed with all of its 301 digits
+        std::snprintf(text, sizeof text, "is %.6g rad/s, beyond the joint's URDF velocity limit %.6g rad/s (an edited plan file?)",
+                      u, limit);
+        throw Error(Diagnostic{planFile, 0, 0, "edges[" + std::to_string(i) + "].control[" + std::to_string(j) + "]", text});
+      }
     }
 
   ExecutionReport report;

@@ -182,6 +182,7 @@ TEST_CASE("execute refuses a control faster than the URDF allows and names it", 
   CHECK(d.file == "edited.json");
   CHECK(d.key == "edges[0].control[2]");
   CHECK(d.message.find("URDF velocity limit") != std::string::npos);
+  CHECK(d.message.find("is 1e+300 rad/s") != std::string::npos);  // not its 301 digits
 }
 
 TEST_CASE("execute refuses a plan whose knowledge files changed, or that the run's files do not match",
