@@ -306,6 +306,25 @@ std::string fileHash(const std::string& path) {
   return hashToString(h);
 }
 
+std::string notSolvedDiagnosis(const Plan& plan) {
+  const PlanStatistics& s = plan.stats;
+  if (s.solved || s.treeSize > 1 || s.rejections.size() != 1) return {};
+  const auto& [reason, count] = *s.rejections.begin();
+  std::string text = "every propagation from the start state was rejected as " + reason + " (" +
+                     std::to_string(count) + " times), so the tree never grew";
+  if (reason == toString(Validity::BlownUp)) {
+    char physics[200];
+    std::snprintf(physics, sizeof physics,
+                  ": the engine cannot simulate this scene with physics.time_step %g s, solver_iterations %d and "
+                  "max_speed %g (look at the masses and sizes of the scene and the URDF too)",
+                  plan.config.physics.timeStep, plan.config.physics.solverIterations, plan.config.physics.maxSpeed);
+    text += physics;
+  } else {
+    text += ": the start state breaks that rule at every motion (is the robot or an object placed against it?)";
+  }
+  return text;
+}
+
 std::pair<double, double> wilsonInterval(int successes, int trials) {
   if (trials <= 0) return {0.0, 1.0};
   const double z = 1.959963984540054;

@@ -256,6 +256,11 @@ ExecutionReport executePlan(const Plan& plan, const RunConfig& run,
 /// Wilson score interval (95%, z = 1.96) for k successes in n trials; {0, 1} when n == 0.
 std::pair<double, double> wilsonInterval(int successes, int trials);
 
+/// Why an unsolved plan's tree never grew, when its statistics tell: every propagation from the
+/// start state was rejected for one reason (a blow-up names the physics parameters to look at).
+/// Empty when the tree grew, or the plan is solved, or the rejections were mixed.
+std::string notSolvedDiagnosis(const Plan& plan);
+
 /// Writes the plan as JSON atomically (a temporary file in the same directory, then rename).
 /// Throws Error when the file cannot be written.
 void writePlanJson(const Plan& plan, const std::string& path);

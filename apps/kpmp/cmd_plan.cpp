@@ -133,6 +133,7 @@ int runPlan(const PlanArgs& args) {
                 static_cast<unsigned long long>(s.rejectedPlans));
   std::printf("\n");
   if (!s.solved) std::printf("best goal distance reached: %.3f\n", s.bestGoalDistance);
+  if (const std::string why = notSolvedDiagnosis(plan); !why.empty()) std::fprintf(stderr, "note: %s\n", why.c_str());
   if (!plan.edges.empty()) {
     const double dt = plan.config.physics.timeStep;
     int steps = 0;

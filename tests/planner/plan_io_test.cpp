@@ -456,3 +456,23 @@ TEST_CASE("a plan file whose recorded-twice keys contradict each other is refuse
   CHECK(back.sourcePath == path);
   std::remove(path.c_str());
 }
+
+TEST_CASE("an unsolved plan whose tree never grew says which rule stopped every propagation", "[planio]") {
+  Plan plan;
+  plan.stats.treeSize = 1;
+  plan.config.physics.timeStep = 0.005;
+  plan.stats.rejections["blown_up"] = 340;
+  const std::string blownUp = notSolvedDiagnosis(plan);
+  CHECK_THAT(blownUp, Catch::Contains("blown_up (340 times)") && Catch::Contains("physics.time_step 0.005"));
+  plan.stats.rejections = {{"robot_hit_fixed", 12}};
+  CHECK_THAT(notSolvedDiagnosis(plan), Catch::Contains("robot_hit_fixed") && !Catch::Contains("time_step"));
+  // Nothing to say when the tree grew, the rejections were mixed, or the plan is solved.
+  plan.stats.rejections["joint_limit"] = 3;
+  CHECK(notSolvedDiagnosis(plan).empty());
+  plan.stats.rejections = {{"blown_up", 5}};
+  plan.stats.treeSize = 40;
+  CHECK(notSolvedDiagnosis(plan).empty());
+  plan.stats.treeSize = 1;
+  plan.stats.solved = true;
+  CHECK(notSolvedDiagnosis(plan).empty());
+}
