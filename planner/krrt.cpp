@@ -173,7 +173,7 @@ void KRRT::checkGoal(Node& node, std::uint64_t iteration) {
     ++rejectedPlans_;
     node.goalRejected = true;
     nn_->remove(&node);
-  } else if (settings_.validationTrials <= 0 || validatePlan(node, iteration) >= settings_.validationSuccess) {
+  } else if (settings_.validationTrials <= 0 || validatePlan(node, iteration, stop_)) {
     solution_ = &node;
   } else {
     // Its children would start inside R_goal and fail validation the same way.
@@ -476,7 +476,7 @@ double KRRT::graspableFraction(const Node& node) const {
   return static_cast<double>(ok) / static_cast<double>(std::max(1, settings_.confidenceSamples));
 }
 
-double KRRT::validatePlan(const Node& goal, std::uint64_t iteration) {
+bool KRRT::validatePlan(const Node& goal, std::uint64_t iteration, const std::function<bool()>& stop) {
   std::vector<const Node*> path;
   for (const Node* n = &goal; n->parent; n = n->parent) path.insert(path.begin(), n);
   const Node& root = *nodes_.front();
@@ -484,7 +484,7 @@ double KRRT::validatePlan(const Node& goal, std::uint64_t iteration) {
   const auto m = static_cast<std::size_t>(settings_.validationTrials);
   validationOk_.assign(m, 0);
   validationStates_.resize(static_cast<std::size_t>(2 * context_.pool().size()));
-  context_.pool().parallelFor(m, [&](std::size_t t, int worker) {
+  auto replay = [&](std::size_t t, int worker) {
     const double t0 = nowSeconds();
     ProfileCounters& counters = context_.counters()[static_cast<std::size_t>(worker)];
     WorldState& a = validationStates_[static_cast<std::size_t>(2 * worker)];
@@ -507,10 +507,21 @@ double KRRT::validatePlan(const Node& goal, std::uint64_t iteration) {
                                      a.fingers);
     validationOk_[t] = ok ? 1 : 0;
     counters.busySeconds += nowSeconds() - t0;
-  });
-  std::size_t ok = 0;
-  for (char v : validationOk_) ok += static_cast<std::size_t>(v);
-  return static_cast<double>(ok) / static_cast<double>(m);
+  };
+  // Chunks of a fixed size, not of the thread count, so where the replays stop does not depend
+  // on it; the answer is the one all m replays would give.
+  const double need = settings_.validationSuccess;
+  std::size_t passed = 0;
+  for (std::size_t begin = 0; begin < m; begin += kValidationChunk) {
+    if (stop && stop()) return false;
+    const std::size_t count = std::min(kValidationChunk, m - begin);
+    context_.pool().parallelFor(count, [&](std::size_t i, int worker) { replay(begin + i, worker); });
+    for (std::size_t t = begin; t < begin + count; ++t) passed += static_cast<std::size_t>(validationOk_[t]);
+    const std::size_t left = m - begin - count;
+    if (static_cast<double>(passed) / static_cast<double>(m) >= need) return true;
+    if (static_cast<double>(passed + left) / static_cast<double>(m) < need) return false;
+  }
+  return static_cast<double>(passed) / static_cast<double>(m) >= need;
 }
 
 namespace {
@@ -537,6 +548,12 @@ std::vector<const KRRT::Node*> KRRT::approximateNodes() const {
 
 ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
+  // Plan validation (checkGoal) looks at the time limit between its replays.
+  stop_ = [&ptc] { return ptc(); };
+  struct ResetStop {
+    std::function<bool()>& stop;
+    ~ResetStop() { stop = nullptr; }
+  } resetStop{stop_};
   if (nodes_.empty()) {
     const ob::State* start = pis_.nextStart();
     if (!start) return ob::PlannerStatus::INVALID_START;

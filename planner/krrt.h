@@ -187,9 +187,13 @@ class KRRT : public ompl::base::Planner {
   /// steeredControl does.
   int searchControls(const Node& near, const Pose& pRand, std::uint64_t iteration,
                      double maxTcpSpeed = std::numeric_limits<double>::infinity());
-  /// Fraction of settings_.validationTrials open-loop replays of the root-to-`goal` path that
-  /// stay valid and end graspable (streams (seed, iteration, t)).
-  double validatePlan(const Node& goal, std::uint64_t iteration);
+  /// Whether at least settings_.validationSuccess of settings_.validationTrials open-loop
+  /// replays of the root-to-`goal` path stay valid and end graspable (streams (seed, iteration,
+  /// t)). The replays run in chunks of kValidationChunk and stop once the answer is certain, or
+  /// (as a rejection) when `stop` says the planning time is up: 10000 replays had run 110 s past
+  /// T_max.
+  bool validatePlan(const Node& goal, std::uint64_t iteration, const std::function<bool()>& stop);
+  static constexpr std::size_t kValidationChunk = 8;
   /// The R_goal centre pose (GoalRegion::centre) nearest a TCP pose: the side grasp with the
   /// same heading and finger order, its approach pitched by GoalRegion::approachPitch(), for a
   /// target with uncertainty `targetSigma`; if that centre is outside R_goal (a long target
@@ -270,6 +274,7 @@ class KRRT : public ompl::base::Planner {
   std::vector<WorldState> trialNear_, trialNew_;
   std::vector<char> trialValid_;
   std::vector<char> validationOk_;
+  std::function<bool()> stop_;  ///< the termination condition of the running solve()
   std::vector<WorldState> validationStates_;  ///< two per worker
 
   std::uint64_t iterations_ = 0;

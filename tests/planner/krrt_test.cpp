@@ -519,6 +519,34 @@ TEST_CASE("plan validation rejects goal-reaching paths whose replays fail too of
   CHECK(lenient.stats.rejectedPlans < strict.stats.rejectedPlans / 2);  // measured 5 against 26
 }
 
+TEST_CASE("plan validation stops at the time limit and once its answer is certain", "[krrt][validation]") {
+  // 200000 replays of a goal path: they used to run to the end whatever T_max said (10000 took
+  // 110 s past a 5 s limit). About half of them fail here.
+  auto scene = makeFreeScene();
+  RunConfig run = makeRun(scene);
+  run.planner.maxIterations = 0;
+  run.planner.maxTime = 1.0;
+  run.planner.robustnessThreshold = 0.0;
+  run.planner.validationTrials = 200000;
+  run.planner.validationSuccess = 0.5;
+  PlanOptions options;
+  options.engines = halfFailingRegistry();
+  options.threads = 2;
+  options.seed = 3;
+  const Plan timed = planRun(run, makeKnowledge(*run.scene), options);
+  CHECK(timed.stats.planningTime < 20.0);  // a hang guard, not a speed figure: T_max is 1 s
+  CHECK((timed.stats.solved || timed.stats.rejectedPlans > 0));  // a goal path was validated
+  // With every replay required to pass, the first failing chunk decides: the tree goes on past
+  // many rejected goal paths within the same second.
+  run.planner.validationSuccess = 1.0;
+  run.planner.maxTime = 300;
+  run.planner.maxIterations = 3000;
+  const Plan strict = planRun(run, makeKnowledge(*run.scene), options);
+  CHECK_FALSE(strict.stats.solved);
+  CHECK(strict.stats.rejectedPlans > 0);
+  CHECK(strict.stats.planningTime < 60.0);
+}
+
 TEST_CASE("path confidence carries the root's trials: c counts the trials that survived the whole path",
           "[krrt][confidence][path]") {
   auto scene = makeBlockedScene();
