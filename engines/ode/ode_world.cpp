@@ -475,18 +475,26 @@ void OdeWorld::checkJointsMatchBodies(const WorldState& s) const {
   constexpr double kJointErrorTolerance = 2e-2;  // m and rad
   const Plan& plan = *plan_;
   const RobotModel& robot = *plan.scene->robotModel;
-  const double finger = s.fingers.empty() ? 0.0 : s.fingers.front();
-  for (std::size_t i = 1; i < s.fingers.size(); ++i)
-    if (std::abs(s.fingers[i] - finger) > kJointErrorTolerance)
-      throw stateError("fingers",
-                       "finger positions differ; the gripper moves its fingers symmetrically");
-  const std::vector<Pose> fk = robot.linkPoses(plan.scene->robot.basePose, s.q, finger);
-  for (std::size_t l = 0; l < fk.size(); ++l) {
+  // Forward kinematics takes one finger value for every finger, but an object can push one
+  // finger back against its motor (a plan executed in the other engine, a gripper opened to its
+  // limit): each link must match the kinematics of one of the state's finger values.
+  std::vector<std::vector<Pose>> fks;
+  for (double finger : s.fingers.empty() ? std::vector<double>{0.0} : s.fingers)
+    fks.push_back(robot.linkPoses(plan.scene->robot.basePose, s.q, finger));
+  for (std::size_t l = 0; l < fks.front().size(); ++l) {
     const BodyId id = plan.bodies.ofLink(static_cast<int>(l));
     if (id < 0) continue;
     const Pose& p = s.bodies[static_cast<std::size_t>(id)].pose;
-    const double dp = (p.position - fk[l].position).norm();
-    const double dr = p.orientation.angularDistance(fk[l].orientation);
+    double dp = 0.0;
+    double dr = 0.0;
+    for (std::size_t k = 0; k < fks.size(); ++k) {
+      const double dpk = (p.position - fks[k][l].position).norm();
+      const double drk = p.orientation.angularDistance(fks[k][l].orientation);
+      if (k == 0 || std::max(dpk, drk) < std::max(dp, dr)) {
+        dp = dpk;
+        dr = drk;
+      }
+    }
     if (dp > kJointErrorTolerance || dr > kJointErrorTolerance)
       throw stateError("bodies[" + std::to_string(id) + "]",
                        "pose of link '" + plan.bodies[id].name +

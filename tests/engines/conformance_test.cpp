@@ -267,6 +267,29 @@ TEST_CASE("setState resets the joint-velocity command to zero", "[engines][contr
   }
 }
 
+TEST_CASE("a state with one finger pushed back against its motor restores in every engine", "[engines][control]") {
+  // An object can press one finger in (a plan executed in the other engine, a gripper opened to
+  // its limit): ODE refused such states, its consistency check assumed symmetric fingers.
+  const std::string engine = GENERATE(from_range(engineNames()));
+  INFO("engine " << engine);
+  auto world = makeWorld(engine, test::makeTestScene({}));
+  WorldState s = world->state();
+  const auto& robot = *world->scene().robotModel;
+  REQUIRE(robot.fingerJoints().size() == 2);
+  REQUIRE(s.fingers.size() == 2);
+  const double pushed = s.fingers[1] - 0.03;
+  REQUIRE(pushed >= 0.0);
+  const int link = robot.joints()[static_cast<std::size_t>(robot.fingerJoints()[1])].childLink;
+  const BodyId finger = world->bodies().ofLink(link);
+  REQUIRE(finger >= 0);
+  s.fingers[1] = pushed;
+  s.bodies[static_cast<std::size_t>(finger)].pose = robot.linkPose(link, world->scene().robot.basePose, s.q, pushed);
+  REQUIRE_NOTHROW(world->setState(s));
+  CHECK(world->state().fingers[1] == Approx(pushed).margin(1e-6));
+  CHECK(world->state().fingers[0] == Approx(s.fingers[0]).margin(1e-6));
+  REQUIRE(world->step() == StepStatus::Ok);
+}
+
 TEST_CASE("the arm holds its pose against gravity with zero command", "[engines][control]") {
   const std::string engine = GENERATE(from_range(engineNames()));
   INFO("engine " << engine);
