@@ -478,9 +478,12 @@ void OdeWorld::checkJointsMatchBodies(const WorldState& s) const {
   // Forward kinematics takes one finger value for every finger, but an object can push one
   // finger back against its motor (a plan executed in the other engine, a gripper opened to its
   // limit): each link must match the kinematics of one of the state's finger values.
+  // (A second forward kinematics only for a finger 0.1 mm or more off the first, far inside the
+  // tolerance: setState runs once per propagation.)
   std::vector<std::vector<Pose>> fks;
-  for (double finger : s.fingers.empty() ? std::vector<double>{0.0} : s.fingers)
-    fks.push_back(robot.linkPoses(plan.scene->robot.basePose, s.q, finger));
+  fks.push_back(robot.linkPoses(plan.scene->robot.basePose, s.q, s.fingers.empty() ? 0.0 : s.fingers.front()));
+  for (std::size_t k = 1; k < s.fingers.size(); ++k)
+    if (std::abs(s.fingers[k] - s.fingers.front()) > 1e-4) fks.push_back(robot.linkPoses(plan.scene->robot.basePose, s.q, s.fingers[k]));
   for (std::size_t l = 0; l < fks.front().size(); ++l) {
     const BodyId id = plan.bodies.ofLink(static_cast<int>(l));
     if (id < 0) continue;
