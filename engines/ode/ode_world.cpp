@@ -155,6 +155,11 @@ class OdeWorld final : public IPhysicsWorld {
     space_ = nullptr;
     world_ = nullptr;
     threading_ = nullptr;
+    // Handles into the destroyed world: build() fills them again.
+    groupBody_.clear();
+    geoms_.clear();
+    arm_.clear();
+    fingers_.clear();
   }
 
   OdeWorld(const OdeWorld&) = delete;
@@ -387,11 +392,7 @@ WorldState OdeWorld::state() const {
 void OdeWorld::setState(const WorldState& s) {
   ensureOdeForThisThread();
   if (faulted_) {
-    release();
-    groupBody_.clear();
-    geoms_.clear();
-    arm_.clear();
-    fingers_.clear();
+    release();  // keeps the faulted threading instance (see release())
     build();
     faulted_ = false;
   }
