@@ -353,7 +353,6 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
   else if (dmin > dmax)
     add("planner.control_duration", "reversed duration range [" + std::to_string(dmin) + ", " +
                                         std::to_string(dmax) + "]; expected [min, max]");
-  // One control is simulated to its end before T_max is looked at again: keep it short.
   else if (dmax > kMaxControlSteps)
     add("planner.control_duration", "a control of " + std::to_string(dmax) + " steps is too long (at most " +
                                         std::to_string(kMaxControlSteps) + " propagation steps)");

@@ -46,11 +46,12 @@ struct ValidityConfig {
 /// far more threads than cores only costs memory and start-up time.
 constexpr int kMaxThreads = 256;
 
-/// s of motion one control may last (planner.control_duration's maximum x physics.time_step): a
-/// control is simulated to its end before the time limit is checked again.
+/// s of motion one control may last (planner.control_duration's maximum x physics.time_step):
+/// longer motions are no longer pushes but whole trajectories, which the tree cannot refine.
 constexpr double kMaxControlSeconds = 60.0;
-/// Longest control in propagation steps (planner.control_duration's maximum): KRRT simulates a
-/// control to its end before it looks at T_max again, so a longer one would overrun the limit.
+/// Longest control in propagation steps (planner.control_duration's maximum). T_max is also
+/// looked at inside a propagation (kInterruptSteps), so this bounds a control's cost, not the
+/// time limit's precision.
 constexpr int kMaxControlSteps = 10000;
 /// Shortest physics.time_step (s): 10 kHz, beyond which no planning budget covers a motion.
 constexpr double kMinTimeStep = 1e-4;

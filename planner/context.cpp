@@ -19,7 +19,8 @@ void ProfileCounters::add(const ProfileCounters& o) {
 ControlOutcome propagateControl(IPhysicsWorld& world, const ValidityChecker& checker,
                                 const WorldState& from, const std::vector<double>& u, int steps,
                                 const Pose& targetReference, const GoalStop* goal, WorldState& out,
-                                ProfileCounters& counters, FreeMotionWatch* watch, Rules rules) {
+                                ProfileCounters& counters, FreeMotionWatch* watch, Rules rules,
+                                const Interrupt* interrupt) {
   ControlOutcome outcome;
   ++counters.propagations;
   double t0 = nowSeconds();
@@ -39,6 +40,12 @@ ControlOutcome propagateControl(IPhysicsWorld& world, const ValidityChecker& che
   counters.restoreSeconds += t1 - t0;
   const BodyId target = checker.target();
   for (int i = 0; i < steps; ++i) {
+    // At the first step too: the propagations after an interrupted one cost nothing.
+    if (interrupt && i % kInterruptSteps == 0 && (*interrupt)()) {
+      if (i == 0) out = from;
+      outcome.validity = Validity::Interrupted;
+      return outcome;
+    }
     t0 = nowSeconds();
     const StepStatus status = world.step();
     out = world.state();

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -41,6 +42,11 @@ struct GoalStop {
   Vec3 targetSigma = Vec3::Zero();  ///< (sigma_x, sigma_y, sigma_yaw) of the target
 };
 
+/// Asked from every worker thread while a propagation runs: true once planning must stop.
+using Interrupt = std::function<bool()>;
+/// Steps between two questions to an Interrupt (one step costs tens of microseconds).
+constexpr int kInterruptSteps = 16;
+
 struct ControlOutcome {
   Validity validity = Validity::Valid;  ///< of the first invalid step, or Valid
   int steps = 0;                        ///< steps taken (the last one is the invalid one)
@@ -59,12 +65,14 @@ struct ControlOutcome {
 /// Validity::EngineError instead of an exception. With `watch`, every valid step is also checked
 /// for a free motion (free_motion.h): watch->free ends false if one step is not. With
 /// Rules::Task (execution's task judge) only the task's failures end it; the first guard broken
-/// is recorded in ControlOutcome::guard.
+/// is recorded in ControlOutcome::guard. With `interrupt`, it is asked every kInterruptSteps
+/// steps; once it says stop, the outcome is Validity::Interrupted (not counted as a rejection):
+/// one long propagation cannot run on past T_max.
 ControlOutcome propagateControl(IPhysicsWorld& world, const ValidityChecker& checker,
                                 const WorldState& from, const std::vector<double>& u, int steps,
                                 const Pose& targetReference, const GoalStop* goal, WorldState& out,
                                 ProfileCounters& counters, FreeMotionWatch* watch = nullptr,
-                                Rules rules = Rules::All);
+                                Rules rules = Rules::All, const Interrupt* interrupt = nullptr);
 
 class PlanningContext {
  public:
@@ -97,6 +105,11 @@ class PlanningContext {
   /// Estimates of every scene object for the plan file (sigma 0 for certain objects).
   std::vector<ObjectPoseEstimate> estimates(const WorldState& s, const UncertaintyRegion& region) const;
 
+  /// What every propagation asks whether planning must stop (T_max), or none. Set by the
+  /// planning run around solve(); it is called from every worker thread.
+  void setInterrupt(Interrupt interrupt) { interrupt_ = std::move(interrupt); }
+  const Interrupt* interrupt() const { return interrupt_ ? &interrupt_ : nullptr; }
+
   std::vector<ProfileCounters>& counters() { return counters_; }
   ProfileCounters totalCounters() const;
 
@@ -113,6 +126,7 @@ class PlanningContext {
   int tcpLink_ = -1;
   std::vector<double> controlLimits_;
   std::vector<ProfileCounters> counters_;
+  Interrupt interrupt_;
 };
 
 /// Monotonic seconds, for the profile.

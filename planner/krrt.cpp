@@ -230,7 +230,8 @@ int KRRT::searchControls(const Node& near, const Pose& pRand, std::uint64_t iter
     c.propagated = true;
     FreeMotionWatch watch{&freeProbe_, &near.region, watchFree};
     c.outcome = propagateControl(context_.pool().world(worker), context_.checker(), near.state->world, c.u,
-                                 c.steps, reference, &stop, candidateStates_[j], counters, &watch);
+                                 c.steps, reference, &stop, candidateStates_[j], counters, &watch, Rules::All,
+                                 context_.interrupt());
     c.free = watch.free;
     c.distance = poseDistance(context_.endEffector(candidateStates_[j]), pRand, w);
     counters.busySeconds += nowSeconds() - t0;
@@ -425,7 +426,7 @@ KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<doubl
     const std::uint64_t stepsBefore = counters.steps;
     IPhysicsWorld& world = context_.pool().world(worker);
     ControlOutcome o = propagateControl(world, context_.checker(), *start, u, trialSteps, reference, nullptr,
-                                        trialNew_[t], counters);
+                                        trialNew_[t], counters, nullptr, Rules::All, context_.interrupt());
     bool valid = o.validity == Validity::Valid && o.steps == trialSteps;
     // A settled free motion's trial runs on while an object still moves (free_motion.h).
     const double rest = (steps - trialSteps) * context_.run().physics.timeStep;
@@ -433,7 +434,7 @@ KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<doubl
         !freeProbe_.atRest(trialNew_[t], rest)) {
       const WorldState reached = trialNew_[t];
       o = propagateControl(world, context_.checker(), reached, u, steps - trialSteps, reference, nullptr, trialNew_[t],
-                           counters);
+                           counters, nullptr, Rules::All, context_.interrupt());
       valid = o.validity == Validity::Valid && o.steps == steps - trialSteps;
     }
     trialValid_[t] = valid ? 1 : 0;
@@ -495,7 +496,8 @@ bool KRRT::validatePlan(const Node& goal, std::uint64_t iteration, const std::fu
     bool ok = true;
     for (const Node* n : path) {
       const ControlOutcome o = propagateControl(context_.pool().world(worker), context_.checker(), a, n->u,
-                                                n->steps, reference, nullptr, b, counters);
+                                                n->steps, reference, nullptr, b, counters, nullptr, Rules::All,
+                                                context_.interrupt());
       std::swap(a, b);
       if (o.validity != Validity::Valid) {
         ok = false;

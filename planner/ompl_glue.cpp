@@ -180,7 +180,15 @@ void PhysicsStatePropagator::propagate(const ob::State* state, const oc::Control
   }
   Validity verdict = in->validity;
   const Pose& reference = context_.startTargetPose();
+  const Interrupt* interrupt = context_.interrupt();
   for (int i = 0; i < steps; ++i) {
+    // Asked at the first step too: OMPL's propagateWhileValid propagates one step per call.
+    if (interrupt && i % kInterruptSteps == 0 && (*interrupt)()) {
+      // T_max passed: the planner stops at its next check; this motion is not valid.
+      if (i == 0) out->world = in->world;
+      if (verdict == Validity::Valid) verdict = Validity::Interrupted;
+      break;
+    }
     const double t0 = nowSeconds();
     const StepStatus status = world_->step();
     out->world = world_->state();

@@ -219,7 +219,10 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
     }
     return outOfTime;
   });
+  // Inside one propagation only T_max counts (the iteration budget counts loop iterations).
+  if (maxTime > 0) context.setInterrupt([t0, maxTime] { return nowSeconds() - t0 >= maxTime; });
   const ob::PlannerStatus status = planner->solve(ptc);
+  context.setInterrupt(nullptr);
   plan.stats.planningTime = nowSeconds() - t0;
 
   fillStats(plan.stats, context.totalCounters());

@@ -40,6 +40,7 @@ enum class Validity : int {
   BlownUp,                    ///< the engine reported a blow-up or a non-finite state
   EngineError,                ///< the engine refused to restore a state it produced (setState threw)
   GoalNotReached,             ///< execution only: every state valid but the end pose missed R_goal
+  Interrupted,                ///< planning only: T_max passed during the propagation (not a rejection)
   Count
 };
 

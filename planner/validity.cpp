@@ -29,6 +29,7 @@ const char* toString(Validity v) {
     case Validity::BlownUp: return "blown_up";
     case Validity::EngineError: return "engine_error";
     case Validity::GoalNotReached: return "goal_not_reached";
+    case Validity::Interrupted: return "interrupted";
     case Validity::Count: break;
   }
   return "unknown";

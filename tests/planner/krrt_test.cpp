@@ -1,6 +1,8 @@
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "planner/plan_run.h"
 #include "tests/planner/harness.h"
@@ -638,4 +640,33 @@ TEST_CASE("a start outside the joint limits is bad input naming the scene file a
   CHECK(d.file == "blocked.yaml");
   CHECK(d.key == "robot.initial_joints");
   CHECK_THAT(d.message, Catch::Contains("joint_limit"));
+}
+
+TEST_CASE("one long propagation stops at the time limit in KRRT and in the OMPL baselines",
+          "[krrt][baselines][time]") {
+  // Every control lasts 10000 steps of 0.2 ms each (2 s): T_max was looked at only between
+  // propagations, so one control of 10000 steps with slow physics ran minutes past T_max.
+  auto scene = makeFreeScene();
+  RunConfig run = makeRun(scene);
+  run.planner.maxIterations = 0;
+  run.planner.maxTime = 0.3;
+  run.planner.controlDuration = {10000, 10000};
+  run.planner.velocityScale = 1e-3;  // every motion stays valid to its end
+  EngineRegistry slow;
+  slow.add("mock", [](SceneHandle s, const PhysicsOptions& options) {
+    auto world = std::make_unique<MockWorld>(s, options);
+    world->setStepHook([](WorldState&, int) { std::this_thread::sleep_for(std::chrono::microseconds(200)); });
+    return std::unique_ptr<IPhysicsWorld>(std::move(world));
+  });
+  for (const std::string type : {"krrt", "rrt"}) {
+    INFO(type);
+    run.planner.type = type;
+    PlanOptions options;
+    options.engines = slow;
+    options.threads = 2;
+    const Plan plan = planRun(run, makeKnowledge(*run.scene), options);
+    CHECK_FALSE(plan.stats.solved);
+    CHECK(plan.stats.planningTime < 1.5);  // a hang guard, not a speed figure: one control is 2 s
+    CHECK(plan.stats.rejections.count("interrupted") == 0);  // not a rejection
+  }
 }
