@@ -55,29 +55,13 @@ void fillStats(PlanStatistics& stats, const ProfileCounters& total) {
 
 }  // namespace
 
-Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const PlanOptions& options) {
-  if (!runIn.scene || !runIn.scene->robotModel) throw Error("planRun: the run has no loaded scene");
-  RunConfig run = runIn;
-  if (options.engine) run.engine = *options.engine;
-  if (options.seed) run.planner.seed = *options.seed;
-  if (options.maxTime) run.planner.maxTime = *options.maxTime;
-  if (options.threads) run.planner.threads = *options.threads;
-  const std::string type = run.planner.type;
-  bool known = false;
-  for (const auto& t : plannerTypes()) known = known || t == type;
-  if (!known) throw Error("unknown planner type '" + type + "' (krrt, rrt, kpiece, sst, est, pdst)");
-  if (run.planner.threads < 1) throw Error("planner.threads must be >= 1");
-  if (run.planner.controlDuration[0] < 1 || run.planner.controlDuration[1] < run.planner.controlDuration[0])
-    throw Error("planner.control_duration must be 1 <= min <= max");
-
-  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
-  // The stock planners are single-threaded: one world is enough for them.
-  const int threads = type == "krrt" ? run.planner.threads : 1;
-  PlanningContext context(run, km, options.engines, run.engine, threads);
-
+namespace {
+/// Refuses a start the search could never leave: invalid without contacts (joint limits, self
+/// collision, objects off the table) or with them (an object on the target, the arm in a fixed
+/// body). The scene file is what a user edits to fix a start: name it, and the key at fault.
+void requireValidStart(PlanningContext& context, const RunConfig& run) {
   const WorldState& start = context.startState();
   const Validity startVerdict = context.checker().checkWithoutContacts(start, context.startTargetPose());
-  // The scene file is what a user edits to fix a start: name it, and the key at fault.
   const std::string startKey = [&](Validity v) {
     return v == Validity::JointLimit || v == Validity::SelfCollision ? std::string("robot.initial_joints")
                                                                      : std::string("objects");
@@ -112,6 +96,36 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
     }
   }
 
+}
+}  // namespace
+
+void checkStartState(const RunConfig& run, const ManipulationKnowledge& km, const EngineRegistry& engines) {
+  PlanningContext context(run, km, engines, run.engine, 1);
+  requireValidStart(context, run);
+}
+
+Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const PlanOptions& options) {
+  if (!runIn.scene || !runIn.scene->robotModel) throw Error("planRun: the run has no loaded scene");
+  RunConfig run = runIn;
+  if (options.engine) run.engine = *options.engine;
+  if (options.seed) run.planner.seed = *options.seed;
+  if (options.maxTime) run.planner.maxTime = *options.maxTime;
+  if (options.threads) run.planner.threads = *options.threads;
+  const std::string type = run.planner.type;
+  bool known = false;
+  for (const auto& t : plannerTypes()) known = known || t == type;
+  if (!known) throw Error("unknown planner type '" + type + "' (krrt, rrt, kpiece, sst, est, pdst)");
+  if (run.planner.threads < 1) throw Error("planner.threads must be >= 1");
+  if (run.planner.controlDuration[0] < 1 || run.planner.controlDuration[1] < run.planner.controlDuration[0])
+    throw Error("planner.control_duration must be 1 <= min <= max");
+
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  // The stock planners are single-threaded: one world is enough for them.
+  const int threads = type == "krrt" ? run.planner.threads : 1;
+  PlanningContext context(run, km, options.engines, run.engine, threads);
+
+  requireValidStart(context, run);
+
   Plan plan;
   plan.runPath = run.sourcePath;
   plan.runHash = run.sourcePath.empty() ? "" : fileHash(run.sourcePath);
@@ -124,6 +138,7 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
   plan.plannerType = type;
   plan.config = run;
   plan.config.scene.reset();
+  const WorldState& start = context.startState();
   plan.start = start;
   const UncertaintyRegion initialRegion = context.uncertainty().initialRegion(
       start, run.scene->uncertainty.positionSigma, run.scene->uncertainty.yawSigma);

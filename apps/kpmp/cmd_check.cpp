@@ -23,6 +23,7 @@
 #include "core/input_file.h"
 #ifdef KPMP_CLI_PLAN
 #include "planner/goal_region.h"
+#include "planner/plan_run.h"
 #endif
 #ifdef KPMP_CLI_KNOWLEDGE
 #include "knowledge/reasoner.h"
@@ -354,7 +355,11 @@ CommandRunner addCheckCommand(CLI::App& app) {
           // And the reasoning: ontology, individuals and rules errors (`kpmp knowledge` shows K_m).
           ReasonerOptions reasoning;
           reasoning.exitOnOverrun = true;  // a command never hangs on bad rules
-          (void)reason(run, reasoning);
+          const ManipulationKnowledge km = reason(run, reasoning);
+#ifdef KPMP_CLI_PLAN
+          // And the start state as `kpmp plan` sees it, in the run's engine.
+          checkStartState(run, km, builtinEngines());
+#endif
 #endif
           if (!*quiet) {
             std::cout << file << ": run OK\n";

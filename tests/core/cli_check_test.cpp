@@ -240,3 +240,38 @@ TEST_CASE("kpmp check reports an empty R_goal at the key to change, as kpmp plan
   CHECK(r.output.find("robot.gripper_opening: R_goal is empty") != std::string::npos);
   fs::remove_all(dir);
 }
+
+TEST_CASE("kpmp check refuses a run whose start state kpmp plan would refuse", "[cli]") {
+  // A blocker 0.5 mm into the target passes the scene's 1 mm overlap tolerance, but every motion
+  // from it has an object on the target: `kpmp plan` stops on it, and so must `kpmp check`.
+  const fs::path dir = fs::temp_directory_path() / ("kpmp_check_start_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string configs = sourceDir() + "/configs";
+  std::ifstream in(configs + "/scenes/scenario1.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string scene = text.str();
+  const std::string blocker = "xyz: [0.57, 0.0, 0.45]";
+  const std::size_t at = scene.find(blocker);
+  REQUIRE(at != std::string::npos);
+  scene.replace(at, blocker.size(), "xyz: [0.6655, 0.0, 0.45]");  // front face 0.5 mm past the target's back
+  const std::size_t urdf = scene.find("../robots/");
+  REQUIRE(urdf != std::string::npos);
+  scene.replace(urdf, std::string("../robots/").size(), configs + "/robots/");
+  const std::string scenePath = (dir / "touching.yaml").string();
+  std::ofstream(scenePath) << scene;
+  int line = 1;
+  for (std::size_t i = 0; i < scene.find("name: blocker"); ++i) line += scene[i] == '\n';  // the object's line
+  const std::string runPath = (dir / "touching_run.yaml").string();
+  std::ofstream(runPath) << "scene: " << scenePath << "\nengine: ode\nknowledge: {ontology: " << configs
+                         << "/knowledge/kpmp.owl, rules: " << configs << "/knowledge/reasoning.pl}\n"
+                         << "planner: {type: krrt, max_time: 60}\n";
+  Result r = runCheck({scenePath});
+  CHECK(r.exitCode == 0);  // the scene alone: within the overlap tolerance
+  r = runCheck({runPath});
+  INFO(r.output);
+  CHECK(r.exitCode == 2);
+  CHECK(r.output.find(scenePath + ":" + std::to_string(line) + ": objects[1].pose") != std::string::npos);
+  CHECK(r.output.find("the start state is invalid: object_hit_target") != std::string::npos);
+  fs::remove_all(dir);
+}
