@@ -497,6 +497,13 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
     CHECK(d.file == path);
     CHECK_THAT(d.message, Catch::Contains("did not finish"));
   }
+  SECTION("a rule computing a gigantic integer is stopped by the stack limit at once") {
+    // GMP cannot be interrupted: 7**(10**9) ran 17 s past the rule time limit, in 1.2 GB.
+    const std::string path = editedRules(dir, "    gripper(G),\n", "    gripper(G), _ is 7**(10**9),\n");
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
+    CHECK(d.file == path);
+    CHECK_THAT(d.message, Catch::Contains("raised") && Catch::Contains("Stack limit"));
+  }
   SECTION("a rule's 300000-deep term is reported shortened, returned or thrown") {
     // SWI-Prolog writes terms by C recursion: such a term overflowed the C stack (exit 139).
     const std::string deep = "length(L, 300000), foldl([_, A, f(A)]>>true, L, x, T)";
