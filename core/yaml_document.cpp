@@ -1,5 +1,6 @@
 #include "core/yaml_document.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <optional>
@@ -63,6 +64,33 @@ std::optional<Diagnostic> unprintableCharacter(const std::string& text, const st
   return std::nullopt;
 }
 
+/// YAML allows a key without a `?` indicator only up to 1024 characters; yaml-cpp then reports
+/// "illegal map value" or an unclosed flow map, which does not point at the key. Names the
+/// cause when line `line` of `text` holds such a key.
+std::string overlongKeyHint(const std::string& text, int line) {
+  std::size_t begin = 0;
+  for (int l = 1; l < line && begin != std::string::npos; ++l) {
+    begin = text.find('\n', begin);
+    if (begin != std::string::npos) ++begin;
+  }
+  if (begin == std::string::npos) return {};
+  const std::size_t end = std::min(text.find('\n', begin), text.size());
+  std::size_t keyStart = begin;
+  for (std::size_t i = begin; i < end; ++i) {
+    const char c = text[i];
+    if (c == '{' || c == ',' || c == '[' || (c == '-' && i + 1 < end && text[i + 1] == ' ')) {
+      keyStart = i + 1;
+    } else if (c == ':' && (i + 1 == end || text[i + 1] == ' ')) {
+      std::size_t a = keyStart, b = i;
+      while (a < b && (text[a] == ' ' || text[a] == '\t')) ++a;
+      if (b - a > 1024)
+        return " (a key of " + std::to_string(b - a) + " characters; YAML allows at most 1024 in a plain key)";
+      keyStart = i + 1;
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 YAML::Node parseSingleYamlDocument(const std::string& text, const std::string& file,
@@ -93,7 +121,7 @@ YAML::Node parseSingleYamlDocument(const std::string& text, const std::string& f
     return doc;
   } catch (const YAML::Exception& e) {
     const auto at = detail::toLocation(e.mark);
-    problems.push_back(Diagnostic{file, at.line, at.column, "", "YAML syntax error: " + e.msg});
+    problems.push_back(Diagnostic{file, at.line, at.column, "", "YAML syntax error: " + e.msg + overlongKeyHint(text, at.line)});
     return YAML::Node();
   }
 }

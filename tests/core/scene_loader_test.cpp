@@ -371,6 +371,23 @@ TEST_CASE("a control character or invalid UTF-8 in a YAML file is refused at its
   for (const auto& d : ds) CHECK_THAT(d.message, !Catch::Contains("not allowed"));
 }
 
+TEST_CASE("a key longer than YAML's 1024 characters is named as the cause of the syntax error", "[config]") {
+  // yaml-cpp says "illegal map value" (block) or "end of map flow not found" (flow) at a place
+  // that does not show the key.
+  TempDir dir;
+  const std::string key(1100, 'k');
+  for (const std::string& text : {"name: x\n" + key + ": 1\n", "name: x\nobjects:\n  - {" + key + ": 1}\n"}) {
+    const auto ds = diagnosticsOf(dir.write("long_key.yaml", text));
+    INFO(describe(ds));
+    REQUIRE(ds.size() == 1);
+    CHECK(ds.front().line >= 2);
+    CHECK_THAT(ds.front().message, Catch::Contains("a key of 1100 characters") && Catch::Contains("1024"));
+  }
+  // 1024 is still a key.
+  for (const auto& d : diagnosticsOf(dir.write("key_1024.yaml", "name: x\n" + std::string(1024, 'k') + ": 1\n")))
+    CHECK_THAT(d.message, !Catch::Contains("YAML syntax error"));
+}
+
 TEST_CASE("a YAML merge key is named as unsupported", "[config]") {
   TempDir dir;
   const auto ds = diagnosticsOf(dir.write("merge.yaml", "base: &b {name: x}\n<<: *b\n"));
