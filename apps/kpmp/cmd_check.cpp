@@ -44,7 +44,8 @@ std::string num(double value, int digits = 3) {
   // Print tiny values as 0 rather than "-0.000".
   if (std::abs(value) < 0.5 * std::pow(10.0, -digits)) value = 0.0;
   char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
+  // A huge value (a 1e300 kg static base) in exponent form, not 300 digits.
+  std::snprintf(buffer, sizeof buffer, std::abs(value) < 1e9 ? "%.*f" : "%.*g", digits, value);
   return buffer;
 }
 

@@ -152,6 +152,30 @@ TEST_CASE("kpmp check reads a URDF as a robot and names the line of a bad link",
   CHECK(r.output.find("YAML") == std::string::npos);
 }
 
+TEST_CASE("kpmp check prints a huge static base mass in exponent form", "[cli]") {
+  // The base is fixed to the world, so any mass is accepted; printed with %f it took 300 digits.
+  const std::string shipped = sourceDir() + "/configs/robots/kuka_lwr_gripper.urdf";
+  std::ifstream in(shipped);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string urdf = text.str();
+  const std::string baseMass = "<mass value=\"1.2\"/>";
+  const auto at = urdf.find(baseMass);
+  REQUIRE(at != std::string::npos);
+  REQUIRE(urdf.rfind("<link ", at) == urdf.find("<link name=\"lwr_base_link\""));
+  urdf.replace(at, baseMass.size(), "<mass value=\"1e300\"/>");
+  const auto dir = std::filesystem::temp_directory_path() / ("kpmp_check_mass_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string heavy = (dir / "heavy.urdf").string();
+  std::ofstream(heavy) << urdf;
+  const Result r = runCheck({heavy});
+  std::filesystem::remove_all(dir);
+  INFO(r.output);
+  CHECK(r.exitCode == 0);
+  CHECK(r.output.find("total mass 1e+300 kg") != std::string::npos);
+  CHECK(r.output.size() < 1000);
+}
+
 TEST_CASE("kpmp check on a missing file is bad input", "[cli]") {
   const Result r = runCheck({sourceDir() + "/no/such/scene.yaml"});
   INFO(r.output);
