@@ -12,6 +12,7 @@
 #include <ompl/control/planners/sst/SST.h>
 #include <ompl/util/Console.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -56,6 +57,9 @@ void fillStats(PlanStatistics& stats, const ProfileCounters& total) {
 }  // namespace
 
 namespace {
+/// s of simulation with the arm held still that a start must stay valid for.
+constexpr double kAtRestCheckSeconds = 0.2;
+
 /// Refuses a start the search could never leave: invalid without contacts (joint limits, self
 /// collision, objects off the table) or with them (an object on the target, the arm in a fixed
 /// body). The scene file is what a user edits to fix a start: name it, and the key at fault.
@@ -95,7 +99,51 @@ void requireValidStart(PlanningContext& context, const RunConfig& run) {
       throw Error(Diagnostic{run.scene->sourcePath, 0, 0, robotOnly ? "robot.initial_joints" : "robot", what});
     }
   }
-
+  // A scene that breaks a rule with the arm held still (it blows up, an object slides off or
+  // topples, the target drifts) breaks it in every propagation: the search would spin to T_max.
+  {
+    IPhysicsWorld& world = context.pool().world(0);
+    const double dt = run.physics.timeStep;
+    const int steps = std::max(1, static_cast<int>(std::ceil(kAtRestCheckSeconds / dt)));
+    ProfileCounters counters;
+    WorldState end;
+    const std::vector<double> still(context.controlLimits().size(), 0.0);
+    const ControlOutcome o =
+        propagateControl(world, context.checker(), start, still, steps, context.startTargetPose(), nullptr, end, counters);
+    if (o.validity != Validity::Valid) {
+      char when[64];
+      std::snprintf(when, sizeof when, "%.3g s", o.steps * dt);
+      std::string what = "the start state does not stay valid with the arm held still: " +
+                         std::string(toString(o.validity)) + " after " + when + " in " + context.engine();
+      if (o.validity == Validity::BlownUp) {
+        char physics[160];
+        std::snprintf(physics, sizeof physics,
+                      " (the engine cannot simulate this scene with physics.time_step %g s and solver_iterations %d; "
+                      "look at the objects' masses, sizes and friction)",
+                      dt, run.physics.solverIterations);
+        throw Error(Diagnostic{run.scene->sourcePath, 0, 0, "objects", what + physics});
+      }
+      // Name the object that moved most, at its line.
+      const BodyTable& table = context.bodies();
+      int moved = -1;
+      double most = -1.0;
+      for (std::size_t i = 0; i < run.scene->objects.size(); ++i) {
+        const auto id = static_cast<std::size_t>(table.ofObject(static_cast<int>(i)));
+        const double d = (end.bodies[id].pose.position - start.bodies[id].pose.position).norm();
+        if (d > most) {
+          most = d;
+          moved = static_cast<int>(i);
+        }
+      }
+      if (moved < 0 || o.validity == Validity::JointLimit || o.validity == Validity::SelfCollision)
+        throw Error(Diagnostic{run.scene->sourcePath, 0, 0, "robot.initial_joints", what});
+      char distance[64];
+      std::snprintf(distance, sizeof distance, "; %s moved %.1f mm",
+                    run.scene->objects[static_cast<std::size_t>(moved)].name.c_str(), 1000.0 * most);
+      throw Error(Diagnostic{run.scene->sourcePath, run.scene->objects[static_cast<std::size_t>(moved)].sourceLine, 0,
+                             "objects[" + std::to_string(moved) + "].pose", what + distance});
+    }
+  }
 }
 }  // namespace
 

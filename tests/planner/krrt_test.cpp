@@ -670,3 +670,50 @@ TEST_CASE("one long propagation stops at the time limit in KRRT and in the OMPL 
     CHECK(plan.stats.rejections.count("interrupted") == 0);  // not a rejection
   }
 }
+
+TEST_CASE("a start that breaks a rule with the arm held still is bad input naming the object that moved",
+          "[krrt][start]") {
+  // An object that slides away (or a scene that blows up) at rest breaks the rule in every
+  // propagation: the search spun to T_max and reported "not solved".
+  auto scene = makeBlockedScene();
+  scene->sourcePath = "blocked.yaml";
+  const int target = scene->targetIndex();
+  scene->objects[static_cast<std::size_t>(target)].sourceLine = 12;
+  RunConfig run = makeRun(scene);
+  PlanOptions options;
+  // The target creeps 1 mm along x per step: past target_move_tolerance after some steps.
+  EngineRegistry creeping;
+  creeping.add("mock", [](SceneHandle s, const PhysicsOptions& o) {
+    auto world = std::make_unique<MockWorld>(s, o);
+    const BodyId id = BodyTable(*s).target();
+    world->setStepHook([id](WorldState& st, int) { st.bodies[static_cast<std::size_t>(id)].pose.position.x() += 0.001; });
+    return std::unique_ptr<IPhysicsWorld>(std::move(world));
+  });
+  options.engines = creeping;
+  try {
+    planRun(run, makeKnowledge(*scene), options);
+    FAIL("planned from a start that does not stay valid");
+  } catch (const Error& e) {
+    const Diagnostic& d = e.diagnostics().front();
+    CHECK(d.file == "blocked.yaml");
+    CHECK(d.line == 12);
+    CHECK(d.key == "objects[" + std::to_string(target) + "].pose");
+    CHECK_THAT(d.message, Catch::Contains("with the arm held still: target_moved") && Catch::Contains("mock"));
+  }
+  // Blown up at rest: the physics parameters are named.
+  EngineRegistry exploding;
+  exploding.add("mock", [](SceneHandle s, const PhysicsOptions& o) {
+    auto world = std::make_unique<MockWorld>(s, o);
+    world->setStepHook([](WorldState& st, int) { st.q[0] = std::numeric_limits<double>::quiet_NaN(); });
+    return std::unique_ptr<IPhysicsWorld>(std::move(world));
+  });
+  options.engines = exploding;
+  try {
+    planRun(run, makeKnowledge(*scene), options);
+    FAIL("planned from a start that blows up");
+  } catch (const Error& e) {
+    const Diagnostic& d = e.diagnostics().front();
+    CHECK(d.file == "blocked.yaml");
+    CHECK_THAT(d.message, Catch::Contains("blown_up") && Catch::Contains("physics.time_step"));
+  }
+}
