@@ -80,7 +80,7 @@ std::string overlongKeyHint(const std::string& text, int line) {
     const char c = text[i];
     if (c == '{' || c == ',' || c == '[' || (c == '-' && i + 1 < end && text[i + 1] == ' ')) {
       keyStart = i + 1;
-    } else if (c == ':' && (i + 1 == end || text[i + 1] == ' ')) {
+    } else if (c == ':' && (i + 1 == end || text[i + 1] == ' ' || text[i + 1] == '\t' || text[i + 1] == '\r')) {
       std::size_t a = keyStart, b = i;
       while (a < b && (text[a] == ' ' || text[a] == '\t')) ++a;
       if (b - a > 1024)

@@ -141,12 +141,16 @@ shallow(T, _, T) :- var(T), !.
 shallow(T, _, S) :- ( atom(T) ; string(T) ), !, short_text(T, S).
 shallow(T, _, T) :- atomic(T), !.
 shallow(_, 0, '...') :- !.
-%   A dict (a stack overflow's context is one) keeps its tag and keys; its name is no text.
+%   A dict (a stack overflow's context is one) keeps its tag and first 8 keys; its name is no text.
 shallow(T, D, S) :-
     is_dict(T), !,
     dict_pairs(T, Tag, Pairs),
     D1 is D - 1,
-    findall(K-V, ( member(K-V0, Pairs), shallow(V0, D1, V) ), Short),
+    length(Pairs, N),
+    Keep is min(N, 8),
+    length(Kept, Keep),
+    append(Kept, _, Pairs),
+    findall(K-V, ( member(K-V0, Kept), shallow(V0, D1, V) ), Short),
     dict_pairs(S, Tag, Short).
 shallow(T, D, S) :-
     compound_name_arity(T, Name, Arity),
@@ -187,11 +191,6 @@ kpmp_init :-
     % Rules that write to user_output explicitly would land in kpmp's stdout (which may be JSON).
     set_stream(user_error, alias(user_output)),
     set_prolog_flag(debug_on_error, false),
-    % 256 MB of Prolog stacks (SWI's default is 1 GB) is far more than reasoning over a table
-    % scene needs. Big integers live on the global stack and GMP cannot be interrupted, so the
-    % limit is what stops a rule computing 7**(10**9) at once (it ran 17 s past the rule time
-    % limit and took 1.2 GB); SWI-Prolog 9.0 has no max_integer_size flag.
-    set_prolog_flag(stack_limit, 268435456),
     at_halt(halt_guard).
 
 %   Rules run inside kpmp: halt/0,1 there would end kpmp with the rule's status and no message.

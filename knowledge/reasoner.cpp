@@ -260,7 +260,11 @@ void ensureEngine() {
   if (ready) return;
   if (!PL_is_initialised(nullptr, nullptr)) {
     static std::string home = "--home=" + prologHome();
-    static const char* argv[] = {"kpmp", home.c_str(), "-q", "--no-tty", "--no-packs",
+    // 256 MB of Prolog stacks per thread (SWI's default is 1 GB) is far more than reasoning over
+    // a table scene needs. Big integers live on the global stack and GMP cannot be interrupted,
+    // so the limit is what stops a rule computing 7**(10**9) at once (it ran 17 s past the rule
+    // time limit in 1.2 GB); SWI-Prolog 9.0 has no max_integer_size flag.
+    static const char* argv[] = {"kpmp", home.c_str(), "-q", "--no-tty", "--no-packs", "--stack-limit=256m",
                                  "-f",   "none",       "-F", "none",     nullptr};
     // Prolog's signal handling stays on for one reason: SWI-Prolog finds a C-stack overflow
     // (its writer, term_string and the compiler recurse in C on a term's depth) by catching the

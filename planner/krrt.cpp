@@ -116,7 +116,9 @@ KRRT::Node* KRRT::selectNear(const Pose& p) {
     Node* n = const_cast<Node*>(nearest(p));
     if (!n->pending) return n;
     Evaluation e;
-    if (evaluateEdge(*n->parent, n->u, n->steps, n->iteration, n->freeMotion, e)) {
+    const bool passed = evaluateEdge(*n->parent, n->u, n->steps, n->iteration, n->freeMotion, e);
+    if (interrupted_) return nullptr;  // T_max: the node stays pending, undecided
+    if (passed) {
       n->pending = false;
       n->confidence = e.c;
       n->region = std::move(e.region);
@@ -175,6 +177,8 @@ void KRRT::checkGoal(Node& node, std::uint64_t iteration) {
     nn_->remove(&node);
   } else if (settings_.validationTrials <= 0 || validatePlan(node, iteration, stop_)) {
     solution_ = &node;
+  } else if (interrupted_) {
+    // T_max stopped the replays: not a rejected plan; the node stays an approximate path's end.
   } else {
     // Its children would start inside R_goal and fail validation the same way.
     ++rejectedPlans_;
@@ -232,6 +236,7 @@ int KRRT::searchControls(const Node& near, const Pose& pRand, std::uint64_t iter
     c.outcome = propagateControl(context_.pool().world(worker), context_.checker(), near.state->world, c.u,
                                  c.steps, reference, &stop, candidateStates_[j], counters, &watch, Rules::All,
                                  context_.interrupt());
+    if (c.outcome.validity == Validity::Interrupted) interrupted_ = true;
     c.free = watch.free;
     c.distance = poseDistance(context_.endEffector(candidateStates_[j]), pRand, w);
     counters.busySeconds += nowSeconds() - t0;
@@ -437,6 +442,7 @@ KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<doubl
                            counters, nullptr, Rules::All, context_.interrupt());
       valid = o.validity == Validity::Valid && o.steps == steps - trialSteps;
     }
+    if (o.validity == Validity::Interrupted) interrupted_ = true;
     trialValid_[t] = valid ? 1 : 0;
     counters.trialSteps += counters.steps - stepsBefore;
     counters.busySeconds += nowSeconds() - t0;
@@ -499,6 +505,7 @@ bool KRRT::validatePlan(const Node& goal, std::uint64_t iteration, const std::fu
                                                 n->steps, reference, nullptr, b, counters, nullptr, Rules::All,
                                                 context_.interrupt());
       std::swap(a, b);
+      if (o.validity == Validity::Interrupted) interrupted_ = true;
       if (o.validity != Validity::Valid) {
         ok = false;
         break;
@@ -515,7 +522,10 @@ bool KRRT::validatePlan(const Node& goal, std::uint64_t iteration, const std::fu
   const double need = settings_.validationSuccess;
   std::size_t passed = 0;
   for (std::size_t begin = 0; begin < m; begin += kValidationChunk) {
-    if (stop && stop()) return false;
+    if (stop && stop()) {
+      interrupted_ = true;
+      return false;
+    }
     const std::size_t count = std::min(kValidationChunk, m - begin);
     context_.pool().parallelFor(count, [&](std::size_t i, int worker) { replay(begin + i, worker); });
     for (std::size_t t = begin; t < begin + count; ++t) passed += static_cast<std::size_t>(validationOk_[t]);
@@ -552,6 +562,7 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
   // Plan validation (checkGoal) looks at the time limit between its replays.
   stop_ = [&ptc] { return ptc(); };
+  interrupted_ = false;
   struct ResetStop {
     std::function<bool()>& stop;
     ~ResetStop() { stop = nullptr; }
@@ -621,8 +632,9 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
       pRand = sampler_.sample(rng);
     }
     Node* near = settings_.lazyConfidence ? selectNear(pRand) : const_cast<Node*>(nearest(pRand));
-    if (!near) break;  // defensive: the root is evaluated and never removed
+    if (!near) break;  // T_max stopped a node's evaluation (the root is evaluated and never removed)
     const int chosen = searchControls(*near, pRand, it, maxTcpSpeed);
+    if (interrupted_) break;  // T_max inside a candidate: nothing to count
     if (chosen < 0) {
       ++noValidControl_;
     } else {
@@ -643,7 +655,9 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
         node->freeMotion = cand.free;
       } else {
         Evaluation e;
-        if (evaluateEdge(*near, cand.u, cand.outcome.steps, it, cand.free, e)) {
+        const bool passed = evaluateEdge(*near, cand.u, cand.outcome.steps, it, cand.free, e);
+        if (interrupted_) break;  // T_max inside a trial: the edge is undecided
+        if (passed) {
           Node* node = addNode(near, end, cand.u, cand.outcome.steps, e.c, std::move(e.region));
           node->iteration = it;
           node->freeMotion = cand.free;

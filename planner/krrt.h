@@ -26,6 +26,7 @@
 // results, so the tree is identical for any thread count.
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -275,6 +276,10 @@ class KRRT : public ompl::base::Planner {
   std::vector<char> trialValid_;
   std::vector<char> validationOk_;
   std::function<bool()> stop_;  ///< the termination condition of the running solve()
+  /// A propagation of this solve() stopped at T_max (Validity::Interrupted), or plan validation
+  /// did: whatever that propagation was deciding is left undecided (no node rejected, no
+  /// rejection counted) and solve() ends. Set from worker threads.
+  std::atomic<bool> interrupted_{false};
   std::vector<WorldState> validationStates_;  ///< two per worker
 
   std::uint64_t iterations_ = 0;

@@ -101,6 +101,8 @@ void requireValidStart(PlanningContext& context, const RunConfig& run) {
   }
   // A scene that breaks a rule with the arm held still (it blows up, an object slides off or
   // topples, the target drifts) breaks it in every propagation: the search would spin to T_max.
+  // Only what no arm motion can avoid: a start at a joint limit may sag past it in an engine
+  // with soft limits, and the search moves away from it.
   {
     IPhysicsWorld& world = context.pool().world(0);
     const double dt = run.physics.timeStep;
@@ -110,7 +112,9 @@ void requireValidStart(PlanningContext& context, const RunConfig& run) {
     const std::vector<double> still(context.controlLimits().size(), 0.0);
     const ControlOutcome o =
         propagateControl(world, context.checker(), start, still, steps, context.startTargetPose(), nullptr, end, counters);
-    if (o.validity != Validity::Valid) {
+    const bool unavoidable = o.validity == Validity::BlownUp || o.validity == Validity::ObjectFell ||
+                             o.validity == Validity::TargetMoved || o.validity == Validity::ObjectHitTarget;
+    if (unavoidable) {
       char when[64];
       std::snprintf(when, sizeof when, "%.3g s", o.steps * dt);
       std::string what = "the start state does not stay valid with the arm held still: " +
@@ -135,8 +139,7 @@ void requireValidStart(PlanningContext& context, const RunConfig& run) {
           moved = static_cast<int>(i);
         }
       }
-      if (moved < 0 || o.validity == Validity::JointLimit || o.validity == Validity::SelfCollision)
-        throw Error(Diagnostic{run.scene->sourcePath, 0, 0, "robot.initial_joints", what});
+      if (moved < 0) throw Error(Diagnostic{run.scene->sourcePath, 0, 0, "objects", what});
       char distance[64];
       std::snprintf(distance, sizeof distance, "; %s moved %.1f mm",
                     run.scene->objects[static_cast<std::size_t>(moved)].name.c_str(), 1000.0 * most);

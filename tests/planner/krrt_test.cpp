@@ -537,7 +537,12 @@ TEST_CASE("plan validation stops at the time limit and once its answer is certai
   options.seed = 3;
   const Plan timed = planRun(run, makeKnowledge(*run.scene), options);
   CHECK(timed.stats.planningTime < 20.0);  // a hang guard, not a speed figure: T_max is 1 s
-  CHECK((timed.stats.solved || timed.stats.rejectedPlans > 0));  // a goal path was validated
+  // A goal path was being validated when T_max passed: undecided, so neither solved nor a
+  // rejected plan, and the approximate plan ends in R_goal.
+  CHECK_FALSE(timed.stats.solved);
+  CHECK(timed.stats.rejectedPlans == 0);
+  CHECK(timed.stats.bestGoalDistance == 0.0);
+  CHECK_FALSE(timed.edges.empty());
   // With every replay required to pass, the first failing chunk decides: the tree goes on past
   // many rejected goal paths within the same second.
   run.planner.validationSuccess = 1.0;
@@ -668,6 +673,9 @@ TEST_CASE("one long propagation stops at the time limit in KRRT and in the OMPL 
     CHECK_FALSE(plan.stats.solved);
     CHECK(plan.stats.planningTime < 1.5);  // a hang guard, not a speed figure: one control is 2 s
     CHECK(plan.stats.rejections.count("interrupted") == 0);  // not a rejection
+    // Every motion here is valid: an interrupted candidate or trial decides nothing.
+    CHECK(plan.stats.rejectedByConfidence == 0);
+    CHECK(plan.stats.noValidControl == 0);
   }
 }
 
