@@ -56,6 +56,44 @@ Result runCheck(const std::vector<std::string>& files) {
   return r;
 }
 
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// `kpmp check` on `text` written to a file `name` in a fresh temporary directory.
+Result checkText(const std::string& name, const std::string& text) {
+  const auto dir = fs::temp_directory_path() / ("kpmp_check_text_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream((dir / name).string()) << text;
+  Result r = runCheck({(dir / name).string()});
+  fs::remove_all(dir);
+  return r;
+}
+
+/// configs/scenes/scenario1.yaml with `from` replaced by `to` and the URDF path made absolute,
+/// so that the edited copy can live anywhere.
+std::string editedScenario1(const std::string& from, const std::string& to) {
+  const std::string configs = sourceDir() + "/configs";
+  std::string scene = readText(configs + "/scenes/scenario1.yaml");
+  const std::size_t at = scene.find(from);
+  REQUIRE(at != std::string::npos);
+  scene.replace(at, from.size(), to);
+  const std::size_t urdf = scene.find("../robots/");
+  REQUIRE(urdf != std::string::npos);
+  scene.replace(urdf, std::string("../robots/").size(), configs + "/robots/");
+  return scene;
+}
+
+/// 1-based line of the first `needle` in `text`.
+int lineOf(const std::string& text, const std::string& needle) {
+  const std::size_t at = text.find(needle);
+  REQUIRE(at != std::string::npos);
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+}
+
 using kpmp::test::yamlFiles;
 using kpmp::test::Expected;
 using kpmp::test::readManifest;
@@ -130,20 +168,12 @@ TEST_CASE("kpmp check reads a URDF as a robot and names the line of a bad link",
   CHECK(good.output.find("URDF OK") != std::string::npos);
   CHECK(good.output.find("arm joints (7)") != std::string::npos);
   // An <inertial> without <mass>, in a file not named .urdf: urdfdom's error, at the link.
-  std::ifstream in(shipped);
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string urdf = text.str();
+  std::string urdf = readText(shipped);
   const auto at = urdf.find("<mass ");
   REQUIRE(at != std::string::npos);
   urdf.erase(at, urdf.find("/>", at) + 2 - at);
   const auto linkLine = 1 + std::count(urdf.begin(), urdf.begin() + static_cast<std::ptrdiff_t>(urdf.rfind("<link ", at)), '\n');
-  const auto dir = std::filesystem::temp_directory_path() / ("kpmp_check_urdf_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::string bad = (dir / "robot.xml").string();
-  std::ofstream(bad) << urdf;
-  const Result r = runCheck({bad});
-  std::filesystem::remove_all(dir);
+  const Result r = checkText("robot.xml", urdf);
   INFO(r.output);
   CHECK(r.exitCode == 2);
   CHECK(r.output.find("robot.xml:" + std::to_string(linkLine) +
@@ -154,22 +184,13 @@ TEST_CASE("kpmp check reads a URDF as a robot and names the line of a bad link",
 
 TEST_CASE("kpmp check prints a huge static base mass in exponent form", "[cli]") {
   // The base is fixed to the world, so any mass is accepted; printed with %f it took 300 digits.
-  const std::string shipped = sourceDir() + "/configs/robots/kuka_lwr_gripper.urdf";
-  std::ifstream in(shipped);
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string urdf = text.str();
+  std::string urdf = readText(sourceDir() + "/configs/robots/kuka_lwr_gripper.urdf");
   const std::string baseMass = "<mass value=\"1.2\"/>";
   const auto at = urdf.find(baseMass);
   REQUIRE(at != std::string::npos);
   REQUIRE(urdf.rfind("<link ", at) == urdf.find("<link name=\"lwr_base_link\""));
   urdf.replace(at, baseMass.size(), "<mass value=\"1e300\"/>");
-  const auto dir = std::filesystem::temp_directory_path() / ("kpmp_check_mass_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::string heavy = (dir / "heavy.urdf").string();
-  std::ofstream(heavy) << urdf;
-  const Result r = runCheck({heavy});
-  std::filesystem::remove_all(dir);
+  const Result r = checkText("heavy.urdf", urdf);
   INFO(r.output);
   CHECK(r.exitCode == 0);
   CHECK(r.output.find("total mass 1e+300 kg") != std::string::npos);
@@ -243,19 +264,9 @@ TEST_CASE("kpmp check reports an empty R_goal at the key to change, as kpmp plan
   CHECK(r.output.find(wide + ":5:") != std::string::npos);
   CHECK(r.output.find("goal.uncertainty_sigmas: R_goal is empty") != std::string::npos);
   // A 4 cm opening for a 5 cm target: no sigma helps, the scene's opening is to blame.
-  std::ifstream in(configs + "/scenes/scenario1.yaml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string scene = text.str();
-  const std::size_t at = scene.find("gripper_opening: 0.10");
-  REQUIRE(at != std::string::npos);
-  scene.replace(at, std::string("gripper_opening: 0.10").size(), "gripper_opening: 0.04");
-  const std::size_t urdf = scene.find("../robots/");
-  REQUIRE(urdf != std::string::npos);
-  scene.replace(urdf, std::string("../robots/").size(), configs + "/robots/");
+  const std::string scene = editedScenario1("gripper_opening: 0.10", "gripper_opening: 0.04");
   const std::string narrowScene = writeFile("narrow.yaml", scene);
-  int line = 1;
-  for (std::size_t i = 0; i < scene.find("gripper_opening: 0.04"); ++i) line += scene[i] == '\n';
+  const int line = lineOf(scene, "gripper_opening: 0.04");
   const std::string narrow = runFile("narrow_run.yaml", narrowScene, "");
   r = runCheck({narrow});
   INFO(r.output);
@@ -271,21 +282,11 @@ TEST_CASE("kpmp check refuses a run whose start state kpmp plan would refuse", "
   const fs::path dir = fs::temp_directory_path() / ("kpmp_check_start_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const std::string configs = sourceDir() + "/configs";
-  std::ifstream in(configs + "/scenes/scenario1.yaml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string scene = text.str();
-  const std::string blocker = "xyz: [0.57, 0.0, 0.45]";
-  const std::size_t at = scene.find(blocker);
-  REQUIRE(at != std::string::npos);
-  scene.replace(at, blocker.size(), "xyz: [0.6655, 0.0, 0.45]");  // front face 0.5 mm past the target's back
-  const std::size_t urdf = scene.find("../robots/");
-  REQUIRE(urdf != std::string::npos);
-  scene.replace(urdf, std::string("../robots/").size(), configs + "/robots/");
+  // The blocker's front face 0.5 mm past the target's back.
+  const std::string scene = editedScenario1("xyz: [0.57, 0.0, 0.45]", "xyz: [0.6655, 0.0, 0.45]");
   const std::string scenePath = (dir / "touching.yaml").string();
   std::ofstream(scenePath) << scene;
-  int line = 1;
-  for (std::size_t i = 0; i < scene.find("name: blocker"); ++i) line += scene[i] == '\n';  // the object's line
+  const int line = lineOf(scene, "name: blocker");  // the object's line
   const std::string runPath = (dir / "touching_run.yaml").string();
   std::ofstream(runPath) << "scene: " << scenePath << "\nengine: ode\nknowledge: {ontology: " << configs
                          << "/knowledge/kpmp.owl, rules: " << configs << "/knowledge/reasoning.pl}\n"

@@ -601,11 +601,11 @@ TEST_CASE("path confidence carries the root's trials: c counts the trials that s
 }
 
 namespace {
-/// The diagnostic planRun must throw for `scene`'s invalid start (in the mock world).
-Diagnostic startError(const std::shared_ptr<SceneDescription>& scene) {
+/// The diagnostic planRun must throw for `scene`'s invalid start (in the mock world, or `engines`).
+Diagnostic startError(const std::shared_ptr<SceneDescription>& scene, EngineRegistry engines = mockRegistry()) {
   RunConfig run = makeRun(scene);
   PlanOptions options;
-  options.engines = mockRegistry();
+  options.engines = std::move(engines);
   try {
     planRun(run, makeKnowledge(*scene), options);
   } catch (const Error& e) {
@@ -687,41 +687,26 @@ TEST_CASE("a start that breaks a rule with the arm held still is bad input namin
   scene->sourcePath = "blocked.yaml";
   const int target = scene->targetIndex();
   scene->objects[static_cast<std::size_t>(target)].sourceLine = 12;
-  RunConfig run = makeRun(scene);
-  PlanOptions options;
+  // A mock world whose every step runs `hook` on the state, given the target's body id.
+  auto stepping = [](std::function<void(WorldState&, BodyId)> hook) {
+    EngineRegistry registry;
+    registry.add("mock", [hook](SceneHandle s, const PhysicsOptions& o) {
+      auto world = std::make_unique<MockWorld>(s, o);
+      const BodyId target = BodyTable(*s).target();
+      world->setStepHook([hook, target](WorldState& st, int) { hook(st, target); });
+      return std::unique_ptr<IPhysicsWorld>(std::move(world));
+    });
+    return registry;
+  };
   // The target creeps 1 mm along x per step: past target_move_tolerance after some steps.
-  EngineRegistry creeping;
-  creeping.add("mock", [](SceneHandle s, const PhysicsOptions& o) {
-    auto world = std::make_unique<MockWorld>(s, o);
-    const BodyId id = BodyTable(*s).target();
-    world->setStepHook([id](WorldState& st, int) { st.bodies[static_cast<std::size_t>(id)].pose.position.x() += 0.001; });
-    return std::unique_ptr<IPhysicsWorld>(std::move(world));
-  });
-  options.engines = creeping;
-  try {
-    planRun(run, makeKnowledge(*scene), options);
-    FAIL("planned from a start that does not stay valid");
-  } catch (const Error& e) {
-    const Diagnostic& d = e.diagnostics().front();
-    CHECK(d.file == "blocked.yaml");
-    CHECK(d.line == 12);
-    CHECK(d.key == "objects[" + std::to_string(target) + "].pose");
-    CHECK_THAT(d.message, Catch::Contains("with the arm held still: target_moved") && Catch::Contains("mock"));
-  }
+  Diagnostic d = startError(
+      scene, stepping([](WorldState& st, BodyId id) { st.bodies[static_cast<std::size_t>(id)].pose.position.x() += 0.001; }));
+  CHECK(d.file == "blocked.yaml");
+  CHECK(d.line == 12);
+  CHECK(d.key == "objects[" + std::to_string(target) + "].pose");
+  CHECK_THAT(d.message, Catch::Contains("with the arm held still: target_moved") && Catch::Contains("mock"));
   // Blown up at rest: the physics parameters are named.
-  EngineRegistry exploding;
-  exploding.add("mock", [](SceneHandle s, const PhysicsOptions& o) {
-    auto world = std::make_unique<MockWorld>(s, o);
-    world->setStepHook([](WorldState& st, int) { st.q[0] = std::numeric_limits<double>::quiet_NaN(); });
-    return std::unique_ptr<IPhysicsWorld>(std::move(world));
-  });
-  options.engines = exploding;
-  try {
-    planRun(run, makeKnowledge(*scene), options);
-    FAIL("planned from a start that blows up");
-  } catch (const Error& e) {
-    const Diagnostic& d = e.diagnostics().front();
-    CHECK(d.file == "blocked.yaml");
-    CHECK_THAT(d.message, Catch::Contains("blown_up") && Catch::Contains("physics.time_step"));
-  }
+  d = startError(scene, stepping([](WorldState& st, BodyId) { st.q[0] = std::numeric_limits<double>::quiet_NaN(); }));
+  CHECK(d.file == "blocked.yaml");
+  CHECK_THAT(d.message, Catch::Contains("blown_up") && Catch::Contains("physics.time_step"));
 }
