@@ -178,6 +178,12 @@ ExecutionReport executePlan(const Plan& plan, const RunConfig& runIn, const Mani
         r.task = o.validity;
         taskEdge = static_cast<int>(e);
         taskStep = o.steps - 1;
+        // The world still holds that step's contacts: which pair made the failure, if one did.
+        for (const Contact& c : world.contacts())
+          if (context.checker().checkContact(a, c, Rules::Task) == o.validity) {
+            r.taskContact = context.bodies()[c.a].name + " / " + context.bodies()[c.b].name;
+            break;
+          }
       }
     }
     r.finalEndEffector = context.endEffector(a);

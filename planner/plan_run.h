@@ -208,6 +208,9 @@ struct TrialResult {
   int failedEdge = -1;                 ///< edge index of `outcome`'s invalid state, or -1
   int failedStep = -1;                 ///< step within that edge
   Validity task = Validity::Valid;     ///< the task judge's verdict
+  /// For a task failure made by a contact (a hit fixed object or target, an object on the
+  /// target, a self-collision): the two bodies, "a / b"; empty otherwise.
+  std::string taskContact;
   /// Every rule's verdict: the first rule broken, a guard included (the replay goes on past a
   /// guard, so `task` is known too), or GoalNotReached.
   Validity rules = Validity::Valid;

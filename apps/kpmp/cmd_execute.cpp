@@ -89,15 +89,24 @@ int runExecute(const ExecuteArgs& args) {
     std::printf("failures:\n");
     for (const auto& [reason, n] : r.failures) {
       // Which edges fail tells a fragile push from a fragile final approach.
+      // And which bodies touched tells a grazing wrist from a pushed object.
       std::map<int, int> edges;
-      for (const auto& t : r.results)
-        if (t.outcome != Validity::Valid && reason == toString(t.outcome)) ++edges[t.failedEdge];
-      std::string where;
-      for (const auto& [edge, count] : edges) {
-        if (edge < 0) continue;
-        where += (where.empty() ? "" : ", ") + std::to_string(edge) + (count > 1 ? " x" + std::to_string(count) : "");
+      std::map<std::string, int> pairs;
+      for (const auto& t : r.results) {
+        if (t.outcome == Validity::Valid || reason != toString(t.outcome)) continue;
+        ++edges[t.failedEdge];
+        if (t.outcome == t.task && !t.taskContact.empty()) ++pairs[t.taskContact];
       }
-      std::printf("  %-28s %d%s\n", reason.c_str(), n, where.empty() ? "" : ("  (at edge " + where + ")").c_str());
+      auto item = [](const std::string& text, const std::string& key, int count) {
+        return text + (text.empty() ? "" : ", ") + key + (count > 1 ? " x" + std::to_string(count) : "");
+      };
+      std::string where, bodies;
+      for (const auto& [edge, count] : edges)
+        if (edge >= 0) where = item(where, std::to_string(edge), count);
+      for (const auto& [pair, count] : pairs) bodies = item(bodies, pair, count);
+      std::string detail = where.empty() ? "" : "at edge " + where;
+      if (!bodies.empty()) detail += (detail.empty() ? "" : "; ") + bodies;
+      std::printf("  %-28s %d%s\n", reason.c_str(), n, detail.empty() ? "" : ("  (" + detail + ")").c_str());
     }
   }
   return kExitOk;

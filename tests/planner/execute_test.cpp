@@ -75,6 +75,17 @@ TEST_CASE("execution under perturbation counts failures and gives a Wilson inter
   CHECK(wide.successes < 40);
   CHECK(wide.ciLow <= wide.successRate);
   CHECK(wide.ciHigh >= wide.successRate);
+  // A failure made by a contact names the two bodies; the others name none.
+  int contacts = 0;
+  for (const TrialResult& t : wide.results) {
+    const bool byContact = t.task == Validity::RobotHitTarget || t.task == Validity::RobotHitFixed ||
+                           t.task == Validity::ObjectHitTarget || t.task == Validity::SelfCollision;
+    INFO(toString(t.task) << " " << t.taskContact);
+    CHECK(byContact == !t.taskContact.empty());
+    if (t.task == Validity::RobotHitTarget) CHECK_THAT(t.taskContact, Catch::Contains("target") && Catch::Contains(" / "));
+    contacts += byContact;
+  }
+  CHECK(contacts > 0);
   // Same seed, other thread count: same report.
   options.threads = 1;
   const ExecutionReport again = executePlan(plan, makeRun(scene), makeKnowledge(*scene), options);
