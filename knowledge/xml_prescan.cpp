@@ -7,7 +7,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
-#include <regex>
+#include <string_view>
 #include <utility>
 
 #include "core/error.h"
@@ -23,6 +23,29 @@ struct Declaration {
 
 using Key = std::pair<bool, std::string>;  // (parameter entity, name)
 
+// Hand-written scanners, not std::regex: libstdc++'s regex recurses once per character, and a
+// 100 KB attribute overflowed the stack (SIGSEGV).
+
+bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
+bool isNameStart(char c) {
+  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_' || c == ':' || static_cast<unsigned char>(c) >= 0x80;
+}
+bool isNameChar(char c) { return isNameStart(c) || (c >= '0' && c <= '9') || c == '-' || c == '.'; }
+
+/// Calls f(key, position, length) for every reference `&name;` or `%name;` in text[begin, end).
+template <class F>
+void forEachReference(const std::string& text, std::size_t begin, std::size_t end, F f) {
+  for (std::size_t i = begin; i < end; ++i) {
+    if (text[i] != '&' && text[i] != '%') continue;
+    std::size_t j = i + 1;
+    if (j >= end || !isNameStart(text[j])) continue;
+    while (j < end && isNameChar(text[j])) ++j;
+    if (j >= end || text[j] != ';') continue;
+    f(Key{text[i] == '%', text.substr(i + 1, j - i - 1)}, i, j + 1 - i);
+    i = j;
+  }
+}
+
 class Expansion {
  public:
   Expansion(const std::map<Key, Declaration>& declarations, const std::string& path, const std::string& key)
@@ -36,15 +59,13 @@ class Expansion {
     }
     sizes_[entity] = kOpen;
     const Declaration& d = declarations_.at(entity);
-    static const std::regex ref(R"re(([&%])([A-Za-z_:][-A-Za-z0-9._:]*);)re");
     std::size_t total = 0;
     std::size_t literal = d.value.size();
-    for (std::sregex_iterator m(d.value.begin(), d.value.end(), ref), end; m != end; ++m) {
-      const Key k{(*m)[1] == "%", (*m)[2]};
-      if (!declarations_.count(k)) continue;  // a predefined or external entity: its text stays
-      literal -= static_cast<std::size_t>(m->length());
+    forEachReference(d.value, 0, d.value.size(), [&](const Key& k, std::size_t, std::size_t length) {
+      if (!declarations_.count(k)) return;  // a predefined or external entity: its text stays
+      literal -= length;
       total = saturated(total + size(k));
-    }
+    });
     total = saturated(total + literal);
     if (total > kMaxEntityExpansion)
       fail(entity, "expands to more than " + std::to_string(kMaxEntityExpansion) +
@@ -91,38 +112,105 @@ void checkEntityExpansion(const std::string& path, const std::string& key) {
   const auto open = text.find('[', doctype);
   const auto close = text.find("]>", doctype);
   if (open == std::string::npos || close == std::string::npos || open > close) return;
-  static const std::regex decl(R"re(<!ENTITY\s+(%\s+)?([^\s"'>]+)\s+("([^"]*)"|'([^']*)'))re");
   std::map<Key, Declaration> declarations;
-  const auto first = text.begin() + static_cast<std::ptrdiff_t>(open);
-  const auto last = text.begin() + static_cast<std::ptrdiff_t>(close);
   int line = 1;
-  auto counted = text.begin();
-  for (std::sregex_iterator m(first, last, decl), end; m != end; ++m) {
-    const auto at = text.begin() + (first - text.begin()) + m->position();
-    line += static_cast<int>(std::count(counted, at, '\n'));
+  std::size_t counted = 0;
+  for (std::size_t at = text.find("<!ENTITY", open); at != std::string::npos && at < close;
+       at = text.find("<!ENTITY", at + 1)) {
+    // <!ENTITY [% ] name "value"> or 'value'; external (SYSTEM / PUBLIC) ones have no value here.
+    std::size_t i = at + 8;
+    if (i >= close || !isSpace(text[i])) continue;
+    while (i < close && isSpace(text[i])) ++i;
+    bool parameter = false;
+    if (i < close && text[i] == '%' && i + 1 < close && isSpace(text[i + 1])) {
+      parameter = true;
+      ++i;
+      while (i < close && isSpace(text[i])) ++i;
+    }
+    const std::size_t nameBegin = i;
+    while (i < close && !isSpace(text[i]) && text[i] != '"' && text[i] != '\'' && text[i] != '>') ++i;
+    if (i == nameBegin || i >= close || !isSpace(text[i])) continue;
+    const std::string name = text.substr(nameBegin, i - nameBegin);
+    while (i < close && isSpace(text[i])) ++i;
+    if (i >= close || (text[i] != '"' && text[i] != '\'')) continue;
+    const std::size_t valueEnd = text.find(text[i], i + 1);
+    if (valueEnd == std::string::npos || valueEnd > close) continue;
+    line += static_cast<int>(std::count(text.begin() + static_cast<std::ptrdiff_t>(counted),
+                                        text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
     counted = at;
-    const Key k{(*m)[1].matched, (*m)[2]};
+    const Key k{parameter, name};
     // XML: the first declaration of an entity binds it.
-    if (declarations.count(k)) continue;
-    declarations[k] = Declaration{(*m)[4].matched ? (*m)[4].str() : (*m)[5].str(), line};
+    if (!declarations.count(k)) declarations[k] = Declaration{text.substr(i + 1, valueEnd - i - 1), line};
   }
   Expansion expansion(declarations, path, key);
   for (const auto& [k, d] : declarations) expansion.size(k);
+  // Each entity may stay under the limit and its uses still add up: 3000 uses of a 1 MB
+  // entity in a 107 KB file made 3 GB of text for the parser.
+  std::size_t total = 0;
+  line = 1;
+  counted = 0;
+  forEachReference(text, close + 2, text.size(), [&](const Key& k, std::size_t at, std::size_t) {
+    if (k.first || !declarations.count(k) || total > kMaxDocumentExpansion) return;
+    total += expansion.size(k);
+    if (total <= kMaxDocumentExpansion) return;
+    line += static_cast<int>(std::count(text.begin() + static_cast<std::ptrdiff_t>(counted),
+                                        text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+    Diagnostic d;
+    d.file = path;
+    d.line = line;
+    d.key = key;
+    d.message = "the uses of XML entities up to here ('" + k.second + "' last) expand to more than " +
+                std::to_string(kMaxDocumentExpansion) + " characters; kpmp refuses such files";
+    throw Error(d);
+  });
 }
 
 void checkNumericLiterals(const std::string& path, const std::string& key) {
   std::string text;
   if (!readText(path, &text)) return;
-  static const std::regex typed(R"re(<([^\s>/!?]+)[^>]*?\srdf:datatype\s*=\s*["'][^"']*[#;](double|float|decimal|integer|int|long|short|byte|nonNegativeInteger|positiveInteger|negativeInteger|nonPositiveInteger|unsignedInt|unsignedLong|unsignedShort|unsignedByte)["'][^>]*>([^<]*)<)re");
+  static const char* const kTypes[] = {"double", "float", "decimal", "integer", "int", "long", "short", "byte",
+                                       "nonNegativeInteger", "positiveInteger", "negativeInteger",
+                                       "nonPositiveInteger", "unsignedInt", "unsignedLong", "unsignedShort",
+                                       "unsignedByte"};
   int line = 1;
-  auto counted = text.cbegin();
-  for (std::sregex_iterator m(text.cbegin(), text.cend(), typed), end; m != end; ++m) {
-    std::string lexical = (*m)[3];
+  std::size_t counted = 0;
+  for (std::size_t lt = text.find('<'); lt != std::string::npos; lt = text.find('<', lt + 1)) {
+    if (lt + 1 >= text.size() || text[lt + 1] == '/' || text[lt + 1] == '!' || text[lt + 1] == '?') continue;
+    const std::size_t gt = text.find('>', lt);
+    if (gt == std::string::npos) return;
+    std::size_t nameEnd = lt + 1;
+    while (nameEnd < gt && !isSpace(text[nameEnd]) && text[nameEnd] != '/') ++nameEnd;
+    // rdf:datatype="...#type" (or ';type' after an entity), after white space.
+    // Only inside this tag: a search to the end of the file per tag was quadratic.
+    const std::string_view tag(text.data() + nameEnd, gt - nameEnd);
+    std::size_t attr = tag.find("rdf:datatype");
+    while (attr != std::string_view::npos && (attr == 0 || !isSpace(tag[attr - 1])))
+      attr = tag.find("rdf:datatype", attr + 1);
+    if (attr == std::string_view::npos) continue;
+    attr += nameEnd;
+    std::size_t i = attr + 12;
+    while (i < gt && isSpace(text[i])) ++i;
+    if (i >= gt || text[i] != '=') continue;
+    ++i;
+    while (i < gt && isSpace(text[i])) ++i;
+    if (i >= gt || (text[i] != '"' && text[i] != '\'')) continue;
+    const std::size_t valueEnd = text.find(text[i], i + 1);
+    if (valueEnd == std::string::npos || valueEnd > gt) continue;
+    const std::string datatype = text.substr(i + 1, valueEnd - i - 1);
+    const std::size_t mark = datatype.find_last_of("#;");
+    if (mark == std::string::npos) continue;
+    const std::string type = datatype.substr(mark + 1);
+    if (std::find_if(std::begin(kTypes), std::end(kTypes), [&](const char* t) { return type == t; }) == std::end(kTypes))
+      continue;
+    const bool empty = text[gt - 1] == '/';
+    const std::size_t next = empty ? gt + 1 : text.find('<', gt + 1);
+    if (next == std::string::npos) return;
+    std::string lexical = empty ? std::string() : text.substr(gt + 1, next - gt - 1);
     const auto b = lexical.find_first_not_of(" \t\r\n");
     const auto e = lexical.find_last_not_of(" \t\r\n");
     lexical = b == std::string::npos ? "" : lexical.substr(b, e - b + 1);
     if (lexical.find('&') != std::string::npos) continue;
-    const bool integral = (*m)[2] != "double" && (*m)[2] != "float" && (*m)[2] != "decimal";
+    const bool integral = type != "double" && type != "float" && type != "decimal";
     // XML Schema spells numbers with digits, a sign, a point and an exponent: anything strtod
     // reads beyond that (nan, inf, hex) is not one.
     bool ok = !lexical.empty() &&
@@ -134,14 +222,15 @@ void checkNumericLiterals(const std::string& path, const std::string& key) {
       ok = stop == lexical.c_str() + lexical.size() && std::isfinite(v) && errno != ERANGE;
     }
     if (ok) continue;
-    const auto at = text.cbegin() + m->position();
-    line += static_cast<int>(std::count(counted, at, '\n'));
-    counted = at;
+    line += static_cast<int>(std::count(text.begin() + static_cast<std::ptrdiff_t>(counted),
+                                        text.begin() + static_cast<std::ptrdiff_t>(lt), '\n'));
+    counted = lt;
     Diagnostic d;
     d.file = path;
     d.line = line;
     d.key = key;
-    d.message = (*m)[1].str() + " is \"" + lexical.substr(0, 40) + "\", not a finite xsd:" + (*m)[2].str();
+    d.message = text.substr(lt + 1, std::min<std::size_t>(nameEnd - lt - 1, 200)) + " is \"" + lexical.substr(0, 40) +
+                "\", not a finite xsd:" + type;
     throw Error(d);
   }
 }

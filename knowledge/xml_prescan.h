@@ -12,10 +12,14 @@ namespace kpmp {
 /// Largest expansion of one internal entity kpmp accepts (characters). RDF/XML files use
 /// entities for namespace IRIs, tens of characters long.
 inline constexpr std::size_t kMaxEntityExpansion = std::size_t{1} << 20;
+/// Largest total expansion of all the entity references of one file (characters).
+inline constexpr std::size_t kMaxDocumentExpansion = std::size_t{16} << 20;
 
 /// Throws Error naming `path`, the declaration's line and `key` when an internal entity (general
-/// or parameter) expands to more than kMaxEntityExpansion characters or refers to itself. A
-/// file that cannot be read, or has no internal DTD, passes: reading it is the parser's job.
+/// or parameter) expands to more than kMaxEntityExpansion characters or refers to itself, or
+/// (naming the line of the use) when the uses of entities in the document add up to more than
+/// kMaxDocumentExpansion. A file that cannot be read, or has no internal DTD, passes: reading it
+/// is the parser's job.
 void checkEntityExpansion(const std::string& path, const std::string& key);
 
 /// Throws Error naming `path`, the literal's line and `key` when an element typed xsd:double,

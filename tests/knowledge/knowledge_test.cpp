@@ -445,6 +445,36 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
     CHECK(d.line == line);
     CHECK_THAT(d.message, Catch::Contains("'l5' expands to more than"));
   }
+  SECTION("entity uses that add up past the document limit are refused at the use") {
+    // One 512 KB entity used 40 times: each declaration is within the limit, the uses are not
+    // (the parser would have built 20 MB of text, and 3000 uses of a 1 MB entity took minutes).
+    std::string owl = readFile(kOntology);
+    const std::string first = "<!ENTITY owl";
+    const auto at = owl.find(first);
+    REQUIRE(at != std::string::npos);
+    owl.insert(at, "<!ENTITY big \"" + std::string(512 * 1024, 'x') + "\">\n  ");
+    const auto label = owl.find("<rdfs:label");
+    REQUIRE(label != std::string::npos);
+    std::string uses;
+    for (int i = 0; i < 40; ++i) uses += "<!-- -->\n<rdfs:comment>&big;</rdfs:comment>\n";
+    owl.insert(label, uses);
+    const std::string path = writeFile(dir, "many_uses.owl", owl);
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{path, kRules, ""});
+    CHECK(d.file == path);
+    CHECK(d.key == "knowledge.ontology");
+    CHECK(d.line > 1 + std::count(owl.begin(), owl.begin() + static_cast<std::ptrdiff_t>(label), '\n'));
+    CHECK_THAT(d.message, Catch::Contains("'big' last") && Catch::Contains("expand to more than"));
+  }
+  SECTION("a 300 KB attribute or literal is read without overflowing the stack") {
+    // The prescan's std::regex recursed once per character: SIGSEGV at about 100 KB.
+    std::string owl = readFile(kOntology);
+    const auto label = owl.find("<rdfs:label");
+    REQUIRE(label != std::string::npos);
+    owl.insert(label, "<rdfs:comment rdf:datatype=\"http://www.w3.org/2001/XMLSchema#string" + std::string(300000, 'x') +
+                          "\">" + std::string(300000, ' ') + "</rdfs:comment>\n");
+    const std::string path = writeFile(dir, "long_attribute.owl", owl);
+    CHECK_NOTHROW(reason(*scene, KnowledgeConfig{path, kRules, ""}));
+  }
   SECTION("a file that is not RDF at all") {
     const std::string path = writeFile(dir, "plain.owl", "this is not an ontology\n");
     const Diagnostic d = expectError(*scene, KnowledgeConfig{path, kRules, ""});
