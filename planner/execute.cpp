@@ -56,6 +56,15 @@ ExecutionReport executePlan(const Plan& plan, const RunConfig& runIn, const Mani
                      "); pass --run with the run file the plan was made with, or re-plan"});
     }
   }
+  // The URDF is a file of its own: a robot with other masses or limits is another problem.
+  const std::string urdfPath = runIn.scene->robot.urdfPath;
+  if (!plan.robotHash.empty() && !urdfPath.empty()) {
+    const std::string now = fileHash(urdfPath);
+    if (now != plan.robotHash)
+      throw Error(Diagnostic{urdfPath, 0, 0, "",
+                             "the robot's URDF changed since the plan " + planFile + " was made (hash " + now +
+                                 ", plan has " + plan.robotHash + "); re-plan"});
+  }
   // K_m is reasoned again from the run's knowledge files: with other rules (or another ontology
   // or individuals file) the replay would be judged by regions the plan was not made for.
   bool runHasKnowledge = false;

@@ -489,6 +489,7 @@ void writePlanJson(const Plan& plan, const std::string& path) {
   j["format_version"] = plan.formatVersion;
   j["run"] = {{"path", plan.runPath}, {"hash", plan.runHash}};
   j["scene"] = {{"path", plan.scenePath}, {"hash", plan.sceneHash}};
+  if (!plan.robotHash.empty()) j["scene"]["robot_hash"] = plan.robotHash;
   if (!plan.knowledgeHashes.empty()) j["knowledge_hashes"] = plan.knowledgeHashes;
   j["engine"] = plan.engine;
   j["seed"] = plan.seed;
@@ -546,7 +547,7 @@ Plan readPlanJson(const std::string& path) {
     const json& runEntry = member(j, "run", "run");
     const json& sceneEntry = member(j, "scene", "scene");
     onlyKeys(runEntry, "run", {"path", "hash"});
-    onlyKeys(sceneEntry, "scene", {"path", "hash"});
+    onlyKeys(sceneEntry, "scene", {"path", "hash", "robot_hash"});
     plan.runPath = textAt(runEntry, "run", "path");
     where = "run.hash";
     plan.runHash = textAt(runEntry, "run", "hash");
@@ -557,6 +558,9 @@ Plan readPlanJson(const std::string& path) {
     // one the check could not be made, so a plan without it is not one kpmp plan writes.
     plan.sceneHash = fileHashField(member(sceneEntry, "hash", "scene.hash"), "scene.hash",
                                    "the scene file's hash (kpmp plan writes it; execute checks the scene against it)");
+    where = "scene.robot_hash";
+    if (const auto r = sceneEntry.find("robot_hash"); r != sceneEntry.end())  // absent before it was recorded
+      plan.robotHash = fileHashField(*r, "scene.robot_hash", "the URDF file's hash");
     where = "knowledge_hashes";
     if (const auto k = j.find("knowledge_hashes"); k != j.end()) {  // absent before they were recorded
       if (!k->is_object())

@@ -182,6 +182,7 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
   plan.runHash = run.sourcePath.empty() ? "" : fileHash(run.sourcePath);
   plan.scenePath = run.scene->sourcePath.empty() ? run.scenePath : run.scene->sourcePath;
   plan.sceneHash = plan.scenePath.empty() ? "" : fileHash(plan.scenePath);
+  plan.robotHash = run.scene->robot.urdfPath.empty() ? "" : fileHash(run.scene->robot.urdfPath);
   for (const auto& [key, file] : run.knowledge.files())
     if (!file->empty()) plan.knowledgeHashes[key] = fileHash(*file);
   plan.engine = run.engine;

@@ -127,6 +127,9 @@ struct Plan {
   std::string runHash;      ///< FNV-1a of the run file bytes, 16 hex digits ("" if none)
   std::string scenePath;    ///< absolute
   std::string sceneHash;    ///< FNV-1a of the scene file bytes, 16 hex digits
+  /// FNV-1a of the URDF file the scene names ("" for a scene made in memory, or a plan that
+  /// predates it): the scene file's hash does not change when the robot's file does.
+  std::string robotHash;
   /// FNV-1a of each knowledge file K_m was reasoned from: "ontology", "rules" and, when the run
   /// has one, "individuals" (empty for a plan made in memory, or read from a file that predates
   /// them). Execution reasons K_m again from the run's files; these say whether they changed.

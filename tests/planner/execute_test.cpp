@@ -354,3 +354,31 @@ TEST_CASE("every rule's verdict is where a replay stopping at the first rule bro
     }
   }
 }
+
+TEST_CASE("execute refuses a plan whose robot URDF changed, and the plan file keeps the URDF's hash", "[execute]") {
+  // The scene file names the URDF: heavier links or weaker motors left the scene's hash alone,
+  // and a plan replayed on another robot.
+  const std::string urdf = std::string(KPMP_BINARY_DIR) + "/planner_test_robot.urdf";
+  std::ofstream(urdf) << "<!-- stands in for the URDF -->\n";
+  const std::string scenePath = std::string(KPMP_BINARY_DIR) + "/planner_test_robot_scene.yaml";
+  std::ofstream(scenePath) << "# stands in for the scene file\n";
+  auto scene = makeFreeScene();
+  scene->sourcePath = scenePath;
+  scene->robot.urdfPath = urdf;
+  const Plan plan = solvedPlan(scene);
+  REQUIRE_FALSE(plan.robotHash.empty());
+  const std::string planPath = std::string(KPMP_BINARY_DIR) + "/planner_test_robot_plan.json";
+  writePlanJson(plan, planPath);
+  CHECK(readPlanJson(planPath).robotHash == plan.robotHash);
+  ExecutionOptions options;
+  options.engines = mockRegistry();
+  options.trials = 1;
+  CHECK_NOTHROW(executePlan(plan, makeRun(scene), makeKnowledge(*scene), options));
+  std::ofstream(urdf, std::ios::app) << "<!-- edited -->\n";
+  const Diagnostic d = executeError(plan, scene);
+  CHECK(d.file == urdf);
+  CHECK_THAT(d.message, Catch::Contains("the robot's URDF changed since the plan"));
+  std::remove(urdf.c_str());
+  std::remove(scenePath.c_str());
+  std::remove(planPath.c_str());
+}
