@@ -227,11 +227,35 @@ guarded(Rules, Goal) :-
 %     object(Name, ClassLocalName, Regions) in the order of the object/8 facts; or
 %     kpmp_failed(File, Line, Message).
 kpmp_reason(Request, Result) :-
-    catch(reason(Request, Result0), E, true),
+    findall(T, thread_property(T, status(_)), Before),
+    call_cleanup(catch(reason(Request, Result0), E, true), stop_new_threads(Before)),
     (   var(E) -> Result = Result0
     ;   E = kpmp_failed(_, _, _) -> Result = E
     ;   E = time_limit_exceeded -> Result = kpmp_failed('', 0, "time limit exceeded")
     ;   term_message(E, Msg), Result = kpmp_failed('', 0, Msg)
+    ).
+
+%   Threads the rules started outlive the reasoning: one that kept asserting grew kpmp to 2.8 GB
+%   while it planned. They are stopped, and waited for up to a second.
+stop_new_threads(Before) :-
+    findall(T, ( thread_property(T, status(running)), \+ memberchk(T, Before) ), New),
+    (   New == [] -> true
+    ;   length(New, N),
+        format(user_error, "warning: the rules left ~d thread(s) running; kpmp stops them~n", [N]),
+        forall(member(T, New), catch(thread_signal(T, abort), _, true)),
+        wait_stopped(New, 100)
+    ),
+    forall(( thread_property(T, status(S)), S \== running, \+ memberchk(T, Before),
+             thread_property(T, detached(false)) ),
+           catch(thread_join(T, _), _, true)).
+
+wait_stopped(_, 0) :- !.
+wait_stopped(Threads, Tries) :-
+    (   member(T, Threads), catch(thread_property(T, status(running)), _, fail)
+    ->  sleep(0.01),
+        Tries1 is Tries - 1,
+        wait_stopped(Threads, Tries1)
+    ;   true
     ).
 
 reason(request(Ontology, Individuals, SceneFile, Rules, TimeLimit, Facts, TargetName),

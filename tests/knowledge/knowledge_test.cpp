@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -526,6 +527,21 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
     const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""}, options);
     CHECK(d.file == path);
     CHECK_THAT(d.message, Catch::Contains("did not finish"));
+  }
+  SECTION("a thread the rules start is stopped when the reasoning ends") {
+    // A detached thread that kept asserting facts grew kpmp to 2.8 GB while it planned. This one
+    // appends to a file every 10 ms, so whether it still runs can be seen from outside.
+    const std::string ticks = dir + "/ticks.txt";
+    std::ofstream(ticks) << "";
+    const std::string path = editedRules(
+        dir, "tall_thin_ratio(1.5).",
+        "tall_thin_ratio(1.5).\n:- thread_create(tick, _, [detached(true)]).\n"
+        "tick :- repeat, setup_call_cleanup(open('" + ticks + "', append, S), write(S, x), close(S)), sleep(0.01), fail.");
+    CHECK_NOTHROW(reason(*scene, KnowledgeConfig{kOntology, path, ""}));
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const auto before = std::filesystem::file_size(ticks);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    CHECK(std::filesystem::file_size(ticks) == before);
   }
   SECTION("a rule computing a gigantic integer is stopped by the stack limit at once") {
     // GMP cannot be interrupted: 7**(10**9) ran 17 s past the rule time limit, in 1.2 GB.
