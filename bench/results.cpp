@@ -43,7 +43,7 @@ const std::vector<std::string> kMeasures = {
     "engine_step_time", "restore_time",    "validity_time",
     "cpu_time",         "goal_distance",   "plan_controls",
     "plan_duration"};
-const std::vector<std::string> kTrail = {"wall_time", "error"};
+const std::vector<std::string> kTrail = {"inputs_hash", "wall_time", "error"};
 
 std::string oneLine(std::string text) {
   for (auto& c : text)
@@ -148,6 +148,17 @@ std::vector<std::string> withoutTaskColumns(const std::vector<std::string>& head
       out.push_back(col);
   }
   return out;
+}
+
+/// `header` without inputs_hash (session 14): rows before it and after it belong together.
+std::vector<std::string> withoutInputsHash(std::vector<std::string> header) {
+  header.erase(std::remove(header.begin(), header.end(), "inputs_hash"), header.end());
+  return header;
+}
+
+/// The columns every kpmp version since the task columns wrote, for comparing headers.
+std::vector<std::string> lasting(const std::vector<std::string>& header) {
+  return withoutInputsHash(withoutTaskColumns(header));
 }
 }  // namespace
 
@@ -255,6 +266,8 @@ std::string formatCsvRow(const RunResult& r, const std::vector<std::string>& hea
       v = u64(r.planControls);
     else if (col == "plan_duration")
       v = formatNumber(r.planDuration);
+    else if (col == "inputs_hash")
+      v = r.inputsHash;
     else if (col == "wall_time")
       v = formatNumber(r.wallTime);
     else if (col == "error")
@@ -311,7 +324,7 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
         header = f;
         if (out.header.empty())
           out.header = header;
-        else if (withoutTaskColumns(header) != withoutTaskColumns(out.header))
+        else if (lasting(header) != lasting(out.header))
           throw Error(
               Diagnostic{path, lineNo, 0, "",
                          "header differs from " + paths.front() + " (results of another sweep?)"});
@@ -334,7 +347,7 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
         }
         for (const auto* group : {&kLead, &kMeasures, &kTrail})
           for (const std::string& col : *group)
-            if (col != "rejected_plans" && !seenColumns.count(col))  // rejected_plans came later
+            if (col != "rejected_plans" && col != "inputs_hash" && !seenColumns.count(col))  // these came later
               throw Error(Diagnostic{path, lineNo, 0, col, "column missing from the header"});
         // Per execution engine: its trials and successes (failures came later), and the task
         // judge's two columns or none of them.
@@ -425,6 +438,8 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
           ok = parseNumber(v, r.planControls);
         else if (col == "plan_duration")
           ok = parseNumber(v, r.planDuration);
+        else if (col == "inputs_hash")
+          r.inputsHash = v;
         else if (col == "wall_time")
           ok = parseNumber(v, r.wallTime);
         else if (col == "error")
@@ -546,9 +561,9 @@ CsvAppender::CsvAppender(const std::string& path, std::vector<std::string> heade
       splitCsv(text.substr(0, text.find('\n')), first);
       if (!first.empty() && !first.back().empty() && first.back().back() == '\r')
         first.back().pop_back();
-      // A sweep begun before the task columns goes on in its own columns.
-      const std::vector<std::string> withoutTask = withoutTaskColumns(header_);
-      if (first == withoutTask) header_ = withoutTask;
+      // A sweep begun before the task columns or inputs_hash goes on in its own columns.
+      for (const auto& older : {withoutTaskColumns(header_), withoutInputsHash(header_), lasting(header_)})
+        if (first == older) header_ = older;
       if (first != header_)
         throw Error(Diagnostic{path, 1, 0, "",
                                "existing results CSV has a different header (another sweep's "

@@ -67,6 +67,10 @@ struct RunResult {
   double planDuration = 0.0;               ///< s of simulated motion in the plan
   /// Per execution engine; engines a run did not execute in are absent.
   std::map<std::string, ExecutionTally> execution;
+  /// FNV-1a over the run file and every file it reads (scene, URDF, knowledge files), 16 hex
+  /// digits; empty when the run did not load, or in rows written before it was recorded.
+  /// --resume compares it: an edit a parameter column does not show is still an edit.
+  std::string inputsHash;
   double wallTime = 0.0;  ///< s for the whole run, loading and execution included
   std::string error;      ///< one line; empty unless status is error or crash
 

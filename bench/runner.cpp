@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
@@ -108,6 +109,29 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
 
 }  // namespace
 
+namespace {
+/// RunResult::inputsHash of a loaded run: FNV-1a 64 over the hashes of its files.
+std::string inputsHash(const RunConfig& run) {
+  std::vector<std::string> files{run.sourcePath};
+  if (run.scene) {
+    files.push_back(run.scene->sourcePath);
+    files.push_back(run.scene->robot.urdfPath);
+  }
+  for (const auto& [key, file] : run.knowledge.files()) files.push_back(*file);
+  std::uint64_t h = 1469598103934665603ull;
+  for (const std::string& f : files) {
+    const std::string part = f.empty() ? "-" : fileHash(f);
+    for (const char c : part + ";") {
+      h ^= static_cast<unsigned char>(c);
+      h *= 1099511628211ull;
+    }
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+}  // namespace
+
 RunContext::RunContext(EngineRegistry engines) : engines_(std::move(engines)) {}
 
 const RunContext::Loaded& RunContext::load(const std::string& runFile) {
@@ -116,6 +140,7 @@ const RunContext::Loaded& RunContext::load(const std::string& runFile) {
   auto loaded = std::make_unique<Loaded>();
   try {
     loaded->config = loadRun(runFile);
+    loaded->inputsHash = inputsHash(loaded->config);
     ReasonerOptions reasoning;
     reasoning.exitOnOverrun = exitOnReasoningOverrun;
     loaded->km = reason(loaded->config, reasoning);
@@ -155,6 +180,7 @@ RunResult RunContext::run(const RunSpec& spec) {
   }
   RunConfig config = loaded.config;
   r.scene = config.scene ? config.scene->name : "";
+  r.inputsHash = loaded.inputsHash;
   try {
     applyRunSpec(spec, config);
     r.timeLimit = config.planner.maxTime;
@@ -393,7 +419,13 @@ void requireSameRuns(const std::vector<RunResult>& rows, const std::vector<RunSp
             break;
           }
       const std::optional<RunConfig> run = why.empty() ? resolved(s) : std::nullopt;
-      if (run) {
+      if (run && !r.inputsHash.empty()) {
+        const std::string now = inputsHash(*run);
+        if (now != r.inputsHash)
+          why = "other input files (inputs_hash " + r.inputsHash + ", now " + now + ": the run file " + s.runFile +
+                ", its scene, URDF or knowledge files were edited)";
+      }
+      if (run && why.empty()) {
         if (r.status != "crash" && r.timeLimit > 0 && differs(r.timeLimit, run->planner.maxTime))
           why = "time_limit " + std::to_string(r.timeLimit) + " (now " + std::to_string(run->planner.maxTime) + ")";
         for (const auto& [name, value] : effectiveParameters(*run)) {

@@ -45,6 +45,7 @@ class RunContext {
   struct Loaded {
     RunConfig config;
     ManipulationKnowledge km;
+    std::string inputsHash;  ///< RunResult::inputsHash
     std::string error;  ///< non-empty when loading or reasoning failed
   };
   const Loaded& load(const std::string& runFile);

@@ -316,3 +316,55 @@ TEST_CASE("a benchmark.db that is a directory is refused before any run", "[benc
   }
   CHECK_FALSE(std::filesystem::exists(s.dir.file("out/results.csv")));
 }
+
+TEST_CASE("resume refuses rows whose run file or scene file was edited where no column shows it",
+          "[bench][runner]") {
+  // validity.* has no CSV column, nor has anything of the scene: only the inputs' hash sees them.
+  TempDir dir;
+  const std::string configs = std::string(KPMP_SOURCE_DIR) + "/configs";
+  auto absolute = [&](std::string text) {
+    for (std::size_t at; (at = text.find("../")) != std::string::npos;) text.replace(at, 3, configs + "/");
+    return text;
+  };
+  const std::string scene = absolute(readText(configs + "/scenes/scenario1.yaml"));
+  std::string run = absolute(readText(configs + "/runs/scenario1.yaml"));
+  const std::string scenePath = dir.file("scene.yaml");
+  writeText(scenePath, scene);
+  const std::size_t sceneKey = run.find("scene: ");
+  REQUIRE(sceneKey != std::string::npos);
+  run.replace(sceneKey, run.find('\n', sceneKey) - sceneKey, "scene: " + scenePath);
+  writeText(dir.file("run.yaml"), run);
+  writeText(dir.file("sweep.yaml"), "name: t\nruns: [" + dir.file("run.yaml") +
+                                        "]\nengines: [ode]\nplanners: [krrt]\nseeds: 1\ntime_limit: 10\n"
+                                        "execution: {trials: 0}\nset: {threads: 1, max_iterations: 3}\n");
+  SweepOptions options;
+  options.outDir = dir.file("out");
+  {
+    RunContext context(builtinEngines());
+    REQUIRE(runSweep(loadSweep(dir.file("sweep.yaml")), options, context).ran == 1);
+  }
+  options.resume = true;
+  auto refused = [&](const std::string& what) {
+    RunContext context(builtinEngines());
+    try {
+      runSweep(loadSweep(dir.file("sweep.yaml")), options, context);
+      FAIL("resumed over a row of other inputs: " << what);
+    } catch (const Error& e) {
+      const Diagnostic& d = e.diagnostics().front();
+      CHECK(d.key == "--resume");
+      CHECK_THAT(d.message, Catch::Contains("other input files"));
+    }
+  };
+  const std::string threshold = "contact_velocity_threshold: 0.3";
+  REQUIRE(run.find(threshold) != std::string::npos);
+  std::string edited = run;
+  edited.replace(edited.find(threshold), threshold.size(), "contact_velocity_threshold: 0.9");
+  writeText(dir.file("run.yaml"), edited);
+  refused("validity.contact_velocity_threshold");
+  writeText(dir.file("run.yaml"), run);
+  writeText(scenePath, scene + "# edited\n");
+  refused("the scene file");
+  writeText(scenePath, scene);
+  RunContext context(builtinEngines());
+  CHECK(runSweep(loadSweep(dir.file("sweep.yaml")), options, context).skipped == 1);
+}
