@@ -191,7 +191,26 @@ kpmp_init :-
     % Rules that write to user_output explicitly would land in kpmp's stdout (which may be JSON).
     set_stream(user_error, alias(user_output)),
     set_prolog_flag(debug_on_error, false),
+    bridge_clauses_hash(Hash),
+    retractall(bridge_hash(_)),
+    assertz(bridge_hash(Hash)),  % a fact, not a global variable: those are per thread
     at_halt(halt_guard).
+
+:- dynamic bridge_hash/1.
+
+%   bridge_clauses_hash(-Hash): a hash of every static clause of this module. A rules file may
+%   write clauses for another module's predicates (`kpmp_bridge:fail_with(_, _, _, _).`), which
+%   SWI-Prolog takes as a redefinition: that one switched off every check of the rules' answers.
+bridge_clauses_hash(Hash) :-
+    findall(Name/Arity-Clauses,
+            ( current_predicate(kpmp_bridge:Name/Arity),
+              functor(Head, Name, Arity),
+              \+ predicate_property(kpmp_bridge:Head, imported_from(_)),
+              \+ predicate_property(kpmp_bridge:Head, dynamic),
+              findall(Head-Body, catch(clause(kpmp_bridge:Head, Body), _, fail), Clauses) ),
+            All),
+    msort(All, Sorted),
+    variant_sha1(Sorted, Hash).
 
 %   Rules run inside kpmp: halt/0,1 there would end kpmp with the rule's status and no message.
 %   While a rules file loads or runs, halt is cancelled (it then fails) and reported afterwards.
@@ -384,6 +403,12 @@ load_rules(Rules, TimeLimit, Module) :-
                                fail_with(Rules, 0, "loading the rules file (its directives) did not finish within ~w s",
                                          [TimeLimit])))),
     (   string(Out), Out \== "" -> format(user_error, "~s", [Out]) ; true ),
+    % Thrown here, not through fail_with/4: that may be the predicate the rules replaced.
+    bridge_clauses_hash(Now),
+    (   bridge_hash(Now)
+    ->  true
+    ;   throw(kpmp_failed(Rules, 0, "the rules file redefines predicates of kpmp's bridge (module kpmp_bridge); a rules file may define only its own predicates"))
+    ),
     forall(required_rule(Name/Arity),
            (   functor(Head, Name, Arity),
                predicate_property(Module:Head, defined)

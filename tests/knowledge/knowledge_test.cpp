@@ -528,6 +528,16 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
     CHECK(d.file == path);
     CHECK_THAT(d.message, Catch::Contains("did not finish"));
   }
+  SECTION("a rules file that redefines a predicate of kpmp's bridge is refused") {
+    // `kpmp_bridge:fail_with(_, _, _, _).` made every check of the rules' answers succeed: an
+    // objects_in_target_region answer of [nosuch, 42] passed.
+    const std::string path = editedRules(dir, "tall_thin_ratio(1.5).",
+                                         "tall_thin_ratio(1.5).\nkpmp_bridge:fail_with(_, _, _, _).");
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
+    CHECK(d.file == path);
+    CHECK(d.key == "knowledge.rules");
+    CHECK_THAT(d.message, Catch::Contains("redefines predicates of kpmp's bridge"));
+  }
   SECTION("a thread the rules start is stopped when the reasoning ends") {
     // A detached thread that kept asserting facts grew kpmp to 2.8 GB while it planned. This one
     // appends to a file every 10 ms, so whether it still runs can be seen from outside.
