@@ -198,6 +198,25 @@ kpmp_init :-
 
 :- dynamic bridge_hash/1.
 
+%   While a rules file loads, a clause for a predicate of this module is refused as it is read
+%   (the hash above only sees it afterwards, when the bridge is already replaced for the rest of
+%   the process).
+:- multifile system:term_expansion/2.
+system:term_expansion(Term, _) :-
+    nb_current(kpmp_loading_rules, true),
+    bridge_clause_head(Term, Name/Arity),
+    throw(error(permission_error(modify, static_procedure, kpmp_bridge:Name/Arity), _)).
+
+bridge_clause_head(Term, _) :- var(Term), !, fail.
+bridge_clause_head(M:Clause, PI) :- M == kpmp_bridge, !, clause_head_pi(Clause, PI).
+bridge_clause_head((Head :- _), PI) :- !, bridge_clause_head(Head, PI).
+bridge_clause_head((Head --> _), Name/Arity) :- !,
+    bridge_clause_head(Head, Name/A0), Arity is A0 + 2.
+bridge_clause_head(M:Head, PI) :- M == kpmp_bridge, clause_head_pi(Head, PI).
+
+clause_head_pi(Clause, PI) :- nonvar(Clause), Clause = (Head :- _), !, clause_head_pi(Head, PI).
+clause_head_pi(Head, Name/Arity) :- callable(Head), functor(Head, Name, Arity).
+
 %   bridge_clauses_hash(-Hash): a hash of every static clause of this module. A rules file may
 %   write clauses for another module's predicates (`kpmp_bridge:fail_with(_, _, _, _).`), which
 %   SWI-Prolog takes as a redefinition: that one switched off every check of the rules' answers.
@@ -396,8 +415,11 @@ load_rules(Rules, TimeLimit, Module) :-
                                        open(Rules, read, In, [encoding(utf8)]),
                                        % A directive's prints go to stderr, as a rule's do.
                                        with_output_to(string(Out),
-                                                      load_files(Module:SourceId,
-                                                                 [stream(In), if(true), redefine_module(true)])),
+                                                      setup_call_cleanup(
+                                                          nb_setval(kpmp_loading_rules, true),
+                                                          load_files(Module:SourceId,
+                                                                     [stream(In), if(true), redefine_module(true)]),
+                                                          nb_setval(kpmp_loading_rules, false))),
                                        close(In))),
                                time_limit_exceeded,
                                fail_with(Rules, 0, "loading the rules file (its directives) did not finish within ~w s",

@@ -536,7 +536,11 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
     const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
     CHECK(d.file == path);
     CHECK(d.key == "knowledge.rules");
-    CHECK_THAT(d.message, Catch::Contains("redefines predicates of kpmp's bridge"));
+    const std::string text = readFile(path);
+    CHECK(d.line == 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(text.find("kpmp_bridge:fail_with")), '\n'));
+    CHECK_THAT(d.message, Catch::Contains("No permission to modify static procedure `kpmp_bridge:fail_with/4'"));
+    // Refused as it was read: the bridge is intact for the next reasoning.
+    CHECK_NOTHROW(reason(*scene, KnowledgeConfig{kOntology, kRules, ""}));
   }
   SECTION("a thread the rules start is stopped when the reasoning ends") {
     // A detached thread that kept asserting facts grew kpmp to 2.8 GB while it planned. This one
