@@ -47,6 +47,13 @@ int runExecute(const ExecuteArgs& args) {
   const std::string runPath = args.run.empty() ? plan.runPath : args.run;
   if (runPath.empty()) throw Error(Diagnostic{args.plan, 0, 0, "run.path", "no run file recorded; pass --run"});
   const RunConfig run = loadRun(runPath);
+  // The replay uses the plan's recorded parameters: another run file's physics, goal and
+  // validity keys would be ignored without a word.
+  if (!args.run.empty() && !plan.runHash.empty() && fileHash(runPath) != plan.runHash)
+    std::fprintf(stderr,
+                 "note: %s is not the run file the plan was made with (%s); the plan's recorded physics, goal, "
+                 "validity and planner settings are used, the run file gives the scene and knowledge files\n",
+                 runPath.c_str(), plan.runPath.c_str());
   ReasonerOptions reasoning;
   reasoning.exitOnOverrun = true;  // a command never hangs on bad rules
   const ManipulationKnowledge km = reason(run, reasoning);
