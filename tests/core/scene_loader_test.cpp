@@ -816,6 +816,13 @@ TEST_CASE("a pipe or a device given as an input file is refused, not read", "[co
   CHECK(inputFileProblem((dir.path / "missing.yaml").string()) == "does not exist");
   CHECK(inputFileProblem(dir.path.string()).find("directory") != std::string::npos);
   CHECK(inputFileProblem(dir.write("ok.yaml", "a: 1\n")).empty());
+  // A symbolic link loop, or a link to nothing, is named as such, not as a missing file.
+  const std::string loop = (dir.path / "loop.yaml").string();
+  REQUIRE(::symlink(loop.c_str(), loop.c_str()) == 0);
+  CHECK(inputFileProblem(loop) == "is a loop of symbolic links");
+  const std::string dangling = (dir.path / "dangling.yaml").string();
+  REQUIRE(::symlink((dir.path / "nowhere.yaml").c_str(), dangling.c_str()) == 0);
+  CHECK(inputFileProblem(dangling) == "is a symbolic link to a file that does not exist");
 
   for (const std::string& path : {fifo, std::string("/dev/zero")}) {
     const auto ds = diagnosticsOf(path);
