@@ -280,7 +280,8 @@ stop_new_threads(Before) :-
     (   New == [] -> true
     ;   length(New, N),
         format(user_error, "warning: the rules left ~d thread(s) running; kpmp stops them~n", [N]),
-        forall(member(T, New), catch(thread_signal(T, abort), _, true)),
+        % Its output was the capture of the directive that started it, closed since.
+        forall(member(T, New), catch(thread_signal(T, (set_output(user_error), abort)), _, true)),
         wait_stopped(New, 100)
     ),
     forall(( thread_property(T, status(S)), S \== running, \+ memberchk(T, Before),
