@@ -345,12 +345,29 @@ load_rdf_file(File, Graph) :-
     require_regular_file(File),
     % The RDF/XML parser recovers from malformed XML silently (a truncated file still loads);
     % a strict XML parse first turns the first XML error into a message with its line.
-    with_capture(File, load_structure(File, _, [dialect(xmlns), max_errors(0)])),
-    with_capture(File, rdf_load(File, [graph(Graph), format(xml), silent(true), cache(false)])),
+    (   starts_with_bom(File)
+    ->  % A UTF-8 byte-order mark is XML, but the parsers read it as text before the root
+        % element: read through a stream that drops it (the base IRI stays the file's).
+        uri_file_name(Base, File),
+        with_capture(File, with_bom_stream(File, In1, load_structure(In1, _, [dialect(xmlns), max_errors(0)]))),
+        with_capture(File, with_bom_stream(File, In2, rdf_load(stream(In2), [graph(Graph), base_uri(Base), format(xml),
+                                                                            silent(true), cache(false)])))
+    ;   with_capture(File, load_structure(File, _, [dialect(xmlns), max_errors(0)])),
+        with_capture(File, rdf_load(File, [graph(Graph), format(xml), silent(true), cache(false)]))
+    ),
     aggregate_all(count, rdf(_, _, _, Graph), N),
     (   N > 0 -> true
     ;   fail_with(File, 0, "no RDF triples found (is it an OWL file in RDF/XML?)", [])
     ).
+
+starts_with_bom(File) :-
+    setup_call_cleanup(open(File, read, In, [type(binary)]),
+                       ( get_byte(In, 0xEF), get_byte(In, 0xBB), get_byte(In, 0xBF) ),
+                       close(In)).
+
+:- meta_predicate with_bom_stream(+, -, 0).
+with_bom_stream(File, In, Goal) :-
+    setup_call_cleanup(open(File, read, In, [bom(true)]), Goal, close(In)).
 
 require_regular_file(File) :-
     (   exists_file(File)

@@ -992,3 +992,20 @@ TEST_CASE("shipped runs give sensible K_m", "[knowledge][shipped]") {
     }
   }
 }
+
+TEST_CASE("an individuals file with a UTF-8 byte-order mark reads as without one", "[knowledge]") {
+  // A BOM is XML; SWI-Prolog's parsers read it as text before the root element and refused it.
+  const auto run = loadRun(kSource + "/configs/runs/scenario1.yaml");
+  const std::string dir = scratchDir("bom");
+  const std::string bom = writeFile(dir, "individuals.owl", "\xEF\xBB\xBF" + readFile(kExampleIndividuals));
+  const ManipulationKnowledge withBom = reason(*run.scene, KnowledgeConfig{kOntology, kRules, bom});
+  const ManipulationKnowledge without = reason(*run.scene, KnowledgeConfig{kOntology, kRules, kExampleIndividuals});
+  CHECK(withBom.objectsInTargetRegion == without.objectsInTargetRegion);
+  CHECK(withBom.targetRegion.halfExtents.isApprox(without.targetRegion.halfExtents, 1e-12));
+  REQUIRE(withBom.objects.size() == without.objects.size());
+  for (std::size_t i = 0; i < without.objects.size(); ++i) {
+    CHECK(withBom.objects[i].name == without.objects[i].name);
+    CHECK(withBom.objects[i].objectClass == without.objects[i].objectClass);
+    CHECK(withBom.objects[i].regions.size() == without.objects[i].regions.size());
+  }
+}
