@@ -345,7 +345,10 @@ load_rdf_file(File, Graph) :-
     require_regular_file(File),
     % The RDF/XML parser recovers from malformed XML silently (a truncated file still loads);
     % a strict XML parse first turns the first XML error into a message with its line.
-    (   starts_with_bom(File)
+    (   starts_with_utf16_bom(File)
+    ->  % The entity and literal checks before this read UTF-8: a UTF-16 file would pass them unread.
+        fail_with(File, 1, "is UTF-16 (it starts with a UTF-16 byte-order mark); kpmp reads OWL files in UTF-8: convert it (iconv -f UTF-16 -t UTF-8)", [])
+    ;   starts_with_bom(File)
     ->  % A UTF-8 byte-order mark is XML, but the parsers read it as text before the root
         % element: read through a stream that drops it (the base IRI stays the file's).
         uri_file_name(Base, File),
@@ -359,6 +362,11 @@ load_rdf_file(File, Graph) :-
     (   N > 0 -> true
     ;   fail_with(File, 0, "no RDF triples found (is it an OWL file in RDF/XML?)", [])
     ).
+
+starts_with_utf16_bom(File) :-
+    setup_call_cleanup(open(File, read, In, [type(binary)]),
+                       ( get_byte(In, B0), get_byte(In, B1), ( B0-B1 == 0xFE-0xFF ; B0-B1 == 0xFF-0xFE ) ),
+                       close(In)).
 
 starts_with_bom(File) :-
     setup_call_cleanup(open(File, read, In, [type(binary)]),

@@ -1009,3 +1009,17 @@ TEST_CASE("an individuals file with a UTF-8 byte-order mark reads as without one
     CHECK(withBom.objects[i].regions.size() == without.objects[i].regions.size());
   }
 }
+
+TEST_CASE("a UTF-16 individuals file is refused as such", "[knowledge][errors]") {
+  // The prescan of entities and numeric literals reads UTF-8; SWI-Prolog said "Illegal entity".
+  std::string utf16 = "\xFF\xFE";
+  for (char c : readFile(kExampleIndividuals)) {
+    utf16 += c;
+    utf16 += '\0';
+  }
+  const std::string path = writeFile(scratchDir("utf16"), "individuals.owl", utf16);
+  const Diagnostic d = individualsError(path);
+  CHECK(d.file == path);
+  CHECK(d.key == "knowledge.individuals");
+  CHECK_THAT(d.message, Catch::Contains("is UTF-16") && Catch::Contains("UTF-8"));
+}
