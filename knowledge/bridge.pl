@@ -207,6 +207,16 @@ system:term_expansion(Term, _) :-
     bridge_clause_head(Term, Name/Arity),
     throw(error(permission_error(modify, static_procedure, kpmp_bridge:Name/Arity), _)).
 
+%   initialization/1,2 goals of a file loaded from a stream never run: refused, not ignored.
+system:term_expansion((:- Directive), _) :-
+    nb_current(kpmp_loading_rules, true),
+    nonvar(Directive),
+    ( Directive = initialization(_) ; Directive = initialization(_, _) ),
+    functor(Directive, Name, Arity),
+    format(atom(PI), '~w/~w', [Name, Arity]),  % an atom: printed without the operator's brackets
+    throw(error(permission_error(use, directive, PI),
+                context(_, 'kpmp runs a rules file\'s directives as it reads them and never runs initialization goals: write :- Goal. instead'))).
+
 bridge_clause_head(Term, _) :- var(Term), !, fail.
 bridge_clause_head(M:Clause, PI) :- M == kpmp_bridge, !, clause_head_pi(Clause, PI).
 bridge_clause_head((Head :- _), PI) :- !, bridge_clause_head(Head, PI).

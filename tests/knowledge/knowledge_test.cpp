@@ -542,6 +542,15 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
     // Refused as it was read: the bridge is intact for the next reasoning.
     CHECK_NOTHROW(reason(*scene, KnowledgeConfig{kOntology, kRules, ""}));
   }
+  SECTION("an initialization directive in the rules is refused, not silently never run") {
+    const std::string path =
+        editedRules(dir, "tall_thin_ratio(1.5).", "tall_thin_ratio(1.5).\n:- initialization(format(user_error, \"x\", [])).");
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
+    CHECK(d.file == path);
+    const std::string text = readFile(path);
+    CHECK(d.line == 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(text.find(":- initialization")), '\n'));
+    CHECK_THAT(d.message, Catch::Contains("initialization/1") && Catch::Contains(":- Goal."));
+  }
   SECTION("a thread the rules start is stopped when the reasoning ends") {
     // A detached thread that kept asserting facts grew kpmp to 2.8 GB while it planned. This one
     // appends to a file every 10 ms, so whether it still runs can be seen from outside.
