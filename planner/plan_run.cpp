@@ -60,6 +60,16 @@ namespace {
 /// s of simulation with the arm held still that a start must stay valid for.
 constexpr double kAtRestCheckSeconds = 0.2;
 
+/// What to look at when the engine blows up on a scene: its physics parameters and the masses.
+std::string cannotSimulate(const PhysicsOptions& physics) {
+  char text[240];
+  std::snprintf(text, sizeof text,
+                "the engine cannot simulate this scene with physics.time_step %g s, solver_iterations %d and "
+                "max_speed %g (look at the masses, sizes and friction of the scene's objects and the URDF too)",
+                physics.timeStep, physics.solverIterations, physics.maxSpeed);
+  return text;
+}
+
 /// Refuses a start the search could never leave: invalid without contacts (joint limits, self
 /// collision, objects off the table) or with them (an object on the target, the arm in a fixed
 /// body). The scene file is what a user edits to fix a start: name it, and the key at fault.
@@ -119,14 +129,8 @@ void requireValidStart(PlanningContext& context, const RunConfig& run) {
       std::snprintf(when, sizeof when, "%.3g s", o.steps * dt);
       std::string what = "the start state does not stay valid with the arm held still: " +
                          std::string(toString(o.validity)) + " after " + when + " in " + context.engine();
-      if (o.validity == Validity::BlownUp) {
-        char physics[160];
-        std::snprintf(physics, sizeof physics,
-                      " (the engine cannot simulate this scene with physics.time_step %g s and solver_iterations %d; "
-                      "look at the objects' masses, sizes and friction)",
-                      dt, run.physics.solverIterations);
-        throw Error(Diagnostic{run.scene->sourcePath, 0, 0, "objects", what + physics});
-      }
+      if (o.validity == Validity::BlownUp)
+        throw Error(Diagnostic{run.scene->sourcePath, 0, 0, "objects", what + ": " + cannotSimulate(run.physics)});
       // Name the object that moved most, at its line.
       const BodyTable& table = context.bodies();
       int moved = -1;
@@ -383,12 +387,7 @@ std::string notSolvedDiagnosis(const Plan& plan) {
   std::string text = "every propagation from the start state was rejected as " + reason + " (" +
                      std::to_string(count) + " times), so the tree never grew";
   if (reason == toString(Validity::BlownUp)) {
-    char physics[200];
-    std::snprintf(physics, sizeof physics,
-                  ": the engine cannot simulate this scene with physics.time_step %g s, solver_iterations %d and "
-                  "max_speed %g (look at the masses and sizes of the scene and the URDF too)",
-                  plan.config.physics.timeStep, plan.config.physics.solverIterations, plan.config.physics.maxSpeed);
-    text += physics;
+    text += ": " + cannotSimulate(plan.config.physics);
   } else {
     text += ": the start state breaks that rule at every motion (is the robot or an object placed against it?)";
   }
