@@ -19,22 +19,35 @@ btScalar MotorBlockSolver::solveGroupCacheFriendlySetup(btCollisionObject** bodi
                                                         const btContactSolverInfo& info, btIDebugDraw* debugDrawer) {
   const btScalar result = btMultiBodyConstraintSolver::solveGroupCacheFriendlySetup(
       bodies, numBodies, manifolds, numManifolds, constraints, numConstraints, info, debugDrawer);
-  rows_.clear();
+  // Order kept among the rows that stay (Bullet sweeps them alternately forwards and backwards).
+  motors_.resizeNoInitialize(0);
+  int kept = 0;
   for (int i = 0; i < m_multiBodyNonContactConstraints.size(); ++i) {
     const btMultiBodySolverConstraint& c = m_multiBodyNonContactConstraints[i];
     // A row Bullet disabled (diagonal below SIMD_EPSILON, jacDiagABInv 0) stays out of the block.
-    if (c.m_orgConstraint && c.m_multiBodyA && c.m_jacDiagABInv > 0.0 && std::isfinite(c.m_jacDiagABInv) &&
-        c.m_orgConstraint->getConstraintType() == MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR)
-      rows_.push_back(i);
+    const bool motor = c.m_orgConstraint && c.m_multiBodyA && c.m_jacDiagABInv > 0.0 &&
+                       std::isfinite(c.m_jacDiagABInv) &&
+                       c.m_orgConstraint->getConstraintType() == MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR &&
+                       (motors_.size() == 0 || (motors_[0].m_multiBodyA == c.m_multiBodyA &&
+                                                motors_[0].m_multiBodyB == c.m_multiBodyB));
+    if (motor) {
+      motors_.push_back(c);
+    } else {
+      if (kept != i) m_multiBodyNonContactConstraints[kept] = c;
+      ++kept;
+    }
   }
-  const auto n = static_cast<Eigen::Index>(rows_.size());
+  m_multiBodyNonContactConstraints.resizeNoInitialize(kept);
+  exact_ = false;
+  const auto n = static_cast<Eigen::Index>(motors_.size());
+  if (n > 0) armDeltaV_.resize(static_cast<std::size_t>(dofs(motors_[0].m_multiBodyA)));
   a_.resize(n, n);
   // A_ij: the velocity change of row i per unit impulse of row j, over every pair of sides that
   // act on the same joint-space velocity vector.
   for (Eigen::Index i = 0; i < n; ++i) {
-    const btMultiBodySolverConstraint& ci = m_multiBodyNonContactConstraints[rows_[static_cast<std::size_t>(i)]];
+    const btMultiBodySolverConstraint& ci = motors_[static_cast<int>(i)];
     for (Eigen::Index j = 0; j < n; ++j) {
-      const btMultiBodySolverConstraint& cj = m_multiBodyNonContactConstraints[rows_[static_cast<std::size_t>(j)]];
+      const btMultiBodySolverConstraint& cj = motors_[static_cast<int>(j)];
       double sum = 0.0;
       const btMultiBody* bodiesI[2] = {ci.m_multiBodyA, ci.m_multiBodyB};
       const int jacI[2] = {ci.m_jacAindex, ci.m_jacBindex};
@@ -60,7 +73,7 @@ btScalar MotorBlockSolver::solveGroupCacheFriendlySetup(btCollisionObject** bodi
   full_.compute(a_);
   r_.resize(n);
   delta_.resize(n);
-  clamped_.assign(rows_.size(), 0);
+  clamped_.assign(static_cast<std::size_t>(n), 0);
   return result;
 }
 
@@ -68,10 +81,29 @@ btScalar MotorBlockSolver::solveSingleIteration(int iteration, btCollisionObject
                                                 btPersistentManifold** manifolds, int numManifolds,
                                                 btTypedConstraint** constraints, int numConstraints,
                                                 const btContactSolverInfo& info, btIDebugDraw* debugDrawer) {
+  if (motors_.size() == 0)
+    return btMultiBodyConstraintSolver::solveSingleIteration(iteration, bodies, numBodies, manifolds, numManifolds,
+                                                             constraints, numConstraints, info, debugDrawer);
+  const int at = motors_[0].m_deltaVelAindex;
+  for (std::size_t k = 0; k < armDeltaV_.size(); ++k) armDeltaV_[k] = m_data.m_deltaVelocities[at + static_cast<int>(k)];
   btScalar residual = btMultiBodyConstraintSolver::solveSingleIteration(
       iteration, bodies, numBodies, manifolds, numManifolds, constraints, numConstraints, info, debugDrawer);
-  if (!rows_.empty()) residual += solveMotors();
+  bool moved = false;
+  for (std::size_t k = 0; k < armDeltaV_.size() && !moved; ++k)
+    moved = armDeltaV_[k] != m_data.m_deltaVelocities[at + static_cast<int>(k)];
+  if (moved || !exact_) {
+    residual += solveMotors();
+    exact_ = true;
+  }
   return residual;
+}
+
+btScalar MotorBlockSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bodies, int numBodies,
+                                                         const btContactSolverInfo& info) {
+  // Back with the others for the write-back of their impulses (and any joint feedback).
+  for (int i = 0; i < motors_.size(); ++i) m_multiBodyNonContactConstraints.push_back(motors_[i]);
+  motors_.resizeNoInitialize(0);
+  return btMultiBodyConstraintSolver::solveGroupCacheFriendlyFinish(bodies, numBodies, info);
 }
 
 double MotorBlockSolver::rowVelocity(const btMultiBodySolverConstraint& c) const {
@@ -102,10 +134,10 @@ void MotorBlockSolver::apply(btMultiBodySolverConstraint& c, double impulse) {
 }
 
 btScalar MotorBlockSolver::solveMotors() {
-  const std::size_t n = rows_.size();
+  const auto n = static_cast<std::size_t>(motors_.size());
   // r: what each row's equation still lacks, in velocity units, with the other rows held.
   for (std::size_t i = 0; i < n; ++i) {
-    const btMultiBodySolverConstraint& c = m_multiBodyNonContactConstraints[rows_[i]];
+    const btMultiBodySolverConstraint& c = motors_[static_cast<int>(i)];
     r_[static_cast<Eigen::Index>(i)] =
         (c.m_rhs - static_cast<double>(c.m_appliedImpulse) * c.m_cfm) / c.m_jacDiagABInv - rowVelocity(c);
   }
@@ -113,7 +145,7 @@ btScalar MotorBlockSolver::solveMotors() {
   delta_ = full_.solve(r_);
   bool inside = true;
   for (std::size_t i = 0; i < n && inside; ++i) {
-    const btMultiBodySolverConstraint& c = m_multiBodyNonContactConstraints[rows_[i]];
+    const btMultiBodySolverConstraint& c = motors_[static_cast<int>(i)];
     const double next = static_cast<double>(c.m_appliedImpulse) + delta_[static_cast<Eigen::Index>(i)];
     inside = next >= c.m_lowerLimit && next <= c.m_upperLimit;
   }
@@ -123,14 +155,14 @@ btScalar MotorBlockSolver::solveMotors() {
   btScalar squared = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double d = delta_[static_cast<Eigen::Index>(i)];
-    apply(m_multiBodyNonContactConstraints[rows_[i]], d);
+    apply(motors_[static_cast<int>(i)], d);
     squared += d * d;
   }
   return squared;
 }
 
 void MotorBlockSolver::solveClamped() {
-  const std::size_t n = rows_.size();
+  const auto n = static_cast<std::size_t>(motors_.size());
   // Box-constrained solve by active sets: the free rows are solved with the clamped ones held at
   // their bound; then the free row furthest out of its bounds is clamped, or else the clamped row
   // whose equation pulls it back inside is freed, one change at a time until neither exists.
@@ -159,7 +191,7 @@ void MotorBlockSolver::solveClamped() {
     std::size_t clampRow = n;
     for (std::size_t i = 0; i < n; ++i) {
       if (clamped_[i]) continue;
-      const btMultiBodySolverConstraint& c = m_multiBodyNonContactConstraints[rows_[i]];
+      const btMultiBodySolverConstraint& c = motors_[static_cast<int>(i)];
       const double next = static_cast<double>(c.m_appliedImpulse) + delta_[static_cast<Eigen::Index>(i)];
       const double out = std::max(c.m_lowerLimit - next, next - c.m_upperLimit);
       if (out > worst) {
@@ -168,7 +200,7 @@ void MotorBlockSolver::solveClamped() {
       }
     }
     if (clampRow < n) {
-      const btMultiBodySolverConstraint& c = m_multiBodyNonContactConstraints[rows_[clampRow]];
+      const btMultiBodySolverConstraint& c = motors_[static_cast<int>(clampRow)];
       const double lambda = c.m_appliedImpulse;
       const double next = lambda + delta_[static_cast<Eigen::Index>(clampRow)];
       const bool below = next < c.m_lowerLimit;
@@ -195,7 +227,7 @@ void MotorBlockSolver::solveClamped() {
   }
   // Should the passes run out (an active-set rule may cycle), no motor leaves its effort bounds.
   for (std::size_t i = 0; i < n; ++i) {
-    const btMultiBodySolverConstraint& c = m_multiBodyNonContactConstraints[rows_[i]];
+    const btMultiBodySolverConstraint& c = motors_[static_cast<int>(i)];
     const double lambda = c.m_appliedImpulse;
     const double next = std::min<double>(c.m_upperLimit, std::max<double>(c.m_lowerLimit, lambda + delta_[static_cast<Eigen::Index>(i)]));
     delta_[static_cast<Eigen::Index>(i)] = next - lambda;

@@ -15,6 +15,11 @@
 // free rows again. That is block Gauss-Seidel with the motors as one block: in free space it ends
 // where ODE does after one sweep, and contacts and limits still see the motors' impulses every
 // sweep, as before.
+//
+// The motor rows are taken out of Bullet's sweeps (the block solves them exactly; a Gauss-Seidel
+// pass over them first only costs time) and put back before Bullet writes the impulses back. A
+// sweep in which no other row changed the arm's velocities leaves the block's solution exact, so
+// the block is not solved again: in free motion the arm costs one solve per step, not 50.
 #pragma once
 
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
@@ -34,6 +39,8 @@ class MotorBlockSolver final : public btMultiBodyConstraintSolver {
                                 btPersistentManifold** manifolds, int numManifolds, btTypedConstraint** constraints,
                                 int numConstraints, const btContactSolverInfo& info,
                                 btIDebugDraw* debugDrawer) override;
+  btScalar solveGroupCacheFriendlyFinish(btCollisionObject** bodies, int numBodies,
+                                         const btContactSolverInfo& info) override;
 
  private:
   /// Solves the motor block once; returns the sum of squared impulse changes, added to the
@@ -45,8 +52,11 @@ class MotorBlockSolver final : public btMultiBodyConstraintSolver {
   double rowVelocity(const btMultiBodySolverConstraint& c) const;
   void apply(btMultiBodySolverConstraint& c, double impulse);
 
-  std::vector<int> rows_;  ///< indices into m_multiBodyNonContactConstraints of the motor rows
-  Eigen::MatrixXd a_;      ///< J M^-1 J^T + CFM over rows_ (fixed within a step)
+  /// The motor rows, moved out of m_multiBodyNonContactConstraints for the sweeps.
+  btAlignedObjectArray<btMultiBodySolverConstraint> motors_;
+  bool exact_ = false;  ///< the block's solution still holds (nothing else moved the arm since)
+  std::vector<double> armDeltaV_;  ///< the arm's joint-space velocity change before a sweep
+  Eigen::MatrixXd a_;      ///< J M^-1 J^T + CFM over motors_ (fixed within a step)
   Eigen::LDLT<Eigen::MatrixXd> full_;  ///< of a_
   // Scratch, kept to avoid allocating every sweep.
   Eigen::VectorXd r_, delta_;

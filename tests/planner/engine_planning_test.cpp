@@ -158,28 +158,25 @@ TEST_CASE("KRRT plans every shipped scene in both engines, and the plans execute
   // lower (its summary in bench/README.md). scenario3 has none at R = 0.6 (at most 6/20) and is
   // covered twice: its fastest seed at R = 0.6, and at R = 0.9, where its plans succeed in most.
   // scenario2 is covered by its fastest seed in ODE at R = 0.6, at R = 0.9 by its faster solved
-  // seed of two in ODE, whose plan succeeds in most, and in Bullet at R = 0.6 by seed 5 (4309
-  // iterations; seeds 1, 2 and 6 unsolved at 8000; seed 4 solves faster, in 4212, and does the
-  // task in 12/20 but keeps every rule in none; seed 3 is slower). Every Bullet row was
-  // re-measured in session 12 with `kpmp plan --iterations`, after Bullet's motors were solved
-  // as one block, its contacts included points the solver pushed on, and its margins went to
-  // 0.1 mm (engines/bullet), which changed its plans: among seeds 1-6 the fastest solved seed
-  // whose plan does the task in most of its executions (scenario1: seeds 2-4 unsolved at 3000
-  // iterations; real_robot: seed 1 solves faster, in 1134, but does the task in 10/20;
-  // scenario3 at R = 0.9: seed 4, the fastest of three; with validation: seed 3, whose first five
-  // goal paths fail their replays, seeds 1 and 2 unsolved at 2000).
+  // seed of two in ODE, whose plan succeeds in most, and in Bullet at R = 0.6 by seed 5 (4768
+  // iterations; seeds 1, 2 and 6 unsolved at 8000; seeds 3 and 4 are slower). Every Bullet row
+  // was re-measured in session 15 with `kpmp plan --iterations`, after Bullet's motor rows left
+  // its Gauss-Seidel sweeps for the block solve alone (engines/bullet/motor_block_solver.h),
+  // which changed its plans: among seeds 1-6 the fastest solved seed whose plan does the task in
+  // most of its executions (scenario1: seeds 2-5 unsolved at 3000 iterations; real_robot: seed 3;
+  // scenario3 at R = 0.6: seed 4, at R = 0.9: seed 4, the fastest of three).
   const SceneCase c = GENERATE(values<SceneCase>({
       {"scenario1.yaml", "ode", 0.6, 1, 1000, 15, 15},      // 904 iterations, 15/20 (task 15/20)
-      {"scenario1.yaml", "bullet", 0.6, 1, 1390, 12, 19},   // 1266, 12/20 (19/20; session 12's Bullet)
+      {"scenario1.yaml", "bullet", 0.6, 1, 880, 16, 17},    // 803, 16/20 (17/20; session 15's Bullet)
       {"real_robot.yaml", "ode", 0.6, 3, 2300, 11, 12},     // 2096, 11/20 (12/20)
-      {"real_robot.yaml", "bullet", 0.6, 2, 1210, 5, 14},   // 1104, 5/20 (14/20; session 12's Bullet)
+      {"real_robot.yaml", "bullet", 0.6, 3, 730, 7, 16},    // 665, 7/20 (16/20; session 15's Bullet)
       {"scenario3.yaml", "ode", 0.6, 3, 600, 5, 12},        // 541, 5/20 (12/20)
-      {"scenario3.yaml", "bullet", 0.6, 4, 190, 13, 15},    // 173, 13/20 (15/20; session 12's Bullet)
+      {"scenario3.yaml", "bullet", 0.6, 4, 190, 12, 17},    // 173, 12/20 (17/20; session 15's Bullet)
       {"scenario3.yaml", "ode", 0.9, 1, 7570, 14, 15},      // 6878, 14/20 (15/20)
-      {"scenario3.yaml", "bullet", 0.9, 4, 480, 18, 20},    // 436, 18/20 (20/20; session 12's Bullet)
+      {"scenario3.yaml", "bullet", 0.9, 4, 480, 18, 20},    // 436, 18/20 (20/20; session 15's Bullet)
       {"scenario2.yaml", "ode", 0.6, 2, 3340, 7, 16},       // 3036, 7/20 (16/20)
       {"scenario2.yaml", "ode", 0.9, 8, 5200, 19, 20},      // 4732, 19/20 (20/20)
-      {"scenario2.yaml", "bullet", 0.6, 5, 4740, 7, 16},    // 4309, 7/20 (16/20; session 12's Bullet)
+      {"scenario2.yaml", "bullet", 0.6, 5, 5250, 7, 15},    // 4768, 7/20 (15/20; session 15's Bullet)
   }));
   if (!builtinEngines().has(c.engine)) return;
   const Shipped s = load(c.run);
@@ -274,10 +271,10 @@ TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that 
   // The defaults with validation_trials 20, validation_success 0.6, scenario3 (measured with
   // `kpmp plan --iterations`): in ODE, seed 4 (commit 0384114), 4 goal-reaching paths fail
   // validation before one passes (844 iterations; each rejected goal node leaves selection); in
-  // Bullet, seed 3 (session 12's Bullet: seeds 1 and 2 unsolved at 2000 iterations, seed 4's
-  // first goal path passes), 5 fail first (665 iterations). The executions draw their own
-  // initial states (execution seed 1), not the validation's replays: these plans succeed in 9
-  // (ODE) and 10 (Bullet) of these 20 by every rule. A plan that passes 12 of 20 replays after others failed is partly
+  // Bullet, seed 10 (session 15's Bullet: of seeds 1-14, those solved within 2000 iterations
+  // pass their first goal path, the others have rejected some by then), 20 fail first (3790
+  // iterations). The executions draw their own initial states (execution seed 1), not the
+  // validation's replays: these plans succeed in 9 (ODE) and 8 (Bullet) of these 20 by every rule. A plan that passes 12 of 20 replays after others failed is partly
   // chosen by the replays' luck (bench/results/planner_table_validated: 58-66 % of executions
   // succeed in the planning engine on scenario1 and scenario3).
   struct ValidatedCase {
@@ -291,7 +288,7 @@ TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that 
   };
   const ValidatedCase c = GENERATE(values<ValidatedCase>({
       {"scenario3.yaml", "ode", 4, 930, true, 7, 15},      // 844 iterations; 9/20 (task 15/20)
-      {"scenario3.yaml", "bullet", 3, 730, true, 10, 14},  // 665, 5 paths rejected; 10/20 (14/20; session 12's Bullet)
+      {"scenario3.yaml", "bullet", 10, 4170, true, 8, 17},  // 3790, 20 paths rejected; 8/20 (17/20; session 15's Bullet)
   }));
   if (!builtinEngines().has(c.engine)) return;
   const Shipped s = load(c.run);
