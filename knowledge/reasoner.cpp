@@ -16,6 +16,7 @@
 #include <thread>
 
 #include <signal.h>
+#include <unistd.h>
 #include <utility>
 #include <vector>
 
@@ -339,18 +340,36 @@ std::string seconds(double s) {
   return buffer;
 }
 
-/// ReasonerOptions::exitOnOverrun: ends the process with the diagnostic unless destroyed within
-/// `seconds` (0 = disarmed).
+/// Resident memory of this process in bytes (0 where /proc is not there).
+std::size_t residentBytes() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (!f) return 0;
+  unsigned long size = 0, resident = 0;
+  const int n = std::fscanf(f, "%lu %lu", &size, &resident);
+  std::fclose(f);
+  static const long page = sysconf(_SC_PAGESIZE);
+  return n == 2 && page > 0 ? static_cast<std::size_t>(resident) * static_cast<std::size_t>(page) : 0;
+}
+
+/// ReasonerOptions::exitOnOverrun: ends the process with `late` unless destroyed within
+/// `seconds` (0 = disarmed), or with `large` once the process has grown by more than
+/// `memoryLimit` bytes since construction (checked every 20 ms).
 class OverrunWatchdog {
  public:
-  OverrunWatchdog(double seconds, Diagnostic diagnostic) {
+  OverrunWatchdog(double seconds, Diagnostic late, std::size_t memoryLimit, Diagnostic large) {
     if (!(seconds > 0.0)) return;
-    thread_ = std::thread([this, seconds, d = std::move(diagnostic)] {
+    const std::size_t start = residentBytes();
+    thread_ = std::thread([this, seconds, late = std::move(late), large = std::move(large), start, memoryLimit] {
+      const auto deadline = std::chrono::steady_clock::now() +
+                            std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                std::chrono::duration<double>(seconds));
       std::unique_lock<std::mutex> lock(mutex_);
-      if (!done_.wait_for(lock, std::chrono::duration<double>(seconds), [this] { return finished_; })) {
-        std::fprintf(stderr, "error: %s\n", d.format().c_str());
-        std::fflush(stderr);
-        std::_Exit(kExitBadInput);
+      while (!finished_) {
+        const auto now = std::chrono::steady_clock::now();
+        if (now >= deadline) exitWith(late);
+        done_.wait_until(lock, std::min(deadline, now + std::chrono::milliseconds(20)), [this] { return finished_; });
+        const std::size_t rss = residentBytes();
+        if (!finished_ && start > 0 && rss > start && rss - start > memoryLimit) exitWith(large);
       }
     });
   }
@@ -371,6 +390,12 @@ class OverrunWatchdog {
   std::condition_variable done_;
   bool finished_ = false;
   std::thread thread_;
+
+  [[noreturn]] static void exitWith(const Diagnostic& d) {
+    std::fprintf(stderr, "error: %s\n", d.format().c_str());
+    std::fflush(stderr);
+    std::_Exit(kExitBadInput);
+  }
 };
 }  // namespace
 
@@ -400,7 +425,13 @@ ManipulationKnowledge reason(const SceneDescription& scene, const KnowledgeConfi
                            Diagnostic{config.rules, 0, 0, "knowledge.rules",
                                       "the reasoning did not finish within " + seconds(budget) +
                                           " s: a rule, a directive or a file it loads escaped the rule time limit "
-                                          "(or the ontology or individuals file never finished parsing)"});
+                                          "(or the ontology or individuals file never finished parsing)"},
+                           options.memoryLimit,
+                           Diagnostic{config.rules, 0, 0, "knowledge.rules",
+                                      "the reasoning grew kpmp by more than " +
+                                          std::to_string(options.memoryLimit >> 20) +
+                                          " MB: a rule or directive asserts, builds or raises the stack limit without "
+                                          "end (or the ontology or individuals file is far too large)"});
   ensureEngine();
   ThreadEngine threadEngine;
   PlFrame frame;  // every term ref of this call is released on return

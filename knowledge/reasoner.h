@@ -19,6 +19,7 @@
 // resulting ManipulationKnowledge (plain, immutable data) with planner threads.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include "core/run_config.h"
@@ -38,6 +39,12 @@ struct ReasonerOptions {
   /// an OWL file), and a command must never hang on bad input. A library caller that cannot
   /// afford to lose its process leaves it off and gets the per-call limit only.
   bool exitOnOverrun = false;
+  /// Bytes the process may grow by (resident memory) while reasoning, where exitOnOverrun is
+  /// set; past it the process ends the same way, naming the rules file. A rule that asserts
+  /// without end, a directive that raises Prolog's stack limit, a gigantic atom built outside
+  /// the stacks: each takes the machine's memory long before the time limit ends it. kpmp's own
+  /// rules on the shipped scenes need well under 10 MB.
+  std::size_t memoryLimit = std::size_t{2} << 30;
 };
 
 /// Runs the reasoning process for `scene` with the files of `config`.

@@ -136,10 +136,14 @@ CommandRunner addKnowledgeCommand(CLI::App& app) {
   cmd->add_flag("--json", *json, "Print K_m as JSON");
   cmd->add_option("--rule-time-limit", *timeLimit, "Seconds each rule call may take")
       ->check(positiveFinite(3600));
-  return [runPath, json, timeLimit]() {
+  auto memoryLimit = std::make_shared<std::size_t>(ReasonerOptions{}.memoryLimit >> 20);
+  cmd->add_option("--rule-memory-limit", *memoryLimit, "MB the reasoning may grow kpmp by")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 20));
+  return [runPath, json, timeLimit, memoryLimit]() {
     const RunConfig run = loadRun(*runPath);
     ReasonerOptions options;
     options.ruleTimeLimit = *timeLimit;
+    options.memoryLimit = *memoryLimit << 20;
     options.exitOnOverrun = true;  // a command never hangs on bad rules
     const ManipulationKnowledge km = reason(run, options);
     if (*json)
