@@ -1,11 +1,13 @@
 // kpmp execute plan.json: replay a plan open-loop from perturbed initial states, in the planning
 // engine or another one, and report the execution success rate with a 95% Wilson interval.
-#include <map>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "apps/kpmp/commands.h"
 #include "apps/kpmp/option_checks.h"
@@ -32,10 +34,33 @@ struct ExecuteArgs {
   std::string judge = "task";
 };
 
+/// --engine: one engine, a comma-separated list, or "all" (every engine of this build); empty =
+/// the planning engine.
+std::vector<std::string> executionEngines(const std::string& option) {
+  std::vector<std::string> engines;
+  if (option == "all") return builtinEngines().names();
+  std::size_t begin = 0;
+  while (begin <= option.size() && !option.empty()) {
+    const std::size_t end = std::min(option.find(',', begin), option.size());
+    const std::string name = option.substr(begin, end - begin);
+    if (name.empty())
+      throw Error(Diagnostic{"command line", 0, 0, "--engine",
+                             "'" + option + "' has an empty engine name (a list is comma-separated: ode,bullet)"});
+    requireEngine(name);
+    if (std::find(engines.begin(), engines.end(), name) != engines.end())
+      throw Error(Diagnostic{"command line", 0, 0, "--engine", "'" + option + "' names " + name + " twice"});
+    engines.push_back(name);
+    begin = end + 1;
+  }
+  return engines;
+}
+
+void printReport(const Plan& plan, const ExecuteArgs& args, const ExecutionOptions& options, const ExecutionReport& r);
+
 int runExecute(const ExecuteArgs& args) {
-  if (!args.engine.empty()) requireEngine(args.engine);
+  const std::vector<std::string> engines = executionEngines(args.engine);
   const Plan plan = readPlanJson(args.plan);
-  if (args.engine.empty() && !builtinEngines().has(plan.engine))
+  if (engines.empty() && !builtinEngines().has(plan.engine))
     throw Error(Diagnostic{args.plan, 0, 0, "engine",
                            "the planning engine '" + plan.engine + "' is not compiled into this build; pass --engine"});
   if (plan.edges.empty())
@@ -59,14 +84,36 @@ int runExecute(const ExecuteArgs& args) {
   const ManipulationKnowledge km = reason(run, reasoning);
   ExecutionOptions options;
   options.engines = builtinEngines();
-  if (!args.engine.empty()) options.engine = args.engine;
   options.trials = args.trials;
   if (args.sigma >= 0) options.sigma = args.sigma;
   options.seed = args.seed;
   options.threads = args.threads;
   options.includeNominal = args.nominal;
   options.judge = rulesFromString(args.judge);
-  const ExecutionReport r = executePlan(plan, run, km, options);
+  if (engines.size() <= 1) {
+    if (!engines.empty()) options.engine = engines.front();
+    printReport(plan, args, options, executePlan(plan, run, km, options));
+    return kExitOk;
+  }
+  // Every engine replays the same drawn start states (the same seed), so the rates differ by
+  // the physics alone.
+  std::vector<ExecutionReport> reports;
+  for (std::size_t i = 0; i < engines.size(); ++i) {
+    if (i > 0) std::printf("\n");
+    options.engine = engines[i];
+    reports.push_back(executePlan(plan, run, km, options));
+    printReport(plan, args, options, reports.back());
+  }
+  std::printf("\nsummary (planned in %s, %d trials each, judged by %s):\n", plan.engine.c_str(), args.trials,
+              options.judge == Rules::Task ? "the task's failures" : "every planning rule");
+  for (const ExecutionReport& r : reports)
+    std::printf("  %-8s %4d/%-4d = %5.1f %% (95%% CI %.1f %% - %.1f %%)%s\n", r.engine.c_str(), r.successes, r.trials,
+                100.0 * r.successRate, 100.0 * r.ciLow, 100.0 * r.ciHigh,
+                r.engine == plan.engine ? "  (the planning engine)" : "");
+  return kExitOk;
+}
+
+void printReport(const Plan& plan, const ExecuteArgs& args, const ExecutionOptions& options, const ExecutionReport& r) {
   std::printf("%splan %s (planned in %s, %zu edges) executed %d times in %s", plan.stats.solved ? "" : "approximate ",
               args.plan.c_str(), plan.engine.c_str(), plan.edges.size(), r.trials, r.engine.c_str());
   if (options.sigma) std::printf(" with sigma %.4g", *options.sigma);
@@ -116,7 +163,6 @@ int runExecute(const ExecuteArgs& args) {
       std::printf("  %-28s %d%s\n", reason.c_str(), n, detail.empty() ? "" : ("  (" + detail + ")").c_str());
     }
   }
-  return kExitOk;
 }
 
 }  // namespace
@@ -126,7 +172,8 @@ CommandRunner addExecuteCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("execute", "Replay a plan open-loop under pose uncertainty");
   sub->add_option("plan", args->plan, "Plan file written by kpmp plan --out")->required();
   sub->add_option("--run", args->run, "Run file (default: the one recorded in the plan)");
-  sub->add_option("--engine", args->engine, "Engine to execute in (default: the planning engine)")
+  sub->add_option("--engine", args->engine,
+                  "Engine to execute in, a comma-separated list of engines, or all (default: the planning engine)")
       ->check(nonEmptyEngine());
   sub->add_option("--trials", args->trials, "Number of perturbed executions")->check(integerIn(1, 1000000));
   sub->add_option("--sigma", args->sigma, "Std. dev. of x, y (m) and yaw (rad) instead of the scene's (<= 1)")

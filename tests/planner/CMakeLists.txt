@@ -54,6 +54,12 @@ if(TARGET kpmp)
     add_test(NAME planner_cli_execute_refuses_plan_after_rules_changed
       COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_execute_knowledge_changed.sh $<TARGET_FILE:kpmp> ${PROJECT_SOURCE_DIR}
               ${CMAKE_CURRENT_BINARY_DIR}/knowledge_changed)
+    # --engine ode,bullet (or all) replays in each engine, as --engine E alone would.
+    if(TARGET kpmp_engine_bullet AND TARGET kpmp_engine_ode)
+      add_test(NAME planner_cli_execute_in_every_engine_of_a_list
+        COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_execute_every_engine.sh $<TARGET_FILE:kpmp> ${PROJECT_SOURCE_DIR}
+                ${CMAKE_CURRENT_BINARY_DIR}/every_engine)
+    endif()
     # An unsolved run writes its approximate path; execute replays it only when asked to.
     set(_approx ${CMAKE_CURRENT_BINARY_DIR}/approximate_plan.json)
     add_test(NAME planner_cli_execute_approximate_only_when_asked
