@@ -7,6 +7,9 @@
 # execution columns predate the Bullet changes.
 #
 #   kpmp bench configs/bench/planner_table_bullet.yaml --out bench/results/planner_table_bullet --jobs 1
+#
+# Recorded again in session 15, after the arm's motor rows left Bullet's Gauss-Seidel sweeps
+# (bench/results/planner_table_bullet_motors, same file, --out that directory).
 name: planner-table-bullet
 description: >-
   KRRT with the defaults (B 0.3, per-edge trials, predicted candidates, goal steering at
