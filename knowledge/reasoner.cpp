@@ -362,7 +362,7 @@ class OverrunWatchdog {
     thread_ = std::thread([this, seconds, late = std::move(late), large = std::move(large), start, memoryLimit] {
       const auto deadline = std::chrono::steady_clock::now() +
                             std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                std::chrono::duration<double>(seconds));
+                                std::chrono::duration<double>(std::min(seconds, 1e9)));  // ~30 years
       std::unique_lock<std::mutex> lock(mutex_);
       while (!finished_) {
         const auto now = std::chrono::steady_clock::now();
@@ -409,7 +409,8 @@ ManipulationKnowledge reason(const SceneDescription& scene, const KnowledgeConfi
     throw Error(
         "knowledge: the run names no ontology or no rules file (knowledge.ontology, "
         "knowledge.rules)");
-  if (!(options.ruleTimeLimit > 0.0)) throw Error("knowledge: ruleTimeLimit must be > 0 s");
+  if (!(options.ruleTimeLimit > 0.0) || !std::isfinite(options.ruleTimeLimit))
+    throw Error("knowledge: ruleTimeLimit must be a finite number of seconds > 0");
   const int target = scene.targetIndex();
   checkEntityExpansion(config.ontology, "knowledge.ontology");
   checkNumericLiterals(config.ontology, "knowledge.ontology");

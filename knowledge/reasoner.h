@@ -42,8 +42,10 @@ struct ReasonerOptions {
   /// Bytes the process may grow by (resident memory) while reasoning, where exitOnOverrun is
   /// set; past it the process ends the same way, naming the rules file. A rule that asserts
   /// without end, a directive that raises Prolog's stack limit, a gigantic atom built outside
-  /// the stacks: each takes the machine's memory long before the time limit ends it. kpmp's own
-  /// rules on the shipped scenes need well under 10 MB.
+  /// the stacks: each takes the machine's memory long before the time limit ends it. The growth
+  /// counts from the start of the call, so the first call in a process includes starting
+  /// SWI-Prolog: kpmp's own rules on the shipped scenes grow it by 4-8 MB in all. Resident
+  /// memory is read from /proc/self/statm every 20 ms; without /proc there is no memory limit.
   std::size_t memoryLimit = std::size_t{2} << 30;
 };
 

@@ -95,8 +95,9 @@ int runExecute(const ExecuteArgs& args) {
     printReport(plan, args, options, executePlan(plan, run, km, options));
     return kExitOk;
   }
-  // Every engine replays the same drawn start states (the same seed), so the rates differ by
-  // the physics alone.
+  // Every engine draws the start states from the same seed, so the rates differ by the physics
+  // (a draw that overlaps another body in an engine's own collision check is drawn again there,
+  // so those few starts may differ).
   std::vector<ExecutionReport> reports;
   for (std::size_t i = 0; i < engines.size(); ++i) {
     if (i > 0) std::printf("\n");

@@ -4,6 +4,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>
 
 #include <algorithm>
+#include <limits>
 
 namespace kpmp {
 
@@ -92,8 +93,16 @@ btScalar MotorBlockSolver::solveSingleIteration(int iteration, btCollisionObject
   for (std::size_t k = 0; k < armDeltaV_.size() && !moved; ++k)
     moved = armDeltaV_[k] != m_data.m_deltaVelocities[at + static_cast<int>(k)];
   if (moved || !exact_) {
-    residual += solveMotors();
-    exact_ = true;
+    btScalar squared = 0;
+    exact_ = solveMotors(squared);
+    // A singular block applied nothing: the motor rows get this sweep's Gauss-Seidel pass, as
+    // before the block existed, rather than no impulse at all.
+    if (!exact_ && !delta_.allFinite())
+      for (int i = 0; i < motors_.size(); ++i) {
+        const btScalar d = resolveSingleConstraintRowGeneric(motors_[i]);
+        squared += d * d;
+      }
+    residual += squared;
   }
   return residual;
 }
@@ -133,7 +142,7 @@ void MotorBlockSolver::apply(btMultiBodySolverConstraint& c, double impulse) {
   }
 }
 
-btScalar MotorBlockSolver::solveMotors() {
+bool MotorBlockSolver::solveMotors(btScalar& squared) {
   const auto n = static_cast<std::size_t>(motors_.size());
   // r: what each row's equation still lacks, in velocity units, with the other rows held.
   for (std::size_t i = 0; i < n; ++i) {
@@ -142,6 +151,10 @@ btScalar MotorBlockSolver::solveMotors() {
         (c.m_rhs - static_cast<double>(c.m_appliedImpulse) * c.m_cfm) / c.m_jacDiagABInv - rowVelocity(c);
   }
   // Mostly no motor is at its effort limit: one solve with the step's factorisation.
+  if (full_.info() != Eigen::Success) {
+    delta_.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return false;
+  }
   delta_ = full_.solve(r_);
   bool inside = true;
   for (std::size_t i = 0; i < n && inside; ++i) {
@@ -149,25 +162,25 @@ btScalar MotorBlockSolver::solveMotors() {
     const double next = static_cast<double>(c.m_appliedImpulse) + delta_[static_cast<Eigen::Index>(i)];
     inside = next >= c.m_lowerLimit && next <= c.m_upperLimit;
   }
-  if (!inside) solveClamped();
-  // A block that did not solve (a singular matrix) leaves the sweep's impulses as they are.
-  if (!delta_.allFinite()) return 0;
-  btScalar squared = 0;
+  const bool settled = inside || solveClamped();
+  // A block that did not solve (a singular matrix) applies nothing.
+  if (!delta_.allFinite()) return false;
   for (std::size_t i = 0; i < n; ++i) {
     const double d = delta_[static_cast<Eigen::Index>(i)];
     apply(motors_[static_cast<int>(i)], d);
     squared += d * d;
   }
-  return squared;
+  return settled;
 }
 
-void MotorBlockSolver::solveClamped() {
+bool MotorBlockSolver::solveClamped() {
   const auto n = static_cast<std::size_t>(motors_.size());
   // Box-constrained solve by active sets: the free rows are solved with the clamped ones held at
   // their bound; then the free row furthest out of its bounds is clamped, or else the clamped row
   // whose equation pulls it back inside is freed, one change at a time until neither exists.
   std::fill(clamped_.begin(), clamped_.end(), 0);
   delta_.setZero();
+  bool settled = false;
   for (std::size_t pass = 0; pass < 4 * n + 4; ++pass) {
     std::vector<Eigen::Index> free;
     for (std::size_t i = 0; i < n; ++i)
@@ -222,7 +235,10 @@ void MotorBlockSolver::solveClamped() {
         freeRow = i;
       }
     }
-    if (freeRow == n) break;
+    if (freeRow == n) {
+      settled = true;
+      break;
+    }
     clamped_[freeRow] = 0;
   }
   // Should the passes run out (an active-set rule may cycle), no motor leaves its effort bounds.
@@ -232,6 +248,7 @@ void MotorBlockSolver::solveClamped() {
     const double next = std::min<double>(c.m_upperLimit, std::max<double>(c.m_lowerLimit, lambda + delta_[static_cast<Eigen::Index>(i)]));
     delta_[static_cast<Eigen::Index>(i)] = next - lambda;
   }
+  return settled;
 }
 
 }  // namespace kpmp

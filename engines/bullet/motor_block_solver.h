@@ -43,11 +43,14 @@ class MotorBlockSolver final : public btMultiBodyConstraintSolver {
                                          const btContactSolverInfo& info) override;
 
  private:
-  /// Solves the motor block once; returns the sum of squared impulse changes, added to the
-  /// sweep's residual (only read by Bullet when a residual threshold is set, which kpmp never does).
-  btScalar solveMotors();
-  /// solveMotors' box-constrained case: some motor at its effort limit (writes delta_).
-  void solveClamped();
+  /// Solves the motor block once, adding the squared impulse changes to `squared` (the sweep's
+  /// residual, only read by Bullet when a residual threshold is set, which kpmp never does).
+  /// False when the solution is not exact: a singular block (nothing applied) or an active set
+  /// that did not settle (the clamped impulses applied).
+  bool solveMotors(btScalar& squared);
+  /// solveMotors' box-constrained case: some motor at its effort limit (writes delta_). False
+  /// when the active-set passes ran out (delta_ then only clamped into the bounds).
+  bool solveClamped();
   /// J_i . (accumulated joint-space velocity change) of motor row i.
   double rowVelocity(const btMultiBodySolverConstraint& c) const;
   void apply(btMultiBodySolverConstraint& c, double impulse);

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <limits>
 #include <string>
 #include <thread>
 
@@ -527,6 +528,18 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
     const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""}, options);
     CHECK(d.file == path);
     CHECK_THAT(d.message, Catch::Contains("did not finish"));
+  }
+  SECTION("a rule time limit that is not a finite positive number is refused before reasoning") {
+    // An infinite limit overflowed the watchdog's deadline (a library caller's value; the CLI
+    // caps --rule-time-limit at 3600 s).
+    for (const double limit : {0.0, -1.0, std::numeric_limits<double>::infinity(),
+                               std::numeric_limits<double>::quiet_NaN()}) {
+      ReasonerOptions options;
+      options.ruleTimeLimit = limit;
+      options.exitOnOverrun = true;
+      CHECK_THROWS_WITH(reason(*scene, KnowledgeConfig{kOntology, kRules, ""}, options),
+                        Catch::Contains("ruleTimeLimit must be a finite number of seconds > 0"));
+    }
   }
   SECTION("a rules file that redefines a predicate of kpmp's bridge is refused") {
     // `kpmp_bridge:fail_with(_, _, _, _).` made every check of the rules' answers succeed: an

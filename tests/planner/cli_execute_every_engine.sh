@@ -1,7 +1,7 @@
 #!/bin/sh
 # usage: cli_execute_every_engine.sh KPMP SOURCE_DIR WORK_DIR
-# `kpmp execute --engine ode,bullet` (or `all`) replays the plan in each engine from the same
-# drawn starts: each engine's block and its summary line match what `--engine E` alone prints.
+# `kpmp execute --engine ode,bullet` (or `all`) replays the plan in each engine with starts drawn
+# from one seed: each engine's block and its summary line match what `--engine E` alone prints.
 # A malformed list is exit 2 naming --engine.
 set -u
 kpmp=$1 src=$2 work=$3
