@@ -313,6 +313,14 @@ reason(request(Ontology, Individuals, SceneFile, Rules, TimeLimit, Facts, Target
     load_rdf_file(Ontology, ontology),
     check_ontology(Ontology),
     include([F]>>functor(F, object, _), Facts, ObjectFacts),
+    % A role class as objects[i].class typed a pushable object as the target or a fixed one,
+    % and the rules then gave it no manipulation regions, silently.
+    forall(( Individuals == '',
+             member(object(Name, _, Class, _, _, _, _, Line), ObjectFacts),
+             memberchk(Class, ['FixedObject', 'ManipulatableObject', 'TargetObject']) ),
+           fail_with(SceneFile, Line,
+                     "object '~w': class ~w is a role; the role is objects[i].role, and class names a shape class (such as Box) or is left out",
+                     [Name, Class])),
     (   Individuals == ''
     ->  forall(member(F, Facts), assert_fact(F, scene)),
         Source = SceneFile
@@ -339,6 +347,7 @@ reason(request(Ontology, Individuals, SceneFile, Rules, TimeLimit, Facts, Target
     load_rules(Rules, TimeLimit, Module),
     rule_call(Rules, Module, TimeLimit, compute_target_region(TargetIri, TRgn)),
     check_region(Rules, compute_target_region, TRgn),
+    check_target_in_region(Rules, TargetName, ObjectFacts, TRgn),
     rule_call(Rules, Module, TimeLimit, objects_in_target_region(TRgn, InIris)),
     (   is_list(InIris) -> true
     ;   fail_with(Rules, 0, "objects_in_target_region/2 returned ~q, not a list", [InIris])
@@ -918,11 +927,17 @@ short_iri(Iri, Short) :-
 rule_call(Rules, Module, TimeLimit, Goal) :-
     goal_text(Goal, Text),
     % A rule's prints go to stderr, never into kpmp's stdout (which may be JSON).
+    get_time(T0),
     catch(guarded(Rules, with_output_to(string(Out), call_with_time_limit(TimeLimit, once(Module:Goal)))),
           E, true),
     !,
+    get_time(T1),
     (   var(E), Out \== "" -> format(user_error, "~w", [Out]) ; true ),
-    (   var(E) -> true
+    (   var(E), T1 - T0 >= TimeLimit
+    % A rule that caught the time-out went on past the limit and answered anyway.
+    ->  fail_with(Rules, 0, "~w did not finish within ~w s (it went on after the time-out: a rule must not catch time_limit_exceeded)",
+                  [Text, TimeLimit])
+    ;   var(E) -> true
     ;   E == time_limit_exceeded
     ->  fail_with(Rules, 0, "~w did not finish within ~w s", [Text, TimeLimit])
     ;   E = kpmp_failed(_, _, _) -> throw(E)
@@ -943,6 +958,18 @@ arg_text(A, T) :- var(A), !, T = '_'.
 arg_text(A, T) :- atom(A), short_iri(A, T), !.
 arg_text(region(R, _), T) :- !, shallow(R, S), format(atom(T), 'region(~w, ...)', [S]).
 arg_text(A, T) :- shallow(A, S), format(atom(T), '~q', [S]).
+
+%   The target region is the space around the target: one that misses the target's centre left
+%   the target without uncertainty and the planner without a goal it could plan for, silently.
+check_target_in_region(Rules, TargetName, ObjectFacts, Region) :-
+    Region = region(_, box(CX, CY, CZ, HX, HY, HZ)),
+    (   memberchk(object(TargetName, _, _, _, pose(X, Y, Z, _, _, _, _), _, _, _), ObjectFacts),
+        (   abs(X - CX) > HX + 1.0e-9 ; abs(Y - CY) > HY + 1.0e-9 ; abs(Z - CZ) > HZ + 1.0e-9 )
+    ->  fail_with(Rules, 0,
+                  "compute_target_region returned ~q, which does not contain the target's centre (~4f, ~4f, ~4f)",
+                  [Region, X, Y, Z])
+    ;   true
+    ).
 
 check_region(Rules, Pred, Region) :-
     (   valid_region(Region) -> true

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
@@ -16,6 +17,7 @@
 #include <thread>
 
 #include <signal.h>
+#include <sys/resource.h>
 #include <unistd.h>
 #include <utility>
 #include <vector>
@@ -340,26 +342,43 @@ std::string seconds(double s) {
   return buffer;
 }
 
-/// Resident memory of this process in bytes (0 where /proc is not there).
-std::size_t residentBytes() {
+struct MemoryUse {
+  std::uint64_t virtualBytes = 0;
+  std::uint64_t residentBytes = 0;  ///< 0 where /proc is not there
+};
+
+MemoryUse memoryUse() {
+  MemoryUse m;
   std::FILE* f = std::fopen("/proc/self/statm", "r");
-  if (!f) return 0;
+  if (!f) return m;
   unsigned long size = 0, resident = 0;
   const int n = std::fscanf(f, "%lu %lu", &size, &resident);
   std::fclose(f);
   static const long page = sysconf(_SC_PAGESIZE);
-  return n == 2 && page > 0 ? static_cast<std::size_t>(resident) * static_cast<std::size_t>(page) : 0;
+  if (n != 2 || page <= 0) return m;
+  m.virtualBytes = static_cast<std::uint64_t>(size) * static_cast<std::uint64_t>(page);
+  m.residentBytes = static_cast<std::uint64_t>(resident) * static_cast<std::uint64_t>(page);
+  return m;
+}
+
+/// 90 % of the address-space limit (ulimit -v), 0 when there is none.
+std::uint64_t addressSpaceCeiling() {
+  rlimit limit{};
+  if (getrlimit(RLIMIT_AS, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY) return 0;
+  return static_cast<std::uint64_t>(limit.rlim_cur) / 10 * 9;
 }
 
 /// ReasonerOptions::exitOnOverrun: ends the process with `late` unless destroyed within
 /// `seconds` (0 = disarmed), or with `large` once the process has grown by more than
-/// `memoryLimit` bytes since construction (checked every 20 ms).
+/// `memoryLimit` bytes since construction or nears the address-space limit (checked every 20 ms).
 class OverrunWatchdog {
  public:
   OverrunWatchdog(double seconds, Diagnostic late, std::size_t memoryLimit, Diagnostic large) {
     if (!(seconds > 0.0)) return;
-    const std::size_t start = residentBytes();
-    thread_ = std::thread([this, seconds, late = std::move(late), large = std::move(large), start, memoryLimit] {
+    const std::uint64_t start = memoryUse().residentBytes;
+    const std::uint64_t ceiling = addressSpaceCeiling();
+    thread_ = std::thread([this, seconds, late = std::move(late), large = std::move(large), start, memoryLimit,
+                           ceiling] {
       const auto deadline = std::chrono::steady_clock::now() +
                             std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                 std::chrono::duration<double>(std::min(seconds, 1e9)));  // ~30 years
@@ -368,8 +387,11 @@ class OverrunWatchdog {
         const auto now = std::chrono::steady_clock::now();
         if (now >= deadline) exitWith(late);
         done_.wait_until(lock, std::min(deadline, now + std::chrono::milliseconds(20)), [this] { return finished_; });
-        const std::size_t rss = residentBytes();
-        if (!finished_ && start > 0 && rss > start && rss - start > memoryLimit) exitWith(large);
+        const MemoryUse use = memoryUse();
+        if (finished_) break;
+        if (start > 0 && use.residentBytes > start && use.residentBytes - start > memoryLimit) exitWith(large);
+        // Past the address-space limit SWI-Prolog's next allocation aborts the process instead.
+        if (ceiling > 0 && use.virtualBytes > ceiling) exitWith(large);
       }
     });
   }
@@ -431,8 +453,9 @@ ManipulationKnowledge reason(const SceneDescription& scene, const KnowledgeConfi
                            Diagnostic{config.rules, 0, 0, "knowledge.rules",
                                       "the reasoning grew kpmp by more than " +
                                           std::to_string(options.memoryLimit >> 20) +
-                                          " MB: a rule or directive asserts, builds or raises the stack limit without "
-                                          "end (or the ontology or individuals file is far too large)"});
+                                          " MB (or to 90 % of its address-space limit): a rule or directive asserts, "
+                                          "builds, reads an endless file or raises the stack limit without end (or the "
+                                          "ontology or individuals file is far too large)"});
   ensureEngine();
   ThreadEngine threadEngine;
   PlFrame frame;  // every term ref of this call is released on return

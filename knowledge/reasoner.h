@@ -46,7 +46,11 @@ struct ReasonerOptions {
   /// counts from the start of the call, so the first call in a process includes starting
   /// SWI-Prolog: kpmp's own rules on the shipped scenes grow it by 4-8 MB in all. Resident
   /// memory is read from /proc/self/statm every 20 ms; without /proc there is no memory limit.
-  std::size_t memoryLimit = std::size_t{2} << 30;
+  /// 512 MB: SWI-Prolog itself aborts the process (a fatal "Could not allocate memory") when a
+  /// term read from an endless file (a rules file that includes /dev/zero) needs a buffer of
+  /// about 1 GB, so the limit must come first. Under an address-space limit (ulimit -v) the
+  /// process also ends, the same way, once its virtual size reaches 90 % of it.
+  std::size_t memoryLimit = std::size_t{512} << 20;
 };
 
 /// Runs the reasoning process for `scene` with the files of `config`.

@@ -33,7 +33,7 @@ if(TARGET kpmp)
 endif()
 
 # A rules file that asserts without end is stopped at the reasoning's memory limit (here 64 MB;
-# 2 GB by default) with exit code 2, long before the rule time limit or the machine's memory.
+# 512 MB by default) with exit code 2, long before the rule time limit or the machine's memory.
 if(TARGET kpmp)
   add_test(NAME knowledge_cli_rules_growing_without_end_stop_at_the_memory_limit_with_exit_2
     COMMAND sh -c "out=`$<TARGET_FILE:kpmp> knowledge ${PROJECT_SOURCE_DIR}/tests/data/rules/growing_facts.yaml --rule-memory-limit 64 --rule-time-limit 60 2>&1`; rc=$?; echo \"$out\"; test $rc -eq 2 && echo \"$out\" | grep -q 'growing_facts.pl: knowledge.rules: the reasoning grew kpmp by more than 64 MB'")

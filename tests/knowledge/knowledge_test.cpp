@@ -607,6 +607,24 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
         editedRules(dir, "    gripper(G),\n", "    gripper(G), read(T), T == end_of_file,\n");
     CHECK_NOTHROW(reason(*scene, KnowledgeConfig{kOntology, path, ""}));
   }
+  SECTION("a target region that does not contain the target is refused") {
+    // It was accepted: the target then had no uncertainty and the planner found no goal, silently.
+    const std::string path =
+        targetRegionAnsweredBy(dir, "compute_target_region(_, region(r, box(900, 900, 900, 0.1, 0.1, 0.1))) :- !.");
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
+    CHECK(d.file == path);
+    CHECK_THAT(d.message, Catch::Contains("does not contain the target's centre"));
+  }
+  SECTION("a rule that catches the time-out and answers late is refused") {
+    // It answered after the limit and kpmp went on with exit 0.
+    const std::string path =
+        editedRules(dir, "    gripper(G),\n", "    gripper(G), catch((repeat, fail), _, true),\n");
+    ReasonerOptions options;
+    options.ruleTimeLimit = 0.3;
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""}, options);
+    CHECK(d.file == path);
+    CHECK_THAT(d.message, Catch::Contains("did not finish within") && Catch::Contains("went on after the time-out"));
+  }
   SECTION("a rule returning a malformed region") {
     const std::string path = targetRegionAnsweredBy(dir, "compute_target_region(_, nonsense) :- !.");
     const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
@@ -627,6 +645,19 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
     scene->objects[scene->findObject("bottle")].objectClass = "Robot";
     const Diagnostic d = expectError(*scene, shippedConfig());
     CHECK_THAT(d.message, Catch::Contains("ShapedObject"));
+  }
+  SECTION("a role class given as a pushable object's class") {
+    // It passed: the object became a TargetObject or FixedObject and got no regions.
+    scene->sourcePath = "/somewhere/scene.yaml";
+    scene->objects[scene->findObject("bottle")].sourceLine = 17;
+    for (const char* role : {"TargetObject", "FixedObject", "ManipulatableObject"}) {
+      scene->objects[scene->findObject("bottle")].objectClass = role;
+      const Diagnostic d = expectError(*scene, shippedConfig());
+      CHECK(d.file == "/somewhere/scene.yaml");
+      CHECK(d.line == 17);
+      CHECK(d.key == "objects[" + std::to_string(scene->findObject("bottle")) + "].class");
+      CHECK_THAT(d.message, Catch::Contains("bottle") && Catch::Contains(std::string("class ") + role + " is a role"));
+    }
   }
   SECTION("halt in a rule or a directive is an error, not the end of kpmp") {
     for (const auto& [from, to] :
