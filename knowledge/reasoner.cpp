@@ -12,10 +12,12 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <mutex>
 #include <string>
 #include <thread>
 
+#include <dirent.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -361,6 +363,37 @@ MemoryUse memoryUse() {
   return m;
 }
 
+/// Kills every process this one started, and theirs: a child a rule started (shell/1) must
+/// not outlive the command the watchdog ends.
+void killDescendants() {
+  std::vector<std::pair<pid_t, pid_t>> processes;  // (pid, parent pid)
+  DIR* dir = opendir("/proc");
+  if (!dir) return;
+  while (const dirent* entry = readdir(dir)) {
+    const pid_t pid = static_cast<pid_t>(std::atoi(entry->d_name));
+    if (pid <= 0) continue;
+    const std::string path = "/proc/" + std::to_string(pid) + "/stat";
+    std::FILE* f = std::fopen(path.c_str(), "r");
+    if (!f) continue;
+    char buffer[512];
+    const std::size_t n = std::fread(buffer, 1, sizeof buffer - 1, f);
+    std::fclose(f);
+    buffer[n] = '\0';
+    // "pid (comm) state ppid ...", where comm may hold spaces and parentheses.
+    const char* close = std::strrchr(buffer, ')');
+    char state = 0;
+    int parent = 0;
+    if (close && std::sscanf(close + 1, " %c %d", &state, &parent) == 2)
+      processes.emplace_back(pid, static_cast<pid_t>(parent));
+  }
+  closedir(dir);
+  std::vector<pid_t> tree{getpid()};
+  for (std::size_t i = 0; i < tree.size(); ++i)
+    for (const auto& [pid, parent] : processes)
+      if (parent == tree[i]) tree.push_back(pid);
+  for (std::size_t i = 1; i < tree.size(); ++i) kill(tree[i], SIGKILL);
+}
+
 /// 90 % of the address-space limit (ulimit -v), 0 when there is none.
 std::uint64_t addressSpaceCeiling() {
   rlimit limit{};
@@ -414,6 +447,7 @@ class OverrunWatchdog {
   std::thread thread_;
 
   [[noreturn]] static void exitWith(const Diagnostic& d) {
+    killDescendants();
     std::fprintf(stderr, "error: %s\n", d.format().c_str());
     std::fflush(stderr);
     std::_Exit(kExitBadInput);

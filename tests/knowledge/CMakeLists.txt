@@ -39,3 +39,11 @@ if(TARGET kpmp)
     COMMAND sh -c "out=`$<TARGET_FILE:kpmp> knowledge ${PROJECT_SOURCE_DIR}/tests/data/rules/growing_facts.yaml --rule-memory-limit 64 --rule-time-limit 60 2>&1`; rc=$?; echo \"$out\"; test $rc -eq 2 && echo \"$out\" | grep -q 'growing_facts.pl: knowledge.rules: the reasoning grew kpmp by more than 64 MB'")
   set_tests_properties(knowledge_cli_rules_growing_without_end_stop_at_the_memory_limit_with_exit_2 PROPERTIES TIMEOUT 60)
 endif()
+
+# A child process a rule starts (shell/1 blocks past the rule time limit) ends with the command
+# the overall budget stops; it used to run on under init.
+if(TARGET kpmp)
+  add_test(NAME knowledge_cli_a_child_the_rules_start_ends_with_the_command
+    COMMAND sh -c "out=`$<TARGET_FILE:kpmp> knowledge ${PROJECT_SOURCE_DIR}/tests/data/rules/shell_child.yaml --rule-time-limit 0.5 2>&1`; rc=$?; echo \"$out\"; sleep 1; if pgrep -f 'sleep 471[1]' >/dev/null; then pkill -f 'sleep 471[1]'; echo 'the child outlived kpmp'; exit 1; fi; test $rc -eq 2 && echo \"$out\" | grep -q 'did not finish within'")
+  set_tests_properties(knowledge_cli_a_child_the_rules_start_ends_with_the_command PROPERTIES TIMEOUT 90)
+endif()
