@@ -19,7 +19,8 @@ add_test(NAME knowledge_rules_plunit
 # command: the reasoning's overall budget ends it with exit code 2.
 if(TARGET kpmp)
   add_test(NAME knowledge_cli_rules_escaping_the_time_limit_end_with_exit_2
-    COMMAND sh -c "out=`$<TARGET_FILE:kpmp> knowledge ${PROJECT_SOURCE_DIR}/tests/data/rules/sleeping_directive.yaml --rule-time-limit 0.5 2>&1`; rc=$?; echo \"$out\"; test $rc -eq 2 && echo \"$out\" | grep -q 'did not finish within'")
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_knowledge_fails.sh $<TARGET_FILE:kpmp> ${PROJECT_SOURCE_DIR}/tests/data/rules/sleeping_directive.yaml
+            "did not finish within" --rule-time-limit 0.5)
   set_tests_properties(knowledge_cli_rules_escaping_the_time_limit_end_with_exit_2 PROPERTIES TIMEOUT 90)
 endif()
 
@@ -28,7 +29,8 @@ endif()
 # (a CLI test: Catch2's own SIGSEGV handler would replace the one Prolog catches it with).
 if(TARGET kpmp)
   add_test(NAME knowledge_cli_deep_term_printed_by_the_rules_ends_with_exit_2
-    COMMAND sh -c "out=`$<TARGET_FILE:kpmp> knowledge ${PROJECT_SOURCE_DIR}/tests/data/rules/deep_term_printed.yaml 2>&1`; rc=$?; echo \"$out\"; test $rc -eq 2 && echo \"$out\" | grep -q 'deep_term_printed.pl:3: knowledge.rules: print/1: C-stack limit'")
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_knowledge_fails.sh $<TARGET_FILE:kpmp> ${PROJECT_SOURCE_DIR}/tests/data/rules/deep_term_printed.yaml
+            "deep_term_printed.pl:3: knowledge.rules: print/1: C-stack limit")
   set_tests_properties(knowledge_cli_deep_term_printed_by_the_rules_ends_with_exit_2 PROPERTIES TIMEOUT 60)
 endif()
 
@@ -36,7 +38,9 @@ endif()
 # 512 MB by default) with exit code 2, long before the rule time limit or the machine's memory.
 if(TARGET kpmp)
   add_test(NAME knowledge_cli_rules_growing_without_end_stop_at_the_memory_limit_with_exit_2
-    COMMAND sh -c "out=`$<TARGET_FILE:kpmp> knowledge ${PROJECT_SOURCE_DIR}/tests/data/rules/growing_facts.yaml --rule-memory-limit 64 --rule-time-limit 60 2>&1`; rc=$?; echo \"$out\"; test $rc -eq 2 && echo \"$out\" | grep -q 'growing_facts.pl: knowledge.rules: the reasoning grew kpmp by more than 64 MB'")
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_knowledge_fails.sh $<TARGET_FILE:kpmp> ${PROJECT_SOURCE_DIR}/tests/data/rules/growing_facts.yaml
+            "growing_facts.pl: knowledge.rules: the reasoning grew kpmp by more than 64 MB"
+            --rule-memory-limit 64 --rule-time-limit 60)
   set_tests_properties(knowledge_cli_rules_growing_without_end_stop_at_the_memory_limit_with_exit_2 PROPERTIES TIMEOUT 60)
 endif()
 
