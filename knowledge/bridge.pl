@@ -74,9 +74,29 @@ term_message(Term0, Text) :-
     shallow(Term0, 12, Term),
     (   catch(message_to_codes(Term, Codes), _, fail)
     ->  string_codes(Text0, Codes),
-        split_string(Text0, "", "\n ", [Text1]),
+        split_string(Text0, "\n", " ", Lines0),
+        exclude(==(""), Lines0, Lines),
+        one_line(Lines, Text1),
         strip_location(Text1, Text)
     ;   term_string(Term, Text)
+    ).
+
+%   A message in one line, so that an error stays "file:line: key: message": its first line, and
+%   for a stack overflow the innermost frame of the recursion Prolog suspects (the rest is a
+%   backtrace of that frame).
+one_line([], "").
+one_line([First|Rest], Text) :-
+    (   append(_, [Head, Frame|_], Rest),
+        sub_string(Head, _, _, _, "non-terminating recursion")
+    ->  split_string(Frame, "]", " ", Parts),
+        last(Parts, Goal0),
+        (   sub_string(Goal0, B, _, A, ":"), sub_string(Goal0, 0, B, _, M),
+            sub_atom(M, 0, _, _, kpmp_rules_)
+        ->  sub_string(Goal0, _, A, 0, Goal)
+        ;   Goal = Goal0
+        ),
+        format(string(Text), "~s (possible non-terminating recursion in ~s)", [First, Goal])
+    ;   Text = First
     ).
 
 %   "File:Line:Col: Syntax error: ..." -> "Syntax error: ...": the location travels separately.
@@ -972,7 +992,11 @@ check_target_in_region(Rules, TargetName, ObjectFacts, Region) :-
     ).
 
 check_region(Rules, Pred, Region) :-
-    (   valid_region(Region) -> true
+    (   Region = region(Rule, _), atom(Rule), \+ printable_name(Rule)
+    ->  fail_with(Rules, 0,
+                  "~w returned the rule name ~q: it must be 1-~w printable characters (it is printed in reports and plan files)",
+                  [Pred, Rule, 200])
+    ;   valid_region(Region) -> true
     ;   fail_with(Rules, 0,
                   "~w returned ~q, not region(Rule, box(CX, CY, CZ, HX, HY, HZ)) with finite numbers (m), |value| <= 1000, halves >= 0",
                   [Pred, Region])
@@ -982,6 +1006,12 @@ valid_region(region(Rule, box(CX, CY, CZ, HX, HY, HZ))) :-
     atom(Rule),
     maplist(sane_length, [CX, CY, CZ, HX, HY, HZ]),
     maplist([H]>>(H >= 0), [HX, HY, HZ]).
+
+%   Text a terminal shows as it is: no control characters (C0, DEL, C1).
+printable_name(Atom) :-
+    atom_length(Atom, N), N >= 1, N =< 200,
+    atom_codes(Atom, Codes),
+    forall(member(C, Codes), (C >= 0x20, C =\= 0x7f, \+ between(0x80, 0x9f, C))).
 
 %   A finite number of metres no larger than a building: inf, nan and 1e308 are rule bugs.
 sane_length(X) :-

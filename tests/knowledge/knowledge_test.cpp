@@ -625,6 +625,26 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
     CHECK(d.file == path);
     CHECK_THAT(d.message, Catch::Contains("did not finish within") && Catch::Contains("went on after the time-out"));
   }
+  SECTION("a rule recursing without end is reported in one line naming the recursing goal") {
+    // Prolog's own message is six lines of backtrace.
+    const std::string path = targetRegionAnsweredBy(
+        dir, ":- set_prolog_flag(stack_limit, 20000000).\n"
+             "deeper(N) :- M is N + 1, deeper(M), deeper_done(M).\ndeeper_done(_).\n"
+             "compute_target_region(_, _) :- deeper(0), !.");
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
+    CHECK(d.file == path);
+    CHECK_THAT(d.message, Catch::Contains("Stack limit") && Catch::Contains("non-terminating recursion in deeper("));
+    CHECK(d.message.find('\n') == std::string::npos);
+  }
+  SECTION("a rule name with a control character is refused") {
+    // It was printed raw: an escape sequence in a rules file reached the user's terminal.
+    const std::string path = targetRegionAnsweredBy(
+        dir, "compute_target_region(_, region('clear\\e[2Jscreen', box(0.6, 0, 0.5, 0.5, 0.5, 0.5))) :- !.");
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
+    CHECK(d.file == path);
+    CHECK_THAT(d.message, Catch::Contains("printable"));
+    CHECK(d.message.find('\x1b') == std::string::npos);
+  }
   SECTION("a rule returning a malformed region") {
     const std::string path = targetRegionAnsweredBy(dir, "compute_target_region(_, nonsense) :- !.");
     const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
