@@ -16,6 +16,7 @@
 #include <ctime>
 #include <deque>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <optional>
 #include <set>
@@ -319,6 +320,22 @@ pid_t spawnWorker(const std::vector<std::string>& argv, const std::string& outpu
   return pid;
 }
 
+/// The last "error: ..." line of a worker's output (its last 64 KB), or "": a worker that ends
+/// itself (a reasoning overrun exits 2) says why there, and the CSV row should say it too.
+std::string lastErrorLine(const std::string& outputFile) {
+  std::ifstream in(outputFile, std::ios::binary);
+  if (!in) return "";
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  const std::streamoff from = std::max<std::streamoff>(0, size - 65536);
+  in.seekg(from);
+  std::string line, found;
+  while (std::getline(in, line))
+    if (line.rfind("error: ", 0) == 0) found = line;
+  if (found.size() > 500) found = found.substr(0, 500) + "...";
+  return found;
+}
+
 RunResult crashResult(const RunSpec& spec, const std::string& why, double wall) {
   RunResult r = resultFor(spec);
   // The overrides are known without loading the run file; the rest of the parameters are not.
@@ -563,6 +580,8 @@ SweepOutcome runSweep(const SweepSpec& sweep, const SweepOptions& options, RunCo
       std::string why = WIFSIGNALED(status)
                             ? "worker killed by signal " + std::to_string(WTERMSIG(status))
                             : "worker exited with status " + std::to_string(WEXITSTATUS(status));
+      const std::string said = lastErrorLine(c.outputFile);
+      if (!said.empty()) why += " (" + said + ")";
       result = crashResult(c.spec, why + "; its output is in " + c.outputFile, wall);
     } else {
       fs::remove(c.outputFile, ec);

@@ -229,6 +229,26 @@ TEST_CASE("a worker that aborts is recorded as a crash and the sweep goes on eve
   for (const auto& r : readResultsCsv({outcome.csvPath}).rows) CHECK(r.status == "crash");
 }
 
+TEST_CASE("a worker that ends itself with an error line has that line in its row", "[bench][runner]") {
+  // A reasoning overrun ends the worker with exit 2 after printing why; the row said only
+  // "worker exited with status 2".
+  BrokenSweep s;
+  RunContext context(builtinEngines());
+  auto options = s.options("out");
+  options.isolate = true;
+  options.workerArgv = {"/bin/sh", "-c",
+                        "echo 'planning...'; echo 'error: rules.pl: knowledge.rules: the reasoning grew, without end'; "
+                        "echo 'a last word'; exit 2",
+                        "worker"};
+  const auto outcome = runSweep(s.sweep, options, context);
+  CHECK(outcome.failed == 6);
+  for (const auto& r : readResultsCsv({outcome.csvPath}).rows) {
+    CHECK(r.status == "crash");
+    CHECK_THAT(r.error, Catch::StartsWith("worker exited with status 2 (error: rules.pl: knowledge.rules: "
+                                          "the reasoning grew, without end); its output is in "));
+  }
+}
+
 TEST_CASE("shards write separate CSVs that the reports merge", "[bench][runner]") {
   BrokenSweep s;
   RunContext context(builtinEngines());
