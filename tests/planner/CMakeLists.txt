@@ -31,7 +31,7 @@ if(TARGET kpmp)
       COMMAND sh -c "$<TARGET_FILE:kpmp> plan ${PROJECT_SOURCE_DIR}/configs/runs/scenario1.yaml --iterations 3 --quiet; test $? -eq 3")
     # Bad flags are bad input (exit 2) before any planning, never a silent fallback to the run file.
     set(_run ${PROJECT_SOURCE_DIR}/configs/runs/scenario1.yaml)
-    foreach(_flags "--time -1" "--time nan" "--threads 0" "--threads 100000" "--seed -1" "--iterations -1"
+    foreach(_flags "--time -1" "--time nan" "--time 0x1p3" "--time ' 5'" "--seed 0x10" "--threads 0" "--threads 100000" "--seed -1" "--iterations -1"
                    "--engine physx" "--engine ''" "--out /nonexistent_dir/plan.json" "--out /dev/null" "--out ${CMAKE_CURRENT_BINARY_DIR}" "--out ''"
                    "--planner rrt --full-trials" "--planner sst --eager-confidence" "--planner nonsense"
                    "--out /proc/kpmp_plan.json")
