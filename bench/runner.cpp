@@ -64,6 +64,7 @@ const std::vector<ParameterField>& parameterFields() {
       KPMP_FIELD("goal_steered_controls", planner.goalSteeredControls),
       KPMP_FIELD("goal_bias", planner.goalBias),
       KPMP_FIELD("push_bias", planner.pushBias),
+      KPMP_FIELD("arrangement_bias", planner.arrangementBias),
       KPMP_FIELD("validation_trials", planner.validationTrials),
       KPMP_FIELD("validation_success", planner.validationSuccess),
       KPMP_FIELD("path_confidence", planner.pathConfidence),

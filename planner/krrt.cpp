@@ -41,19 +41,26 @@ KRRT::KRRT(const oc::SpaceInformationPtr& si, PlanningContext& context, KrrtSett
       freeProbe_(context.scene(), context.bodies(), context.uncertainty().bodies()) {
   specs_.approximateSolutions = true;
   specs_.directed = true;
+  const auto& bodies = context.bodies().all();
+  for (std::size_t b = 0; b < bodies.size(); ++b)
+    if (bodies[b].role == BodyRole::Manipulatable) arrangementBodies_.push_back(static_cast<BodyId>(b));
 }
+
+namespace {
+std::shared_ptr<ompl::NearestNeighbors<KRRT::Node*>> makeNodeStructure(double rotationWeight) {
+  auto nn = std::make_shared<ompl::NearestNeighborsGNATNoThreadSafety<KRRT::Node*>>();
+  nn->setDistanceFunction([rotationWeight](const KRRT::Node* a, const KRRT::Node* b) {
+    return poseDistance(a->state->ee, b->state->ee, rotationWeight);
+  });
+  return nn;
+}
+}  // namespace
 
 KRRT::~KRRT() { freeMemory(); }
 
 void KRRT::setup() {
   ob::Planner::setup();
-  if (!nn_) {
-    nn_ = std::make_shared<ompl::NearestNeighborsGNATNoThreadSafety<Node*>>();
-    const double w = context_.run().planner.rotationWeight;
-    nn_->setDistanceFunction([w](const Node* a, const Node* b) {
-      return poseDistance(a->state->ee, b->state->ee, w);
-    });
-  }
+  if (!nn_) nn_ = makeNodeStructure(context_.run().planner.rotationWeight);
 }
 
 void KRRT::freeMemory() {
@@ -63,6 +70,8 @@ void KRRT::freeMemory() {
     delete n;
   }
   nodes_.clear();
+  arrangements_.clear();
+  arrangementIndex_.clear();
   if (query_) {
     si_->freeState(query_);
     query_ = nullptr;
@@ -99,7 +108,48 @@ KRRT::Node* KRRT::addNode(Node* parent, const WorldState& state, std::vector<dou
   if (!pending && (nodes_.empty() || node->goalDistance < bestGoalDistance_)) bestGoalDistance_ = node->goalDistance;
   nodes_.push_back(node);
   nn_->add(node);
+  node->arrangement = arrangementOf(state);
+  if (node->arrangement >= 0) arrangements_[static_cast<std::size_t>(node->arrangement)]->add(node);
   return node;
+}
+
+int KRRT::arrangementOf(const WorldState& state) {
+  if (settings_.arrangementBias <= 0.0) return -1;
+  const WorldState& start = context_.startState();
+  std::vector<int> key;
+  key.reserve(2 * arrangementBodies_.size());
+  for (BodyId b : arrangementBodies_) {
+    const Vec3 d = state.bodies[static_cast<std::size_t>(b)].pose.position -
+                   start.bodies[static_cast<std::size_t>(b)].pose.position;
+    key.push_back(static_cast<int>(std::floor(d.x() / KrrtSettings::kArrangementCell + 0.5)));
+    key.push_back(static_cast<int>(std::floor(d.y() / KrrtSettings::kArrangementCell + 0.5)));
+  }
+  const auto found = arrangementIndex_.find(key);
+  if (found != arrangementIndex_.end()) return found->second;
+  const int index = static_cast<int>(arrangements_.size());
+  arrangementIndex_.emplace(std::move(key), index);
+  arrangements_.push_back(makeNodeStructure(context_.run().planner.rotationWeight));
+  return index;
+}
+
+namespace {
+// GNAT finds the element to remove by a nearest query, so a node with the same TCP pose may
+// answer instead and remove() fails; the structure is then rebuilt without the node.
+void removeExactly(ompl::NearestNeighbors<KRRT::Node*>& nn, KRRT::Node* n) {
+  if (nn.remove(n)) return;
+  std::vector<KRRT::Node*> all;
+  nn.list(all);
+  const auto it = std::find(all.begin(), all.end(), n);
+  if (it == all.end()) throw Error("KRRT: a node leaving selection was not in the tree's structure");
+  all.erase(it);
+  nn.clear();
+  nn.add(all);
+}
+}  // namespace
+
+void KRRT::removeFromSelection(Node* n) {
+  removeExactly(*nn_, n);
+  if (n->arrangement >= 0) removeExactly(*arrangements_[static_cast<std::size_t>(n->arrangement)], n);
 }
 
 double KRRT::goalDistanceOf(const Node& node) const {
@@ -110,10 +160,11 @@ double KRRT::goalDistanceOf(const Node& node) const {
       .distance;
 }
 
-KRRT::Node* KRRT::selectNear(const Pose& p) {
+KRRT::Node* KRRT::selectNear(const Pose& p, int arrangement) {
+  const auto& structure = arrangement >= 0 ? arrangements_[static_cast<std::size_t>(arrangement)] : nn_;
   for (;;) {
-    if (nn_->size() == 0) return nullptr;
-    Node* n = const_cast<Node*>(nearest(p));
+    if (structure->size() == 0) return nullptr;
+    Node* n = const_cast<Node*>(nearest(p, arrangement));
     if (!n->pending) return n;
     Evaluation e;
     const bool passed = evaluateEdge(*n->parent, n->u, n->steps, n->iteration, n->freeMotion, e);
@@ -135,7 +186,7 @@ KRRT::Node* KRRT::selectNear(const Pose& p) {
     ++rejectedByConfidence_;
     ++lazilyRejected_;
     // A node that stayed in the structure would be selected and evaluated again forever.
-    if (!nn_->remove(n)) throw Error("KRRT: a node failing its confidence index could not leave the tree");
+    removeFromSelection(n);
   }
 }
 
@@ -174,7 +225,7 @@ void KRRT::checkGoal(Node& node, std::uint64_t iteration) {
   if (!node.particles.empty() && graspableFraction(node) <= settings_.robustnessThreshold) {
     ++rejectedPlans_;
     node.goalRejected = true;
-    nn_->remove(&node);
+    removeFromSelection(&node);
   } else if (settings_.validationTrials <= 0 || validatePlan(node, iteration, stop_)) {
     solution_ = &node;
   } else if (interrupted_) {
@@ -183,16 +234,23 @@ void KRRT::checkGoal(Node& node, std::uint64_t iteration) {
     // Its children would start inside R_goal and fail validation the same way.
     ++rejectedPlans_;
     node.goalRejected = true;
-    nn_->remove(&node);
+    removeFromSelection(&node);
   }
 }
 
-const KRRT::Node* KRRT::nearest(const Pose& p) const {
+const KRRT::Node* KRRT::nearest(const Pose& p, int arrangement) const {
   if (!query_) query_ = static_cast<StateType*>(si_->allocState());
   query_->ee = p;
   Node q;
   q.state = query_;
-  Node* found = nn_->nearest(&q);
+  if (arrangement >= static_cast<int>(arrangements_.size()))
+    throw Error("KRRT: no object arrangement " + std::to_string(arrangement));
+  const auto& structure = arrangement >= 0 ? arrangements_[static_cast<std::size_t>(arrangement)] : nn_;
+  if (structure->size() == 0) {
+    q.state = nullptr;
+    return nullptr;
+  }
+  Node* found = structure->nearest(&q);
   q.state = nullptr;
   return found;
 }
@@ -631,7 +689,15 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     } else {
       pRand = sampler_.sample(rng);
     }
-    Node* near = settings_.lazyConfidence ? selectNear(pRand) : const_cast<Node*>(nearest(pRand));
+    // The draw comes last so that arrangement_bias 0 leaves every other draw of the stream as it was.
+    int arrangement = -1;
+    if (settings_.arrangementBias > 0.0 && arrangements_.size() > 1 && rng.uniform01() < settings_.arrangementBias) {
+      arrangement = rng.uniformInt(0, static_cast<int>(arrangements_.size()) - 1);
+      if (arrangements_[static_cast<std::size_t>(arrangement)]->size() == 0) arrangement = -1;
+    }
+    Node* near = settings_.lazyConfidence ? selectNear(pRand, arrangement)
+                                          : const_cast<Node*>(nearest(pRand, arrangement));
+    if (!near && arrangement >= 0 && !interrupted_) near = selectNear(pRand);  // every node of it failed
     if (!near) break;  // T_max stopped a node's evaluation (the root is evaluated and never removed)
     const int chosen = searchControls(*near, pRand, it, maxTcpSpeed);
     if (interrupted_) break;  // T_max inside a candidate: nothing to count

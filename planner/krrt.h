@@ -29,6 +29,7 @@
 #include <atomic>
 #include <functional>
 #include <limits>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -71,6 +72,15 @@ struct KrrtSettings {
   /// the target region (push_sampler.h) instead of a SampleRandomPose draw: an extension of
   /// Alg. 4 (0 = the paper). Applied after goalBias; B governs the remaining draws.
   double pushBias = 0.4;
+  /// Probability that line 6 picks E_near among the nodes of one object arrangement instead of
+  /// the whole tree: an arrangement is the displacement of every movable object from its start,
+  /// in kArrangementCell cells in x and y; the arrangement is drawn uniformly among those the tree
+  /// holds (in the order it reached them), then its node nearest p_rand is taken. Why: nearly
+  /// every node of a tree leaves the objects where they were, so the nodes after a push that
+  /// cleared the way are almost never nearest a sample near the target, and a problem needing
+  /// two pushes (or a push and an approach) stalls. An extension of Alg. 4 (0 = the paper).
+  double arrangementBias = 0.6;
+  static constexpr double kArrangementCell = 0.02;  ///< m
   /// Plan validation (an extension of Alg. 4 line 13): when E_new reaches R_goal, the path from
   /// the root is replayed open-loop from this many initial states sampled from U_E_init (as
   /// `kpmp execute` does) and accepted as the solution only if at least `validationSuccess` of
@@ -140,6 +150,7 @@ class KRRT : public ompl::base::Planner {
     bool goalRejected = false;
     std::uint64_t iteration = 0;
     bool freeMotion = false;  ///< the edge from the parent is a free motion (free_motion.h)
+    int arrangement = -1;     ///< index into arrangements_ (KrrtSettings::arrangementBias)
   };
 
   KRRT(const ompl::control::SpaceInformationPtr& si, PlanningContext& context, KrrtSettings settings);
@@ -228,10 +239,15 @@ class KRRT : public ompl::base::Planner {
   /// Path confidence: the fraction of the n trials whose state at `node` is graspable.
   double graspableFraction(const Node& node) const;
   /// The node nearest `p` by TCP pose distance (evaluated or not).
-  const Node* nearest(const Pose& p) const;
+  /// `arrangement` >= 0: among that arrangement's nodes only (KrrtSettings::arrangementBias).
+  /// Null if there is none (an arrangement whose nodes all left selection).
+  const Node* nearest(const Pose& p, int arrangement = -1) const;
   /// Line 6 with lazy confidence: the nearest node that has passed its confidence index,
-  /// evaluating pending nodes on the way (those that fail leave the tree). Null only if none is left.
-  Node* selectNear(const Pose& p);
+  /// evaluating pending nodes on the way (those that fail leave the tree). Null only if none is
+  /// left (in that arrangement, for `arrangement` >= 0).
+  Node* selectNear(const Pose& p, int arrangement = -1);
+  /// Object arrangements the tree holds, in the order it reached them.
+  std::size_t arrangementCount() const { return arrangements_.size(); }
   const Node* root() const { return nodes_.empty() ? nullptr : nodes_.front(); }
   /// Every node of the tree, in insertion order (the root first).
   const std::vector<Node*>& nodes() const { return nodes_; }
@@ -257,6 +273,10 @@ class KRRT : public ompl::base::Planner {
   /// Line 13 for an evaluated node (path confidence and plan validation included).
   void checkGoal(Node& node, std::uint64_t iteration);
   double goalDistanceOf(const Node& node) const;
+  /// The arrangement of `state` (created if new); -1 when arrangementBias is 0.
+  int arrangementOf(const WorldState& state);
+  /// Out of nearest-neighbour selection (the node stays owned by nodes_).
+  void removeFromSelection(Node* n);
   void freeMemory();
 
   const ompl::control::SpaceInformation* siC_;
@@ -266,6 +286,11 @@ class KRRT : public ompl::base::Planner {
   PushPoseSampler pushSampler_;
   FreeMotionProbe freeProbe_;
   std::shared_ptr<ompl::NearestNeighbors<Node*>> nn_;
+  /// KrrtSettings::arrangementBias: the movable objects, and per arrangement its cell key and
+  /// its nodes in selection.
+  std::vector<BodyId> arrangementBodies_;
+  std::map<std::vector<int>, int> arrangementIndex_;
+  std::vector<std::shared_ptr<ompl::NearestNeighbors<Node*>>> arrangements_;
   std::vector<Node*> nodes_;
   Node* solution_ = nullptr;
   mutable omplglue::WorldStateSpace::StateType* query_ = nullptr;

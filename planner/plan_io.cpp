@@ -376,7 +376,7 @@ json configJson(const RunConfig& c) {
                    {"velocity_scale", p.velocityScale}, {"rotation_weight", p.rotationWeight},
                    {"steered_controls", p.steeredControls},
                    {"goal_steered_controls", p.goalSteeredControls}, {"goal_bias", p.goalBias},
-                   {"push_bias", p.pushBias}, {"validation_trials", p.validationTrials},
+                   {"push_bias", p.pushBias}, {"arrangement_bias", p.arrangementBias}, {"validation_trials", p.validationTrials},
                    {"validation_success", p.validationSuccess},
                    {"path_confidence", p.pathConfidence},
                    {"predicted_candidates", p.predictedCandidates},
@@ -428,6 +428,7 @@ void readConfig(const json& j, RunConfig& c) {
       optionalInt(p, "goal_steered_controls", "config.planner.goal_steered_controls", q.goalSteeredControls, 0, INT_MAX);
   q.goalBias = optionalNumber(p, "goal_bias", "config.planner.goal_bias", q.goalBias);
   q.pushBias = optionalNumber(p, "push_bias", "config.planner.push_bias", 0.0);  // before push sampling existed
+  q.arrangementBias = optionalNumber(p, "arrangement_bias", "config.planner.arrangement_bias", 0.0);  // before it existed
   q.validationTrials =
       optionalInt(p, "validation_trials", "config.planner.validation_trials", q.validationTrials, 0, INT_MAX);
   q.validationSuccess = optionalNumber(p, "validation_success", "config.planner.validation_success", q.validationSuccess);

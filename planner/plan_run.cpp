@@ -235,6 +235,7 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
     s.goalSteeredControls = run.planner.goalSteeredControls;
     s.goalBias = run.planner.goalBias;
     s.pushBias = run.planner.pushBias;
+    s.arrangementBias = run.planner.arrangementBias;
     s.validationTrials = run.planner.validationTrials;
     s.validationSuccess = run.planner.validationSuccess;
     s.pathConfidence = run.planner.pathConfidence != 0;

@@ -202,7 +202,7 @@ void printRun(const RunConfig& run, std::ostream& out) {
       << " m/rad, seed " << p.seed << ", threads " << p.threads << "\n"
       << "    steered controls " << p.steeredControls << " towards p_rand, "
       << p.goalSteeredControls << " towards R_goal, goal bias " << p.goalBias << ", push bias "
-      << p.pushBias << "\n"
+      << p.pushBias << ", arrangement bias " << p.arrangementBias << "\n"
       << "    plan validation: " << (p.validationTrials > 0 ? std::to_string(p.validationTrials) + " replays, >= " +
                                                            std::to_string(p.validationSuccess) + " to pass"
                                                      : std::string("off")) << "\n"

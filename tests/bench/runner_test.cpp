@@ -148,10 +148,10 @@ TEST_CASE("resume refuses rows whose run used a value the sweep no longer sets",
 TEST_CASE("resume refuses solved rows executed with another trial count", "[bench][runner]") {
   TempDir dir;
   const std::string runs = std::string(KPMP_SOURCE_DIR) + "/configs/runs/scenario1.yaml";
-  // Seed 4 solves scenario1 in ODE in 644 iterations (planner table), so it is executed.
+  // Seed 7 solves scenario1 in ODE in 843 iterations (`kpmp plan --iterations`), so it is executed.
   auto sweepText = [&](int trials) {
-    return "name: t\nruns: [" + runs + "]\nengines: [ode]\nplanners: [krrt]\nseeds: [4]\ntime_limit: 60\n"
-           "set: {threads: 2, max_iterations: 700}\nexecution: {trials: " + std::to_string(trials) + "}\n";
+    return "name: t\nruns: [" + runs + "]\nengines: [ode]\nplanners: [krrt]\nseeds: [7]\ntime_limit: 60\n"
+           "set: {threads: 2, max_iterations: 900}\nexecution: {trials: " + std::to_string(trials) + "}\n";
   };
   writeText(dir.file("sweep.yaml"), sweepText(2));
   RunContext context(builtinEngines());

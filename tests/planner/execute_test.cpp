@@ -13,9 +13,10 @@ using namespace kpmp::test;
 
 namespace {
 /// A plan that reaches R_goal in `scene` (the mock world's), made from makeRun(scene).
-Plan solvedPlan(SceneHandle scene) {
+Plan solvedPlan(SceneHandle scene, std::uint64_t seed = 1) {
   RunConfig run = makeRun(scene);
   run.planner.maxIterations = 3000;
+  run.planner.seed = seed;
   PlanOptions options;
   options.engines = mockRegistry();
   options.threads = 2;
@@ -24,6 +25,7 @@ Plan solvedPlan(SceneHandle scene) {
   return plan;
 }
 
+
 /// `scene`'s knowledge with the blocker's manipulation regions gone: every touch of it breaks a
 /// planning guard.
 ManipulationKnowledge withoutBlockerRegions(const SceneDescription& scene) {
@@ -31,6 +33,22 @@ ManipulationKnowledge withoutBlockerRegions(const SceneDescription& scene) {
   for (auto& o : strict.objects)
     if (o.name == "blocker") o.regions.clear();
   return strict;
+}
+
+ExecutionOptions nominalTrial(Rules judge);
+
+/// A solved plan of the blocked scene whose nominal replay touches the blocker (without the
+/// blocker's manipulation regions it breaks that guard): the first such seed, so that the tests
+/// below do not depend on which plan a planner change makes of seed 1.
+Plan pushingPlan(SceneHandle scene) {
+  const RunConfig run = makeRun(scene);
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    Plan plan = solvedPlan(scene, seed);
+    const auto r = executePlan(plan, run, withoutBlockerRegions(*scene), nominalTrial(Rules::All));
+    if (r.results.at(0).outcome == Validity::OutsideManipulationRegion) return plan;
+  }
+  FAIL("no seed of 1-10 gives a plan that pushes the blocker");
+  return {};
 }
 
 /// One nominal trial with the mock engine, judged by `judge`.
@@ -259,7 +277,7 @@ TEST_CASE("execute refuses a plan whose knowledge files changed, or that the run
 TEST_CASE("the task judge replays past a broken planning guard and both verdicts are reported", "[execute]") {
   auto scene = makeBlockedScene();
   const RunConfig run = makeRun(scene);
-  const Plan plan = solvedPlan(scene);
+  const Plan plan = pushingPlan(scene);
   // The plan pushes the blocker (it ends elsewhere). With its manipulation regions gone every
   // touch breaks a guard, yet the task holds.
   REQUIRE((plan.edges.back().objects[1].mean.position - scene->objects[1].pose.position).norm() > 1e-3);
@@ -306,7 +324,7 @@ TEST_CASE("every rule's verdict is where a replay stopping at the first rule bro
           "[execute]") {
   auto scene = makeBlockedScene();
   const RunConfig run = makeRun(scene);
-  const Plan plan = solvedPlan(scene);
+  const Plan plan = pushingPlan(scene);
   const ManipulationKnowledge strict = withoutBlockerRegions(*scene);
   ExecutionOptions options = nominalTrial(Rules::All);
   const TrialResult guarded = executePlan(plan, run, strict, options).results[0];

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <thread>
 
 #include "planner/plan_run.h"
@@ -146,6 +147,52 @@ TEST_CASE("the expanded node is the one with the nearest end-effector pose", "[k
   }
 }
 
+TEST_CASE("arrangement bias: nodes are grouped by where the movable objects are and E_near is the nearest of one group",
+          "[krrt]") {
+  auto scene = makeBlockedScene();
+  RunConfig run = makeRun(scene);
+  KrrtSettings settings;
+  settings.maxIterations = 300;
+  settings.controlSamples = 4;
+  settings.confidenceSamples = 4;
+  settings.robustnessThreshold = 0.0;
+  settings.pushBias = 0.6;
+  settings.arrangementBias = 1.0;
+  settings.lazyConfidence = false;
+  KrrtHarness h(run, makeKnowledge(*scene), mockRegistry(), 1, settings);
+  h.krrt->solve(ompl::base::plannerNonTerminatingCondition());
+  const auto& nodes = h.krrt->nodes();
+  const BodyId blocker = h.context->bodies().find("blocker");
+  const Vec3 start = h.context->startState().bodies[static_cast<std::size_t>(blocker)].pose.position;
+  // One arrangement per 2 cm cell of the blocker's displacement (the only movable object).
+  std::map<std::pair<int, int>, int> cellOf;
+  for (const auto* n : nodes) {
+    const Vec3 d = n->state->world.bodies[static_cast<std::size_t>(blocker)].pose.position - start;
+    const std::pair<int, int> cell{static_cast<int>(std::floor(d.x() / KrrtSettings::kArrangementCell + 0.5)),
+                                   static_cast<int>(std::floor(d.y() / KrrtSettings::kArrangementCell + 0.5))};
+    REQUIRE(n->arrangement >= 0);
+    const auto [it, fresh] = cellOf.emplace(cell, n->arrangement);
+    CHECK(it->second == n->arrangement);  // one index per cell
+    (void)fresh;
+  }
+  CHECK(h.krrt->arrangementCount() == cellOf.size());
+  REQUIRE(cellOf.size() > 1);  // the pushes moved the blocker out of its first cell
+  CHECK(nodes.front()->arrangement == 0);
+  RegionBiasedPoseSampler sampler(*scene, h.km.targetRegion, 0.5);
+  Rng rng(3);
+  for (int i = 0; i < 100; ++i) {
+    const Pose p = sampler.sample(rng);
+    const int a = static_cast<int>(static_cast<std::size_t>(i) % h.krrt->arrangementCount());
+    double bestD = 1e300;
+    for (const auto* n : nodes)
+      if (n->arrangement == a) bestD = std::min(bestD, poseDistance(n->state->ee, p, run.planner.rotationWeight));
+    const KRRT::Node* got = h.krrt->nearest(p, a);
+    REQUIRE(got);
+    CHECK(got->arrangement == a);
+    CHECK(poseDistance(got->state->ee, p, run.planner.rotationWeight) == Approx(bestD));
+  }
+}
+
 TEST_CASE("direct control sampling keeps the valid candidate ending nearest p_rand", "[krrt]") {
   auto scene = makeBlockedScene();
   RunConfig run = makeRun(scene);
@@ -262,6 +309,10 @@ TEST_CASE("KRRT plans do not depend on the thread count", "[krrt][determinism]")
   requireSamePlan(one, two, false);
   requireSamePlan(one, three, false);
   CHECK(one.stats.treeSize > 1);
+  // Selection within object arrangements draws from the iteration's stream, as the rest.
+  run.planner.arrangementBias = 0.5;
+  requireSamePlan(planMock(run, 1, 11), planMock(run, 3, 11), false);
+  run.planner.arrangementBias = 0.0;
   // The paper's search (all k candidates propagated) is as independent of it.
   run.planner.predictedCandidates = 0;
   const Plan allOne = planMock(run, 1, 11);

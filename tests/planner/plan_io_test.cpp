@@ -52,12 +52,14 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   written.config.planner.pathConfidence = 1;
   written.config.planner.validationTrials = 7;
   written.config.planner.pushBias = 0.25;
+  written.config.planner.arrangementBias = 0.75;
   written.knowledgeHashes = {{"ontology", "0123456789abcdef"}, {"rules", "fedcba9876543210"}};
   writePlanJson(written, path);
   const Plan back = readPlanJson(path);
   CHECK(back.config.planner.pathConfidence == 1);
   CHECK(back.config.planner.validationTrials == 7);
   CHECK(back.config.planner.pushBias == 0.25);
+  CHECK(back.config.planner.arrangementBias == 0.75);
   CHECK(back.knowledgeHashes == written.knowledgeHashes);
 
   CHECK(back.formatVersion == Plan::kFormatVersion);
@@ -102,10 +104,12 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   std::ifstream(path) >> j;
   j.erase("content_hash");
   j["config"]["planner"].erase("push_bias");
+  j["config"]["planner"].erase("arrangement_bias");
   j["config"]["planner"].erase("path_confidence");
   std::ofstream(path) << j.dump();
   const Plan old = readPlanJson(path);
   CHECK(old.config.planner.pushBias == 0.0);
+  CHECK(old.config.planner.arrangementBias == 0.0);
   CHECK(old.config.planner.pathConfidence == 0);
   CHECK(old.edges.size() == plan.edges.size());
   std::remove(path.c_str());
