@@ -1,0 +1,23 @@
+# The planner table (every shipped scene, 10 seeds, T_max = 60 s, B = 0.3, R = 0.3 / 0.6 / 0.9,
+# two planner threads and one run at a time on 2 cores, each solved plan executed 20 times in
+# both engines and judged by the task and by every rule), ODE half, re-recorded with
+# KRRT's arrangement_bias 0.6 (session 16, planner/README.md). The other half:
+# planner_table_arrangement_bullet.yaml.
+#
+#   kpmp bench configs/bench/planner_table_arrangement_ode.yaml --out bench/results/planner_table_arrangement_ode --jobs 1
+name: planner-table-arrangement-ode
+description: >-
+  KRRT with the defaults (B 0.3, per-edge trials, predicted candidates, goal steering at
+  R_goal's centre, settled free-motion trials) at R_threshold 0.3, 0.6 and 0.9 on every shipped
+  scene in ODE, with arrangement_bias 0.6, 10 seeds, T_max = 60 s, two planner threads per run, one run at a time on 2
+  cores, plans executed 20 times in both engines and judged by the task and by every rule.
+runs: [../runs/scenario1.yaml, ../runs/scenario2.yaml, ../runs/scenario3.yaml, ../runs/real_robot.yaml]
+engines: [ode]
+planners: [krrt]
+seeds: 10
+time_limit: 60
+set: {threads: 2, bias: 0.3, path_confidence: 0, predicted_candidates: 1}
+execution: {trials: 20, engines: [ode, bullet]}
+experiments:
+  - name: robustness
+    vary: {robustness_threshold: [0.6, 0.3, 0.9]}
