@@ -87,7 +87,8 @@ TEST_CASE("KRRT with the paper's control search (all k candidates) plans scenari
   // Alg. 4 line 7 as the paper states it: all k candidates propagated, the valid one ending
   // nearest p_rand kept. The scene cases below run the default, predicted order.
   run.planner.predictedCandidates = 0;
-  // Seed 1 solves it in 426 iterations (commit 0384114, `kpmp plan --iterations`).
+  // Seed 1 solves it in 426 iterations (commit 0384114, `kpmp plan --iterations`; the same count
+  // and executions with session 16's arrangement_bias 0.6).
   RunConfig budget = budgeted(run, 1, 470);
   const ExecutionReport r = planReplayExecute(s, budget, "ode");
   INFO("perturbed successes " << r.task.successes << "/20 by the task, " << r.rules.successes << " by every rule");
@@ -106,9 +107,9 @@ TEST_CASE("KRRT with path confidence plans scenario1 in ODE: confidence never ri
   run.planner.pathConfidence = 1;
   run.planner.predictedCandidates = 0;
   run.planner.robustnessThreshold = 0.6;
-  // Seed 4 solves it in 578 iterations (commit 0384114, `kpmp plan --iterations`; seeds 2 and 3
-  // need more than 3000, seed 1 3276).
-  run = budgeted(run, 4, 640);
+  // Seed 4 solves it in 744 iterations (session 16, arrangement_bias 0.6, `kpmp plan
+  // --iterations`; seed 1 in 1585, seed 3 in 1515, seeds 2, 5, 6 not within 744).
+  run = budgeted(run, 4, 820);
   PlanOptions options;
   options.engines = builtinEngines();
   options.engine = "ode";
@@ -128,10 +129,10 @@ TEST_CASE("KRRT with path confidence plans scenario1 in ODE: confidence never ri
   const ExecutionReport perturbed = executePlan(plan, s.run, s.km, exec);
   INFO("perturbed successes " << perturbed.task.successes << "/20 by the task, " << perturbed.rules.successes
                                << " by every rule");
-  // Measured 8/20 by every rule (10/20 for seed 1's plan); the planner's own estimate was c > 0.6
-  // of its 10 trials, so fresh draws find it optimistic. The bound is below that, far above near zero.
+  // Measured 6/20 by every rule (11/20 for seed 1's plan); the planner's own estimate was c > 0.6
+  // of its 10 trials, so fresh draws find it optimistic. The bound is that, far above near zero.
   CHECK(perturbed.rules.successes >= 6);
-  // Measured 12/20 by the task: most.
+  // Measured 14/20 by the task: most.
   CHECK(perturbed.task.successes >= 11);
 }
 
@@ -149,34 +150,27 @@ struct SceneCase {
 
 TEST_CASE("KRRT plans every shipped scene in both engines, and the plans execute under uncertainty",
           "[engine][krrt][scenes]") {
-  // Rows of bench/results/planner_table_centre (commit 0384114; 2 planner threads; iteration
-  // counts do not depend on the thread count), replayed exactly: the same seed, budget about
-  // 10 % above the row's iterations, and the bench's execution stream (seed +
-  // kBenchExecutionSeedOffset), so each plan's successes are the row's own-engine count.
-  // At the default R = 0.6 each case is, among seeds 1-4, the fastest solved seed whose plan
-  // succeeds in most (>= 11) of the 20 executions where there is one; the table's aggregate is
-  // lower (its summary in bench/README.md). scenario3 has none at R = 0.6 (at most 6/20) and is
-  // covered twice: its fastest seed at R = 0.6, and at R = 0.9, where its plans succeed in most.
-  // scenario2 is covered by its fastest seed in ODE at R = 0.6, at R = 0.9 by its faster solved
-  // seed of two in ODE, whose plan succeeds in most, and in Bullet at R = 0.6 by seed 5 (4768
-  // iterations; seeds 1, 2 and 6 unsolved at 8000; seeds 3 and 4 are slower). Every Bullet row
-  // was re-measured in session 15 with `kpmp plan --iterations`, after Bullet's motor rows left
-  // its Gauss-Seidel sweeps for the block solve alone (engines/bullet/motor_block_solver.h),
-  // which changed its plans: among seeds 1-6 the fastest solved seed whose plan does the task in
-  // most of its executions (scenario1: seeds 2-5 unsolved at 3000 iterations; real_robot: seed 3;
-  // scenario3 at R = 0.6: seed 4, at R = 0.9: seed 4, the fastest of three).
+  // Each case is a seed and an iteration budget (about 10 % above what the seed needs; counts do
+  // not depend on the thread count), executed from the bench's execution stream (seed +
+  // kBenchExecutionSeedOffset), so each plan's successes are what a planner-table row of that
+  // seed records in its own engine. Re-chosen in session 16, when arrangement_bias 0.6 changed
+  // the plans, with `kpmp plan --iterations` and `kpmp execute --trials 20`: the fastest solved
+  // seed whose plan does the task in most (>= 11) of its 20 executions, among seeds 1-6, or
+  // among the seeds 1-10 of session 16's A/B runs tried fastest first where those were known
+  // (scenario1 and scenario2 in ODE at R = 0.6, scenario2 in Bullet at R = 0.6 and in ODE at
+  // R = 0.9). scenario2 at R = 0.9 is solved by few seeds (2 of 10 within 12000 iterations).
   const SceneCase c = GENERATE(values<SceneCase>({
-      {"scenario1.yaml", "ode", 0.6, 1, 1000, 15, 15},      // 904 iterations, 15/20 (task 15/20)
-      {"scenario1.yaml", "bullet", 0.6, 1, 880, 16, 17},    // 803, 16/20 (17/20; session 15's Bullet)
-      {"real_robot.yaml", "ode", 0.6, 3, 2300, 11, 12},     // 2096, 11/20 (12/20)
-      {"real_robot.yaml", "bullet", 0.6, 3, 730, 7, 16},    // 665, 7/20 (16/20; session 15's Bullet)
-      {"scenario3.yaml", "ode", 0.6, 3, 600, 5, 12},        // 541, 5/20 (12/20)
-      {"scenario3.yaml", "bullet", 0.6, 4, 190, 12, 17},    // 173, 12/20 (17/20; session 15's Bullet)
-      {"scenario3.yaml", "ode", 0.9, 1, 7570, 14, 15},      // 6878, 14/20 (15/20)
-      {"scenario3.yaml", "bullet", 0.9, 4, 480, 18, 20},    // 436, 18/20 (20/20; session 15's Bullet)
-      {"scenario2.yaml", "ode", 0.6, 2, 3340, 7, 16},       // 3036, 7/20 (16/20)
-      {"scenario2.yaml", "ode", 0.9, 8, 5200, 19, 20},      // 4732, 19/20 (20/20)
-      {"scenario2.yaml", "bullet", 0.6, 5, 5250, 7, 15},    // 4768, 7/20 (15/20; session 15's Bullet)
+      {"scenario1.yaml", "ode", 0.6, 7, 930, 9, 12},        // 843 iterations, 9/20 (task 12/20)
+      {"scenario1.yaml", "bullet", 0.6, 2, 1200, 1, 14},    // 1084, 1/20 (14/20)
+      {"real_robot.yaml", "ode", 0.6, 3, 740, 10, 14},      // 665, 10/20 (14/20)
+      {"real_robot.yaml", "bullet", 0.6, 3, 300, 10, 12},   // 269, 10/20 (12/20)
+      {"scenario3.yaml", "ode", 0.6, 4, 200, 13, 15},       // 175, 13/20 (15/20)
+      {"scenario3.yaml", "bullet", 0.6, 4, 190, 12, 17},    // 173, 12/20 (17/20)
+      {"scenario3.yaml", "ode", 0.9, 6, 780, 10, 16},       // 703, 10/20 (16/20)
+      {"scenario3.yaml", "bullet", 0.9, 2, 540, 10, 13},    // 488, 10/20 (13/20)
+      {"scenario2.yaml", "ode", 0.6, 6, 490, 9, 20},        // 437, 9/20 (20/20)
+      {"scenario2.yaml", "ode", 0.9, 10, 5650, 9, 15},      // 5131, 9/20 (15/20)
+      {"scenario2.yaml", "bullet", 0.6, 8, 1450, 2, 13},    // 1317, 2/20 (13/20)
   }));
   if (!builtinEngines().has(c.engine)) return;
   const Shipped s = load(c.run);
@@ -192,10 +186,10 @@ TEST_CASE("KRRT plans every shipped scene in both engines, and the plans execute
 
 TEST_CASE("settling free motions' trials leaves the real engines' scenario1 plans unchanged",
           "[engine][krrt][free_motion]") {
-  // The pinned scenario1 cases above (seed 1 in both engines), planned again with every
+  // The pinned scenario1 cases above (seed 7 in ODE, 2 in Bullet), planned again with every
   // trial simulated to its end: the same tree, so the same plan, from about a third more steps.
-  for (const auto& [engine, seed, iterations] : {std::tuple<const char*, int, int>{"ode", 1, 1000},
-                                                 std::tuple<const char*, int, int>{"bullet", 1, 1390}}) {
+  for (const auto& [engine, seed, iterations] : {std::tuple<const char*, int, int>{"ode", 7, 930},
+                                                 std::tuple<const char*, int, int>{"bullet", 2, 1200}}) {
     if (!builtinEngines().has(engine)) continue;
     INFO("engine " << engine);
     const RunConfig run = budgeted(scenario1().run, seed, iterations);
@@ -269,12 +263,14 @@ TEST_CASE("execution draws start poses again where an uncertain object penetrate
 TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that passes its replays",
           "[engine][krrt][validation]") {
   // The defaults with validation_trials 20, validation_success 0.6, scenario3 (measured with
-  // `kpmp plan --iterations`): in ODE, seed 4 (commit 0384114), 4 goal-reaching paths fail
-  // validation before one passes (844 iterations; each rejected goal node leaves selection); in
+  // `kpmp plan --iterations`): in ODE, seed 1 (session 16: of seeds 1-10, seed 4 solves sooner,
+  // in 175 iterations, but passes its first goal path; the others are slower), 1 goal-reaching
+  // path fails validation before one passes (460 iterations; a rejected goal node leaves
+  // selection); in
   // Bullet, seed 10 (session 15's Bullet: of seeds 1-14, those solved within 2000 iterations
   // pass their first goal path, the others have rejected some by then), 20 fail first (3790
   // iterations). The executions draw their own initial states (execution seed 1), not the
-  // validation's replays: these plans succeed in 9 (ODE) and 8 (Bullet) of these 20 by every rule. A plan that passes 12 of 20 replays after others failed is partly
+  // validation's replays: these plans succeed in 11 (ODE) and 8 (Bullet) of these 20 by every rule. A plan that passes 12 of 20 replays after others failed is partly
   // chosen by the replays' luck (bench/results/planner_table_validated: 58-66 % of executions
   // succeed in the planning engine on scenario1 and scenario3).
   struct ValidatedCase {
@@ -287,7 +283,7 @@ TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that 
     int minTaskSuccesses;  ///< of the same 20, judged by the task
   };
   const ValidatedCase c = GENERATE(values<ValidatedCase>({
-      {"scenario3.yaml", "ode", 4, 930, true, 7, 15},      // 844 iterations; 9/20 (task 15/20)
+      {"scenario3.yaml", "ode", 1, 510, true, 11, 14},     // 460 iterations, 1 path rejected; 11/20 (task 14/20)
       {"scenario3.yaml", "bullet", 10, 4170, true, 8, 17},  // 3790, 20 paths rejected; 8/20 (17/20; session 15's Bullet)
   }));
   if (!builtinEngines().has(c.engine)) return;
