@@ -32,6 +32,16 @@ EngineRegistry shovingRegistry(double threshold) {
 
 double normalCdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
 
+/// A small search that keeps every edge (R = 0): 4 candidates, 4 trials, `iterations` iterations.
+KrrtSettings smallSearch(std::uint64_t iterations) {
+  KrrtSettings settings;
+  settings.maxIterations = iterations;
+  settings.controlSamples = 4;
+  settings.confidenceSamples = 4;
+  settings.robustnessThreshold = 0.0;
+  return settings;
+}
+
 }  // namespace
 
 TEST_CASE("confidence index equals the fraction of sampled poses for which the control is valid",
@@ -120,12 +130,7 @@ TEST_CASE("confidence index is 1 for a harmless control and 0 for one that alway
 TEST_CASE("the expanded node is the one with the nearest end-effector pose", "[krrt]") {
   auto scene = makeFreeScene();
   RunConfig run = makeRun(scene);
-  KrrtSettings settings;
-  settings.maxIterations = 40;
-  settings.controlSamples = 4;
-  settings.confidenceSamples = 4;
-  settings.robustnessThreshold = 0.0;
-  KrrtHarness h(run, makeKnowledge(*scene), mockRegistry(), 1, settings);
+  KrrtHarness h(run, makeKnowledge(*scene), mockRegistry(), 1, smallSearch(40));
   h.krrt->solve(ompl::base::plannerNonTerminatingCondition());
   const auto& nodes = h.krrt->nodes();
   REQUIRE(nodes.size() > 5);
@@ -151,11 +156,7 @@ TEST_CASE("arrangement bias: nodes are grouped by where the movable objects are 
           "[krrt]") {
   auto scene = makeBlockedScene();
   RunConfig run = makeRun(scene);
-  KrrtSettings settings;
-  settings.maxIterations = 300;
-  settings.controlSamples = 4;
-  settings.confidenceSamples = 4;
-  settings.robustnessThreshold = 0.0;
+  KrrtSettings settings = smallSearch(300);
   settings.pushBias = 0.6;
   settings.arrangementBias = 1.0;
   settings.lazyConfidence = false;
