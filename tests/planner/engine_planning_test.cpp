@@ -266,11 +266,12 @@ TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that 
   // `kpmp plan --iterations`): in ODE, seed 1 (session 16: of seeds 1-10, seed 4 solves sooner,
   // in 175 iterations, but passes its first goal path; the others are slower), 1 goal-reaching
   // path fails validation before one passes (460 iterations; a rejected goal node leaves
-  // selection); in
-  // Bullet, seed 10 (session 15's Bullet: of seeds 1-14, those solved within 2000 iterations
-  // pass their first goal path, the others have rejected some by then), 20 fail first (3790
-  // iterations). The executions draw their own initial states (execution seed 1), not the
-  // validation's replays: these plans succeed in 11 (ODE) and 8 (Bullet) of these 20 by every rule. A plan that passes 12 of 20 replays after others failed is partly
+  // selection); in Bullet, seed 4 passes its first goal path (173 iterations). Bullet has no
+  // case that rejects: with session 16's arrangement_bias none of seeds 2, 3, 5, 6 and 10 is
+  // solved within 4500 iterations (session 15's seed 10 rejected 20 paths before one passed).
+  // The executions draw their own initial states (execution seed 1), not the validation's
+  // replays: these plans succeed in 11 (ODE) and 8 (Bullet) of these 20 by every rule. A plan
+  // that passes 12 of 20 replays after others failed is partly
   // chosen by the replays' luck (bench/results/planner_table_validated: 58-66 % of executions
   // succeed in the planning engine on scenario1 and scenario3).
   struct ValidatedCase {
@@ -284,7 +285,7 @@ TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that 
   };
   const ValidatedCase c = GENERATE(values<ValidatedCase>({
       {"scenario3.yaml", "ode", 1, 510, true, 11, 14},     // 460 iterations, 1 path rejected; 11/20 (task 14/20)
-      {"scenario3.yaml", "bullet", 10, 4170, true, 8, 17},  // 3790, 20 paths rejected; 8/20 (17/20; session 15's Bullet)
+      {"scenario3.yaml", "bullet", 4, 190, false, 8, 12},   // 173, none rejected; 8/20 (12/20)
   }));
   if (!builtinEngines().has(c.engine)) return;
   const Shipped s = load(c.run);
