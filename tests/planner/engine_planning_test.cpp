@@ -268,7 +268,8 @@ TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that 
   // path fails validation before one passes (460 iterations; a rejected goal node leaves
   // selection); in Bullet, seed 4 passes its first goal path (173 iterations). Bullet has no
   // case that rejects: with session 16's arrangement_bias none of seeds 2, 3, 5, 6 and 10 is
-  // solved within 4500 iterations (session 15's seed 10 rejected 20 paths before one passed).
+  // solved within 4500 iterations (session 15's seed 10 rejected 20 paths before one passed);
+  // real_robot seed 3 rejects 49 before one passes at 2394 iterations, too slow for this suite.
   // The executions draw their own initial states (execution seed 1), not the validation's
   // replays: these plans succeed in 11 (ODE) and 8 (Bullet) of these 20 by every rule. A plan
   // that passes 12 of 20 replays after others failed is partly
