@@ -1,7 +1,8 @@
 // KRRT: the paper's knowledge-oriented physics-based kinodynamic RRT (Alg. 4, with Alg. 2-3) as
 // an OMPL planner (ompl::base::Planner over a control SpaceInformation, as OMPL's control planners). Per iteration:
 //  5: p_rand <- SampleRandomPose(K_m, B)           region-biased TCP pose (pose_sampler.h)
-//  6: E_near <- nearest node by TCP pose distance  (OMPL GNAT over |dp| + w * angle)
+//  6: E_near <- nearest node by TCP pose distance  (OMPL GNAT over |dp| + w * angle; with
+//     probability KrrtSettings::arrangementBias among one object arrangement's nodes only)
 //  7: SearchControls: k random controls x random durations in [min, max] steps from E_near
 //     (optionally one of them steered towards p_rand, see KrrtSettings::steeredControls),
 //     each propagated with a validity check at every step (and stopped early on entering
