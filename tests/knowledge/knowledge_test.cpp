@@ -404,6 +404,13 @@ TEST_CASE("individuals can come from a user's OWL file", "[knowledge]") {
 TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
   const std::string dir = scratchDir("errors");
   auto scene = clutteredScene();
+  // The error of rules whose compute_target_region/2 answers with `clause` first; it names them.
+  auto refusedTargetRegion = [&](const std::string& clause) {
+    const std::string path = targetRegionAnsweredBy(dir, clause);
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
+    CHECK(d.file == path);
+    return d;
+  };
 
   SECTION("malformed OWL: file and the XML parser's line") {
     const std::string owl = readFile(kOntology);
@@ -609,10 +616,8 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
   }
   SECTION("a target region that does not contain the target is refused") {
     // It was accepted: the target then had no uncertainty and the planner found no goal, silently.
-    const std::string path =
-        targetRegionAnsweredBy(dir, "compute_target_region(_, region(r, box(900, 900, 900, 0.1, 0.1, 0.1))) :- !.");
-    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
-    CHECK(d.file == path);
+    const Diagnostic d =
+        refusedTargetRegion("compute_target_region(_, region(r, box(900, 900, 900, 0.1, 0.1, 0.1))) :- !.");
     CHECK_THAT(d.message, Catch::Contains("does not contain the target's centre"));
   }
   SECTION("a rule that catches the time-out and answers late is refused") {
@@ -627,28 +632,22 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
   }
   SECTION("a rule recursing without end is reported in one line naming the recursing goal") {
     // Prolog's own message is six lines of backtrace.
-    const std::string path = targetRegionAnsweredBy(
-        dir, ":- set_prolog_flag(stack_limit, 20000000).\n"
-             "deeper(N) :- M is N + 1, deeper(M), deeper_done(M).\ndeeper_done(_).\n"
-             "compute_target_region(_, _) :- deeper(0), !.");
-    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
-    CHECK(d.file == path);
+    const Diagnostic d = refusedTargetRegion(
+        ":- set_prolog_flag(stack_limit, 20000000).\n"
+        "deeper(N) :- M is N + 1, deeper(M), deeper_done(M).\ndeeper_done(_).\n"
+        "compute_target_region(_, _) :- deeper(0), !.");
     CHECK_THAT(d.message, Catch::Contains("Stack limit") && Catch::Contains("non-terminating recursion in deeper("));
     CHECK(d.message.find('\n') == std::string::npos);
   }
   SECTION("a rule name with a control character is refused") {
     // It was printed raw: an escape sequence in a rules file reached the user's terminal.
-    const std::string path = targetRegionAnsweredBy(
-        dir, "compute_target_region(_, region('clear\\e[2Jscreen', box(0.6, 0, 0.5, 0.5, 0.5, 0.5))) :- !.");
-    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
-    CHECK(d.file == path);
+    const Diagnostic d =
+        refusedTargetRegion("compute_target_region(_, region('clear\\e[2Jscreen', box(0.6, 0, 0.5, 0.5, 0.5, 0.5))) :- !.");
     CHECK_THAT(d.message, Catch::Contains("printable"));
     CHECK(d.message.find('\x1b') == std::string::npos);
   }
   SECTION("a rule returning a malformed region") {
-    const std::string path = targetRegionAnsweredBy(dir, "compute_target_region(_, nonsense) :- !.");
-    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
-    CHECK(d.file == path);
+    const Diagnostic d = refusedTargetRegion("compute_target_region(_, nonsense) :- !.");
     CHECK_THAT(d.message, Catch::Contains("nonsense"));
   }
   SECTION("an object class unknown to the ontology names the scene and the class") {
@@ -698,10 +697,8 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
     CHECK_THAT(d.message, Catch::Contains("loading the rules file") && Catch::Contains("did not finish"));
   }
   SECTION("a region with infinite or absurd extents is rejected") {
-    const std::string path =
-        targetRegionAnsweredBy(dir, "compute_target_region(_, region(r, box(0, 0, 0, H, H, H))) :- H is inf, !.");
-    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
-    CHECK(d.file == path);
+    const Diagnostic d =
+        refusedTargetRegion("compute_target_region(_, region(r, box(0, 0, 0, H, H, H))) :- H is inf, !.");
     CHECK_THAT(d.message, Catch::Contains("finite"));
   }
   SECTION("objects_in_target_region naming something that is not in the scene") {
