@@ -411,6 +411,16 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
     CHECK(d.file == path);
     return d;
   };
+  // The error of rules whose gripper/1 call in the shipped rules is followed by `goal`, under a
+  // 0.3 s rule time limit; it names them.
+  auto refusedAfterGripper = [&](const std::string& goal) {
+    const std::string path = editedRules(dir, "    gripper(G),\n", "    gripper(G), " + goal + ",\n");
+    ReasonerOptions options;
+    options.ruleTimeLimit = 0.3;
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""}, options);
+    CHECK(d.file == path);
+    return d;
+  };
 
   SECTION("malformed OWL: file and the XML parser's line") {
     const std::string owl = readFile(kOntology);
@@ -528,12 +538,7 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
     CHECK_THAT(d.message, Catch::Contains("raised") && Catch::Contains("zero_divisor"));
   }
   SECTION("a rule that never ends is stopped by the time limit") {
-    const std::string path =
-        editedRules(dir, "    gripper(G),\n", "    gripper(G), repeat, fail,\n");
-    ReasonerOptions options;
-    options.ruleTimeLimit = 0.3;
-    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""}, options);
-    CHECK(d.file == path);
+    const Diagnostic d = refusedAfterGripper("repeat, fail");
     CHECK_THAT(d.message, Catch::Contains("did not finish"));
   }
   SECTION("a rule time limit that is not a finite positive number is refused before reasoning") {
@@ -622,12 +627,7 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
   }
   SECTION("a rule that catches the time-out and answers late is refused") {
     // It answered after the limit and kpmp went on with exit 0.
-    const std::string path =
-        editedRules(dir, "    gripper(G),\n", "    gripper(G), catch((repeat, fail), _, true),\n");
-    ReasonerOptions options;
-    options.ruleTimeLimit = 0.3;
-    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""}, options);
-    CHECK(d.file == path);
+    const Diagnostic d = refusedAfterGripper("catch((repeat, fail), _, true)");
     CHECK_THAT(d.message, Catch::Contains("did not finish within") && Catch::Contains("went on after the time-out"));
   }
   SECTION("a rule recursing without end is reported in one line naming the recursing goal") {
