@@ -13,6 +13,7 @@ kpmp_add_library(kpmp_planner kpmp::planner
     goal_region.cpp
     pose_sampler.cpp
     push_sampler.cpp
+    approach_clearance.cpp
     worker_pool.cpp
     context.cpp
     free_motion.cpp

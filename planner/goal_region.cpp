@@ -21,10 +21,10 @@ double poseDistance(const Pose& a, const Pose& b, double rotationWeight) {
 }
 
 namespace {
-/// Corners (TCP frame) of the bounding boxes of the hand's collision shapes: every link in the
-/// subtree below the arm joint nearest the TCP, which moves rigidly with it (the fingers at
-/// `finger`, their held value).
-std::vector<Vec3> handCorners(const RobotModel& robot, int tcpLink, double finger) {
+/// Bounding boxes (TCP frame) of the hand's collision shapes: every link in the subtree below the
+/// arm joint nearest the TCP, which moves rigidly with it (the fingers at `finger`, their held
+/// value).
+std::vector<Box> handBoxesOf(const RobotModel& robot, int tcpLink, double finger) {
   const auto& links = robot.links();
   const auto& joints = robot.joints();
   auto isArm = [](JointType t) { return t == JointType::Revolute || t == JointType::Continuous; };
@@ -37,8 +37,8 @@ std::vector<Vec3> handCorners(const RobotModel& robot, int tcpLink, double finge
     }
     l = j.parentLink;
   }
-  std::vector<Vec3> corners;
-  if (handRoot < 0) return corners;
+  std::vector<Box> boxes;
+  if (handRoot < 0) return boxes;
   const std::vector<double> q(robot.dof(), 0.0);
   const std::vector<Pose> poses = robot.linkPoses(Pose(), q, finger);
   const Pose tcpInverse = poses[static_cast<std::size_t>(tcpLink)].inverse();
@@ -55,11 +55,21 @@ std::vector<Vec3> handCorners(const RobotModel& robot, int tcpLink, double finge
     }
     if (!inHand) continue;
     for (const CollisionShape& c : links[l].collisions) {
-      const Pose inTcp = tcpInverse * poses[l] * c.origin;
-      const Vec3 h = c.shape.localHalfExtents();
-      for (int s = 0; s < 8; ++s)
-        corners.push_back(inTcp * Vec3((s & 1 ? 1 : -1) * h.x(), (s & 2 ? 1 : -1) * h.y(), (s & 4 ? 1 : -1) * h.z()));
+      Box b;
+      b.pose = tcpInverse * poses[l] * c.origin;
+      b.halfExtents = c.shape.localHalfExtents();
+      boxes.push_back(b);
     }
+  }
+  return boxes;
+}
+
+std::vector<Vec3> cornersOf(const std::vector<Box>& boxes) {
+  std::vector<Vec3> corners;
+  for (const Box& b : boxes) {
+    const Vec3& h = b.halfExtents;
+    for (int s = 0; s < 8; ++s)
+      corners.push_back(b.pose * Vec3((s & 1 ? 1 : -1) * h.x(), (s & 2 ? 1 : -1) * h.y(), (s & 4 ? 1 : -1) * h.z()));
   }
   return corners;
 }
@@ -86,7 +96,8 @@ GoalRegion::GoalRegion(SceneHandle scene, const GoalConfig& config, double rotat
   }
   const int tcpLink = robot.findLink(scene_->robot.endEffector);
   if (tcpLink >= 0) {
-    const std::vector<Vec3> corners = handCorners(robot, tcpLink, heldFinger_);
+    handBoxes_ = handBoxesOf(robot, tcpLink, heldFinger_);
+    const std::vector<Vec3> corners = cornersOf(handBoxes_);
     const Pose& target = scene_->objects[static_cast<std::size_t>(scene_->targetIndex())].pose;
     const double height = target.position.z() - scene_->table.topHeight();
     // A level side grasp has TCP x pointing down (up when the closing axis is flipped): a corner

@@ -92,6 +92,11 @@ class GoalRegion {
   /// in [-yawSpread, yawSpread] (exact for boxes; 64 angles for the round shapes, whose width
   /// does not change with yaw when they stand upright).
   double widestHalfWidth(const Pose& target, const Vec3& axis, double yawSpread) const;
+  /// Bounding boxes (TCP frame) of the hand's collision shapes: every link in the subtree below
+  /// the arm joint nearest the TCP, which moves rigidly with it (the fingers at the held opening).
+  const std::vector<Box>& handBoxes() const { return handBoxes_; }
+  /// m, the finger pads' extent along the approach axis (TCP z).
+  double fingerLength() const { return fingerLength_; }
   double opening() const { return opening_; }
   double heldFingerPosition() const { return heldFinger_; }
   const GoalConfig& config() const { return config_; }
@@ -106,6 +111,7 @@ class GoalRegion {
   double fingerLength_ = 0.0;      ///< m, pad extent along the approach axis (TCP z)
   double fingerHalfHeight_ = 0.0;  ///< m, pad half extent along TCP x
   double approachPitch_ = 0.0;     ///< rad, see approachPitch()
+  std::vector<Box> handBoxes_;
 };
 
 /// Why R_goal is empty for `target` at its pose with uncertainty `targetSigma` under `run`'s goal

@@ -38,7 +38,8 @@ KRRT::KRRT(const oc::SpaceInformationPtr& si, PlanningContext& context, KrrtSett
       settings_(settings),
       sampler_(context.scene(), context.knowledge().targetRegion, settings.bias),
       pushSampler_(context.scene(), context.knowledge()),
-      freeProbe_(context.scene(), context.bodies(), context.uncertainty().bodies()) {
+      freeProbe_(context.scene(), context.bodies(), context.uncertainty().bodies()),
+      clearance_(context.scene(), context.bodies(), context.goal(), context.uncertainty().bodies()) {
   specs_.approximateSolutions = true;
   specs_.directed = true;
   const auto& bodies = context.bodies().all();
@@ -61,6 +62,7 @@ KRRT::~KRRT() { freeMemory(); }
 void KRRT::setup() {
   ob::Planner::setup();
   if (!nn_) nn_ = makeNodeStructure(context_.run().planner.rotationWeight);
+  if (!openNodes_) openNodes_ = makeNodeStructure(context_.run().planner.rotationWeight);
 }
 
 void KRRT::freeMemory() {
@@ -72,6 +74,8 @@ void KRRT::freeMemory() {
   nodes_.clear();
   arrangements_.clear();
   arrangementIndex_.clear();
+  arrangementOpen_.clear();
+  if (openNodes_) openNodes_->clear();
   if (query_) {
     si_->freeState(query_);
     query_ = nullptr;
@@ -108,12 +112,15 @@ KRRT::Node* KRRT::addNode(Node* parent, const WorldState& state, std::vector<dou
   if (!pending && (nodes_.empty() || node->goalDistance < bestGoalDistance_)) bestGoalDistance_ = node->goalDistance;
   nodes_.push_back(node);
   nn_->add(node);
-  node->arrangement = arrangementOf(state);
-  if (node->arrangement >= 0) arrangements_[static_cast<std::size_t>(node->arrangement)]->add(node);
+  node->arrangement = arrangementOf(state, node->region);
+  if (node->arrangement >= 0) {
+    arrangements_[static_cast<std::size_t>(node->arrangement)]->add(node);
+    if (arrangementOpen_[static_cast<std::size_t>(node->arrangement)]) openNodes_->add(node);
+  }
   return node;
 }
 
-int KRRT::arrangementOf(const WorldState& state) {
+int KRRT::arrangementOf(const WorldState& state, const UncertaintyRegion& region) {
   if (settings_.arrangementBias <= 0.0) return -1;
   const WorldState& start = context_.startState();
   std::vector<int> key;
@@ -129,6 +136,7 @@ int KRRT::arrangementOf(const WorldState& state) {
   const int index = static_cast<int>(arrangements_.size());
   arrangementIndex_.emplace(std::move(key), index);
   arrangements_.push_back(makeNodeStructure(context_.run().planner.rotationWeight));
+  arrangementOpen_.push_back(clearance_.open(state, region, context_.targetSigma(region)) ? 1 : 0);
   return index;
 }
 
@@ -149,7 +157,9 @@ void removeExactly(ompl::NearestNeighbors<KRRT::Node*>& nn, KRRT::Node* n) {
 
 void KRRT::removeFromSelection(Node* n) {
   removeExactly(*nn_, n);
-  if (n->arrangement >= 0) removeExactly(*arrangements_[static_cast<std::size_t>(n->arrangement)], n);
+  if (n->arrangement < 0) return;
+  removeExactly(*arrangements_[static_cast<std::size_t>(n->arrangement)], n);
+  if (arrangementOpen_[static_cast<std::size_t>(n->arrangement)]) removeExactly(*openNodes_, n);
 }
 
 double KRRT::goalDistanceOf(const Node& node) const {
@@ -160,8 +170,15 @@ double KRRT::goalDistanceOf(const Node& node) const {
       .distance;
 }
 
+const std::shared_ptr<ompl::NearestNeighbors<KRRT::Node*>>& KRRT::structureOf(int arrangement) const {
+  if (arrangement == kOpenArrangements) return openNodes_;
+  if (arrangement >= static_cast<int>(arrangements_.size()) || arrangement < -1)
+    throw Error("KRRT: no object arrangement " + std::to_string(arrangement));
+  return arrangement >= 0 ? arrangements_[static_cast<std::size_t>(arrangement)] : nn_;
+}
+
 KRRT::Node* KRRT::selectNear(const Pose& p, int arrangement) {
-  const auto& structure = arrangement >= 0 ? arrangements_[static_cast<std::size_t>(arrangement)] : nn_;
+  const auto& structure = structureOf(arrangement);
   for (;;) {
     if (structure->size() == 0) return nullptr;
     Node* n = const_cast<Node*>(nearest(p, arrangement));
@@ -243,9 +260,7 @@ const KRRT::Node* KRRT::nearest(const Pose& p, int arrangement) const {
   query_->ee = p;
   Node q;
   q.state = query_;
-  if (arrangement >= static_cast<int>(arrangements_.size()))
-    throw Error("KRRT: no object arrangement " + std::to_string(arrangement));
-  const auto& structure = arrangement >= 0 ? arrangements_[static_cast<std::size_t>(arrangement)] : nn_;
+  const auto& structure = structureOf(arrangement);
   if (structure->size() == 0) {
     q.state = nullptr;
     return nullptr;
@@ -692,12 +707,16 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     // The draw comes last so that arrangement_bias 0 leaves every other draw of the stream as it was.
     int arrangement = -1;
     if (settings_.arrangementBias > 0.0 && arrangements_.size() > 1 && rng.uniform01() < settings_.arrangementBias) {
-      arrangement = rng.uniformInt(0, static_cast<int>(arrangements_.size()) - 1);
-      if (arrangements_[static_cast<std::size_t>(arrangement)]->size() == 0) arrangement = -1;
+      if (!arrangementOpen_.front() && openNodes_->size() > 0) {
+        arrangement = kOpenArrangements;
+      } else {
+        arrangement = rng.uniformInt(0, static_cast<int>(arrangements_.size()) - 1);
+        if (arrangements_[static_cast<std::size_t>(arrangement)]->size() == 0) arrangement = -1;
+      }
     }
     Node* near = settings_.lazyConfidence ? selectNear(pRand, arrangement)
                                           : const_cast<Node*>(nearest(pRand, arrangement));
-    if (!near && arrangement >= 0 && !interrupted_) near = selectNear(pRand);  // every node of it failed
+    if (!near && arrangement != -1 && !interrupted_) near = selectNear(pRand);  // every node of it failed
     if (!near) break;  // T_max stopped a node's evaluation (the root is evaluated and never removed)
     const int chosen = searchControls(*near, pRand, it, maxTcpSpeed);
     if (interrupted_) break;  // T_max inside a candidate: nothing to count

@@ -2,7 +2,8 @@
 // an OMPL planner (ompl::base::Planner over a control SpaceInformation, as OMPL's control planners). Per iteration:
 //  5: p_rand <- SampleRandomPose(K_m, B)           region-biased TCP pose (pose_sampler.h)
 //  6: E_near <- nearest node by TCP pose distance  (OMPL GNAT over |dp| + w * angle; with
-//     probability KrrtSettings::arrangementBias among one object arrangement's nodes only)
+//     probability KrrtSettings::arrangementBias among one object arrangement's nodes only, or
+//     among the arrangements that leave room for the hand, approach_clearance.h)
 //  7: SearchControls: k random controls x random durations in [min, max] steps from E_near
 //     (optionally one of them steered towards p_rand, see KrrtSettings::steeredControls),
 //     each propagated with a validity check at every step (and stopped early on entering
@@ -37,6 +38,7 @@
 #include <ompl/control/planners/PlannerIncludes.h>
 #include <ompl/datastructures/NearestNeighbors.h>
 
+#include "planner/approach_clearance.h"
 #include "planner/context.h"
 #include "planner/ompl_glue.h"
 #include "planner/push_sampler.h"
@@ -79,7 +81,12 @@ struct KrrtSettings {
   /// holds (in the order it reached them), then its node nearest p_rand is taken. Why: nearly
   /// every node of a tree leaves the objects where they were, so the nodes after a push that
   /// cleared the way are almost never nearest a sample near the target, and a problem needing
-  /// two pushes (or a push and an approach) stalls. An extension of Alg. 4 (0 = the paper).
+  /// two pushes (or a push and an approach) stalls. When the start arrangement leaves no room
+  /// for the hand at R_goal (ApproachClearance, approach_clearance.h) and the tree holds
+  /// arrangements that do, the draw is instead the nearest node among all of those ("open")
+  /// arrangements: the search goes on where a push has cleared the way, not in one of the
+  /// hundreds of arrangements that nudged a box by a centimetre. With an open start the test
+  /// tells nothing apart and is not used. An extension of Alg. 4 (0 = the paper).
   double arrangementBias = 0.6;
   static constexpr double kArrangementCell = 0.02;  ///< m
   /// Plan validation (an extension of Alg. 4 line 13): when E_new reaches R_goal, the path from
@@ -240,15 +247,20 @@ class KRRT : public ompl::base::Planner {
   /// Path confidence: the fraction of the n trials whose state at `node` is graspable.
   double graspableFraction(const Node& node) const;
   /// The node nearest `p` by TCP pose distance (evaluated or not).
-  /// `arrangement` >= 0: among that arrangement's nodes only (KrrtSettings::arrangementBias).
+  /// `arrangement` >= 0: among that arrangement's nodes only (KrrtSettings::arrangementBias);
+  /// kOpenArrangements: among the nodes of every open arrangement.
   /// Null if there is none (an arrangement whose nodes all left selection).
   const Node* nearest(const Pose& p, int arrangement = -1) const;
   /// Line 6 with lazy confidence: the nearest node that has passed its confidence index,
   /// evaluating pending nodes on the way (those that fail leave the tree). Null only if none is
   /// left (in that arrangement, for `arrangement` >= 0).
   Node* selectNear(const Pose& p, int arrangement = -1);
+  /// `arrangement` for nearest() / selectNear(): the nodes of every open arrangement.
+  static constexpr int kOpenArrangements = -2;
   /// Object arrangements the tree holds, in the order it reached them.
   std::size_t arrangementCount() const { return arrangements_.size(); }
+  /// Whether arrangement `a` leaves room for the hand at R_goal (ApproachClearance).
+  bool arrangementOpen(std::size_t a) const { return arrangementOpen_.at(a) != 0; }
   const Node* root() const { return nodes_.empty() ? nullptr : nodes_.front(); }
   /// Every node of the tree, in insertion order (the root first).
   const std::vector<Node*>& nodes() const { return nodes_; }
@@ -274,8 +286,11 @@ class KRRT : public ompl::base::Planner {
   /// Line 13 for an evaluated node (path confidence and plan validation included).
   void checkGoal(Node& node, std::uint64_t iteration);
   double goalDistanceOf(const Node& node) const;
-  /// The arrangement of `state` (created if new); -1 when arrangementBias is 0.
-  int arrangementOf(const WorldState& state);
+  /// The arrangement of `state` (created if new, its openness judged with `region`); -1 when
+  /// arrangementBias is 0.
+  int arrangementOf(const WorldState& state, const UncertaintyRegion& region);
+  /// The nearest-neighbour structure `nearest(p, arrangement)` searches.
+  const std::shared_ptr<ompl::NearestNeighbors<Node*>>& structureOf(int arrangement) const;
   /// Out of nearest-neighbour selection (the node stays owned by nodes_).
   void removeFromSelection(Node* n);
   void freeMemory();
@@ -286,12 +301,15 @@ class KRRT : public ompl::base::Planner {
   RegionBiasedPoseSampler sampler_;
   PushPoseSampler pushSampler_;
   FreeMotionProbe freeProbe_;
+  ApproachClearance clearance_;
   std::shared_ptr<ompl::NearestNeighbors<Node*>> nn_;
-  /// KrrtSettings::arrangementBias: the movable objects, and per arrangement its cell key and
-  /// its nodes in selection.
+  /// KrrtSettings::arrangementBias: the movable objects, and per arrangement its cell key, its
+  /// nodes in selection and whether it is open; the nodes in selection of every open one.
   std::vector<BodyId> arrangementBodies_;
   std::map<std::vector<int>, int> arrangementIndex_;
   std::vector<std::shared_ptr<ompl::NearestNeighbors<Node*>>> arrangements_;
+  std::vector<char> arrangementOpen_;
+  std::shared_ptr<ompl::NearestNeighbors<Node*>> openNodes_;
   std::vector<Node*> nodes_;
   Node* solution_ = nullptr;
   mutable omplglue::WorldStateSpace::StateType* query_ = nullptr;

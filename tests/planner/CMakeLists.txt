@@ -9,6 +9,7 @@ kpmp_add_test(planner_tests
     goal_region_test.cpp
     pose_sampler_test.cpp
     push_sampler_test.cpp
+    approach_clearance_test.cpp
     krrt_test.cpp
     plan_io_test.cpp
     execute_test.cpp

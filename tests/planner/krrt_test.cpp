@@ -5,6 +5,7 @@
 #include <map>
 #include <thread>
 
+#include "planner/approach_clearance.h"
 #include "planner/plan_run.h"
 #include "tests/planner/harness.h"
 
@@ -192,6 +193,48 @@ TEST_CASE("arrangement bias: nodes are grouped by where the movable objects are 
     CHECK(got->arrangement == a);
     CHECK(poseDistance(got->state->ee, p, run.planner.rotationWeight) == Approx(bestD));
   }
+}
+
+TEST_CASE("arrangement bias with a blocked start: each arrangement's openness is the hand's clearance and the open ones share one structure",
+          "[krrt]") {
+  auto scene = makeEnclosedScene();
+  RunConfig run = makeRun(scene);
+  KrrtSettings settings = smallSearch(2000);
+  settings.pushBias = 0.6;
+  settings.arrangementBias = 1.0;
+  settings.lazyConfidence = false;
+  KrrtHarness h(run, makeKnowledge(*scene), mockRegistry(), 1, settings);
+  h.krrt->solve(ompl::base::plannerNonTerminatingCondition());
+  const auto& nodes = h.krrt->nodes();
+  const ApproachClearance clearance(*scene, h.context->bodies(), h.context->goal(), h.context->uncertainty().bodies());
+  // The first node of each arrangement decided its openness.
+  std::map<int, const KRRT::Node*> first;
+  for (const auto* n : nodes) first.emplace(n->arrangement, n);
+  REQUIRE(first.size() == h.krrt->arrangementCount());
+  std::size_t open = 0;
+  for (const auto& [a, n] : first) {
+    const bool expected = clearance.open(n->state->world, n->region, h.context->targetSigma(n->region));
+    CHECK(h.krrt->arrangementOpen(static_cast<std::size_t>(a)) == expected);
+    open += expected ? 1 : 0;
+  }
+  CHECK_FALSE(h.krrt->arrangementOpen(0));  // the front box is in the way at the start
+  // The pushes carried the front box (it moves with the gripper in the mock) out of the way.
+  REQUIRE(open > 0);
+  REQUIRE(open < first.size());
+  RegionBiasedPoseSampler sampler(*scene, h.km.targetRegion, 0.5);
+  Rng rng(5);
+  for (int i = 0; i < 100; ++i) {
+    const Pose p = sampler.sample(rng);
+    double bestD = 1e300;
+    for (const auto* n : nodes)
+      if (h.krrt->arrangementOpen(static_cast<std::size_t>(n->arrangement)))
+        bestD = std::min(bestD, poseDistance(n->state->ee, p, run.planner.rotationWeight));
+    const KRRT::Node* got = h.krrt->nearest(p, KRRT::kOpenArrangements);
+    REQUIRE(got);
+    CHECK(h.krrt->arrangementOpen(static_cast<std::size_t>(got->arrangement)));
+    CHECK(poseDistance(got->state->ee, p, run.planner.rotationWeight) == Approx(bestD));
+  }
+  CHECK_THROWS_AS(h.krrt->nearest(Pose(), -3), Error);
 }
 
 TEST_CASE("direct control sampling keeps the valid candidate ending nearest p_rand", "[krrt]") {

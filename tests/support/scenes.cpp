@@ -61,6 +61,19 @@ std::shared_ptr<SceneDescription> makeBlockedScene() {
   return scene;
 }
 
+std::shared_ptr<SceneDescription> makeEnclosedScene() {
+  auto scene = makeFreeScene();
+  scene->name = "enclosed";
+  const double top = scene->table.topHeight();
+  scene->objects.push_back(object("left_wall", BodyRole::Fixed, Shape::box(Vec3(0.30, 0.04, 0.20)),
+                                  Vec3(0.72, 0.12, 0), top, 0.0));
+  scene->objects.push_back(object("right_wall", BodyRole::Fixed, Shape::box(Vec3(0.30, 0.04, 0.20)),
+                                  Vec3(0.72, -0.12, 0), top, 0.0));
+  scene->objects.push_back(object("front_box", BodyRole::Manipulatable, Shape::box(Vec3(0.06, 0.16, 0.10)),
+                                  Vec3(0.60, 0.0, 0), top, 0.3));
+  return scene;
+}
+
 RunConfig makeRun(SceneHandle scene) {
   RunConfig run;
   run.scene = std::move(scene);

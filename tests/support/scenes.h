@@ -20,6 +20,10 @@ std::shared_ptr<SceneDescription> makeFreeScene();
 /// makeFreeScene plus "blocker" (manipulatable box 0.06 x 0.12 x 0.10 at (0.57, 0)) and "wall"
 /// (fixed box 0.12 x 0.04 x 0.20 at (0.72, 0.11)), as in configs/scenes/scenario1.yaml.
 std::shared_ptr<SceneDescription> makeBlockedScene();
+/// makeFreeScene plus fixed walls on either side of the target ("left_wall", "right_wall": boxes
+/// 0.30 x 0.04 x 0.20 at (0.72, +-0.12)) and "front_box" (manipulatable box 0.06 x 0.16 x 0.10
+/// at (0.60, 0)), which stands where the gripper body must be at every pre-grasp heading.
+std::shared_ptr<SceneDescription> makeEnclosedScene();
 
 /// A RunConfig over `scene`: engine "mock", dt 0.01 s, 1 thread, 200 iterations, durations
 /// [5, 20] steps; other parameters at their defaults.
