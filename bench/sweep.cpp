@@ -37,6 +37,7 @@ const std::vector<SweepParameter>& sweepParameters() {
       {"goal_bias", false, 0.0, 1.0, "KRRT probability of p_rand in R_goal"},
       {"push_bias", false, 0.0, 1.0, "KRRT probability of p_rand = a push pose"},
       {"arrangement_bias", false, 0.0, 1.0, "KRRT probability of E_near from one object arrangement"},
+      {"approach_clearance", true, 0, 1, "KRRT 1 = arrangements drawn among those leaving room for the hand"},
       {"validation_trials", true, 0, 10000, "KRRT open-loop replays validating a plan"},
       {"validation_success", false, 0.0, 1.0, "KRRT success fraction a plan must reach"},
       {"path_confidence", true, 0, 1, "KRRT 1 = confidence trials carried along the path"},

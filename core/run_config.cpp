@@ -11,7 +11,8 @@
 //   planner: R {type, max_time, max_iterations, bias, robustness_threshold, confidence_samples,
 //               control_samples, control_duration: [min, max] steps, velocity_scale,
 //               rotation_weight, steered_controls, goal_steered_controls, goal_bias, push_bias,
-//               arrangement_bias, validation_trials, validation_success, path_confidence (0 | 1),
+//               arrangement_bias, approach_clearance (0 | 1), validation_trials,
+//               validation_success, path_confidence (0 | 1),
 //               predicted_candidates (0 | 1), seed,
 //               threads}
 #include "core/run_config.h"
@@ -120,7 +121,8 @@ void parsePlanner(MapReader& top, PlannerConfig& planner) {
                 {"type", "max_time", "max_iterations", "bias", "robustness_threshold",
                  "confidence_samples", "control_samples", "control_duration", "velocity_scale",
                  "rotation_weight", "steered_controls", "goal_steered_controls", "goal_bias",
-                 "push_bias", "arrangement_bias", "validation_trials", "validation_success", "path_confidence",
+                 "push_bias", "arrangement_bias", "approach_clearance", "validation_trials", "validation_success",
+                 "path_confidence",
                  "predicted_candidates", "seed", "threads"});
   if (!map.ok()) return;
   map.string("type", planner.type, Need::Optional);
@@ -153,6 +155,7 @@ void parsePlanner(MapReader& top, PlannerConfig& planner) {
   map.number("goal_bias", planner.goalBias, Need::Optional);
   map.number("push_bias", planner.pushBias, Need::Optional);
   map.number("arrangement_bias", planner.arrangementBias, Need::Optional);
+  readInt(map, "approach_clearance", planner.approachClearance);
   readInt(map, "validation_trials", planner.validationTrials);
   map.number("validation_success", planner.validationSuccess, Need::Optional);
   readInt(map, "path_confidence", planner.pathConfidence);
@@ -381,6 +384,10 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
   unitInterval("planner.goal_bias", p.goalBias);
   unitInterval("planner.push_bias", p.pushBias);
   unitInterval("planner.arrangement_bias", p.arrangementBias);
+  if (p.approachClearance != 0 && p.approachClearance != 1)
+    add("planner.approach_clearance",
+        "must be 0 (arrangements drawn uniformly) or 1 (among those leaving room for the hand when the start does not), got " +
+            std::to_string(p.approachClearance));
   if (p.validationTrials < 0)
     add("planner.validation_trials", "must be >= 0 (0 = no plan validation), got " +
                                          std::to_string(p.validationTrials));

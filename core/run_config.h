@@ -74,6 +74,7 @@ struct PlannerConfig {
   double goalBias = 0.0;        ///< probability of p_rand = an R_goal centre pose
   double pushBias = 0.4;        ///< probability of p_rand = a push through a manipulation region
   double arrangementBias = 0.6; ///< probability of E_near from one object arrangement's nodes
+  int approachClearance = 1;    ///< 1: with a blocked start, that draw among the arrangements leaving room for the hand
   int validationTrials = 0;     ///< open-loop replays of a goal-reaching path before accepting it
   double validationSuccess = 0.5;  ///< fraction of those replays that must succeed
   int pathConfidence = 0;       ///< 1: the n trials are carried along the path (c = survivors / n)

@@ -707,7 +707,7 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     // The draw comes last so that arrangement_bias 0 leaves every other draw of the stream as it was.
     int arrangement = -1;
     if (settings_.arrangementBias > 0.0 && arrangements_.size() > 1 && rng.uniform01() < settings_.arrangementBias) {
-      if (!arrangementOpen_.front() && openNodes_->size() > 0) {
+      if (settings_.approachClearance && !arrangementOpen_.front() && openNodes_->size() > 0) {
         arrangement = kOpenArrangements;
       } else {
         arrangement = rng.uniformInt(0, static_cast<int>(arrangements_.size()) - 1);

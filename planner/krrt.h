@@ -88,6 +88,9 @@ struct KrrtSettings {
   /// hundreds of arrangements that nudged a box by a centimetre. With an open start the test
   /// tells nothing apart and is not used. An extension of Alg. 4 (0 = the paper).
   double arrangementBias = 0.6;
+  /// Whether the arrangement draw above uses the approach clearance (false: always uniform, as
+  /// session 16's planner).
+  bool approachClearance = true;
   static constexpr double kArrangementCell = 0.02;  ///< m
   /// Plan validation (an extension of Alg. 4 line 13): when E_new reaches R_goal, the path from
   /// the root is replayed open-loop from this many initial states sampled from U_E_init (as

@@ -18,6 +18,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "planner/approach_clearance.h"
 #include "planner/context.h"
 #include "planner/krrt.h"
 #include "planner/ompl_glue.h"
@@ -154,9 +155,16 @@ void requireValidStart(PlanningContext& context, const RunConfig& run) {
 }
 }  // namespace
 
-void checkStartState(const RunConfig& run, const ManipulationKnowledge& km, const EngineRegistry& engines) {
+StartReport checkStartState(const RunConfig& run, const ManipulationKnowledge& km, const EngineRegistry& engines) {
   PlanningContext context(run, km, engines, run.engine, 1);
   requireValidStart(context, run);
+  const SceneDescription& scene = context.scene();
+  const UncertaintyRegion region = context.uncertainty().initialRegion(
+      context.startState(), scene.uncertainty.positionSigma, scene.uncertainty.yawSigma);
+  const ApproachClearance clearance(scene, context.bodies(), context.goal(), context.uncertainty().bodies());
+  StartReport report;
+  report.approachOpen = clearance.open(context.startState(), region, context.targetSigma(region));
+  return report;
 }
 
 Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const PlanOptions& options) {
@@ -236,6 +244,7 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
     s.goalBias = run.planner.goalBias;
     s.pushBias = run.planner.pushBias;
     s.arrangementBias = run.planner.arrangementBias;
+    s.approachClearance = run.planner.approachClearance != 0;
     s.validationTrials = run.planner.validationTrials;
     s.validationSuccess = run.planner.validationSuccess;
     s.pathConfidence = run.planner.pathConfidence != 0;

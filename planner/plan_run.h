@@ -178,10 +178,16 @@ struct PlanOptions {
 /// path as its edges (stats.approximate), or no edges when the search never left the start.
 Plan planRun(const RunConfig& run, const ManipulationKnowledge& km, const PlanOptions& options);
 
+/// What `kpmp check` says of a valid start state.
+struct StartReport {
+  /// Whether the hand fits at R_goal with the objects where they start (each uncertain one grown
+  /// by one sigma; planner/approach_clearance.h): false means KRRT must push something first.
+  bool approachOpen = true;
+};
 /// What planRun refuses before it plans, in run.engine: a start state that is invalid (joint
 /// limits, self-collision, an object off the table or touching the target, the arm in a fixed
 /// body). Throws Error naming the scene file and the key at fault; `kpmp check` calls it.
-void checkStartState(const RunConfig& run, const ManipulationKnowledge& km, const EngineRegistry& engines);
+StartReport checkStartState(const RunConfig& run, const ManipulationKnowledge& km, const EngineRegistry& engines);
 
 /// `kpmp bench` executes a plan made with seed s from execution seed s + this: a stream of its
 /// own, the same for every execution engine, so the transfer matrix compares engines on identical

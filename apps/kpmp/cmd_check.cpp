@@ -13,6 +13,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -202,7 +203,8 @@ void printRun(const RunConfig& run, std::ostream& out) {
       << " m/rad, seed " << p.seed << ", threads " << p.threads << "\n"
       << "    steered controls " << p.steeredControls << " towards p_rand, "
       << p.goalSteeredControls << " towards R_goal, goal bias " << p.goalBias << ", push bias "
-      << p.pushBias << ", arrangement bias " << p.arrangementBias << "\n"
+      << p.pushBias << ", arrangement bias " << p.arrangementBias
+      << (p.approachClearance ? " (with approach clearance)" : " (arrangements drawn uniformly)") << "\n"
       << "    plan validation: " << (p.validationTrials > 0 ? std::to_string(p.validationTrials) + " replays, >= " +
                                                            std::to_string(p.validationSuccess) + " to pass"
                                                      : std::string("off")) << "\n"
@@ -348,6 +350,7 @@ CommandRunner addCheckCommand(CLI::App& app) {
 #endif
         } else if (isRunFile(file)) {
           const RunConfig run = loadRun(file, engines);
+          std::optional<StartReport> start;
 #ifdef KPMP_CLI_PLAN
           // What `kpmp plan` would stop on before planning: an R_goal that holds no pose.
           if (auto problems = goalRegionProblems(run); !problems.empty()) throw Error(std::move(problems));
@@ -359,13 +362,20 @@ CommandRunner addCheckCommand(CLI::App& app) {
           const ManipulationKnowledge km = reason(run, reasoning);
 #ifdef KPMP_CLI_PLAN
           // And the start state as `kpmp plan` sees it, in the run's engine.
-          checkStartState(run, km, builtinEngines());
+          start = checkStartState(run, km, builtinEngines());
 #endif
 #endif
           if (!*quiet) {
             std::cout << file << ": run OK\n";
             printRun(run, std::cout);
             printScene(*run.scene, std::cout);
+            if (start)
+              std::cout << "  start: "
+                        << (start->approachOpen
+                                ? "the hand fits at R_goal with the objects where they are"
+                                : "the objects stand where the hand must be at every pre-grasp heading: "
+                                  "KRRT has to push first")
+                        << " (planner/approach_clearance.h)\n";
           }
         } else if (isUrdfFile(file)) {
           const auto robot = RobotModel::loadUrdf(file);

@@ -3,6 +3,8 @@
 # both engines and judged by the task and by every rule), Bullet half, re-recorded with
 # KRRT's arrangement_bias 0.6 (session 16, planner/README.md). The other half:
 # planner_table_arrangement_ode.yaml.
+# approach_clearance: 0 keeps the planner it was recorded with (uniform arrangement draws; the
+# approach clearance came in session 17: planner_table_clearance_bullet.yaml).
 #
 #   kpmp bench configs/bench/planner_table_arrangement_bullet.yaml --out bench/results/planner_table_arrangement_bullet --jobs 1
 name: planner-table-arrangement-bullet
@@ -16,7 +18,7 @@ engines: [bullet]
 planners: [krrt]
 seeds: 10
 time_limit: 60
-set: {threads: 2, bias: 0.3, path_confidence: 0, predicted_candidates: 1}
+set: {threads: 2, bias: 0.3, path_confidence: 0, predicted_candidates: 1, approach_clearance: 0}
 execution: {trials: 20, engines: [ode, bullet]}
 experiments:
   - name: robustness

@@ -3,6 +3,8 @@
 # both engines and judged by the task and by every rule), ODE half, re-recorded with
 # KRRT's arrangement_bias 0.6 (session 16, planner/README.md). The other half:
 # planner_table_arrangement_bullet.yaml.
+# approach_clearance: 0 keeps the planner it was recorded with (uniform arrangement draws; the
+# approach clearance came in session 17: planner_table_clearance_ode.yaml).
 #
 #   kpmp bench configs/bench/planner_table_arrangement_ode.yaml --out bench/results/planner_table_arrangement_ode --jobs 1
 name: planner-table-arrangement-ode
@@ -16,7 +18,7 @@ engines: [ode]
 planners: [krrt]
 seeds: 10
 time_limit: 60
-set: {threads: 2, bias: 0.3, path_confidence: 0, predicted_candidates: 1}
+set: {threads: 2, bias: 0.3, path_confidence: 0, predicted_candidates: 1, approach_clearance: 0}
 execution: {trials: 20, engines: [ode, bullet]}
 experiments:
   - name: robustness

@@ -61,6 +61,9 @@ if(TARGET kpmp)
         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_execute_every_engine.sh $<TARGET_FILE:kpmp> ${PROJECT_SOURCE_DIR}
                 ${CMAKE_CURRENT_BINARY_DIR}/every_engine)
     endif()
+    # kpmp check says whether the start leaves room for the hand (scenario2's front box does not).
+    add_test(NAME planner_cli_check_says_whether_the_start_needs_a_push
+      COMMAND sh -c "$<TARGET_FILE:kpmp> check ${PROJECT_SOURCE_DIR}/configs/runs/scenario1.yaml | grep -q 'start: the hand fits at R_goal' || exit 1; $<TARGET_FILE:kpmp> check ${PROJECT_SOURCE_DIR}/configs/runs/scenario2.yaml | grep -q 'start: the objects stand where the hand must be'")
     # An unsolved run writes its approximate path; execute replays it only when asked to.
     set(_approx ${CMAKE_CURRENT_BINARY_DIR}/approximate_plan.json)
     add_test(NAME planner_cli_execute_approximate_only_when_asked

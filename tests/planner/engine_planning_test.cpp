@@ -159,18 +159,22 @@ TEST_CASE("KRRT plans every shipped scene in both engines, and the plans execute
   // among the seeds 1-10 of session 16's A/B runs tried fastest first where those were known
   // (scenario1 and scenario2 in ODE at R = 0.6, scenario2 in Bullet at R = 0.6 and in ODE at
   // R = 0.9). scenario2 at R = 0.9 is solved by few seeds (2 of 10 within 12000 iterations).
+  // Session 17's approach clearance (planner/approach_clearance.h) changed the plans of the scenes
+  // whose start leaves no room for the hand: scenario3's cases were chosen again the same way
+  // among seeds 1-6 (its Bullet R = 0.9 case stayed seed 2), scenario2's ODE cases plan as before
+  // and its Bullet case is the same seed, solved sooner.
   const SceneCase c = GENERATE(values<SceneCase>({
       {"scenario1.yaml", "ode", 0.6, 7, 930, 9, 12},        // 843 iterations, 9/20 (task 12/20)
       {"scenario1.yaml", "bullet", 0.6, 2, 1200, 1, 14},    // 1084, 1/20 (14/20)
       {"real_robot.yaml", "ode", 0.6, 3, 740, 10, 14},      // 665, 10/20 (14/20)
       {"real_robot.yaml", "bullet", 0.6, 3, 300, 10, 12},   // 269, 10/20 (12/20)
-      {"scenario3.yaml", "ode", 0.6, 4, 200, 13, 15},       // 175, 13/20 (15/20)
-      {"scenario3.yaml", "bullet", 0.6, 4, 190, 12, 17},    // 173, 12/20 (17/20)
-      {"scenario3.yaml", "ode", 0.9, 6, 780, 10, 16},       // 703, 10/20 (16/20)
+      {"scenario3.yaml", "ode", 0.6, 4, 190, 13, 14},       // 173, 13/20 (14/20)
+      {"scenario3.yaml", "bullet", 0.6, 6, 245, 5, 15},     // 220, 5/20 (15/20)
+      {"scenario3.yaml", "ode", 0.9, 5, 720, 6, 15},        // 653, 6/20 (15/20)
       {"scenario3.yaml", "bullet", 0.9, 2, 540, 10, 13},    // 488, 10/20 (13/20)
       {"scenario2.yaml", "ode", 0.6, 6, 490, 9, 20},        // 437, 9/20 (20/20)
       {"scenario2.yaml", "ode", 0.9, 10, 5650, 9, 15},      // 5131, 9/20 (15/20)
-      {"scenario2.yaml", "bullet", 0.6, 8, 1450, 2, 13},    // 1317, 2/20 (13/20)
+      {"scenario2.yaml", "bullet", 0.6, 8, 1270, 3, 12},    // 1147, 3/20 (12/20)
   }));
   if (!builtinEngines().has(c.engine)) return;
   const Shipped s = load(c.run);
@@ -291,6 +295,9 @@ TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that 
   if (!builtinEngines().has(c.engine)) return;
   const Shipped s = load(c.run);
   RunConfig run = budgeted(s.run, c.seed, c.iterations);
+  // Session 16's planner (arrangements drawn uniformly): session 17's approach clearance left no
+  // ODE seed of 1-6 that rejects a path before one passes within 3000 iterations.
+  run.planner.approachClearance = 0;
   run.planner.validationTrials = 20;
   run.planner.validationSuccess = 0.6;
   Plan plan;

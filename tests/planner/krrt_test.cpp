@@ -43,6 +43,18 @@ KrrtSettings smallSearch(std::uint64_t iterations) {
   return settings;
 }
 
+/// A search that pushes (push bias 0.6) and always selects by arrangement, evaluated eagerly so
+/// that every node's arrangement is final: `iterations` iterations of smallSearch.
+std::unique_ptr<KrrtHarness> arrangementSearch(const RunConfig& run, std::uint64_t iterations) {
+  KrrtSettings settings = smallSearch(iterations);
+  settings.pushBias = 0.6;
+  settings.arrangementBias = 1.0;
+  settings.lazyConfidence = false;
+  auto h = std::make_unique<KrrtHarness>(run, makeKnowledge(*run.scene), mockRegistry(), 1, settings);
+  h->krrt->solve(ompl::base::plannerNonTerminatingCondition());
+  return h;
+}
+
 }  // namespace
 
 TEST_CASE("confidence index equals the fraction of sampled poses for which the control is valid",
@@ -156,13 +168,9 @@ TEST_CASE("the expanded node is the one with the nearest end-effector pose", "[k
 TEST_CASE("arrangement bias: nodes are grouped by where the movable objects are and E_near is the nearest of one group",
           "[krrt]") {
   auto scene = makeBlockedScene();
-  RunConfig run = makeRun(scene);
-  KrrtSettings settings = smallSearch(300);
-  settings.pushBias = 0.6;
-  settings.arrangementBias = 1.0;
-  settings.lazyConfidence = false;
-  KrrtHarness h(run, makeKnowledge(*scene), mockRegistry(), 1, settings);
-  h.krrt->solve(ompl::base::plannerNonTerminatingCondition());
+  const RunConfig run = makeRun(scene);
+  const auto searched = arrangementSearch(run, 300);
+  const KrrtHarness& h = *searched;
   const auto& nodes = h.krrt->nodes();
   const BodyId blocker = h.context->bodies().find("blocker");
   const Vec3 start = h.context->startState().bodies[static_cast<std::size_t>(blocker)].pose.position;
@@ -198,13 +206,9 @@ TEST_CASE("arrangement bias: nodes are grouped by where the movable objects are 
 TEST_CASE("arrangement bias with a blocked start: each arrangement's openness is the hand's clearance and the open ones share one structure",
           "[krrt]") {
   auto scene = makeEnclosedScene();
-  RunConfig run = makeRun(scene);
-  KrrtSettings settings = smallSearch(2000);
-  settings.pushBias = 0.6;
-  settings.arrangementBias = 1.0;
-  settings.lazyConfidence = false;
-  KrrtHarness h(run, makeKnowledge(*scene), mockRegistry(), 1, settings);
-  h.krrt->solve(ompl::base::plannerNonTerminatingCondition());
+  const RunConfig run = makeRun(scene);
+  const auto searched = arrangementSearch(run, 2000);
+  const KrrtHarness& h = *searched;
   const auto& nodes = h.krrt->nodes();
   const ApproachClearance clearance(*scene, h.context->bodies(), h.context->goal(), h.context->uncertainty().bodies());
   // The first node of each arrangement decided its openness.

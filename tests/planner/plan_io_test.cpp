@@ -53,6 +53,7 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   written.config.planner.validationTrials = 7;
   written.config.planner.pushBias = 0.25;
   written.config.planner.arrangementBias = 0.75;
+  written.config.planner.approachClearance = 0;
   written.knowledgeHashes = {{"ontology", "0123456789abcdef"}, {"rules", "fedcba9876543210"}};
   writePlanJson(written, path);
   const Plan back = readPlanJson(path);
@@ -60,6 +61,7 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   CHECK(back.config.planner.validationTrials == 7);
   CHECK(back.config.planner.pushBias == 0.25);
   CHECK(back.config.planner.arrangementBias == 0.75);
+  CHECK(back.config.planner.approachClearance == 0);
   CHECK(back.knowledgeHashes == written.knowledgeHashes);
 
   CHECK(back.formatVersion == Plan::kFormatVersion);
@@ -105,11 +107,14 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   j.erase("content_hash");
   j["config"]["planner"].erase("push_bias");
   j["config"]["planner"].erase("arrangement_bias");
+  j["config"]["planner"].erase("approach_clearance");
   j["config"]["planner"].erase("path_confidence");
   std::ofstream(path) << j.dump();
   const Plan old = readPlanJson(path);
   CHECK(old.config.planner.pushBias == 0.0);
   CHECK(old.config.planner.arrangementBias == 0.0);
+  CHECK(old.config.planner.approachClearance == 0);  // the default is 1: absent means older
+  CHECK(PlannerConfig{}.approachClearance == 1);
   CHECK(old.config.planner.pathConfidence == 0);
   CHECK(old.edges.size() == plan.edges.size());
   std::remove(path.c_str());

@@ -192,6 +192,9 @@ case('goal_bias_out_of_range.yaml', 'goal bias 2, outside [0, 1]', R,
 case('path_confidence_not_a_flag.yaml', 'path confidence 2, not 0 or 1', R,
      [('seed:', 0, ['  path_confidence: 2', '  seed: 1'])], 'planner.path_confidence',
      expect_at=lambda L: idx(L, 'path_confidence:'))
+case('approach_clearance_not_a_flag.yaml', 'approach clearance 3, not 0 or 1', R,
+     [('seed:', 0, ['  approach_clearance: 3', '  seed: 1'])], 'planner.approach_clearance',
+     expect_at=lambda L: idx(L, 'approach_clearance:'))
 case('predicted_candidates_not_a_flag.yaml', 'predicted candidates -1, not 0 or 1', R,
      [('seed:', 0, ['  predicted_candidates: -1', '  seed: 1'])], 'planner.predicted_candidates',
      expect_at=lambda L: idx(L, 'predicted_candidates:'))
