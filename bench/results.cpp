@@ -156,9 +156,19 @@ std::vector<std::string> withoutInputsHash(std::vector<std::string> header) {
   return header;
 }
 
+/// `header` without the columns of parameters that came later (SweepParameter::before) and
+/// that `existing` lacks: a sweep begun before them goes on in its own columns.
+std::vector<std::string> withoutLaterParameters(std::vector<std::string> header,
+                                                const std::vector<std::string>& existing) {
+  for (const auto& p : sweepParameters())
+    if (p.later() && std::find(existing.begin(), existing.end(), p.name) == existing.end())
+      header.erase(std::remove(header.begin(), header.end(), p.name), header.end());
+  return header;
+}
+
 /// The columns every kpmp version since the task columns wrote, for comparing headers.
 std::vector<std::string> lasting(const std::vector<std::string>& header) {
-  return withoutInputsHash(withoutTaskColumns(header));
+  return withoutLaterParameters(withoutInputsHash(withoutTaskColumns(header)), {});
 }
 }  // namespace
 
@@ -493,6 +503,10 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
       }
       r.execution = std::move(exec);
       if (r.id.empty()) throw Error(Diagnostic{path, lineNo, 1, "id", "empty run id"});
+      // Written before a parameter existed: the run behaved as its value from before.
+      for (const auto& p : sweepParameters())
+        if (p.later() && std::find(header.begin(), header.end(), p.name) == header.end())
+          r.parameters[p.name] = p.before;
       out.rows.push_back(std::move(r));
     }
   }
@@ -561,8 +575,11 @@ CsvAppender::CsvAppender(const std::string& path, std::vector<std::string> heade
       splitCsv(text.substr(0, text.find('\n')), first);
       if (!first.empty() && !first.back().empty() && first.back().back() == '\r')
         first.back().pop_back();
-      // A sweep begun before the task columns or inputs_hash goes on in its own columns.
-      for (const auto& older : {withoutTaskColumns(header_), withoutInputsHash(header_), lasting(header_)})
+      // A sweep begun before the task columns, inputs_hash or a later parameter goes on in its
+      // own columns.
+      const std::vector<std::string> trimmed = withoutLaterParameters(header_, first);
+      for (const auto& older : {trimmed, withoutTaskColumns(trimmed), withoutInputsHash(trimmed),
+                                withoutInputsHash(withoutTaskColumns(trimmed))})
         if (first == older) header_ = older;
       if (first != header_)
         throw Error(Diagnostic{path, 1, 0, "",

@@ -122,6 +122,8 @@ class CsvAppender {
   /// One write() of the whole line, then fsync(), so a row is either absent or complete.
   void append(const RunResult& result);
   const std::string& path() const { return path_; }
+  /// The columns rows are written in (the existing file's, on resume).
+  const std::vector<std::string>& header() const { return header_; }
 
  private:
   std::string path_;

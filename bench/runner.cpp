@@ -468,6 +468,39 @@ void requireSameRuns(const std::vector<RunResult>& rows, const std::vector<RunSp
 }
 }  // namespace
 
+namespace {
+// A CSV written before a parameter's column reads its rows back with the value from before
+// (SweepParameter::before): a run of this sweep at another value could not be told apart there.
+void requireRecordable(const std::vector<std::string>& header, const std::vector<RunSpec>& specs,
+                       const std::string& csvPath) {
+  std::map<std::string, std::optional<RunConfig>> runFiles;
+  for (const auto& p : sweepParameters()) {
+    if (!p.later() || std::find(header.begin(), header.end(), p.name) != header.end()) continue;
+    for (const RunSpec& s : specs) {
+      auto it = runFiles.find(s.runFile);
+      if (it == runFiles.end()) {
+        std::optional<RunConfig> run;
+        try {
+          run = loadRun(s.runFile);
+        } catch (const Error&) {
+          // The run records its load error, with no parameters.
+        }
+        it = runFiles.emplace(s.runFile, std::move(run)).first;
+      }
+      if (!it->second) continue;
+      RunConfig run = *it->second;
+      applyRunSpec(s, run);
+      const double value = effectiveParameters(run).at(p.name);
+      if (value != p.before)
+        throw Error(Diagnostic{csvPath, 1, 0, "--resume",
+                               "written before the " + std::string(p.name) + " column (its runs used " +
+                                   formatNumber(p.before) + "), and run " + s.id + " uses " + formatNumber(value) +
+                                   ": use a new --out"});
+    }
+  }
+}
+}  // namespace
+
 SweepOutcome runSweep(const SweepSpec& sweep, const SweepOptions& options, RunContext& context) {
   SweepOutcome outcome;
   requireOutputDirectory(options.outDir, false, options.jobs > 1 || options.isolate);
@@ -504,6 +537,7 @@ SweepOutcome runSweep(const SweepSpec& sweep, const SweepOptions& options, RunCo
                                  std::to_string(options.shard.index) + "/" + std::to_string(options.shard.count) +
                                  "; run it without --shard or with its own"});
   }
+  requireRecordable(csv.header(), selected, outcome.csvPath);
   outcome.selected = selected.size();
   std::deque<RunSpec> pending;
   for (const auto& r : selected) {

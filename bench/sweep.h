@@ -29,8 +29,10 @@
 // Parameters that `set`/`vary` accept: see sweepParameters().
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -55,6 +57,12 @@ struct SweepParameter {
   double max;
   const char* meaning;  ///< one line for error messages and docs
   bool maxExcluded = false;  ///< values must stay below max (robustness_threshold: c > R keeps an edge)
+  /// A parameter that came after results CSVs were first written: a CSV without its column was
+  /// written by a kpmp that behaved as this value (arrangement_bias 0, approach_clearance 0), and
+  /// its rows read back with it, so a sweep resumes across the change and a resume that would
+  /// mix the two planners is refused. NaN: every CSV has the column.
+  double before = std::numeric_limits<double>::quiet_NaN();
+  bool later() const { return !std::isnan(before); }
 };
 
 /// Every parameter set/vary accepts, in the fixed order the CSV lists them.

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "bench/results.h"
+#include "bench/sweep.h"
 #include "tests/bench/bench_test_util.h"
 
 using namespace kpmp;
@@ -150,6 +151,39 @@ TEST_CASE("a results CSV written before the task columns reads back and its swee
     CHECK(row.execution.at("ode").successes == 17);
     CHECK(row.execution.at("ode").taskSuccesses == -1);  // not recorded
   }
+}
+
+TEST_CASE("a results CSV written before a later parameter's column reads back with the value from before and resumes in its own columns",
+          "[bench][csv]") {
+  TempDir dir;
+  const auto path = dir.file("results.csv");
+  std::vector<std::string> old;
+  for (const auto& col : csvHeader(kEngines))
+    if (col != "approach_clearance") old.push_back(col);
+  REQUIRE(old.size() + 1 == csvHeader(kEngines).size());
+  {
+    CsvAppender csv(path, old);
+    csv.append(sampleResult(0, "a"));
+  }
+  {
+    CsvAppender csv(path, csvHeader(kEngines));  // the new binary resumes the old sweep
+    CHECK(csv.header() == old);
+    csv.append(sampleResult(1, "b"));
+  }
+  const auto back = readResultsCsv({path});
+  CHECK(back.header == old);
+  REQUIRE(back.rows.size() == 2);
+  const SweepParameter* p = findSweepParameter("approach_clearance");
+  REQUIRE(p);
+  REQUIRE(p->later());
+  for (const auto& row : back.rows) CHECK(row.parameters.at("approach_clearance") == p->before);
+  // A column every CSV has may not be missing.
+  std::vector<std::string> broken;
+  for (const auto& col : csvHeader(kEngines))
+    if (col != "bias") broken.push_back(col);
+  const auto other = dir.file("other.csv");
+  { CsvAppender csv(other, broken); }
+  CHECK_THROWS_AS(CsvAppender(other, csvHeader(kEngines)), Error);
 }
 
 TEST_CASE("resume reads finished ids and survives a torn last line", "[bench][csv]") {

@@ -1,8 +1,10 @@
 #include <sqlite3.h>
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <set>
+#include <sstream>
 
 #include "bench/runner.h"
 #include "engines/builtin.h"
@@ -143,6 +145,58 @@ TEST_CASE("resume refuses rows whose run used a value the sweep no longer sets",
   // Setting it again, the run is the same one and counts as done.
   writeText(dir.file("sweep.yaml"), head + "set: {threads: 1, max_iterations: 3, robustness_threshold: 0.9}\n");
   CHECK(runSweep(loadSweep(dir.file("sweep.yaml")), options, context).skipped == 1);
+}
+
+TEST_CASE("resume across a later parameter's column goes on with the planner from before and refuses another",
+          "[bench][runner]") {
+  TempDir dir;
+  const std::string runs = std::string(KPMP_SOURCE_DIR) + "/configs/runs/scenario1.yaml";
+  const std::string head = "name: t\nruns: [" + runs + "]\nengines: [ode]\nplanners: [krrt]\nseeds: 1\n"
+                           "time_limit: 10\nexecution: {trials: 0}\n";
+  writeText(dir.file("sweep.yaml"), head + "set: {threads: 1, max_iterations: 3, approach_clearance: 0}\n");
+  RunContext context(builtinEngines());
+  SweepOptions options;
+  options.outDir = dir.file("out");
+  const auto first = runSweep(loadSweep(dir.file("sweep.yaml")), options, context);
+  REQUIRE(first.ran == 1);
+  // As a kpmp from before approach_clearance would have written it: the column dropped.
+  std::istringstream in(readText(first.csvPath));
+  std::string line, text;
+  std::ptrdiff_t column = -1;
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::stringstream ls(line);
+    for (std::string f; std::getline(ls, f, ',');) fields.push_back(f);
+    if (!line.empty() && line.back() == ',') fields.push_back("");
+    if (column < 0) column = std::find(fields.begin(), fields.end(), "approach_clearance") - fields.begin();
+    REQUIRE(static_cast<std::size_t>(column) < fields.size());
+    fields.erase(fields.begin() + column);
+    for (std::size_t i = 0; i < fields.size(); ++i) text += (i ? "," : "") + fields[i];
+    text += "\n";
+  }
+  writeText(first.csvPath, text);
+  options.resume = true;
+  // The same planner (its value from before): the run is done.
+  CHECK(runSweep(loadSweep(dir.file("sweep.yaml")), options, context).skipped == 1);
+  // The run file's approach_clearance 1: those rows are another planner's, and the CSV could not
+  // record this one's.
+  writeText(dir.file("sweep.yaml"), head + "set: {threads: 1, max_iterations: 3}\n");
+  try {
+    runSweep(loadSweep(dir.file("sweep.yaml")), options, context);
+    FAIL("resumed rows of approach_clearance 0 as runs of approach_clearance 1");
+  } catch (const Error& e) {
+    const Diagnostic& d = e.diagnostics().front();
+    CHECK(d.key == "--resume");
+    CHECK(d.message.find("approach_clearance") != std::string::npos);
+  }
+  // Nor may new runs of it go into that CSV.
+  writeText(first.csvPath, text.substr(0, text.find('\n') + 1));
+  try {
+    runSweep(loadSweep(dir.file("sweep.yaml")), options, context);
+    FAIL("appended approach_clearance 1 runs to a CSV without the column");
+  } catch (const Error& e) {
+    CHECK(e.diagnostics().front().message.find("written before the approach_clearance column") != std::string::npos);
+  }
 }
 
 TEST_CASE("resume refuses solved rows executed with another trial count", "[bench][runner]") {
