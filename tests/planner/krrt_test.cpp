@@ -360,6 +360,25 @@ TEST_CASE("KRRT plans do not depend on the thread count", "[krrt][determinism]")
   // Selection within object arrangements draws from the iteration's stream, as the rest.
   run.planner.arrangementBias = 0.5;
   requireSamePlan(planMock(run, 1, 11), planMock(run, 3, 11), false);
+  {
+    // And so does the draw among open arrangements (a start with no room for the hand): the
+    // search differs from the uniform draw's, and not with the thread count.
+    RunConfig enclosed = makeRun(makeEnclosedScene());
+    enclosed.planner.maxIterations = 2000;
+    enclosed.planner.robustnessThreshold = 0.0;  // as arrangementSearch: the pushes carry the box away
+    enclosed.planner.confidenceSamples = 4;
+    enclosed.planner.controlSamples = 4;
+    enclosed.planner.controlDuration = {{5, 40}};
+    enclosed.planner.arrangementBias = 1.0;
+    enclosed.planner.pushBias = 0.6;
+    const Plan open = planMock(enclosed, 1, 11);
+    requireSamePlan(open, planMock(enclosed, 3, 11), false);
+    enclosed.planner.approachClearance = 0;
+    const Plan uniform = planMock(enclosed, 1, 11);
+    INFO("open: solved " << open.stats.solved << " it " << open.stats.iterations << " tree " << open.stats.treeSize << " uniform: " << uniform.stats.solved << " it " << uniform.stats.iterations << " tree " << uniform.stats.treeSize);
+    CHECK(std::make_pair(open.stats.treeSize, open.stats.bestGoalDistance) !=
+          std::make_pair(uniform.stats.treeSize, uniform.stats.bestGoalDistance));
+  }
   run.planner.arrangementBias = 0.0;
   // The paper's search (all k candidates propagated) is as independent of it.
   run.planner.predictedCandidates = 0;
