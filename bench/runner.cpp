@@ -482,7 +482,7 @@ void requireRecordable(const std::vector<std::string>& header, const std::vector
         std::optional<RunConfig> run;
         try {
           run = loadRun(s.runFile);
-        } catch (const Error&) {
+        } catch (const std::exception&) {
           // The run records its load error, with no parameters.
         }
         it = runFiles.emplace(s.runFile, std::move(run)).first;

@@ -112,7 +112,9 @@ KRRT::Node* KRRT::addNode(Node* parent, const WorldState& state, std::vector<dou
   if (!pending && (nodes_.empty() || node->goalDistance < bestGoalDistance_)) bestGoalDistance_ = node->goalDistance;
   nodes_.push_back(node);
   nn_->add(node);
-  node->arrangement = arrangementOf(state, node->region);
+  // Judged with the parent's U_E (the root: its own), the one the edge's trials are drawn from:
+  // a pending node carries it until evaluated, so lazy and eager evaluation judge alike.
+  node->arrangement = arrangementOf(state, parent ? parent->region : node->region);
   if (node->arrangement >= 0) {
     arrangements_[static_cast<std::size_t>(node->arrangement)]->add(node);
     if (arrangementOpen_[static_cast<std::size_t>(node->arrangement)]) openNodes_->add(node);
@@ -136,7 +138,7 @@ int KRRT::arrangementOf(const WorldState& state, const UncertaintyRegion& region
   const int index = static_cast<int>(arrangements_.size());
   arrangementIndex_.emplace(std::move(key), index);
   arrangements_.push_back(makeNodeStructure(context_.run().planner.rotationWeight));
-  arrangementOpen_.push_back(clearance_.open(state, region, context_.targetSigma(region)) ? 1 : 0);
+  arrangementOpen_.push_back(settings_.approachClearance && clearance_.open(state, region, context_.targetSigma(region)) ? 1 : 0);
   return index;
 }
 

@@ -262,7 +262,8 @@ class KRRT : public ompl::base::Planner {
   static constexpr int kOpenArrangements = -2;
   /// Object arrangements the tree holds, in the order it reached them.
   std::size_t arrangementCount() const { return arrangements_.size(); }
-  /// Whether arrangement `a` leaves room for the hand at R_goal (ApproachClearance).
+  /// Whether arrangement `a` leaves room for the hand at R_goal (ApproachClearance; always false
+  /// with KrrtSettings::approachClearance off), judged once, when the tree first reached it.
   bool arrangementOpen(std::size_t a) const { return arrangementOpen_.at(a) != 0; }
   const Node* root() const { return nodes_.empty() ? nullptr : nodes_.front(); }
   /// Every node of the tree, in insertion order (the root first).
@@ -289,8 +290,8 @@ class KRRT : public ompl::base::Planner {
   /// Line 13 for an evaluated node (path confidence and plan validation included).
   void checkGoal(Node& node, std::uint64_t iteration);
   double goalDistanceOf(const Node& node) const;
-  /// The arrangement of `state` (created if new, its openness judged with `region`); -1 when
-  /// arrangementBias is 0.
+  /// The arrangement of `state` (created if new, its openness judged with `region`, the U_E of
+  /// the parent of the node that reached it); -1 when arrangementBias is 0.
   int arrangementOf(const WorldState& state, const UncertaintyRegion& region);
   /// The nearest-neighbour structure `nearest(p, arrangement)` searches.
   const std::shared_ptr<ompl::NearestNeighbors<Node*>>& structureOf(int arrangement) const;

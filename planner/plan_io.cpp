@@ -447,7 +447,8 @@ json statsJson(const PlanStatistics& s) {
               {"steps", s.steps}, {"trial_steps", s.trialSteps}, {"validity_checks", s.validityChecks},
               {"rejected_by_confidence", s.rejectedByConfidence},
               {"rejected_plans", s.rejectedPlans}, {"no_valid_control", s.noValidControl},
-              {"settled_edges", s.settledEdges},
+              {"settled_edges", s.settledEdges}, {"arrangements", s.arrangements},
+              {"open_arrangements", s.openArrangements}, {"start_arrangement_open", s.startArrangementOpen},
               {"engine_step_seconds", s.engineStepSeconds}, {"restore_seconds", s.restoreSeconds},
               {"validity_seconds", s.validitySeconds}, {"cpu_seconds", s.cpuSeconds},
               {"best_goal_distance", s.bestGoalDistance}, {"rejections", s.rejections}};
@@ -472,6 +473,15 @@ void readStats(const json& j, PlanStatistics& s) {
   s.noValidControl = unsignedAt(j, "statistics", "no_valid_control");
   const auto settled = j.find("settled_edges");  // absent before free-motion trials were settled
   s.settledEdges = settled == j.end() ? 0 : unsignedInteger(*settled, "statistics.settled_edges");
+  // Absent before session 17.
+  const auto arrangements = j.find("arrangements");
+  s.arrangements = arrangements == j.end() ? 0 : unsignedInteger(*arrangements, "statistics.arrangements");
+  const auto open = j.find("open_arrangements");
+  s.openArrangements = open == j.end() ? 0 : unsignedInteger(*open, "statistics.open_arrangements");
+  if (s.openArrangements > s.arrangements)
+    throw BadField{"statistics.open_arrangements", std::to_string(s.openArrangements) + " exceeds statistics.arrangements " +
+                                                       std::to_string(s.arrangements)};
+  s.startArrangementOpen = j.contains("start_arrangement_open") && flagAt(j, "statistics", "start_arrangement_open");
   s.engineStepSeconds = numberAt(j, "statistics", "engine_step_seconds");
   s.restoreSeconds = numberAt(j, "statistics", "restore_seconds");
   s.validitySeconds = numberAt(j, "statistics", "validity_seconds");

@@ -315,6 +315,10 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
     plan.stats.rejectedPlans = krrt->rejectedPlans();
     plan.stats.noValidControl = krrt->noValidControl();
     plan.stats.settledEdges = krrt->settledEdges();
+    plan.stats.arrangements = krrt->arrangementCount();
+    for (std::size_t a = 0; a < krrt->arrangementCount(); ++a)
+      plan.stats.openArrangements += krrt->arrangementOpen(a) ? 1 : 0;
+    plan.stats.startArrangementOpen = krrt->arrangementCount() > 0 && krrt->arrangementOpen(0);
     plan.stats.bestGoalDistance = krrt->bestGoalDistance();
     plan.stats.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
     plan.stats.approximate = status == ob::PlannerStatus::APPROXIMATE_SOLUTION;
@@ -402,6 +406,16 @@ std::string notSolvedDiagnosis(const Plan& plan) {
     text += ": the start state breaks that rule at every motion (is the robot or an object placed against it?)";
   }
   return text;
+}
+
+std::string blockedApproachDiagnosis(const Plan& plan) {
+  const PlanStatistics& s = plan.stats;
+  if (s.solved || s.arrangements == 0 || s.startArrangementOpen || s.openArrangements > 0 ||
+      plan.config.planner.approachClearance == 0)
+    return {};
+  return "the objects start where the hand must be at R_goal, and none of the " + std::to_string(s.arrangements) +
+         " object arrangements the pushes reached leaves room for it (planner/approach_clearance.h): more time, "
+         "a lower robustness_threshold, or a higher push_bias gives the pushes more chances";
 }
 
 std::pair<double, double> wilsonInterval(int successes, int trials) {

@@ -106,6 +106,12 @@ struct PlanStatistics {
   std::uint64_t noValidControl = 0;        ///< KRRT: iterations where all k controls failed
   /// KRRT: evaluated edges whose trials were settled as free motions (KrrtSettings::settleFreeTrials).
   std::uint64_t settledEdges = 0;
+  /// KRRT with arrangement_bias: object arrangements the tree reached (the start's included), and
+  /// how many of them leave room for the hand at R_goal (approach_clearance 1; 0 when it is off).
+  /// 0 / 0 otherwise.
+  std::uint64_t arrangements = 0;
+  std::uint64_t openArrangements = 0;
+  bool startArrangementOpen = false;  ///< whether the start's arrangement is one of the open ones
   double engineStepSeconds = 0.0;    ///< s, summed over threads, spent inside IPhysicsWorld::step
   double restoreSeconds = 0.0;       ///< s, summed over threads, spent in setState
   double validitySeconds = 0.0;      ///< s, summed over threads, in the validity checker
@@ -278,6 +284,10 @@ std::pair<double, double> wilsonInterval(int successes, int trials);
 /// start state was rejected for one reason (a blow-up names the physics parameters to look at).
 /// Empty when the tree grew, or the plan is solved, or the rejections were mixed.
 std::string notSolvedDiagnosis(const Plan& plan);
+/// For an unsolved KRRT plan whose start leaves no room for the hand: that the pushes never
+/// reached an object arrangement that does (what to try), or "" (solved, no arrangements, an open
+/// start, or some open arrangement reached).
+std::string blockedApproachDiagnosis(const Plan& plan);
 
 /// Writes the plan as JSON atomically (a temporary file in the same directory, then rename).
 /// Throws Error when the file cannot be written.

@@ -350,7 +350,9 @@ CommandRunner addCheckCommand(CLI::App& app) {
 #endif
         } else if (isRunFile(file)) {
           const RunConfig run = loadRun(file, engines);
+#ifdef KPMP_CLI_PLAN
           std::optional<StartReport> start;
+#endif
 #ifdef KPMP_CLI_PLAN
           // What `kpmp plan` would stop on before planning: an R_goal that holds no pose.
           if (auto problems = goalRegionProblems(run); !problems.empty()) throw Error(std::move(problems));
@@ -369,6 +371,7 @@ CommandRunner addCheckCommand(CLI::App& app) {
             std::cout << file << ": run OK\n";
             printRun(run, std::cout);
             printScene(*run.scene, std::cout);
+#ifdef KPMP_CLI_PLAN
             if (start)
               std::cout << "  start: "
                         << (start->approachOpen
@@ -376,6 +379,7 @@ CommandRunner addCheckCommand(CLI::App& app) {
                                 : "the objects stand where the hand must be at every pre-grasp heading: "
                                   "KRRT has to push first")
                         << " (planner/approach_clearance.h)\n";
+#endif
           }
         } else if (isUrdfFile(file)) {
           const auto robot = RobotModel::loadUrdf(file);

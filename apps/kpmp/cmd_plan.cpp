@@ -132,8 +132,13 @@ int runPlan(const PlanArgs& args) {
     std::printf(", %llu goal-reaching paths rejected (no more than R of the trials graspable)",
                 static_cast<unsigned long long>(s.rejectedPlans));
   std::printf("\n");
+  if (plan.plannerType == "krrt" && s.arrangements > 0)
+    std::printf("object arrangements reached: %llu, %llu with room for the hand at R_goal (the start's %s)\n",
+                static_cast<unsigned long long>(s.arrangements), static_cast<unsigned long long>(s.openArrangements),
+                s.startArrangementOpen ? "has room" : "has none");
   if (!s.solved) std::printf("best goal distance reached: %.3f\n", s.bestGoalDistance);
   if (const std::string why = notSolvedDiagnosis(plan); !why.empty()) std::fprintf(stderr, "note: %s\n", why.c_str());
+  if (const std::string why = blockedApproachDiagnosis(plan); !why.empty()) std::fprintf(stderr, "note: %s\n", why.c_str());
   if (!plan.edges.empty()) {
     const double dt = plan.config.physics.timeStep;
     int steps = 0;

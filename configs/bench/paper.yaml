@@ -17,7 +17,7 @@ engines: [ode, bullet]
 planners: [krrt]
 seeds: 20
 time_limit: 400                 # s, T_max of the paper
-set: {threads: 1, path_confidence: 0, predicted_candidates: 0, arrangement_bias: 0}  # one thread per run (parallelism comes from --jobs); Alg. 2 per-edge trials
+set: {threads: 1, path_confidence: 0, predicted_candidates: 0, arrangement_bias: 0, approach_clearance: 0}  # one thread per run (parallelism comes from --jobs); Alg. 2 per-edge trials
 execution: {trials: 20, engines: [ode, bullet]}
 experiments:
   - name: bias                  # Fig. 6a

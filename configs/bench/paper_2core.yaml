@@ -17,7 +17,7 @@ engines: [ode, bullet]
 planners: [krrt]
 seeds: 20
 time_limit: 30
-set: {threads: 1, path_confidence: 0, predicted_candidates: 0, arrangement_bias: 0}   # the paper's Alg. 2: per-edge trials
+set: {threads: 1, path_confidence: 0, predicted_candidates: 0, arrangement_bias: 0, approach_clearance: 0}   # the paper's Alg. 2: per-edge trials
 execution: {trials: 20, engines: [ode, bullet]}
 experiments:
   - name: bias

@@ -15,7 +15,7 @@ engines: [ode, bullet]
 planners: [krrt]
 seeds: 10
 time_limit: 60
-set: {threads: 2, bias: 0.3, robustness_threshold: 0.6, path_confidence: 0, predicted_candidates: 0, arrangement_bias: 0}
+set: {threads: 2, bias: 0.3, robustness_threshold: 0.6, path_confidence: 0, predicted_candidates: 0, arrangement_bias: 0, approach_clearance: 0}
 execution: {trials: 20, engines: [ode, bullet]}
 experiments:
   - name: defaults

@@ -15,7 +15,7 @@ engines: [ode, bullet]
 planners: [krrt]
 seeds: 10
 time_limit: 60
-set: {threads: 1, bias: 0.3, confidence_samples: 10, path_confidence: 1, predicted_candidates: 0, arrangement_bias: 0}
+set: {threads: 1, bias: 0.3, confidence_samples: 10, path_confidence: 1, predicted_candidates: 0, arrangement_bias: 0, approach_clearance: 0}
 execution: {trials: 20, engines: [ode, bullet]}
 experiments:
   - name: path

@@ -587,6 +587,40 @@ TEST_CASE("lazy confidence grows the eager tree: the same plan from fewer trials
   }
 }
 
+TEST_CASE("lazy confidence grows the eager tree with a blocked start too: arrangements are judged open alike",
+          "[krrt][confidence]") {
+  RunConfig run = makeRun(makeEnclosedScene());
+  run.planner.maxIterations = 2000;
+  run.planner.robustnessThreshold = 0.0;
+  run.planner.confidenceSamples = 4;
+  run.planner.controlSamples = 4;
+  run.planner.controlDuration = {{5, 40}};
+  run.planner.arrangementBias = 1.0;
+  run.planner.pushBias = 0.6;
+  auto plan = [&](bool lazy) {
+    PlanOptions options;
+    options.engines = mockRegistry();
+    options.threads = 1;
+    options.seed = 11;
+    options.lazyConfidence = lazy;
+    return planRun(run, makeKnowledge(*run.scene), options);
+  };
+  const Plan eager = plan(false), lazy = plan(true);
+  REQUIRE(eager.stats.openArrangements > 0);  // the pushes cleared the way at least once
+  CHECK(lazy.stats.arrangements == eager.stats.arrangements);
+  CHECK(lazy.stats.openArrangements == eager.stats.openArrangements);
+  CHECK_FALSE(eager.stats.startArrangementOpen);
+  // The same search (tree sizes and rejection counts differ by the nodes lazy never evaluated).
+  REQUIRE(lazy.stats.solved == eager.stats.solved);
+  REQUIRE(lazy.stats.iterations == eager.stats.iterations);
+  CHECK(lazy.stats.bestGoalDistance == eager.stats.bestGoalDistance);
+  REQUIRE(lazy.edges.size() == eager.edges.size());
+  for (std::size_t i = 0; i < eager.edges.size(); ++i) {
+    CHECK(lazy.edges[i].control == eager.edges[i].control);
+    CHECK(lazy.edges[i].stateHash == eager.edges[i].stateHash);
+  }
+}
+
 TEST_CASE("free motions' trials settled in a few steps give the plan of trials simulated to their end",
           "[krrt][confidence][free_motion]") {
   // Trials fail exactly when the target is drawn at y > 1.2 cm (about 12 % of draws): a

@@ -54,6 +54,9 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   written.config.planner.pushBias = 0.25;
   written.config.planner.arrangementBias = 0.75;
   written.config.planner.approachClearance = 0;
+  written.stats.arrangements = 5;
+  written.stats.openArrangements = 2;
+  written.stats.startArrangementOpen = true;
   written.knowledgeHashes = {{"ontology", "0123456789abcdef"}, {"rules", "fedcba9876543210"}};
   writePlanJson(written, path);
   const Plan back = readPlanJson(path);
@@ -62,6 +65,9 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   CHECK(back.config.planner.pushBias == 0.25);
   CHECK(back.config.planner.arrangementBias == 0.75);
   CHECK(back.config.planner.approachClearance == 0);
+  CHECK(back.stats.arrangements == 5);
+  CHECK(back.stats.openArrangements == 2);
+  CHECK(back.stats.startArrangementOpen);
   CHECK(back.knowledgeHashes == written.knowledgeHashes);
 
   CHECK(back.formatVersion == Plan::kFormatVersion);
@@ -108,6 +114,7 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   j["config"]["planner"].erase("push_bias");
   j["config"]["planner"].erase("arrangement_bias");
   j["config"]["planner"].erase("approach_clearance");
+  for (const char* key : {"arrangements", "open_arrangements", "start_arrangement_open"}) j["statistics"].erase(key);
   j["config"]["planner"].erase("path_confidence");
   std::ofstream(path) << j.dump();
   const Plan old = readPlanJson(path);
@@ -115,6 +122,8 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   CHECK(old.config.planner.arrangementBias == 0.0);
   CHECK(old.config.planner.approachClearance == 0);  // the default is 1: absent means older
   CHECK(PlannerConfig{}.approachClearance == 1);
+  CHECK(old.stats.arrangements == 0);
+  CHECK_FALSE(old.stats.startArrangementOpen);
   CHECK(old.config.planner.pathConfidence == 0);
   CHECK(old.edges.size() == plan.edges.size());
   std::remove(path.c_str());
@@ -191,6 +200,10 @@ TEST_CASE("a plan file with a bad edge or bad recorded parameters is rejected at
       {"config.validity.contact_velocity_threshold",
        [](nlohmann::json& j) { j["config"]["validity"]["contact_velocity_threshold"] = -1; }},
       {"format_version", [](nlohmann::json& j) { j["format_version"] = "one"; }},
+      {"statistics.open_arrangements", [](nlohmann::json& j) {
+         j["statistics"]["arrangements"] = 3;
+         j["statistics"]["open_arrangements"] = 4;
+       }},
       // Keys kpmp does not write are refused where they are (a misspelt key would be ignored).
       {"knowlege_hashes", [](nlohmann::json& j) { j["knowlege_hashes"] = nlohmann::json::object(); }},
       {"edges[0].stepz", [](nlohmann::json& j) { j["edges"][0]["stepz"] = 3; }},
@@ -484,4 +497,23 @@ TEST_CASE("an unsolved plan whose tree never grew says which rule stopped every 
   plan.stats.treeSize = 1;
   plan.stats.solved = true;
   CHECK(notSolvedDiagnosis(plan).empty());
+}
+
+TEST_CASE("an unsolved plan whose pushes never cleared the hand's way says so", "[planio]") {
+  Plan plan;
+  plan.stats.arrangements = 78;
+  CHECK_THAT(blockedApproachDiagnosis(plan), Catch::Contains("none of the 78 object arrangements"));
+  // Nothing to say once an arrangement with room for the hand was reached, with an open start,
+  // without arrangements (arrangement_bias 0, a baseline) or when solved.
+  plan.stats.openArrangements = 1;
+  CHECK(blockedApproachDiagnosis(plan).empty());
+  plan.stats.openArrangements = 0;
+  plan.stats.startArrangementOpen = true;
+  CHECK(blockedApproachDiagnosis(plan).empty());
+  plan.stats.startArrangementOpen = false;
+  plan.stats.arrangements = 0;
+  CHECK(blockedApproachDiagnosis(plan).empty());
+  plan.stats.arrangements = 78;
+  plan.stats.solved = true;
+  CHECK(blockedApproachDiagnosis(plan).empty());
 }
