@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <functional>
 
 #include <fstream>
 
@@ -128,22 +129,34 @@ TEST_CASE("execution failure reasons are one column per engine of reason:count p
   }
 }
 
-TEST_CASE("a results CSV written before the task columns reads back and its sweep resumes in its own columns",
-          "[bench][csv]") {
-  TempDir dir;
-  const auto path = dir.file("results.csv");
-  std::vector<std::string> old;
+namespace {
+/// csvHeader(kEngines) without the columns `drop` names: an older kpmp's header.
+std::vector<std::string> headerWithout(const std::function<bool(const std::string&)>& drop) {
+  std::vector<std::string> out;
   for (const auto& col : csvHeader(kEngines))
-    if (col.find("_task_") == std::string::npos) old.push_back(col);
-  REQUIRE(old.size() + 4 == csvHeader(kEngines).size());
+    if (!drop(col)) out.push_back(col);
+  return out;
+}
+
+/// Row "a" written by a kpmp whose header was `old`, row "b" appended by this one resuming.
+void resumeAcross(const std::string& path, const std::vector<std::string>& old) {
   {
     CsvAppender csv(path, old);
     csv.append(sampleResult(0, "a"));
   }
-  {
-    CsvAppender csv(path, csvHeader(kEngines));  // the new binary resumes the old sweep
-    csv.append(sampleResult(1, "b"));
-  }
+  CsvAppender csv(path, csvHeader(kEngines));
+  CHECK(csv.header() == old);  // it goes on in the file's own columns
+  csv.append(sampleResult(1, "b"));
+}
+}  // namespace
+
+TEST_CASE("a results CSV written before the task columns reads back and its sweep resumes in its own columns",
+          "[bench][csv]") {
+  TempDir dir;
+  const auto path = dir.file("results.csv");
+  const auto old = headerWithout([](const std::string& col) { return col.find("_task_") != std::string::npos; });
+  REQUIRE(old.size() + 4 == csvHeader(kEngines).size());
+  resumeAcross(path, old);
   const auto back = readResultsCsv({path});
   CHECK(back.header == old);
   REQUIRE(back.rows.size() == 2);
@@ -157,19 +170,9 @@ TEST_CASE("a results CSV written before a later parameter's column reads back wi
           "[bench][csv]") {
   TempDir dir;
   const auto path = dir.file("results.csv");
-  std::vector<std::string> old;
-  for (const auto& col : csvHeader(kEngines))
-    if (col != "approach_clearance") old.push_back(col);
+  const auto old = headerWithout([](const std::string& col) { return col == "approach_clearance"; });
   REQUIRE(old.size() + 1 == csvHeader(kEngines).size());
-  {
-    CsvAppender csv(path, old);
-    csv.append(sampleResult(0, "a"));
-  }
-  {
-    CsvAppender csv(path, csvHeader(kEngines));  // the new binary resumes the old sweep
-    CHECK(csv.header() == old);
-    csv.append(sampleResult(1, "b"));
-  }
+  resumeAcross(path, old);
   const auto back = readResultsCsv({path});
   CHECK(back.header == old);
   REQUIRE(back.rows.size() == 2);
@@ -178,9 +181,7 @@ TEST_CASE("a results CSV written before a later parameter's column reads back wi
   REQUIRE(p->later());
   for (const auto& row : back.rows) CHECK(row.parameters.at("approach_clearance") == p->before);
   // A column every CSV has may not be missing.
-  std::vector<std::string> broken;
-  for (const auto& col : csvHeader(kEngines))
-    if (col != "bias") broken.push_back(col);
+  const auto broken = headerWithout([](const std::string& col) { return col == "bias"; });
   const auto other = dir.file("other.csv");
   { CsvAppender csv(other, broken); }
   CHECK_THROWS_AS(CsvAppender(other, csvHeader(kEngines)), Error);
