@@ -503,6 +503,16 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
       }
       r.execution = std::move(exec);
       if (r.id.empty()) throw Error(Diagnostic{path, lineNo, 1, "id", "empty run id"});
+      // The tables count runs by status, and resume skips every row as done: an unknown status
+      // would be a column of its own, and "solved" with another status a run counted twice.
+      static const std::set<std::string> kStatuses = {"exact", "approximate", "timeout", "error", "crash"};
+      if (!kStatuses.count(r.status))
+        throw Error(Diagnostic{path, lineNo, 0, "status",
+                               "expected exact, approximate, timeout, error or crash, got '" + r.status + "'"});
+      if (r.solved != (r.status == "exact"))
+        throw Error(Diagnostic{path, lineNo, 0, "solved",
+                               std::string("is ") + (r.solved ? "1" : "0") + " but status is '" + r.status +
+                                   "' (solved is 1 exactly when status is exact)"});
       // Written before a parameter existed: the run behaved as its value from before.
       for (const auto& p : sweepParameters())
         if (p.later() && std::find(header.begin(), header.end(), p.name) == header.end())

@@ -92,6 +92,48 @@ void applyRunSpec(const RunSpec& spec, RunConfig& run) {
   }
 }
 
+std::vector<Diagnostic> sweepRunProblems(const SweepSpec& sweep, const std::vector<std::string>& engines) {
+  const std::vector<RunSpec> runs = sweep.expand();
+  std::map<std::string, RunConfig> loaded;
+  std::set<std::string> broken;
+  std::vector<Diagnostic> problems;
+  std::size_t badRuns = 0;
+  for (const RunSpec& spec : runs) {
+    if (broken.count(spec.runFile)) continue;
+    auto it = loaded.find(spec.runFile);
+    if (it == loaded.end()) {
+      try {
+        it = loaded.emplace(spec.runFile, loadRun(spec.runFile, engines)).first;
+      } catch (const Error& e) {
+        broken.insert(spec.runFile);
+        problems.insert(problems.end(), e.diagnostics().begin(), e.diagnostics().end());
+        continue;
+      }
+    }
+    RunConfig config = it->second;
+    applyRunSpec(spec, config);
+    const auto found = validateRunParameters(config);
+    if (found.empty()) continue;
+    // One line per problem and run is too many for a big sweep: the first run shows each.
+    if (badRuns++ < 3)
+      for (Diagnostic d : found) {
+        d.file = sweep.sourcePath;
+        for (const ExperimentSpec& x : sweep.experiments)
+          if (x.name == spec.experiment) d.line = x.line;
+        d.message = "run " + spec.id + ": " + d.message;
+        problems.push_back(std::move(d));
+      }
+  }
+  if (badRuns > 3) {
+    Diagnostic d;
+    d.file = sweep.sourcePath;
+    d.message = std::to_string(badRuns) + " of " + std::to_string(runs.size()) +
+                " runs have invalid parameters (the first 3 are shown)";
+    problems.push_back(std::move(d));
+  }
+  return problems;
+}
+
 std::map<std::string, double> effectiveParameters(const RunConfig& run) {
   std::map<std::string, double> out;
   for (const auto& f : parameterFields()) out[f.name] = f.get(run);

@@ -23,6 +23,12 @@ namespace kpmp::bench {
 /// Applies a run's overrides (engine, planner, seed, time limit, set/varied parameters) to a
 /// loaded run file. Throws Error for an unknown parameter name.
 void applyRunSpec(const RunSpec& spec, RunConfig& run);
+/// Everything about `sweep`'s runs that `kpmp bench` would record as an error row: run files that
+/// do not load (a scene or sweep file given as a run, a bad key), and overrides that make a run's
+/// parameters invalid (the first 3 such runs, each problem at the experiment's line). Engine
+/// names are checked against `engines` unless it is empty. `kpmp check` and `kpmp bench` refuse
+/// a sweep with any, before its first run.
+std::vector<Diagnostic> sweepRunProblems(const SweepSpec& sweep, const std::vector<std::string>& engines);
 /// The effective value of every sweepParameters() entry in `run`.
 std::map<std::string, double> effectiveParameters(const RunConfig& run);
 

@@ -15,6 +15,7 @@
 #include "bench/ompl_log.h"
 #include "core/input_file.h"
 #include "core/yaml_document.h"
+#include "core/yaml_util.h"
 
 namespace kpmp::bench {
 
@@ -124,21 +125,13 @@ class Parser {
     return prefix.empty() ? key : prefix + "." + key;
   }
 
+  // The scene and run files' reading: a quoted "0.3" is a string, .nan and 1e999 are refused.
   bool number(const YAML::Node& node, const std::string& key, double& out) {
-    if (!node.IsScalar()) {
-      error(node, key, "expected a number");
+    std::string why;
+    if (!detail::scalarNumber(node, out, why)) {
+      error(node, key, why);
       return false;
     }
-    const auto text = node.Scalar();
-    double v = 0;
-    const char* begin = text.data();
-    const char* end = text.data() + text.size();
-    auto res = std::from_chars(begin, end, v);
-    if (res.ec != std::errc() || res.ptr != end || !std::isfinite(v)) {
-      error(node, key, "expected a finite number, got '" + text + "'");
-      return false;
-    }
-    out = v;
     return true;
   }
 

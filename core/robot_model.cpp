@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <cstring>
 
@@ -262,6 +263,19 @@ std::shared_ptr<const RobotModel> RobotModel::fromUrdfString(const std::string& 
       const urdf::LinkConstSharedPtr child = urdfModel->getLink((*it)->child_link_name);
       if (!child) fail(sourceName, "joint '" + (*it)->name + "' names a missing child link");
       stack.push_back({child, *it});
+    }
+  }
+  // urdfdom takes the one link without a parent joint as the root: links on a cycle of joints
+  // all have a parent, so they are silently left out of the tree below it.
+  if (order.size() != urdfModel->links_.size()) {
+    std::set<std::string> reached;
+    for (const Entry& e : order) reached.insert(e.link->name);
+    for (const auto& [name, link] : urdfModel->links_) {
+      if (reached.count(name)) continue;
+      fail(sourceName,
+           "link '" + name + "' is not below the root link '" + root->name +
+               "': its chain of parent joints is a cycle (or a joint's parent names a link below its child)",
+           elementLine(xml, "link", name));
     }
   }
 

@@ -346,6 +346,7 @@ reason(request(Ontology, Individuals, SceneFile, Rules, TimeLimit, Facts, Target
         Source = SceneFile
     ;   load_rdf_file(Individuals, individuals),
         check_literals(Individuals),
+        check_class_cycles(Individuals, individuals),
         check_functional(Individuals),
         % A file that describes only the objects still gets the robot (and table) of the scene.
         (   rdfs_individual_of(_, kpmp:'Robot')
@@ -450,7 +451,25 @@ check_ontology(Ontology) :-
     forall(required_class(C),
            (   declared_class_local(C) -> true
            ;   fail_with(Ontology, 0, "the ontology does not declare the class kpmp:~w", [C])
+           )),
+    check_class_cycles(Ontology, ontology).
+
+%   A cycle of rdfs:subClassOf makes every class on it a subclass of every other: a role class
+%   would become a shape class (and one shape class another), and the rules would compute K_m for
+%   classes the file never meant. OWL reads a cycle as equivalence; kpmp's classes are distinct.
+check_class_cycles(File, Graph) :-
+    forall(( rdf(C, rdfs:subClassOf, D, Source), D \== C,
+             in_graph(Source, Graph, Line),
+             rdf_reachable(D, rdfs:subClassOf, C) ),
+           (   short_iri(C, CS), short_iri(D, DS),
+               fail_with(File, Line,
+                         "~w is a subclass of ~w, which is a subclass of ~w: rdfs:subClassOf has a cycle (kpmp's classes are distinct; remove one of these statements)",
+                         [CS, DS, CS])
            )).
+
+%   The graph and line of a triple's source (a stream load records no line).
+in_graph(Graph:Line, Graph, Line) :- !.
+in_graph(Graph, Graph, 0).
 
 declared_class_local(Local) :-
     rdf_global_id(kpmp:Local, Iri),

@@ -100,6 +100,8 @@ CommandRunner addBenchCommand(CLI::App& app) {
     // Checked before any run: a sweep that cannot write its results would fail after the first.
     bench::requireOutputDirectory(out, a->reportOnly, !a->reportOnly);
     if (!a->reportOnly) {
+      // A bad run file would otherwise be an error row for each of its runs, and exit 0.
+      if (auto problems = bench::sweepRunProblems(sweep, engines.names()); !problems.empty()) throw Error(problems);
       bench::SweepOptions options;
       options.outDir = out;
       options.jobs = a->jobs;

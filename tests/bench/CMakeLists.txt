@@ -30,6 +30,13 @@ if(TARGET kpmp::bench)
   file(MAKE_DIRECTORY ${_bad_out}/db_dir/benchmark.db)
   add_test(NAME bench_cli_out_entries_in_the_way
     COMMAND sh -c "for d in logs_file work_file db_dir; do $<TARGET_FILE:kpmp> bench ${PROJECT_SOURCE_DIR}/configs/bench/smoke.yaml --jobs 2 --out ${_bad_out}/$d 2>${_bad_out}/$d.err; test $? -eq 2 || exit 1; grep -q \"${_bad_out}/$d/\" ${_bad_out}/$d.err || exit 1; test ! -e ${_bad_out}/$d/results.csv || exit 1; done")
+  # A scene file named as a run: exit 2 naming it before any run, not an error row and exit 0.
+  set(_scene_as_run ${CMAKE_CURRENT_BINARY_DIR}/scene_as_run)
+  file(REMOVE_RECURSE ${_scene_as_run})
+  file(WRITE ${_scene_as_run}/sweep.yaml
+    "name: scene_as_run\nruns: [${PROJECT_SOURCE_DIR}/configs/scenes/scenario1.yaml]\nengines: [ode]\nplanners: [krrt]\nseeds: 1\ntime_limit: 1\nexperiments:\n  - name: one\n")
+  add_test(NAME bench_cli_a_run_file_that_does_not_load_stops_the_sweep_before_its_first_run
+    COMMAND sh -c "$<TARGET_FILE:kpmp> bench ${_scene_as_run}/sweep.yaml --out ${_scene_as_run}/out 2>${_scene_as_run}/err; test $? -eq 2 || exit 1; grep -q configs/scenes/scenario1.yaml ${_scene_as_run}/err || exit 1; test ! -e ${_scene_as_run}/out/results.csv")
 endif()
 
 if(TARGET kpmp::bench)

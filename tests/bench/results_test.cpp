@@ -501,3 +501,29 @@ TEST_CASE("a results CSV row with a repeated or malformed failure reason or a ba
     CHECK(d.key == column);
   }
 }
+
+TEST_CASE("a results CSV row with an unknown status or one that contradicts solved is refused at its row",
+          "[bench][csv]") {
+  struct Case {
+    const char* status;
+    bool solved;
+    const char* key;
+  };
+  for (const Case& c : {Case{"bogus", false, "status"}, Case{"", false, "status"}, Case{"approximate", true, "solved"},
+                        Case{"exact", false, "solved"}}) {
+    INFO("status '" << c.status << "', solved " << c.solved);
+    TempDir dir;
+    const auto path = dir.file("results.csv");
+    {
+      CsvAppender csv(path, csvHeader(kEngines));
+      csv.append(sampleResult(0, "a"));
+      RunResult r = sampleResult(1, "b");
+      r.status = c.status;
+      r.solved = c.solved;
+      csv.append(r);
+    }
+    const Diagnostic d = refusal(path);
+    CHECK(d.line == 3);
+    CHECK(d.key == c.key);
+  }
+}

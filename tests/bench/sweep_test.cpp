@@ -168,6 +168,13 @@ TEST_CASE("bad sweep files are rejected with line and key", "[bench][sweep]") {
         "experiments:\n  - name: b\n    vary: {bias: [0.5, 1.5]}\n");
     CHECK(hasDiagnostic(ds, "experiments[0].vary.bias[1]", 8));
   }
+  SECTION("a quoted number is a string, as in scene and run files") {
+    const auto ds = f.errors(
+        "name: x\nruns: [runs/alpha.yaml]\nengines: [ode]\nplanners: [krrt]\nseeds: 1\n"
+        "experiments:\n  - name: b\n    vary: {bias: [\"0.3\"]}\n    set: {threads: '1'}\n");
+    CHECK(hasDiagnostic(ds, "experiments[0].vary.bias[0]", 8));
+    CHECK(hasDiagnostic(ds, "experiments[0].set.threads", 9));
+  }
   SECTION("unknown parameter") {
     const auto ds = f.errors(
         "name: x\nruns: [runs/alpha.yaml]\nengines: [ode]\nplanners: [krrt]\nseeds: 1\nset:\n  "

@@ -535,3 +535,19 @@ TEST_CASE("a prismatic joint with arm joints below it is rejected at its line, c
   const auto continuous = kpmp::RobotModel::fromUrdfString(urdf("continuous", "revolute"), "r.urdf");
   CHECK(continuous->armJoints().size() == 2);
 }
+
+TEST_CASE("a chain of joints that loops back is rejected at a link on it, not loaded as the root alone",
+          "[robot][errors]") {
+  // lwr_joint_1 hung below lwr_link_3: links 1-3 each have a parent joint, so urdfdom's root is
+  // the base link alone and the arm dropped out of the model.
+  std::ifstream in(urdfPath());
+  std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string parent = "<parent link=\"lwr_base_link\"/>";
+  const auto at = xml.find(parent);
+  REQUIRE(at != std::string::npos);
+  xml.replace(at, parent.size(), "<parent link=\"lwr_link_3\"/>");
+  const Diagnostic d = expectError([&] { RobotModel::fromUrdfString(xml, "cycle.urdf"); });
+  CHECK(d.file == "cycle.urdf");
+  CHECK(d.line > 0);
+  CHECK_THAT(d.message, Catch::Contains("not below the root link 'lwr_base_link'") && Catch::Contains("cycle"));
+}

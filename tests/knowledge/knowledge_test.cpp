@@ -293,6 +293,25 @@ TEST_CASE("a user subclass added to the ontology is handled like its superclass"
   CHECK(bottle->regions.front().rule == "tall_thin_below_com");
 }
 
+TEST_CASE("a cycle in the ontology's class hierarchy is refused at a statement on it", "[knowledge][errors]") {
+  const std::string dir = scratchDir("cycle");
+  std::string owl = readFile(kOntology);
+  const std::string anchor = "<!-- regions -->";
+  const auto at = owl.find(anchor);
+  REQUIRE(at != std::string::npos);
+  // PhysicalEntity under TallThinObject: every class would then be every other, roles included.
+  owl.insert(at,
+             "<owl:Class rdf:about=\"#PhysicalEntity\"><rdfs:subClassOf rdf:resource=\"#TallThinObject\"/>"
+             "</owl:Class>\n");
+  const std::string ontology = writeFile(dir, "kpmp_cycle.owl", owl);
+  auto scene = clutteredScene();
+  const Diagnostic d = expectError(*scene, KnowledgeConfig{ontology, kRules, ""});
+  CHECK(d.file == ontology);
+  CHECK(d.key == "knowledge.ontology");
+  CHECK(d.line > 0);
+  CHECK_THAT(d.message, Catch::Contains("cycle"));
+}
+
 TEST_CASE("a changed rules file changes the result without recompiling", "[knowledge]") {
   const std::string dir = scratchDir("changed_rules");
   auto scene = clutteredScene();
