@@ -388,6 +388,25 @@ class Checker {
       }
     }
 
+    // Every pre-grasp, push and grasp check reads the fingers: their prismatic joints and the
+    // collision boxes of their pads (GoalRegion, the knowledge's gripper geometry).
+    if (!broken("robot.urdf")) {
+      if (model->fingerJoints().empty()) {
+        add("robot.urdf", "robot '" + model->name() + "' (" + model->sourcePath() +
+                              ") has no prismatic finger joints: kpmp plans for a parallel gripper, two prismatic "
+                              "finger joints below the last arm joint");
+      } else {
+        for (int j : model->fingerJoints()) {
+          const Joint& joint = model->joints()[static_cast<std::size_t>(j)];
+          const Link& finger = model->links()[static_cast<std::size_t>(joint.childLink)];
+          if (finger.collisions.empty())
+            add("robot.urdf", "finger link '" + finger.name + "' (joint '" + joint.name + "' of " +
+                                  model->sourcePath() +
+                                  ") has no <collision>: its pad's box is the finger's length, width and thickness");
+        }
+      }
+    }
+
     checkTargetFitsGripper(*model);
 
     if (!broken("robot.gripper_opening") && !model->fingerJoints().empty() &&
@@ -651,6 +670,7 @@ class Checker {
   void checkRobotClearance() {
     if (!jointsUsable() || broken("robot.base_pose") || !finite(scene_.robot.basePose)) return;
     const auto& model = *scene_.robotModel;
+    if (model.fingerJoints().empty()) return;  // refused at robot.urdf
     const double finger = model.fingerPositionForOpening(scene_.robot.gripperOpening);
     const auto poses = model.linkPoses(scene_.robot.basePose, scene_.robot.initialJoints, finger);
     const bool table = tableUsable();

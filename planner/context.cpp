@@ -106,7 +106,11 @@ PlanningContext::PlanningContext(const RunConfig& run, const ManipulationKnowled
   std::sort(uncertain.begin(), uncertain.end());
   for (std::size_t i = 0; i < uncertain.size(); ++i)
     if (uncertain[i] == table.target()) targetUncertain_ = static_cast<int>(i);
-  uncertainty_ = UncertaintyModel(uncertain);
+  // Each object's yaw is the heading of a body axis chosen at its start pose (uncertainty.h).
+  std::vector<Vec3> headingAxes;
+  for (BodyId id : uncertain)
+    headingAxes.push_back(headingAxisOf(run_.scene->objects[static_cast<std::size_t>(table[id].objectIndex)].pose));
+  uncertainty_ = UncertaintyModel(uncertain, std::move(headingAxes));
 
   const RobotModel& robot = *run_.scene->robotModel;
   tcpLink_ = robot.findLink(run_.scene->robot.endEffector);
@@ -147,8 +151,9 @@ std::vector<ObjectPoseEstimate> PlanningContext::estimates(const WorldState& s,
     const auto& ids = uncertainty_.bodies();
     const auto it = std::find(ids.begin(), ids.end(), id);
     if (it != ids.end() && !region.objects.empty()) {
-      const PlanarGaussian& g = region.objects[static_cast<std::size_t>(it - ids.begin())];
-      setPlanarPose(e.mean, g.mean);
+      const auto k = static_cast<std::size_t>(it - ids.begin());
+      const PlanarGaussian& g = region.objects[k];
+      setPlanarPose(e.mean, g.mean, uncertainty_.headingAxis(k));
       e.sigmaX = g.sigma.x();
       e.sigmaY = g.sigma.y();
       e.sigmaYaw = g.sigma.z();

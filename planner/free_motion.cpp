@@ -73,8 +73,8 @@ double FreeMotionProbe::distance(const Capsule& a, const Capsule& b) {
 }
 
 FreeMotionProbe::FreeMotionProbe(const SceneDescription& scene, const BodyTable& bodies,
-                                 std::vector<BodyId> uncertain)
-    : uncertain_(std::move(uncertain)), table_(scene.table.pose), tableHalf_(0.5 * scene.table.size) {
+                                 const UncertaintyModel& uncertainty)
+    : uncertain_(uncertainty.bodies()), table_(scene.table.pose), tableHalf_(0.5 * scene.table.size) {
   isMovable_.assign(bodies.size(), 0);
   isRobot_.assign(bodies.size(), 0);
   const auto& links = scene.robotModel->links();
@@ -89,8 +89,10 @@ FreeMotionProbe::FreeMotionProbe(const SceneDescription& scene, const BodyTable&
     for (const CollisionShape& c : links[static_cast<std::size_t>(b.linkIndex)].collisions)
       robot_.push_back({static_cast<BodyId>(id), c.shape, c.origin});
   }
-  for (BodyId id : uncertain_)
-    objectShape_.push_back(scene.objects[static_cast<std::size_t>(bodies[id].objectIndex)].shape);
+  for (std::size_t i = 0; i < uncertain_.size(); ++i) {
+    objectShape_.push_back(scene.objects[static_cast<std::size_t>(bodies[uncertain_[i]].objectIndex)].shape);
+    headingAxes_.push_back(uncertainty.headingAxis(i));
+  }
 }
 
 FreeMotionProbe::Capsule FreeMotionProbe::grownObject(std::size_t i, const WorldState& state,
@@ -98,7 +100,7 @@ FreeMotionProbe::Capsule FreeMotionProbe::grownObject(std::size_t i, const World
   // Trials draw x, y, yaw around U_E's mean and keep the state's height and tilt (sampleState).
   const PlanarGaussian& g = region.objects[i];
   Pose mean = state.bodies[static_cast<std::size_t>(uncertain_[i])].pose;
-  setPlanarPose(mean, g.mean);
+  setPlanarPose(mean, g.mean, headingAxes_[i]);
   Capsule c = bound(objectShape_[i], mean);
   // A yaw draw swings the capsule's ends about the vertical through its centre.
   const double swing = Vec3(c.halfAxis.x(), c.halfAxis.y(), 0.0).norm() *

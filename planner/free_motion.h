@@ -38,7 +38,8 @@ class FreeMotionProbe {
   static constexpr double kRestAngularSpeed = 0.05;
 
   FreeMotionProbe() = default;
-  FreeMotionProbe(const SceneDescription& scene, const BodyTable& bodies, std::vector<BodyId> uncertain);
+  /// The uncertain objects are `uncertainty`'s, their yaw that of its heading axes.
+  FreeMotionProbe(const SceneDescription& scene, const BodyTable& bodies, const UncertaintyModel& uncertainty);
 
   /// Whether trials from `state` (with uncertainty `region`) may be settled in kSettleSteps:
   /// every movable object at rest, and no uncertain object's grown bound over the table's edge.
@@ -76,6 +77,7 @@ class FreeMotionProbe {
   };
   std::vector<RobotShape> robot_;      ///< one per robot collision shape
   std::vector<BodyId> uncertain_;      ///< UncertaintyModel::bodies() order
+  std::vector<Vec3> headingAxes_;      ///< UncertaintyModel::headingAxis() of each
   std::vector<Shape> objectShape_;     ///< of each uncertain object
   std::vector<BodyId> movable_;        ///< Manipulatable and Target bodies
   std::vector<char> isMovable_;        ///< by BodyId

@@ -1,6 +1,7 @@
 #include "planner/goal_region.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <cstdio>
 
@@ -235,21 +236,55 @@ bool GoalRegion::feasible(const Pose& target, const Vec3& targetSigma) const {
 }
 
 namespace {
-// An upper bound of how far the end effector can get from the robot's root: the joint offsets
-// along the root-to-TCP chain add up (rotations keep their lengths), plus prismatic travel.
-double reachBound(const RobotModel& robot, const std::string& endEffector) {
-  int link = robot.findLink(endEffector);
-  double reach = 0.0;
-  while (link > 0) {
-    const Link& l = robot.links()[static_cast<std::size_t>(link)];
-    if (l.parentJoint < 0) break;
-    const Joint& j = robot.joints()[static_cast<std::size_t>(l.parentJoint)];
-    reach += j.origin.position.norm();
-    if (j.type == JointType::Prismatic)
-      reach += std::max(std::abs(j.limits.lower), std::abs(j.limits.upper));
-    link = j.parentLink;
+/// A point of the arm that no joint moves, and an upper bound of how far the end effector can get
+/// from it.
+struct Reach {
+  Vec3 centre = Vec3::Zero();  ///< world frame
+  double radius = 0.0;         ///< m; 0 without a chain to the end effector
+};
+
+// Along the root-to-TCP chain (joint frames at q = 0), the deepest joint origin that lies on the
+// axis of every moving joint before it stays put (the LWR's shoulder: A1's axis runs through A2);
+// the offsets after it add up to the bound, rotations keeping their lengths, plus prismatic travel.
+Reach reachBound(const RobotModel& robot, const std::string& endEffector, const Pose& base) {
+  std::vector<int> chain;  // joints, root side first
+  for (int link = robot.findLink(endEffector); link >= 0;) {
+    const int j = robot.links()[static_cast<std::size_t>(link)].parentJoint;
+    if (j < 0) break;
+    chain.insert(chain.begin(), j);
+    link = robot.joints()[static_cast<std::size_t>(j)].parentLink;
   }
-  return reach;
+  Reach r;
+  if (chain.empty()) return r;
+  const std::vector<Pose> poses = robot.linkPoses(base, std::vector<double>(robot.dof(), 0.0), 0.0);
+  auto frameOf = [&](int j) { return poses[static_cast<std::size_t>(robot.joints()[static_cast<std::size_t>(j)].childLink)]; };
+  r.centre = poses[static_cast<std::size_t>(robot.joints()[static_cast<std::size_t>(chain.front())].parentLink)].position;
+  std::size_t fixedUpTo = 0;  // joints chain[0, fixedUpTo) lie before the fixed point
+  for (std::size_t k = 0; k < chain.size(); ++k) {
+    const Vec3 p = frameOf(chain[k]).position;
+    bool onEveryAxis = true;
+    for (std::size_t i = 0; i < k && onEveryAxis; ++i) {
+      const Joint& ji = robot.joints()[static_cast<std::size_t>(chain[i])];
+      if (ji.type == JointType::Fixed) continue;
+      if (ji.type == JointType::Prismatic) {
+        onEveryAxis = false;
+        break;
+      }
+      const Pose fi = frameOf(chain[i]);
+      const Vec3 axis = fi.rotation() * ji.axis;
+      onEveryAxis = (p - fi.position).cross(axis).norm() < 1e-9;
+    }
+    if (!onEveryAxis) break;
+    r.centre = p;
+    fixedUpTo = k + 1;
+  }
+  for (std::size_t k = fixedUpTo; k < chain.size(); ++k) {
+    const Joint& j = robot.joints()[static_cast<std::size_t>(chain[k])];
+    r.radius += j.origin.position.norm();
+    if (j.type == JointType::Prismatic) r.radius += std::max(std::abs(j.limits.lower), std::abs(j.limits.upper));
+  }
+  // Every joint on the axes (a chain of fixed joints): the end effector is the fixed point.
+  return r;
 }
 }  // namespace
 
@@ -257,16 +292,18 @@ std::vector<Diagnostic> goalRegionProblems(const RunConfig& run, const GoalRegio
                                            const Vec3& targetSigma) {
   const SceneDescription& scene = *run.scene;
   // Far beyond the arm's reach no search can succeed: say so instead of running to T_max.
-  const double reach = reachBound(*scene.robotModel, scene.robot.endEffector);
-  const double distance = (target.position - scene.robot.basePose.position).norm();
+  const Reach reach = reachBound(*scene.robotModel, scene.robot.endEffector, scene.robot.basePose);
+  const double distance = (target.position - reach.centre).norm();
   const double slack = run.goal.positionTolerance + run.goal.uncertaintySigmas * std::max(targetSigma.x(), targetSigma.y());
-  if (reach > 0.0 && distance > reach + slack) {
+  if (reach.radius > 0.0 && distance > reach.radius + slack) {
     const int t = scene.targetIndex();
-    char buffer[320];
+    char buffer[400];
     std::snprintf(buffer, sizeof buffer,
-                  "the target is %.3f m from the robot's base, beyond the arm's reach (at most %.3f m from its "
-                  "root to '%s', the sum of the URDF's joint offsets): no pre-grasp pose is reachable",
-                  distance, reach, scene.robot.endEffector.c_str());
+                  "the target is %.3f m from the arm's first point no joint moves (%.3f, %.3f, %.3f), beyond the "
+                  "arm's reach (at most %.3f m from there to '%s', the sum of the URDF's joint offsets after it): "
+                  "no pre-grasp pose is reachable",
+                  distance, reach.centre.x(), reach.centre.y(), reach.centre.z(), reach.radius,
+                  scene.robot.endEffector.c_str());
     Diagnostic d;
     d.file = run.scenePath;
     d.line = scene.objects[static_cast<std::size_t>(t)].sourceLine;
@@ -297,11 +334,20 @@ std::vector<Diagnostic> goalRegionProblems(const RunConfig& run, const GoalRegio
     d.file = run.sourcePath;
     d.key = "goal.uncertainty_sigmas";
   } else {
+    // As contains() judges it: the target at its narrowest heading, turned by up to k sigma_yaw.
+    const double yawSpread = run.goal.uncertaintySigmas * targetSigma.z();
+    double turned = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 16; ++i) {
+      const double heading = i * 3.14159265358979323846 / 16;
+      turned = std::min(turned, goal.widestHalfWidth(target, Vec3(-std::sin(heading), std::cos(heading), 0.0), yawSpread));
+    }
     std::snprintf(buffer, sizeof buffer,
-                  "R_goal is empty: the target's half width %.4f m + %.1f sigma (%.4f m, sigma %.4f m from "
-                  "the scene's uncertainty) exceeds half the gripper opening (%.4f m); lower "
-                  "goal.uncertainty_sigmas, or widen robot.gripper_opening in the scene",
-                  half, run.goal.uncertaintySigmas, ksigma, sigmaXY, 0.5 * goal.opening());
+                  "R_goal is empty: the target's half width across the pads, %.4f m at its narrowest heading "
+                  "when turned by up to %.1f sigma_yaw (%.4f rad), + %.1f sigma (%.4f m, sigma %.4f m) exceeds half "
+                  "the gripper opening (%.4f m); lower goal.uncertainty_sigmas, the scene's "
+                  "uncertainty.position_sigma or yaw_sigma, or widen robot.gripper_opening in the scene",
+                  turned, run.goal.uncertaintySigmas, yawSpread, run.goal.uncertaintySigmas, ksigma, sigmaXY,
+                  0.5 * goal.opening());
     d.file = run.sourcePath;
     d.key = "goal.uncertainty_sigmas";
   }

@@ -38,7 +38,7 @@ KRRT::KRRT(const oc::SpaceInformationPtr& si, PlanningContext& context, KrrtSett
       settings_(settings),
       sampler_(context.scene(), context.knowledge().targetRegion, settings.bias),
       pushSampler_(context.scene(), context.knowledge()),
-      freeProbe_(context.scene(), context.bodies(), context.uncertainty().bodies()),
+      freeProbe_(context.scene(), context.bodies(), context.uncertainty()),
       clearance_(context.scene(), context.bodies(), context.goal(), context.uncertainty().bodies()) {
   specs_.approximateSolutions = true;
   specs_.directed = true;

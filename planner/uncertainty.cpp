@@ -1,5 +1,7 @@
 #include "planner/uncertainty.h"
 
+#include "core/error.h"
+
 #include <cmath>
 
 namespace kpmp {
@@ -14,17 +16,42 @@ double wrapAngle(double a) {
   return a - kPi;
 }
 
-Vec3 planarPose(const Pose& pose) {
-  const Vec3 x = pose.orientation * Vec3::UnitX();
-  return Vec3(pose.position.x(), pose.position.y(), std::atan2(x.y(), x.x()));
+Vec3 planarPose(const Pose& pose, const Vec3& headingAxis) {
+  const Vec3 a = pose.orientation * headingAxis;
+  return Vec3(pose.position.x(), pose.position.y(), std::atan2(a.y(), a.x()));
 }
 
-void setPlanarPose(Pose& pose, const Vec3& xyYaw) {
-  const double current = planarPose(pose).z();
+void setPlanarPose(Pose& pose, const Vec3& xyYaw, const Vec3& headingAxis) {
+  const double current = planarPose(pose, headingAxis).z();
   pose.position.x() = xyYaw.x();
   pose.position.y() = xyYaw.y();
   const Quat dz(Eigen::AngleAxisd(wrapAngle(xyYaw.z() - current), Vec3::UnitZ()));
   pose.orientation = (dz * pose.orientation).normalized();
+}
+
+Vec3 headingAxisOf(const Pose& resting) {
+  // The heading of a near-vertical axis is noise: a lying cylinder's x axis points down, and its
+  // yaw spread came out near pi after a motion that never touched it.
+  constexpr double kMinFlat = 0.70710678118654752;  // horizontal length of a unit axis 45 deg from vertical
+  auto flat = [&](const Vec3& axis) { return (resting.orientation * axis).head<2>().norm(); };
+  if (flat(Vec3::UnitX()) >= kMinFlat) return Vec3::UnitX();
+  return flat(Vec3::UnitY()) >= flat(Vec3::UnitZ()) ? Vec3::UnitY() : Vec3::UnitZ();
+}
+
+UncertaintyModel::UncertaintyModel(std::vector<BodyId> uncertain, std::vector<Vec3> headingAxes,
+                                   double displacementTolerance, double yawDisplacementTolerance)
+    : bodies_(std::move(uncertain)),
+      headingAxes_(std::move(headingAxes)),
+      positionTol_(displacementTolerance),
+      yawTol_(yawDisplacementTolerance) {
+  if (headingAxes_.empty()) headingAxes_.assign(bodies_.size(), Vec3::UnitX());
+  if (headingAxes_.size() != bodies_.size())
+    throw Error("UncertaintyModel: " + std::to_string(headingAxes_.size()) + " heading axes for " +
+                std::to_string(bodies_.size()) + " uncertain objects");
+}
+
+Vec3 UncertaintyModel::planarPoseOf(const WorldState& state, std::size_t i) const {
+  return planarPose(state.bodies[static_cast<std::size_t>(bodies_[i])].pose, headingAxes_[i]);
 }
 
 PlanarGaussian meanAndDeviation(const std::vector<Vec3>& samples) {
@@ -53,9 +80,9 @@ PlanarGaussian meanAndDeviation(const std::vector<Vec3>& samples) {
 UncertaintyRegion UncertaintyModel::initialRegion(const WorldState& state, double positionSigma,
                                                   double yawSigma) const {
   UncertaintyRegion region;
-  for (BodyId id : bodies_) {
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
     PlanarGaussian g;
-    g.mean = planarPose(state.bodies[static_cast<std::size_t>(id)].pose);
+    g.mean = planarPoseOf(state, i);
     g.sigma = Vec3(positionSigma, positionSigma, yawSigma);
     region.objects.push_back(g);
   }
@@ -73,7 +100,7 @@ void UncertaintyModel::sampleState(const WorldState& nominal, const UncertaintyR
     const double y = rng.gaussian(g.mean.y(), g.sigma.y());
     const double x = rng.gaussian(g.mean.x(), g.sigma.x());
     const Vec3 sample(x, y, yaw);
-    setPlanarPose(out.bodies[static_cast<std::size_t>(bodies_[i])].pose, sample);
+    setPlanarPose(out.bodies[static_cast<std::size_t>(bodies_[i])].pose, sample, headingAxes_[i]);
   }
 }
 
@@ -82,9 +109,8 @@ std::vector<bool> UncertaintyModel::displaced(const std::vector<const WorldState
   std::vector<bool> moved(bodies_.size(), false);
   for (std::size_t j = 0; j < nearTrials.size() && j < newTrials.size(); ++j) {
     for (std::size_t i = 0; i < bodies_.size(); ++i) {
-      const auto id = static_cast<std::size_t>(bodies_[i]);
-      const Vec3 a = planarPose(nearTrials[j]->bodies[id].pose);
-      const Vec3 b = planarPose(newTrials[j]->bodies[id].pose);
+      const Vec3 a = planarPoseOf(*nearTrials[j], i);
+      const Vec3 b = planarPoseOf(*newTrials[j], i);
       if ((a.head<2>() - b.head<2>()).norm() > positionTol_ ||
           std::abs(wrapAngle(a.z() - b.z())) > yawTol_)
         moved[i] = true;
@@ -102,8 +128,7 @@ UncertaintyRegion UncertaintyModel::update(const std::vector<const WorldState*>&
   std::vector<Vec3> samples(newTrials.size());
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     if (!moved[i]) continue;
-    const auto id = static_cast<std::size_t>(bodies_[i]);
-    for (std::size_t j = 0; j < newTrials.size(); ++j) samples[j] = planarPose(newTrials[j]->bodies[id].pose);
+    for (std::size_t j = 0; j < newTrials.size(); ++j) samples[j] = planarPoseOf(*newTrials[j], i);
     next.objects[i] = meanAndDeviation(samples);
     // A push does not make an object's pose better known: the spread of the surviving trials is
     // conditioned on survival and estimated from at most n samples, so on its own it shrinks

@@ -25,13 +25,19 @@ struct UncertaintyRegion {
   std::vector<PlanarGaussian> objects;
 };
 
-/// (x, y, yaw) of a pose. Yaw is the rotation about world z of the body's x axis (well defined
-/// for upright objects; for a tilted one it is the heading of its x axis projected on the plane).
-Vec3 planarPose(const Pose& pose);
+/// (x, y, yaw) of a pose. Yaw is the heading about world z of the body axis `headingAxis` (body
+/// frame, unit), projected on the plane: well defined while that axis lies well away from the
+/// vertical (see headingAxisOf).
+Vec3 planarPose(const Pose& pose, const Vec3& headingAxis = Vec3::UnitX());
 
-/// Sets a pose's x, y and yaw, keeping z and its tilt: the orientation is rotated about world z
-/// by the yaw difference.
-void setPlanarPose(Pose& pose, const Vec3& xyYaw);
+/// Sets a pose's x, y and yaw (of `headingAxis`), keeping z and its tilt: the orientation is
+/// rotated about world z by the yaw difference.
+void setPlanarPose(Pose& pose, const Vec3& xyYaw, const Vec3& headingAxis = Vec3::UnitX());
+
+/// The body axis whose heading is an object's yaw, chosen at its resting pose: x, unless x points
+/// within 45 deg of the vertical (a cylinder lying along x, a box on its x face), then y or z,
+/// whichever lies flatter. Chosen once per object, so a toppling object's yaw keeps its meaning.
+Vec3 headingAxisOf(const Pose& resting);
 
 /// Wraps an angle to (-pi, pi].
 double wrapAngle(double a);
@@ -45,13 +51,15 @@ class UncertaintyModel {
  public:
   UncertaintyModel() = default;
   /// `uncertain` are the BodyIds of the uncertain objects (K_m's objects in the target region).
-  explicit UncertaintyModel(std::vector<BodyId> uncertain, double displacementTolerance = 1e-4,
-                            double yawDisplacementTolerance = 1e-3)
-      : bodies_(std::move(uncertain)),
-        positionTol_(displacementTolerance),
-        yawTol_(yawDisplacementTolerance) {}
+  /// `headingAxes[i]` is object i's headingAxisOf its resting pose; empty: x for every object.
+  explicit UncertaintyModel(std::vector<BodyId> uncertain, std::vector<Vec3> headingAxes = {},
+                            double displacementTolerance = 1e-4, double yawDisplacementTolerance = 1e-3);
 
   const std::vector<BodyId>& bodies() const { return bodies_; }
+  /// Object i's heading axis (body frame): its yaw is that axis's heading.
+  const Vec3& headingAxis(std::size_t i) const { return headingAxes_[i]; }
+  /// Object i's (x, y, yaw) in `state`.
+  Vec3 planarPoseOf(const WorldState& state, std::size_t i) const;
 
   /// U_E_init: each uncertain object's pose in `state` as mean, with the given sigmas.
   UncertaintyRegion initialRegion(const WorldState& state, double positionSigma,
@@ -81,6 +89,7 @@ class UncertaintyModel {
 
  private:
   std::vector<BodyId> bodies_;
+  std::vector<Vec3> headingAxes_;  ///< per uncertain object, body frame
   double positionTol_ = 1e-4;
   double yawTol_ = 1e-3;
 };

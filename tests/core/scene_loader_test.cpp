@@ -853,3 +853,34 @@ TEST_CASE("numbers tagged !!float or !!int load, numbers tagged as strings do no
   INFO(describe(ds));
   CHECK(hasDiagnostic(ds, "objects[0].mass", "tagged !custom"));
 }
+
+TEST_CASE("a robot without prismatic fingers or without the fingers' collision boxes is refused at robot.urdf",
+          "[scene][errors]") {
+  std::ifstream in(urdfPath());
+  const std::string stock((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto replaced = [](std::string xml, const std::string& from, const std::string& to) {
+    for (std::size_t at = xml.find(from); at != std::string::npos; at = xml.find(from, at + to.size()))
+      xml.replace(at, from.size(), to);
+    return xml;
+  };
+  SceneDescription scene = inlineScene();
+  SECTION("finger joints fixed") {
+    scene.robotModel = RobotModel::fromUrdfString(
+        replaced(stock, "type=\"prismatic\"", "type=\"fixed\""), scene.robot.urdfPath);
+    const auto ds = validateScene(scene);
+    INFO(describe(ds));
+    REQUIRE(ds.size() == 1);
+    CHECK(ds[0].key == "robot.urdf");
+    CHECK(ds[0].message.find("no prismatic finger joints") != std::string::npos);
+  }
+  SECTION("the fingers' collision boxes removed") {
+    const std::string pad = "<collision>\n      <origin xyz=\"0 0.008 0.0375\" rpy=\"0 0 0\"/>\n      <geometry><box size=\"0.02 0.016 0.075\"/></geometry>\n    </collision>";
+    REQUIRE(stock.find(pad) != std::string::npos);
+    scene.robotModel = RobotModel::fromUrdfString(replaced(stock, pad, ""), scene.robot.urdfPath);
+    const auto ds = validateScene(scene);
+    INFO(describe(ds));
+    REQUIRE(ds.size() == 1);
+    CHECK(ds[0].key == "robot.urdf");
+    CHECK(ds[0].message.find("finger link 'gripper_finger_left'") != std::string::npos);
+  }
+}

@@ -51,7 +51,7 @@ struct ProbeFixture {
   BodyTable bodies{*scene};
   BodyId blocker = bodies.find("blocker");
   BodyId target = bodies.target();
-  FreeMotionProbe probe{*scene, bodies, {blocker, target}};
+  FreeMotionProbe probe{*scene, bodies, UncertaintyModel({blocker, target})};
   WorldState state = initialState(*scene, bodies);
   UncertaintyRegion region;
 

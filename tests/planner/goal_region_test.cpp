@@ -185,6 +185,13 @@ TEST_CASE("an empty R_goal is reported at the key to change: reach, opening or s
   // Far beyond the sum of the arm's joint offsets from its base.
   CHECK(edited([&](SceneDescription& s) { s.objects[static_cast<std::size_t>(t)].pose.position.x() += 3.0; }) ==
         "objects[" + std::to_string(t) + "].pose");
+  // 1.19 m from the base, 1.21 m from the shoulder (A1's axis runs through A2, so no joint moves
+  // it), which the 1.02 m from there to the TCP cannot span: the root's 1.23 m sum could.
+  CHECK(edited([&](SceneDescription& s) {
+          auto& p = s.objects[static_cast<std::size_t>(t)].pose.position;
+          p.x() = s.robot.basePose.position.x() + 1.10;
+          p.y() = s.robot.basePose.position.y() + 0.45;
+        }) == "objects[" + std::to_string(t) + "].pose");
   // An opening narrower than the target itself.
   CHECK(edited([](SceneDescription& s) { s.robot.gripperOpening = 0.03; }) == "robot.gripper_opening");
   // 2 sigma of 2 cm beside the 2.5 cm radius: more than half the opening.
@@ -235,4 +242,24 @@ TEST_CASE("only targets that are not round about the vertical make the grasp hea
   auto box = makeFreeScene();
   box->objects[0].shape = Shape::box(Vec3(0.05, 0.05, 0.14));
   CHECK(GoalRegion(box, f.config, 0.2).headingMatters(box->objects[0].pose));
+}
+
+TEST_CASE("an R_goal emptied by the yaw spread of a lying target says so with the width it judged", "[goal]") {
+  // A cylinder lying along the approach: turned by 2 sigma_yaw = 0.1 rad its 14 cm length
+  // reaches 3.2 cm across the pads, and 3.2 + 2 cm of 2 sigma exceeds the 5 cm half opening;
+  // its 2.5 cm radius alone would fit.
+  auto scene = makeFreeScene();
+  auto& t = scene->objects[static_cast<std::size_t>(scene->targetIndex())];
+  t.shape = Shape::cylinder(0.025, 0.14);
+  t.pose = Pose(Vec3(0.68, 0.0, scene->table.topHeight() + 0.025), Quat(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitY())));
+  scene->uncertainty.positionSigma = 0.01;
+  scene->uncertainty.yawSigma = 0.05;
+  const auto problems = goalRegionProblems(makeRun(scene));
+  REQUIRE(problems.size() == 1);
+  CHECK(problems.front().key == "goal.uncertainty_sigmas");
+  CHECK_THAT(problems.front().message, Catch::Contains("0.0319 m at its narrowest heading") &&
+                                           Catch::Contains("yaw_sigma") && Catch::Contains("(0.1000 rad)"));
+  // At a third of that yaw sigma it fits.
+  scene->uncertainty.yawSigma = 0.015;
+  CHECK(goalRegionProblems(makeRun(scene)).empty());
 }

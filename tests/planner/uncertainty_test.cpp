@@ -37,6 +37,55 @@ TEST_CASE("planar pose set/get keeps z and tilt", "[uncertainty]") {
   CHECK((p.orientation * Vec3::UnitZ() - Vec3::UnitZ()).norm() < 1e-12);
 }
 
+TEST_CASE("the yaw of an object lying along its x axis follows its turn about the vertical, not the noise of its pitch",
+          "[uncertainty]") {
+  // A cylinder on its side (rpy 0, pi/2, 0): body x points straight down, so its heading is noise.
+  for (const double pitch : {M_PI / 2, -M_PI / 2, M_PI / 2 - 1e-4}) {
+    INFO("pitch " << pitch);
+    const Pose lying(Vec3(0.6, 0.0, 0.425), Quat(Eigen::AngleAxisd(pitch, Vec3::UnitY())));
+    const Vec3 axis = headingAxisOf(lying);
+    CHECK(axis == Vec3::UnitY());
+    const double yaw0 = planarPose(lying, axis).z();
+    for (const double turn : {0.02, -0.3, 1.0}) {
+      const Pose turned(lying.position, Quat(Eigen::AngleAxisd(turn, Vec3::UnitZ())) * lying.orientation);
+      CHECK(std::remainder(planarPose(turned, axis).z() - yaw0, 2 * M_PI) == Approx(turn).margin(1e-9));
+    }
+    // A milliradian wobble about its own axis, as a physics step leaves it, stays a milliradian.
+    const Pose wobbled(lying.position, lying.orientation * Quat(Eigen::AngleAxisd(1e-3, Vec3::UnitX())));
+    CHECK(std::abs(std::remainder(planarPose(wobbled, axis).z() - yaw0, 2 * M_PI)) < 2e-3);
+    // setPlanarPose turns it about the vertical to the yaw asked for, keeping it lying.
+    Pose set = lying;
+    setPlanarPose(set, Vec3(0.5, 0.1, yaw0 + 0.4), axis);
+    CHECK(planarPose(set, axis).z() == Approx(yaw0 + 0.4).margin(1e-9));
+    CHECK((set.orientation * Vec3::UnitX()).z() == Approx((lying.orientation * Vec3::UnitX()).z()).margin(1e-12));
+  }
+  // On its y face the heading is x's; upright, x's too (the yaw every upright scene had).
+  CHECK(headingAxisOf(Pose(Vec3::Zero(), Quat(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitX()))))  == Vec3::UnitX());
+  const Pose upright(Vec3::Zero(), Quat(Eigen::AngleAxisd(0.7, Vec3::UnitZ())));
+  CHECK(headingAxisOf(upright) == Vec3::UnitX());
+  CHECK(planarPose(upright).z() == Approx(0.7).margin(1e-12));
+}
+
+TEST_CASE("a lying object's yaw spread stays its sigma when nothing touches it", "[uncertainty]") {
+  // An uncertain cylinder lying along x: draws, then an update over draws that did not move.
+  WorldState s0;
+  s0.bodies.resize(1);
+  s0.bodies[0].pose = Pose(Vec3(0.6, 0.0, 0.425), Quat(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitY())));
+  const UncertaintyModel model({0}, {headingAxisOf(s0.bodies[0].pose)});
+  const UncertaintyRegion region = model.initialRegion(s0, 0.01, 0.02);
+  Rng rng(3);
+  std::vector<WorldState> draws(400);
+  std::vector<Vec3> samples;
+  for (auto& d : draws) {
+    model.sampleState(s0, region, rng, d);
+    samples.push_back(model.planarPoseOf(d, 0));
+    // Still lying: its axis stays horizontal, only its heading was drawn.
+    REQUIRE(std::abs((d.bodies[0].pose.orientation * Vec3::UnitX()).z()) == Approx(1.0).margin(1e-9));
+  }
+  const PlanarGaussian g = meanAndDeviation(samples);
+  CHECK(g.sigma.z() == Approx(0.02).epsilon(0.1));
+}
+
 TEST_CASE("SampleState draws uncertain objects from their Gaussians and nothing else", "[uncertainty]") {
   auto scene = makeBlockedScene();
   BodyTable bodies(*scene);
