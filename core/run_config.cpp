@@ -35,6 +35,8 @@ using detail::MapReader;
 using detail::Need;
 using detail::Reader;
 
+constexpr double kMaxMotorGain = 1000.0;
+
 std::string fmt(double value) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%g", value);
@@ -304,6 +306,11 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
     add("physics.max_speed", "a blow-up speed of " + fmt(ph.maxSpeed) +
                                  " m/s is below the arm's own speeds (at least 1 m/s; the default is 50)");
   positive("physics.motor_gain", ph.motorGain, "dimensionless");
+  // A scale of the engines' own motor gains: far beyond them a gain times a zero position error
+  // overflowed to NaN, and the scene's objects were reported blown up.
+  if (std::isfinite(ph.motorGain) && ph.motorGain > kMaxMotorGain)
+    add("physics.motor_gain", "a scale of the engine's motor gains; at most " + fmt(kMaxMotorGain) + ", got " +
+                                  fmt(ph.motorGain));
 
   if (run.knowledge.ontology.empty()) add("knowledge.ontology", "no ontology file given");
   if (run.knowledge.rules.empty()) add("knowledge.rules", "no rules file given");

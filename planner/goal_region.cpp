@@ -327,7 +327,7 @@ std::vector<Diagnostic> goalRegionProblems(const RunConfig& run, const GoalRegio
     d.key = "robot.gripper_opening";
   } else if (ksigma > 2.0 * run.goal.positionTolerance) {
     std::snprintf(buffer, sizeof buffer,
-                  "R_goal is empty: %.1f sigma (%.4f m) of target uncertainty exceeds twice "
+                  "R_goal is empty: %g sigma (%.4g m) of target uncertainty exceeds twice "
                   "goal.position_tolerance (%.4f m), so no TCP depth keeps a displaced target "
                   "between the pads; raise goal.position_tolerance or lower goal.uncertainty_sigmas",
                   run.goal.uncertaintySigmas, ksigma, run.goal.positionTolerance);
@@ -343,7 +343,7 @@ std::vector<Diagnostic> goalRegionProblems(const RunConfig& run, const GoalRegio
     }
     std::snprintf(buffer, sizeof buffer,
                   "R_goal is empty: the target's half width across the pads, %.4f m at its narrowest heading "
-                  "when turned by up to %.1f sigma_yaw (%.4f rad), + %.1f sigma (%.4f m, sigma %.4f m) exceeds half "
+                  "when turned by up to %g sigma_yaw (%.4g rad), + %g sigma (%.4g m, sigma %.4g m) exceeds half "
                   "the gripper opening (%.4f m); lower goal.uncertainty_sigmas, the scene's "
                   "uncertainty.position_sigma or yaw_sigma, or widen robot.gripper_opening in the scene",
                   turned, run.goal.uncertaintySigmas, yawSpread, run.goal.uncertaintySigmas, ksigma, sigmaXY,

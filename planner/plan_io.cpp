@@ -490,8 +490,14 @@ void readStats(const json& j, PlanStatistics& s) {
   const json& rejections = member(j, "rejections", "statistics.rejections");
   if (!rejections.is_object())
     throw BadField{"statistics.rejections", "must be an object of validity name: count, got " + rejections.dump()};
-  for (const auto& [name, n] : rejections.items())
+  for (const auto& [name, n] : rejections.items()) {
+    // Only the checker's rejection reasons are counted (kpmp plan writes each it met).
+    bool known = false;
+    for (int v = 1; v < static_cast<int>(Validity::Count); ++v)
+      known = known || name == toString(static_cast<Validity>(v));
+    if (!known) throw BadField{"statistics.rejections." + name, "is not a rejection reason of the validity checker"};
     s.rejections[name] = unsignedInteger(n, "statistics.rejections." + name);
+  }
 }
 
 }  // namespace

@@ -527,7 +527,11 @@ TEST_CASE("validateRunParameters checks every range", "[config]") {
   all.physics.maxSpeed = 1e-9;  // every step of every motion would count as a blow-up
   only(all, "physics.max_speed");
   all = run;
+  all.physics.motorGain = 1e308;  // times a zero finger error: NaN, reported as the objects blowing up
+  only(all, "physics.motor_gain");
+  all = run;
   all.planner.robustnessThreshold = 0.99;
+  all.physics.motorGain = 1000;
   all.physics.timeStep = kMinTimeStep;
   all.planner.controlDuration = {{5, kMaxControlSteps}};
   CHECK(validateRunParameters(all).empty());

@@ -258,7 +258,7 @@ TEST_CASE("an R_goal emptied by the yaw spread of a lying target says so with th
   REQUIRE(problems.size() == 1);
   CHECK(problems.front().key == "goal.uncertainty_sigmas");
   CHECK_THAT(problems.front().message, Catch::Contains("0.0319 m at its narrowest heading") &&
-                                           Catch::Contains("yaw_sigma") && Catch::Contains("(0.1000 rad)"));
+                                           Catch::Contains("yaw_sigma") && Catch::Contains("(0.1 rad)"));
   // At a third of that yaw sigma it fits.
   scene->uncertainty.yawSigma = 0.015;
   CHECK(goalRegionProblems(makeRun(scene)).empty());

@@ -250,6 +250,7 @@ TEST_CASE("a plan file with a bad edge or bad recorded parameters is rejected at
       {"config.planner.bais", [](nlohmann::json& j) { j["config"]["planner"]["bais"] = 0.9; }},
       {"config.extra", [](nlohmann::json& j) { j["config"]["extra"] = 1; }},
       {"statistics.iteration", [](nlohmann::json& j) { j["statistics"]["iteration"] = 5; }},
+      {"statistics.rejections.bogus_reason", [](nlohmann::json& j) { j["statistics"]["rejections"]["bogus_reason"] = 3; }},
   };
   for (const Edit& e : edits) {
     nlohmann::json j = original;
