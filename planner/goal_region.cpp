@@ -334,13 +334,8 @@ std::vector<Diagnostic> goalRegionProblems(const RunConfig& run, const GoalRegio
     d.file = run.sourcePath;
     d.key = "goal.uncertainty_sigmas";
   } else {
-    // As contains() judges it: the target at its narrowest heading, turned by up to k sigma_yaw.
     const double yawSpread = run.goal.uncertaintySigmas * targetSigma.z();
-    double turned = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < 16; ++i) {
-      const double heading = i * 3.14159265358979323846 / 16;
-      turned = std::min(turned, goal.widestHalfWidth(target, Vec3(-std::sin(heading), std::cos(heading), 0.0), yawSpread));
-    }
+    const double turned = goal.narrowestTurnedHalfWidth(target, targetSigma);
     std::snprintf(buffer, sizeof buffer,
                   "R_goal is empty: the target's half width across the pads, %.4f m at its narrowest heading "
                   "when turned by up to %g sigma_yaw (%.4g rad), + %g sigma (%.4g m, sigma %.4g m) exceeds half "
@@ -354,6 +349,40 @@ std::vector<Diagnostic> goalRegionProblems(const RunConfig& run, const GoalRegio
   d.message = buffer;
   d.line = d.file.empty() ? 0 : yamlKeyLine(d.file, d.key);
   return {d};
+}
+
+double GoalRegion::narrowestTurnedHalfWidth(const Pose& target, const Vec3& targetSigma) const {
+  // The headings feasible() tries; contains() takes the target turned by up to k sigma_yaw.
+  const double yawSpread = config_.uncertaintySigmas * targetSigma.z();
+  double turned = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 16; ++i) {
+    const double heading = i * 3.14159265358979323846 / 16;
+    turned = std::min(turned, widestHalfWidth(target, Vec3(-std::sin(heading), std::cos(heading), 0.0), yawSpread));
+  }
+  return turned;
+}
+
+double GoalRegion::lateralRoom(const Pose& target, const Vec3& targetSigma) const {
+  return 0.5 * opening_ - narrowestTurnedHalfWidth(target, targetSigma) -
+         config_.uncertaintySigmas * std::max(targetSigma.x(), targetSigma.y());
+}
+
+std::string narrowGoalNote(const RunConfig& run) {
+  const SceneDescription& scene = *run.scene;
+  const GoalRegion goal(run.scene, run.goal, run.planner.rotationWeight);
+  const Pose& target = scene.objects[static_cast<std::size_t>(scene.targetIndex())].pose;
+  const Vec3 sigma(scene.uncertainty.positionSigma, scene.uncertainty.positionSigma, scene.uncertainty.yawSigma);
+  const double room = goal.lateralRoom(target, sigma);
+  if (room < 0.0 || room >= GoalRegion::kNarrowRoom) return "";
+  char buffer[512];
+  std::snprintf(buffer, sizeof buffer,
+                "R_goal leaves the TCP %.1f mm of room across the pads (half the %.4f m opening, less the target's "
+                "half width %.4f m and %g sigma = %.4f m of its uncertainty): KRRT must place the hand that "
+                "precisely and may not within T_max; a lower goal.uncertainty_sigmas or uncertainty.position_sigma, "
+                "or a wider robot.gripper_opening, gives it room",
+                1000.0 * room, goal.opening(), goal.narrowestTurnedHalfWidth(target, sigma), run.goal.uncertaintySigmas,
+                run.goal.uncertaintySigmas * scene.uncertainty.positionSigma);
+  return buffer;
 }
 
 std::vector<Diagnostic> goalRegionProblems(const RunConfig& run) {

@@ -92,6 +92,15 @@ class GoalRegion {
   /// in [-yawSpread, yawSpread] (exact for boxes; 64 angles for the round shapes, whose width
   /// does not change with yaw when they stand upright).
   double widestHalfWidth(const Pose& target, const Vec3& axis, double yawSpread) const;
+  /// The smallest, over the headings feasible() tries, of widestHalfWidth across the pads with the
+  /// target turned by up to k sigma_yaw: the half width R_goal's aperture condition judges.
+  double narrowestTurnedHalfWidth(const Pose& target, const Vec3& targetSigma) const;
+  /// m: how far the TCP may stray across the pads and keep a k-sigma displaced target between
+  /// them (half the opening, less narrowestTurnedHalfWidth and k sigma); negative: R_goal empty.
+  double lateralRoom(const Pose& target, const Vec3& targetSigma) const;
+  /// Below this lateralRoom (m) `kpmp check` and `kpmp plan` say R_goal is hard to hit (the
+  /// shipped real_robot scene plans in its 1 mm; a sphere in none came within 0.2 mm in 60 s).
+  static constexpr double kNarrowRoom = 0.0005;
   /// Bounding boxes (TCP frame) of the hand's collision shapes: every link in the subtree below
   /// the arm joint nearest the TCP, which moves rigidly with it (the fingers at the held opening).
   const std::vector<Box>& handBoxes() const { return handBoxes_; }
@@ -124,5 +133,10 @@ std::vector<Diagnostic> goalRegionProblems(const RunConfig& run, const GoalRegio
 /// The same at the scene's initial target pose and the scene's pose uncertainty (the target lies
 /// in its own target region, so K_m gives it that uncertainty).
 std::vector<Diagnostic> goalRegionProblems(const RunConfig& run);
+
+/// A note when R_goal, at the scene's initial target pose and uncertainty, leaves the TCP less
+/// than GoalRegion::kNarrowRoom across the pads (a 3 cm sphere with 2 sigma of 1 cm in a 10 cm
+/// opening leaves none: the tree came within 0.2 mm and never in); empty otherwise.
+std::string narrowGoalNote(const RunConfig& run);
 
 }  // namespace kpmp

@@ -343,6 +343,11 @@ CommandRunner addCheckCommand(CLI::App& app) {
                         << " (planner/approach_clearance.h)\n";
 #endif
           }
+#ifdef KPMP_CLI_PLAN
+          // Not an error (R_goal holds poses), but a plan is unlikely: say so even with --quiet.
+          if (const std::string narrow = narrowGoalNote(run); !narrow.empty())
+            std::cerr << "note: " << file << ": " << narrow << "\n";
+#endif
         } else if (isUrdfFile(file)) {
           const auto robot = RobotModel::loadUrdf(file);
           if (!*quiet) {

@@ -15,6 +15,7 @@
 #include "core/run_config.h"
 #include "engines/builtin.h"
 #include "knowledge/reasoner.h"
+#include "planner/goal_region.h"
 #include "planner/plan_run.h"
 
 namespace kpmp::cli {
@@ -104,6 +105,7 @@ int runPlan(const PlanArgs& args) {
               options.maxTime ? *options.maxTime : run.planner.maxTime,
               options.threads ? *options.threads : run.planner.threads);
   std::fflush(stdout);
+  if (const std::string narrow = narrowGoalNote(effective); !narrow.empty()) std::fprintf(stderr, "note: %s\n", narrow.c_str());
   if (!args.quiet) {
     options.progress = [](const Progress& p) {
       std::fprintf(stderr, "  [%6.1f s] iterations %-7llu tree %-6llu propagations %-8llu best goal distance %.3f\n",

@@ -263,3 +263,18 @@ TEST_CASE("an R_goal emptied by the yaw spread of a lying target says so with th
   scene->uncertainty.yawSigma = 0.015;
   CHECK(goalRegionProblems(makeRun(scene)).empty());
 }
+
+TEST_CASE("an R_goal that leaves the TCP no room across the pads gets a note and one with room does not", "[goal]") {
+  auto scene = makeFreeScene();  // a 2.5 cm cylinder, 10 cm opening, 2 sigma of 1 cm: 5 mm of room
+  CHECK(narrowGoalNote(makeRun(scene)).empty());
+  const GoalRegion roomy(scene, GoalConfig{}, 0.2);
+  const Pose& pose = scene->objects[static_cast<std::size_t>(scene->targetIndex())].pose;
+  CHECK(roomy.lateralRoom(pose, Vec3(0.01, 0.01, 0.05)) == Approx(0.005).margin(1e-9));
+  // A 3 cm sphere: 3 + 2 cm is the whole half opening.
+  auto& t = scene->objects[static_cast<std::size_t>(scene->targetIndex())];
+  t.shape = Shape::sphere(0.03);
+  t.pose.position.z() = scene->table.topHeight() + 0.03;
+  scene->uncertainty.positionSigma = 0.01;
+  CHECK(goalRegionProblems(makeRun(scene)).empty());  // R_goal is not empty, only a plane
+  CHECK_THAT(narrowGoalNote(makeRun(scene)), Catch::Contains("0.0 mm of room"));
+}
