@@ -330,6 +330,9 @@ wait_stopped(Threads, Tries) :-
 reason(request(Ontology, Individuals, SceneFile, Rules, TimeLimit, Facts, TargetName),
        km(TRgn, InNames, Objects)) :-
     rdf_reset_db,
+    % For errors of the rules that are the fault of a file describing an individual.
+    nb_setval(kpmp_individuals_file, Individuals),
+    nb_setval(kpmp_scene_file, SceneFile),
     load_rdf_file(Ontology, ontology),
     check_ontology(Ontology),
     include([F]>>functor(F, object, _), Facts, ObjectFacts),
@@ -960,6 +963,18 @@ short_iri(Iri, Short) :-
                   *  Calling the rules                      *
                   *******************************************/
 
+%   A property the rules need that an individual lacks is the fault of the file describing it:
+%   the individuals file (at the individual's first statement), else the scene kpmp asserted it
+%   from; the rules file only when neither describes the individual.
+missing_property(Rules, Text, S, P) :-
+    short_iri(S, SS), short_iri(P, PS),
+    (   rdf(S, _, _, individuals:Line), nb_current(kpmp_individuals_file, File), File \== ''
+    ->  fail_with(File, Line, "~w has no ~w, which the rules (~w, ~w) need", [SS, PS, Rules, Text])
+    ;   rdf(S, _, _, scene), nb_current(kpmp_scene_file, Scene)
+    ->  fail_with(Scene, 0, "~w has no ~w, which the rules (~w, ~w) need", [SS, PS, Rules, Text])
+    ;   fail_with(Rules, 0, "~w raised: ~w has no ~w", [Text, SS, PS])
+    ).
+
 %!  rule_call(+Rules, +Module, +TimeLimit, +Goal) is det.
 %   First solution of Module:Goal within TimeLimit seconds; failure, an exception or the time
 %   limit throw kpmp_failed naming the rules file and the goal.
@@ -980,6 +995,8 @@ rule_call(Rules, Module, TimeLimit, Goal) :-
     ;   E == time_limit_exceeded
     ->  fail_with(Rules, 0, "~w did not finish within ~w s", [Text, TimeLimit])
     ;   E = kpmp_failed(_, _, _) -> throw(E)
+    ;   E = error(kpmp_missing_property(S, P), _), atom(S), atom(P)
+    ->  missing_property(Rules, Text, S, P)
     ;   message_line(E, Line), term_message(E, Msg),
         fail_with(Rules, Line, "~w raised: ~w", [Text, Msg])
     ).

@@ -21,7 +21,8 @@
 
     A rule that has no answer should throw error(kpmp_rule_error(Text), _) with a message for
     the user; kpmp reports it (and any other exception, and plain failure) as an error naming
-    this file.
+    this file. A property a rule needs and an individual lacks is error(kpmp_missing_property(
+    Individual, Property), _): kpmp names the file that describes the individual instead.
 */
 
 :- use_module(library(semweb/rdf_db)).
@@ -33,6 +34,9 @@
 
 :- multifile prolog:error_message//1.
 prolog:error_message(kpmp_rule_error(Text)) --> [ '~w'-[Text] ].
+prolog:error_message(kpmp_missing_property(S, P)) -->
+    { (   rdf_global_id(Pre:Loc, P) -> true ; Pre:Loc = '':P ) },
+    [ '~w has no ~w:~w'-[S, Pre, Loc] ].
 
 %   Arguments declared r are IRIs written as prefix:local (e.g. kpmp:hasMass); rdf_meta expands
 %   them when this file is loaded.
@@ -343,10 +347,9 @@ num(S, P, V) :-
 required_num(S, P, V) :-
     (   num(S, P, V0) -> V = V0 ; throw_missing(S, P) ).
 
+%   kpmp names the file that describes S (the individuals file, or the scene) for this error.
 throw_missing(S, P) :-
-    (   rdf_global_id(Pre:Loc, P) -> true ; Pre:Loc = '':P ),
-    format(atom(Msg), '~w has no ~w:~w', [S, Pre, Loc]),
-    throw(error(kpmp_rule_error(Msg), _)).
+    throw(error(kpmp_missing_property(S, P), _)).
 
 literal_text(literal(type(_, T)), T) :- !.
 literal_text(literal(lang(_, T)), T) :- !.

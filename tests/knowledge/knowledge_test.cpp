@@ -1112,3 +1112,17 @@ TEST_CASE("a UTF-16 individuals file is refused as such", "[knowledge][errors]")
   CHECK(d.key == "knowledge.individuals");
   CHECK_THAT(d.message, Catch::Contains("is UTF-16") && Catch::Contains("UTF-8"));
 }
+
+TEST_CASE("a property the rules need and an individual lacks is reported in the individuals file at that individual",
+          "[knowledge][errors]") {
+  const std::string half = "        <kpmp:hasHalfExtentZ rdf:datatype=\"&xsd;double\">0.03</kpmp:hasHalfExtentZ>\n";
+  const std::string path = editedIndividuals(scratchDir("missing_property"), {{half, ""}});
+  const Diagnostic d = expectError(*loadRun(kSource + "/configs/runs/scenario1.yaml").scene,
+                                   KnowledgeConfig{kOntology, kRules, path});
+  CHECK(d.file == path);
+  CHECK(d.key == "knowledge.individuals");
+  // The line SWI-Prolog's RDF/XML parser gives its statements: the top-level description that
+  // holds it (box7's, which nests its region).
+  CHECK(d.line == lineOf(readFile(path), "<kpmp:ManipulatableObject rdf:about=\"#box7\">"));
+  CHECK_THAT(d.message, Catch::Contains("box7_push_face has no kpmp:hasHalfExtentZ"));
+}

@@ -108,7 +108,7 @@ test(grows_with_the_gripper) :-
     value(G, hasAperture, 0.08),
     approx(H1 - H0, 0.03).
 
-test(missing_gripper_data_throws, [error(kpmp_rule_error(_))]) :-
+test(missing_gripper_data_throws, [error(kpmp_missing_property(_, _))]) :-
     iri(target, T),
     iri(gripper, G),
     rdf_global_id(kpmp:hasFingerLength, P),
