@@ -532,8 +532,23 @@ class Checker {
       const std::string fix =
           "; to rest on the table its centre must be at z = " + fmt(top + halfHeight) +
           " (table top " + fmt(top, 3) + " + half height " + fmt(halfHeight) + ")";
-      if (gap > kRestTolerance)
-        add(key, "'" + o.name + "' floats " + fmt(gap) + " m above the table" + fix);
+      if (gap > kRestTolerance) {
+        // Standing on another object reads as floating above the table: say which.
+        std::string on;
+        for (std::size_t k = 0; k < scene_.objects.size() && on.empty(); ++k) {
+          const auto& b = scene_.objects[k];
+          if (k == i || !objectUsable(k) || !restsOnAFace(b)) continue;
+          const Vec3 d = o.pose.position - b.pose.position;
+          const double reach = o.shape.localHalfExtents().head<2>().norm() + b.shape.localHalfExtents().head<2>().norm();
+          if (std::abs(b.pose.position.z() + worldHalfHeight(b) - bottom) <= kRestTolerance && d.head<2>().norm() < reach)
+            on = b.name;
+        }
+        if (!on.empty())
+          add(key, "'" + o.name + "' stands on '" + on + "', " + fmt(gap) +
+                       " m above the table: objects must rest on the table (stacking is not supported)" + fix);
+        else
+          add(key, "'" + o.name + "' floats " + fmt(gap) + " m above the table" + fix);
+      }
       else if (gap < -kRestTolerance)
         add(key, "'" + o.name + "' is sunk " + fmt(-gap) +
                      " m into the table (interpenetrates it)" + fix);

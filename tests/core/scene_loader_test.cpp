@@ -649,6 +649,20 @@ TEST_CASE("validateScene catches floating, sunk, tilted and off-table objects", 
   CHECK(ds[0].key == "objects[1].pose");
   CHECK(ds[0].message.find("floats 0.0100 m") != std::string::npos);
   CHECK(ds[0].message.find("z = 0.4500") != std::string::npos);
+  // A second box standing on the first is not floating: it is stacked, which kpmp does not model.
+  scene = inlineScene();
+  ObjectDescription top = scene.objects[1];
+  top.name = "top_box";
+  top.shape = Shape::box(Vec3(0.04, 0.04, 0.04));
+  top.pose.position.z() = 0.50 + 0.02;
+  scene.objects.push_back(top);
+  ds = validateScene(scene);
+  INFO(describe(ds));
+  REQUIRE(ds.size() == 1);
+  CHECK(ds[0].key == "objects[2].pose");
+  CHECK(ds[0].message.find("'top_box' stands on 'box'") != std::string::npos);
+  CHECK(ds[0].message.find("stacking is not supported") != std::string::npos);
+  scene = inlineScene();
 
   scene.objects[1].pose.position.z() = 0.44;
   ds = validateScene(scene);
