@@ -368,7 +368,9 @@ reason(request(Ontology, Individuals, SceneFile, Rules, TimeLimit, Facts, Target
     maplist(check_classes(Source, Ontology, FromScene), Pairs),
     memberchk(TargetName-TargetIri-_, Pairs),
     check_target(Source, TargetName, TargetIri),
+    process_state(Before),
     load_rules(Rules, TimeLimit, Module),
+    require_process_state(Rules, Before),
     rule_call(Rules, Module, TimeLimit, compute_target_region(TargetIri, TRgn)),
     check_region(Rules, compute_target_region, TRgn),
     check_target_in_region(Rules, TargetName, ObjectFacts, TRgn),
@@ -377,7 +379,8 @@ reason(request(Ontology, Individuals, SceneFile, Rules, TimeLimit, Facts, Target
     ;   fail_with(Rules, 0, "objects_in_target_region/2 returned ~q, not a list", [InIris])
     ),
     in_region_names(Rules, Pairs, InIris, InNames),
-    maplist(object_knowledge(Rules, Module, TimeLimit), Pairs, Objects).
+    maplist(object_knowledge(Rules, Module, TimeLimit), Pairs, Objects),
+    require_process_state(Rules, Before).
 
 
                  /*******************************************
@@ -975,6 +978,27 @@ missing_property(Rules, Text, S, P) :-
     ;   fail_with(Rules, 0, "~w raised: ~w has no ~w", [Text, SS, PS])
     ).
 
+%   What a rules file could change for the rest of the process, unseen: the working directory
+%   (kpmp resolves --out and later files against it) and user:message_hook/3 (which can silence
+%   the errors of this rules file and of every later one).
+process_state(state(Dir, Hooks)) :-
+    working_directory(Dir, Dir),
+    findall(R, catch(clause(user:message_hook(_, _, _), _, R), _, fail), Hooks).
+
+require_process_state(Rules, state(Dir, Hooks)) :-
+    working_directory(Now, Now),
+    (   Now == Dir
+    ->  true
+    ;   working_directory(_, Dir),
+        fail_with(Rules, 0, "the rules changed the working directory (to ~w); kpmp resolves its paths against it, so a rule must not", [Now])
+    ),
+    findall(R, catch(clause(user:message_hook(_, _, _), _, R), _, fail), Now1),
+    (   Now1 == Hooks
+    ->  true
+    ;   forall(( member(R, Now1), \+ memberchk(R, Hooks) ), erase(R)),
+        fail_with(Rules, 0, "the rules file defines user:message_hook/3, which hides errors (its own and those of later files); a rules file may not", [])
+    ).
+
 %!  rule_call(+Rules, +Module, +TimeLimit, +Goal) is det.
 %   First solution of Module:Goal within TimeLimit seconds; failure, an exception or the time
 %   limit throw kpmp_failed naming the rules file and the goal.
@@ -1062,6 +1086,10 @@ in_region_names(Rules, Pairs, Iris, Names) :-
 %   A user's rule may report the table or the robot (individuals of the scene that are not
 %   objects); only scene objects reach the planner. Anything else is a rule bug: a member that
 %   is not an IRI, or an IRI that names nothing in the scene or the individuals file.
+iri_name(Rules, _, Iri, _) :-
+    var(Iri), !,
+    % memberchk would bind it to the first object (the target), silently.
+    fail_with(Rules, 0, "objects_in_target_region/2 returned a list with an unbound variable", []).
 iri_name(_, Pairs, Iri, Name) :-
     memberchk(Name-Iri-_, Pairs), !.
 iri_name(Rules, _, Iri, '') :-
@@ -1083,7 +1111,18 @@ object_knowledge(Rules, Module, TimeLimit, Name-Iri-_, object(Name, ClassName, R
     ;   fail_with(Rules, 0, "compute_manipulation_regions(~w, _) returned ~q, not a list",
                   [Name, Regions])
     ),
-    forall(member(R, Regions), check_region(Rules, compute_manipulation_regions, R)).
+    forall(member(R, Regions), check_region(Rules, compute_manipulation_regions, R)),
+    % The robot may never touch a fixed object or the target: a region there would be printed
+    % and ignored (an individuals file asserting one is refused the same way).
+    (   Regions \== [],
+        (   rdfs_individual_of(Iri, kpmp:'TargetObject') -> Role = target
+        ;   rdfs_individual_of(Iri, kpmp:'FixedObject') -> Role = fixed
+        )
+    ->  length(Regions, N),
+        fail_with(Rules, 0, "compute_manipulation_regions(~w, _) returned ~d region(s) for a ~w object, which the robot may never touch; return []",
+                  [Name, N, Role])
+    ;   true
+    ).
 
 short_iri_or_term(T, S) :- atom(T), !, short_iri(T, S).
 short_iri_or_term(T, S) :- shallow(T, T1), format(atom(S), '~q', [T1]).

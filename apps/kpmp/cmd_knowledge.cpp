@@ -103,8 +103,17 @@ void printText(const RunConfig& run, const ManipulationKnowledge& km) {
   std::cout << "\ntarget region (world frame; rule " << km.targetRegionRule << "):\n"
             << "  centre " << vec(km.targetRegion.pose.position) << " m, half extents "
             << vec(km.targetRegion.halfExtents) << " m\n";
+  // Fixed objects never move: in the target region they still carry no uncertainty (planner).
+  std::string fixedIn;
   std::cout << "\nobjects in the target region (carry pose uncertainty):";
-  for (const std::string& n : km.objectsInTargetRegion) std::cout << ' ' << n;
+  for (const std::string& n : km.objectsInTargetRegion) {
+    const int i = scene.findObject(n);
+    if (i >= 0 && scene.objects[static_cast<std::size_t>(i)].role == BodyRole::Fixed)
+      fixedIn += ' ' + n;
+    else
+      std::cout << ' ' << n;
+  }
+  if (!fixedIn.empty()) std::cout << "\nfixed objects in the target region (no uncertainty: they never move):" << fixedIn;
   std::cout << "\n\nobjects (manipulation regions: centre and half extents in m; object frame, "
                "then world)\n";
   for (const ObjectKnowledge& ok : km.objects) {

@@ -1126,3 +1126,53 @@ TEST_CASE("a property the rules need and an individual lacks is reported in the 
   CHECK(d.line == lineOf(readFile(path), "<kpmp:ManipulatableObject rdf:about=\"#box7\">"));
   CHECK_THAT(d.message, Catch::Contains("box7_push_face has no kpmp:hasHalfExtentZ"));
 }
+
+TEST_CASE("rules that change the working directory or install a message hook are refused and the process is left as it was",
+          "[knowledge][errors]") {
+  const std::string dir = scratchDir("process_state");
+  auto scene = clutteredScene();
+  const std::string cwd = std::filesystem::current_path().string();
+  // The working directory: kpmp resolves --out and the next files against it.
+  const std::string moves = editedRules(dir, ":- use_module(library(lists)).\n",
+                                        ":- use_module(library(lists)).\n:- working_directory(_, '/').\n", "cwd.pl");
+  Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, moves, ""});
+  CHECK(d.file == moves);
+  CHECK_THAT(d.message, Catch::Contains("working directory"));
+  CHECK(std::filesystem::current_path().string() == cwd);
+  // A message hook that swallows every message hid a syntax error later in the same file, and
+  // in every rules file read after it.
+  const std::string hook = editedRules(
+      dir, ":- use_module(library(lists)).\n",
+      ":- use_module(library(lists)).\n:- asserta((user:message_hook(_, _, _) :- true)).\nfoo(( :- bar.\n", "hook.pl");
+  d = expectError(*scene, KnowledgeConfig{kOntology, hook, ""});
+  CHECK(d.file == hook);
+  const std::string broken = editedRules(dir, ":- use_module(library(lists)).\n",
+                                         ":- use_module(library(lists)).\nfoo(( :- bar.\n", "broken.pl");
+  d = expectError(*scene, KnowledgeConfig{kOntology, broken, ""});
+  CHECK(d.file == broken);
+  CHECK(d.line > 0);
+}
+
+TEST_CASE("rules answering with an unbound object or with regions on a fixed object or the target are refused",
+          "[knowledge][errors]") {
+  const std::string dir = scratchDir("rule_answers");
+  auto scene = clutteredScene();
+  const std::string unbound = editedRules(dir, "objects_in_target_region(region(_, Box), Objects) :-",
+                                          "objects_in_target_region(_, [_]) :- !.\n"
+                                          "objects_in_target_region(region(_, Box), Objects) :-",
+                                          "unbound.pl");
+  Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, unbound, ""});
+  CHECK(d.file == unbound);
+  CHECK_THAT(d.message, Catch::Contains("unbound variable"));
+  for (const char* role : {"FixedObject", "TargetObject"}) {
+    INFO(role);
+    const std::string clause = std::string("compute_manipulation_regions(O, [region(r, box(0, 0, 0, 0.1, 0.1, 0.1))]) :-\n"
+                                           "    rdfs_individual_of(O, kpmp:'") + role + "'), !.\n";
+    const std::string path = editedRules(dir, "compute_manipulation_regions(O, []) :-\n    rdfs_individual_of(O, kpmp:'FixedObject'), !.\n",
+                                         clause + "compute_manipulation_regions(O, []) :-\n    rdfs_individual_of(O, kpmp:'FixedObject'), !.\n",
+                                         std::string(role) + ".pl");
+    d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
+    CHECK(d.file == path);
+    CHECK_THAT(d.message, Catch::Contains("which the robot may never touch"));
+  }
+}
