@@ -404,6 +404,32 @@ std::uint64_t addressSpaceCeiling() {
 /// ReasonerOptions::exitOnOverrun: ends the process with `late` unless destroyed within
 /// `seconds` (0 = disarmed), or with `large` once the process has grown by more than
 /// `memoryLimit` bytes since construction or nears the address-space limit (checked every 20 ms).
+/// Points file descriptor 1 at stderr while the rules run. The bridge already sends what a rule
+/// prints on Prolog's streams to stderr; a rule writing to descriptor 1 itself (a stream opened
+/// on it, shell/1) reached stdout, before `kpmp knowledge --json`'s JSON.
+class StdoutToStderr {
+ public:
+  StdoutToStderr() {
+    std::fflush(stdout);
+    saved_ = ::dup(STDOUT_FILENO);
+    if (saved_ >= 0 && ::dup2(STDERR_FILENO, STDOUT_FILENO) < 0) {
+      ::close(saved_);
+      saved_ = -1;
+    }
+  }
+  ~StdoutToStderr() {
+    if (saved_ < 0) return;
+    std::fflush(stdout);
+    ::dup2(saved_, STDOUT_FILENO);
+    ::close(saved_);
+  }
+  StdoutToStderr(const StdoutToStderr&) = delete;
+  StdoutToStderr& operator=(const StdoutToStderr&) = delete;
+
+ private:
+  int saved_ = -1;
+};
+
 class OverrunWatchdog {
  public:
   OverrunWatchdog(double seconds, Diagnostic late, std::size_t memoryLimit, Diagnostic large) {
@@ -492,6 +518,7 @@ ManipulationKnowledge reason(const SceneDescription& scene, const KnowledgeConfi
                                           "ontology or individuals file is far too large)"});
   ensureEngine();
   ThreadEngine threadEngine;
+  const StdoutToStderr quietStdout;
   PlFrame frame;  // every term ref of this call is released on return
   try {
     PlTerm request = compound(

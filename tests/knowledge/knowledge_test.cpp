@@ -735,7 +735,12 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
 
 TEST_CASE("text a rule writes to user_output goes to stderr, never into kpmp's stdout", "[knowledge]") {
   const std::string dir = scratchDir("user_output");
-  const std::string path = editedRules(dir, "    gripper(G),\n", "    gripper(G), format(user_output, \"from a rule~n\", []),\n");
+  // Prolog's user_output, a stream of its own on descriptor 1, and a child process's stdout.
+  const std::string path = editedRules(
+      dir, "    gripper(G),\n",
+      "    gripper(G), format(user_output, \"from a rule~n\", []),\n"
+      "    stream_property(S1, file_no(1)), format(S1, \"from a rule~n\", []), flush_output(S1),\n"
+      "    shell('echo from a rule'),\n");
   // stdout is a pipe to this test's own process in CTest: redirect it to a file around the call.
   const std::string captured = dir + "/stdout.txt";
   std::fflush(stdout);
