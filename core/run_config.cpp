@@ -36,6 +36,7 @@ using detail::Need;
 using detail::Reader;
 
 constexpr double kMaxMotorGain = 1000.0;
+constexpr double kMaxRotationWeight = 1000.0;
 
 std::string fmt(double value) {
   char buffer[64];
@@ -377,6 +378,10 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
   if (!(std::isfinite(p.rotationWeight) && p.rotationWeight >= 0.0))
     add("planner.rotation_weight",
         "must be a finite number >= 0 (m/rad), got " + fmt(p.rotationWeight));
+  // A metre per 1e-3 rad already ranks poses by orientation alone; far beyond, distances
+  // overflowed to inf and nearest-node selection broke down.
+  else if (p.rotationWeight > kMaxRotationWeight)
+    add("planner.rotation_weight", "at most " + fmt(kMaxRotationWeight) + " m/rad, got " + fmt(p.rotationWeight));
   if (p.steeredControls < 0)
     add("planner.steered_controls", "must be >= 0, got " + std::to_string(p.steeredControls));
   if (p.goalSteeredControls < 0)

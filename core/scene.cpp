@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -65,6 +66,13 @@ std::string fmt(double value, int digits = 4) {
 
 std::string deg(double rad) { return fmt(rad * 180.0 / M_PI, 1); }
 
+// %g: for values far out of range, which fixed notation prints with hundreds of digits.
+std::string general(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", value);
+  return buffer;
+}
+
 bool finite(const Vec3& v) { return v.allFinite(); }
 bool finite(const Pose& p) { return p.position.allFinite() && p.orientation.coeffs().allFinite(); }
 
@@ -76,6 +84,11 @@ constexpr double kHorizontalCos = 1.4e-3;
 // (5 deg).
 constexpr double kMinGravity = 0.5;
 constexpr double kGravityTilt = 0.0875;
+// m: a pose estimate's standard deviation beyond the size of any table.
+constexpr double kMaxPositionSigma = 1.0;
+// m: how far inside the table's edge an object's centre must be.
+constexpr double kEdgeMargin = 0.005;
+constexpr double kPi = 3.14159265358979323846;
 
 class Checker {
  public:
@@ -262,6 +275,11 @@ class Checker {
         add(key, "the name " + bad);
         continue;
       }
+      // "target " beside "target" reads as one name in every list kpmp prints.
+      if (std::isspace(static_cast<unsigned char>(name.front())) || std::isspace(static_cast<unsigned char>(name.back()))) {
+        add(key, "the name '" + name + "' begins or ends with white space");
+        continue;
+      }
       if (const std::string bad = controlCharacter(scene_.objects[i].objectClass); !bad.empty())
         add(objectKey(i) + ".class", "the class " + bad);
       if (scene_.robotModel && scene_.robotModel->findLink(name) >= 0) {
@@ -288,6 +306,13 @@ class Checker {
     if (!broken("uncertainty.yaw_sigma") && !(std::isfinite(u.yawSigma) && u.yawSigma >= 0.0))
       add("uncertainty.yaw_sigma",
           "must be a finite standard deviation >= 0 (rad), got " + fmt(u.yawSigma));
+    // A sensor that misplaces an object by more than the table is not a pose estimate; a yaw
+    // spread beyond pi is a uniform heading already (it was printed as 6e+301 deg).
+    else if (!broken("uncertainty.yaw_sigma") && u.yawSigma > kPi)
+      add("uncertainty.yaw_sigma", "at most pi rad (beyond it every heading is as likely), got " + general(u.yawSigma));
+    if (!broken("uncertainty.position_sigma") && std::isfinite(u.positionSigma) &&
+        u.positionSigma > kMaxPositionSigma)
+      add("uncertainty.position_sigma", "at most " + general(kMaxPositionSigma) + " m, got " + general(u.positionSigma));
     if (!broken("gravity") && !finite(scene_.gravity)) add("gravity", "gravity must be finite");
     // Beyond 10 g no push stays slow enough to check: every step of a planning run blew up.
     else if (!broken("gravity") && scene_.gravity.norm() > 100.0)
@@ -524,6 +549,14 @@ class Checker {
                      fmt(o.pose.position.y(), 3) + ") is not above the table top (table spans " +
                      fmt(tableHalf.x() * 2, 3) + " x " + fmt(tableHalf.y() * 2, 3) + " m around (" +
                      fmt(t.pose.position.x(), 3) + ", " + fmt(t.pose.position.y(), 3) + "))");
+        continue;
+      }
+      // Its centre of mass just inside the edge, an object half over it tips off at the first
+      // step (ODE moved one 42 m that kpmp check had passed).
+      if (tableHalf.x() - std::abs(local.x()) < kEdgeMargin || tableHalf.y() - std::abs(local.y()) < kEdgeMargin) {
+        add(key, "'" + o.name + "' at (" + fmt(o.pose.position.x(), 3) + ", " + fmt(o.pose.position.y(), 3) +
+                     ") has its centre within " + fmt(kEdgeMargin * 1000, 0) +
+                     " mm of the table's edge: it would tip off; move it onto the table");
         continue;
       }
       const double halfHeight = worldHalfHeight(o);

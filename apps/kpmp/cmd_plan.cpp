@@ -107,11 +107,17 @@ int runPlan(const PlanArgs& args) {
   std::fflush(stdout);
   if (const std::string narrow = narrowGoalNote(effective); !narrow.empty()) std::fprintf(stderr, "note: %s\n", narrow.c_str());
   if (!args.quiet) {
-    options.progress = [](const Progress& p) {
-      std::fprintf(stderr, "  [%6.1f s] iterations %-7llu tree %-6llu propagations %-8llu best goal distance %.3f\n",
-                   p.elapsed, static_cast<unsigned long long>(p.iterations),
-                   static_cast<unsigned long long>(p.treeSize), static_cast<unsigned long long>(p.propagations),
-                   p.bestGoalDistance);
+    // OMPL's planners show their tree only when they stop: while they run, no size or distance.
+    const bool tree = effective.planner.type == "krrt";
+    options.progress = [tree](const Progress& p) {
+      if (tree)
+        std::fprintf(stderr, "  [%6.1f s] iterations %-7llu tree %-6llu propagations %-8llu best goal distance %.3f\n",
+                     p.elapsed, static_cast<unsigned long long>(p.iterations),
+                     static_cast<unsigned long long>(p.treeSize), static_cast<unsigned long long>(p.propagations),
+                     p.bestGoalDistance);
+      else
+        std::fprintf(stderr, "  [%6.1f s] iterations %-7llu propagations %-8llu\n", p.elapsed,
+                     static_cast<unsigned long long>(p.iterations), static_cast<unsigned long long>(p.propagations));
     };
   }
   const Plan plan = planRun(effective, km, options);
@@ -138,7 +144,8 @@ int runPlan(const PlanArgs& args) {
     std::printf("object arrangements reached: %llu, %llu with room for the hand at R_goal (the start's %s)\n",
                 static_cast<unsigned long long>(s.arrangements), static_cast<unsigned long long>(s.openArrangements),
                 s.startArrangementOpen ? "has room" : "has none");
-  if (!s.solved) std::printf("best goal distance reached: %.3f\n", s.bestGoalDistance);
+  if (!s.solved && s.bestGoalDistance >= 0.0) std::printf("best goal distance reached: %.3f\n", s.bestGoalDistance);
+  else if (!s.solved) std::printf("best goal distance reached: none (the planner gave no approximate solution)\n");
   if (const std::string why = notSolvedDiagnosis(plan); !why.empty()) std::fprintf(stderr, "note: %s\n", why.c_str());
   if (const std::string why = blockedApproachDiagnosis(plan); !why.empty()) std::fprintf(stderr, "note: %s\n", why.c_str());
   if (!plan.edges.empty()) {

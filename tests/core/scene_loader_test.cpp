@@ -530,8 +530,12 @@ TEST_CASE("validateRunParameters checks every range", "[config]") {
   all.physics.motorGain = 1e308;  // times a zero finger error: NaN, reported as the objects blowing up
   only(all, "physics.motor_gain");
   all = run;
+  all.planner.rotationWeight = 1e308;  // pose distances overflowed to inf
+  only(all, "planner.rotation_weight");
+  all = run;
   all.planner.robustnessThreshold = 0.99;
   all.physics.motorGain = 1000;
+  all.planner.rotationWeight = 1000;
   all.physics.timeStep = kMinTimeStep;
   all.planner.controlDuration = {{5, kMaxControlSteps}};
   CHECK(validateRunParameters(all).empty());
@@ -649,6 +653,27 @@ TEST_CASE("validateScene catches floating, sunk, tilted and off-table objects", 
   CHECK(ds[0].key == "objects[1].pose");
   CHECK(ds[0].message.find("floats 0.0100 m") != std::string::npos);
   CHECK(ds[0].message.find("z = 0.4500") != std::string::npos);
+  // Its centre a micrometre inside the table's side edge: half of it overhangs, and it tips off.
+  scene = inlineScene();
+  scene.objects[1].pose.position.y() = 0.599999;
+  ds = validateScene(scene);
+  INFO(describe(ds));
+  REQUIRE(ds.size() == 1);
+  CHECK(ds[0].key == "objects[1].pose");
+  CHECK(ds[0].message.find("would tip off") != std::string::npos);
+  // A name that prints like another.
+  scene = inlineScene();
+  scene.objects[1].name = "target ";
+  ds = validateScene(scene);
+  CHECK(hasDiagnostic(ds, "objects[1].name", "white space"));
+  // Uncertainty beyond any pose estimate, printed readably.
+  scene = inlineScene();
+  scene.uncertainty.positionSigma = 1e308;
+  scene.uncertainty.yawSigma = 1e300;
+  ds = validateScene(scene);
+  INFO(describe(ds));
+  CHECK(hasDiagnostic(ds, "uncertainty.position_sigma", "got 1e+308"));
+  CHECK(hasDiagnostic(ds, "uncertainty.yaw_sigma", "at most pi"));
   // A second box standing on the first is not floating: it is stacked, which kpmp does not model.
   scene = inlineScene();
   ObjectDescription top = scene.objects[1];
