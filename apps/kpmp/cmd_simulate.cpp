@@ -41,8 +41,16 @@ std::vector<double> parseControl(const std::string& spec, const RobotModel& robo
   std::size_t start = 0;
   while (start <= spec.size()) {
     const std::size_t comma = std::min(spec.find(',', start), spec.size());
-    const std::string item = spec.substr(start, comma - start);
+    // "j1=0.1, j2=0.2" as typed: spaces around an item, its name or its value are not part of them.
+    auto trimmed = [](std::string t) {
+      const auto b = t.find_first_not_of(" \t");
+      const auto e = t.find_last_not_of(" \t");
+      return b == std::string::npos ? std::string() : t.substr(b, e - b + 1);
+    };
+    std::string item = trimmed(spec.substr(start, comma - start));
     start = comma + 1;
+    if (const std::size_t at = item.find('='); at != std::string::npos)
+      item = trimmed(item.substr(0, at)) + "=" + trimmed(item.substr(at + 1));
     const std::size_t eq = item.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
       throw controlError("expected NAME=VALUE, got '" + item + "' (e.g. \"j1=0.3,j2=-0.2\")");

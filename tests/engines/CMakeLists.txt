@@ -32,4 +32,11 @@ if(TARGET kpmp)
         -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake
       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   endforeach()
+  # Spaces around items, names and values, as people type a list.
+  add_test(NAME simulate_control_with_spaces
+    COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:kpmp>
+      "-DARGS=simulate;configs/runs/scenario1.yaml;--seconds;0.1;--control;j1=0.1 , j2 = -0.2"
+      -DEXPECT_EXIT=0 "-DEXPECT_OUTPUT=final state hash: [0-9a-f]+"
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
