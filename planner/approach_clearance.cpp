@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/body_table.h"
 #include "planner/pose_sampler.h"
 
 namespace kpmp {
@@ -17,14 +18,24 @@ ApproachClearance::ApproachClearance(const SceneDescription& scene, const BodyTa
 }
 
 bool ApproachClearance::open(const WorldState& state, const UncertaintyRegion& region, const Vec3& targetSigma) const {
+  return fits(state, &region, targetSigma);
+}
+
+bool ApproachClearance::openPastFixed(const WorldState& state, const Vec3& targetSigma) const {
+  return fits(state, nullptr, targetSigma);
+}
+
+// `region` null: the fixed objects and the table only.
+bool ApproachClearance::fits(const WorldState& state, const UncertaintyRegion* region, const Vec3& targetSigma) const {
   std::vector<Box> obstacles;
   for (std::size_t i = 0; i < objectBodies_.size(); ++i) {
     const BodyId id = objectBodies_[i];
     if (id == target_) continue;
+    if (!region && scene_->objects[i].role != BodyRole::Fixed) continue;
     Box b{state.bodies[static_cast<std::size_t>(id)].pose, scene_->objects[i].shape.localHalfExtents()};
     const auto u = std::find(uncertain_.begin(), uncertain_.end(), id);
-    if (u != uncertain_.end()) {
-      const Vec3& sigma = region.objects[static_cast<std::size_t>(u - uncertain_.begin())].sigma;
+    if (region && u != uncertain_.end()) {
+      const Vec3& sigma = region->objects[static_cast<std::size_t>(u - uncertain_.begin())].sigma;
       // Grown in the object's own x and y: its bounding box then holds the disc of that radius
       // about its footprint's corners (and more).
       const double grow = kSigmas * std::max(sigma.x(), sigma.y());
@@ -61,6 +72,15 @@ bool ApproachClearance::open(const WorldState& state, const UncertaintyRegion& r
     }
   }
   return false;
+}
+
+bool approachOpenPastFixed(const RunConfig& run) {
+  const SceneDescription& scene = *run.scene;
+  const BodyTable bodies(scene);
+  const GoalRegion goal(run.scene, run.goal, run.planner.rotationWeight);
+  const ApproachClearance clearance(scene, bodies, goal, {});
+  const Vec3 sigma(scene.uncertainty.positionSigma, scene.uncertainty.positionSigma, scene.uncertainty.yawSigma);
+  return clearance.openPastFixed(initialState(scene, bodies), sigma);
 }
 
 }  // namespace kpmp

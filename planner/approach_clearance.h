@@ -17,6 +17,7 @@
 
 #include <vector>
 
+#include "core/run_config.h"
 #include "core/scene.h"
 #include "core/world_state.h"
 #include "planner/goal_region.h"
@@ -44,6 +45,9 @@ class ApproachClearance {
   /// uncertain one grown by kSigmas of its sigma in `region`, for R_goal at the target's pose
   /// in `state` with the target's uncertainty `targetSigma`.
   bool open(const WorldState& state, const UncertaintyRegion& region, const Vec3& targetSigma) const;
+  /// The same with the fixed objects and the table alone: false means no push can ever make room
+  /// (at R_goal's centre poses; a pose off the centre may still fit, so this is a warning).
+  bool openPastFixed(const WorldState& state, const Vec3& targetSigma) const;
 
  private:
   const SceneDescription* scene_;
@@ -51,6 +55,12 @@ class ApproachClearance {
   std::vector<BodyId> objectBodies_;  ///< per scene object
   BodyId target_ = -1;
   std::vector<BodyId> uncertain_;
+
+  bool fits(const WorldState& state, const UncertaintyRegion* region, const Vec3& targetSigma) const;
 };
+
+/// ApproachClearance::openPastFixed at `run`'s scene start, with the scene's target uncertainty:
+/// false when fixed objects or the table fill every pre-grasp pose (`kpmp plan` notes it).
+bool approachOpenPastFixed(const RunConfig& run);
 
 }  // namespace kpmp

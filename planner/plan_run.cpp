@@ -164,6 +164,7 @@ StartReport checkStartState(const RunConfig& run, const ManipulationKnowledge& k
   const ApproachClearance clearance(scene, context.bodies(), context.goal(), context.uncertainty().bodies());
   StartReport report;
   report.approachOpen = clearance.open(context.startState(), region, context.targetSigma(region));
+  report.approachOpenPastFixed = clearance.openPastFixed(context.startState(), context.targetSigma(region));
   return report;
 }
 

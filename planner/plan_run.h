@@ -189,6 +189,9 @@ struct StartReport {
   /// Whether the hand fits at R_goal with the objects where they start (each uncertain one grown
   /// by one sigma; planner/approach_clearance.h): false means KRRT must push something first.
   bool approachOpen = true;
+  /// Whether the fixed objects and the table alone leave the hand room there: false means no
+  /// push can make any (ApproachClearance::openPastFixed).
+  bool approachOpenPastFixed = true;
 };
 /// What planRun refuses before it plans, in run.engine: a start state that is invalid (joint
 /// limits, self-collision, an object off the table or touching the target, the arm in a fixed

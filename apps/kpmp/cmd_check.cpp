@@ -336,14 +336,21 @@ CommandRunner addCheckCommand(CLI::App& app) {
 #ifdef KPMP_CLI_PLAN
             if (start)
               std::cout << "  start: "
-                        << (start->approachOpen
-                                ? "the hand fits at R_goal with the objects where they are"
-                                : "the objects stand where the hand must be at every pre-grasp heading: "
-                                  "KRRT has to push first")
+                        << (start->approachOpen ? "the hand fits at R_goal with the objects where they are"
+                            : start->approachOpenPastFixed
+                                ? "the objects stand where the hand must be at every pre-grasp heading: "
+                                  "KRRT has to push first"
+                                : "fixed objects or the table stand where the hand must be at every pre-grasp "
+                                  "heading: no push can clear them, so a plan is unlikely")
                         << " (planner/approach_clearance.h)\n";
 #endif
           }
 #ifdef KPMP_CLI_PLAN
+#ifdef KPMP_CLI_KNOWLEDGE
+          if (*quiet && start && !start->approachOpenPastFixed)
+            std::cerr << "note: " << file << ": fixed objects or the table stand where the hand must be at every "
+                      << "pre-grasp heading (R_goal's centre poses): no push can clear them\n";
+#endif
           // Not an error (R_goal holds poses), but a plan is unlikely: say so even with --quiet.
           if (const std::string narrow = narrowGoalNote(run); !narrow.empty())
             std::cerr << "note: " << file << ": " << narrow << "\n";

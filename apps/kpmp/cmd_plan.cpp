@@ -15,6 +15,7 @@
 #include "core/run_config.h"
 #include "engines/builtin.h"
 #include "knowledge/reasoner.h"
+#include "planner/approach_clearance.h"
 #include "planner/goal_region.h"
 #include "planner/plan_run.h"
 
@@ -106,6 +107,9 @@ int runPlan(const PlanArgs& args) {
               options.threads ? *options.threads : run.planner.threads);
   std::fflush(stdout);
   if (const std::string narrow = narrowGoalNote(effective); !narrow.empty()) std::fprintf(stderr, "note: %s\n", narrow.c_str());
+  if (!approachOpenPastFixed(effective))
+    std::fprintf(stderr, "note: fixed objects or the table stand where the hand must be at every pre-grasp heading "
+                         "(R_goal's centre poses; planner/approach_clearance.h): no push can clear them\n");
   if (!args.quiet) {
     // OMPL's planners show their tree only when they stop: while they run, no size or distance.
     const bool tree = effective.planner.type == "krrt";

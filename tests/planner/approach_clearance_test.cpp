@@ -93,3 +93,18 @@ TEST_CASE("approach clearance: the target itself is never an obstacle, a fixed o
   state.bodies[static_cast<std::size_t>(bodies.find("front_box"))].pose.position = e.frontPosition();
   CHECK_FALSE(clearance.open(state, e.region, Vec3(0.01, 0.01, 0.05)));
 }
+
+TEST_CASE("approach clearance past the fixed objects: a movable box in the way leaves it open and a fixed one closes it",
+          "[clearance]") {
+  Enclosure e;
+  REQUIRE_FALSE(e.open());
+  // The walls leave headings open: only the pushable front box is in the way.
+  CHECK(e.clearance->openPastFixed(e.state, Vec3(0.01, 0.01, 0.05)));
+  // The same box fixed: no push can clear it.
+  auto scene = makeEnclosedScene();
+  scene->objects[static_cast<std::size_t>(scene->findObject("front_box"))].role = BodyRole::Fixed;
+  const BodyTable bodies(*scene);
+  const GoalRegion goal(scene, GoalConfig{}, 0.2);
+  const ApproachClearance clearance(*scene, bodies, goal, {});
+  CHECK_FALSE(clearance.openPastFixed(initialState(*scene, bodies), Vec3(0.01, 0.01, 0.05)));
+}
