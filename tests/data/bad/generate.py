@@ -112,6 +112,10 @@ case('nan_value.yaml', 'a NaN coordinate', S,
      [('pose: {xyz: [0.57', 0, '    pose: {xyz: [0.57, .nan, 0.45]}')], 'objects[1].pose.xyz[1]')
 case('tiny_mass.yaml', 'a blocker of 1e-9 kg (ODE aborts on it)', S,
      [('mass: 0.3', 0, '    mass: 1.0e-9')], 'objects[1].mass')
+case('on_table_edge.yaml', 'a blocker whose centre is 1 um inside the table edge (it tips off at once)', S,
+     [('pose: {xyz: [0.57', 0, '    pose: {xyz: [0.57, 0.599999, 0.45]}')], 'objects[1].pose')
+case('huge_sigma.yaml', 'a position sigma of 1000 m', S,
+     [('uncertainty:', 0, 'uncertainty: {position_sigma: 1000, yaw_sigma: 0.05}')], 'uncertainty.position_sigma')
 case('huge_mass.yaml', 'a blocker of 1e300 kg', S,
      [('mass: 0.3', 0, '    mass: 1.0e300')], 'objects[1].mass')
 case('infinite_value.yaml', 'an infinite friction coefficient', S,
@@ -201,6 +205,8 @@ case('predicted_candidates_not_a_flag.yaml', 'predicted candidates -1, not 0 or 
 case('zero_threads.yaml', 'zero worker threads', R, [('threads:', 0, '  threads: 0')], 'planner.threads')
 case('nonpositive_time_step.yaml', 'a physics time step of 0', R,
      [('physics:', 0, 'physics: {time_step: 0}')], 'physics.time_step')
+case('huge_motor_gain.yaml', 'a motor gain of 1e308 (it overflowed to NaN)', R,
+     [('physics:', 0, 'physics: {time_step: 0.005, motor_gain: 1.0e308}')], 'physics.motor_gain')
 case('nonpositive_max_time.yaml', 'a negative planning time budget', R,
      [('max_time:', 0, '  max_time: -5')], 'planner.max_time')
 case('unknown_planner_type.yaml', "planner type 'krtt' (did you mean 'krrt'?)", R,
