@@ -306,7 +306,8 @@ kpmp_reason(Request, Result) :-
 %   Threads the rules started outlive the reasoning: one that kept asserting grew kpmp to 2.8 GB
 %   while it planned. They are stopped, and waited for up to a second.
 stop_new_threads(Before) :-
-    findall(T, ( thread_property(T, status(running)), \+ memberchk(T, Before) ), New),
+    % SWI-Prolog's own helper threads (aliases __rdf_GC, __gc, ...) start on demand: not the rules'.
+    findall(T, ( thread_property(T, status(running)), \+ memberchk(T, Before), \+ system_thread(T) ), New),
     (   New == [] -> true
     ;   length(New, N),
         format(user_error, "warning: the rules left ~d thread(s) running; kpmp stops them~n", [N]),
@@ -317,6 +318,10 @@ stop_new_threads(Before) :-
     forall(( thread_property(T, status(S)), S \== running, \+ memberchk(T, Before),
              thread_property(T, detached(false)) ),
            catch(thread_join(T, _), _, true)).
+
+system_thread(T) :-
+    catch(thread_property(T, alias(A)), _, fail),
+    sub_atom(A, 0, _, _, '__').
 
 wait_stopped(_, 0) :- !.
 wait_stopped(Threads, Tries) :-
