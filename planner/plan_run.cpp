@@ -132,16 +132,18 @@ void requireValidStart(PlanningContext& context, const RunConfig& run) {
                          std::string(toString(o.validity)) + " after " + when + " in " + context.engine();
       if (o.validity == Validity::BlownUp)
         throw Error(Diagnostic{run.scene->sourcePath, 0, 0, "objects", what + ": " + cannotSimulate(run.physics)});
-      // Name the object that moved most, at its line.
+      // Name the object that moved most, at its line; the target itself when it is what moved
+      // (everything slides on a frictionless table under tilted gravity, the target with it).
       const BodyTable& table = context.bodies();
       int moved = -1;
       double most = -1.0;
       for (std::size_t i = 0; i < run.scene->objects.size(); ++i) {
         const auto id = static_cast<std::size_t>(table.ofObject(static_cast<int>(i)));
         const double d = (end.bodies[id].pose.position - start.bodies[id].pose.position).norm();
-        if (d > most) {
+        if (o.validity == Validity::TargetMoved ? static_cast<int>(i) == run.scene->targetIndex() : d > most) {
           most = d;
           moved = static_cast<int>(i);
+          if (o.validity == Validity::TargetMoved) break;
         }
       }
       if (moved < 0) throw Error(Diagnostic{run.scene->sourcePath, 0, 0, "objects", what});

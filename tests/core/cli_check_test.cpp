@@ -300,3 +300,26 @@ TEST_CASE("kpmp check refuses a run whose start state kpmp plan would refuse", "
   CHECK(r.output.find("the start state is invalid: object_hit_target") != std::string::npos);
   fs::remove_all(dir);
 }
+
+TEST_CASE("a start whose target slides away with the arm still is refused at the target's line", "[cli]") {
+  // A frictionless table under gravity tilted by 5 deg: every object slides, the target with it.
+  const fs::path dir = fs::temp_directory_path() / ("kpmp_check_sliding_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string configs = sourceDir() + "/configs";
+  std::string scene = editedScenario1("pose: {xyz: [0.65, 0, 0.38]}, friction: 0.5}", "pose: {xyz: [0.65, 0, 0.38]}, friction: 0}");
+  scene += "gravity: [0.85, 0, -9.81]\n";
+  const std::string scenePath = (dir / "sliding.yaml").string();
+  std::ofstream(scenePath) << scene;
+  const int line = lineOf(scene, "name: target");
+  const std::string runPath = (dir / "sliding_run.yaml").string();
+  std::ofstream(runPath) << "scene: " << scenePath << "\nengine: ode\nknowledge: {ontology: " << configs
+                         << "/knowledge/kpmp.owl, rules: " << configs << "/knowledge/reasoning.pl}\n"
+                         << "planner: {type: krrt, max_time: 60}\n";
+  const Result r = runCheck({runPath});
+  INFO(r.output);
+  CHECK(r.exitCode == 2);
+  CHECK(r.output.find("target_moved") != std::string::npos);
+  CHECK(r.output.find(scenePath + ":" + std::to_string(line) + ": objects[0].pose") != std::string::npos);
+  CHECK(r.output.find("; target moved") != std::string::npos);
+  fs::remove_all(dir);
+}
