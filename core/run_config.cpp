@@ -177,6 +177,12 @@ RunConfig loadRunImpl(const std::string& path, const std::vector<std::string>* e
 
   RunConfig run;
   run.sourcePath = absolute.string();
+  // A scene file given where a run file belongs: one error that says so, not one per scene key.
+  if (doc.IsMap() && !doc["scene"] && doc["robot"] && doc["objects"]) {
+    reader.error(doc, "scene",
+                 "this is a scene file; give a run file (configs/runs/*.yaml) whose scene: key names it");
+    throw Error(reader.takeDiagnostics());
+  }
   MapReader top(reader, doc, "",
                 {"scene", "engine", "physics", "knowledge", "goal", "validity", "planner"});
   if (!top.ok()) throw Error(reader.takeDiagnostics());

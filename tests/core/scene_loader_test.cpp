@@ -927,3 +927,14 @@ TEST_CASE("a robot without prismatic fingers or without the fingers' collision b
     CHECK(ds[0].message.find("finger link 'gripper_finger_left'") != std::string::npos);
   }
 }
+
+TEST_CASE("a scene file given as a run file is one error that says so", "[config][errors]") {
+  try {
+    loadRun(sourceDir() + "/configs/scenes/scenario1.yaml");
+    FAIL("a scene file loaded as a run");
+  } catch (const Error& e) {
+    REQUIRE(e.diagnostics().size() == 1);
+    CHECK(e.diagnostics().front().key == "scene");
+    CHECK(e.diagnostics().front().message.find("this is a scene file") != std::string::npos);
+  }
+}
