@@ -73,6 +73,14 @@ Result checkText(const std::string& name, const std::string& text) {
   return r;
 }
 
+/// A run file at `runPath` for `scenePath` in ODE with the shipped knowledge and the defaults.
+void writeMinimalRun(const std::string& runPath, const std::string& scenePath) {
+  const std::string configs = sourceDir() + "/configs";
+  std::ofstream(runPath) << "scene: " << scenePath << "\nengine: ode\nknowledge: {ontology: " << configs
+                         << "/knowledge/kpmp.owl, rules: " << configs << "/knowledge/reasoning.pl}\n"
+                         << "planner: {type: krrt, max_time: 60}\n";
+}
+
 /// configs/scenes/scenario1.yaml with `from` replaced by `to` and the URDF path made absolute,
 /// so that the edited copy can live anywhere.
 std::string editedScenario1(const std::string& from, const std::string& to) {
@@ -281,16 +289,13 @@ TEST_CASE("kpmp check refuses a run whose start state kpmp plan would refuse", "
   // from it has an object on the target: `kpmp plan` stops on it, and so must `kpmp check`.
   const fs::path dir = fs::temp_directory_path() / ("kpmp_check_start_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  const std::string configs = sourceDir() + "/configs";
   // The blocker's front face 0.5 mm past the target's back.
   const std::string scene = editedScenario1("xyz: [0.57, 0.0, 0.45]", "xyz: [0.6655, 0.0, 0.45]");
   const std::string scenePath = (dir / "touching.yaml").string();
   std::ofstream(scenePath) << scene;
   const int line = lineOf(scene, "name: blocker");  // the object's line
   const std::string runPath = (dir / "touching_run.yaml").string();
-  std::ofstream(runPath) << "scene: " << scenePath << "\nengine: ode\nknowledge: {ontology: " << configs
-                         << "/knowledge/kpmp.owl, rules: " << configs << "/knowledge/reasoning.pl}\n"
-                         << "planner: {type: krrt, max_time: 60}\n";
+  writeMinimalRun(runPath, scenePath);
   Result r = runCheck({scenePath});
   CHECK(r.exitCode == 0);  // the scene alone: within the overlap tolerance
   r = runCheck({runPath});
@@ -305,16 +310,13 @@ TEST_CASE("a start whose target slides away with the arm still is refused at the
   // A frictionless table under gravity tilted by 5 deg: every object slides, the target with it.
   const fs::path dir = fs::temp_directory_path() / ("kpmp_check_sliding_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  const std::string configs = sourceDir() + "/configs";
   std::string scene = editedScenario1("pose: {xyz: [0.65, 0, 0.38]}, friction: 0.5}", "pose: {xyz: [0.65, 0, 0.38]}, friction: 0}");
   scene += "gravity: [0.85, 0, -9.81]\n";
   const std::string scenePath = (dir / "sliding.yaml").string();
   std::ofstream(scenePath) << scene;
   const int line = lineOf(scene, "name: target");
   const std::string runPath = (dir / "sliding_run.yaml").string();
-  std::ofstream(runPath) << "scene: " << scenePath << "\nengine: ode\nknowledge: {ontology: " << configs
-                         << "/knowledge/kpmp.owl, rules: " << configs << "/knowledge/reasoning.pl}\n"
-                         << "planner: {type: krrt, max_time: 60}\n";
+  writeMinimalRun(runPath, scenePath);
   const Result r = runCheck({runPath});
   INFO(r.output);
   CHECK(r.exitCode == 2);
