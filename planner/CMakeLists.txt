@@ -10,6 +10,7 @@ kpmp_add_library(kpmp_planner kpmp::planner
   SOURCES
     validity.cpp
     uncertainty.cpp
+    separated_draw.cpp
     goal_region.cpp
     pose_sampler.cpp
     push_sampler.cpp

@@ -111,6 +111,7 @@ PlanningContext::PlanningContext(const RunConfig& run, const ManipulationKnowled
   for (BodyId id : uncertain)
     headingAxes.push_back(headingAxisOf(run_.scene->objects[static_cast<std::size_t>(table[id].objectIndex)].pose));
   uncertainty_ = UncertaintyModel(uncertain, std::move(headingAxes));
+  separatedDraw_ = SeparatedDraw(uncertainty_, table);
 
   const RobotModel& robot = *run_.scene->robotModel;
   tcpLink_ = robot.findLink(run_.scene->robot.endEffector);

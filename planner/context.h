@@ -15,6 +15,7 @@
 #include "planner/goal_region.h"
 #include "planner/plan_run.h"
 #include "planner/pose_sampler.h"
+#include "planner/separated_draw.h"
 #include "planner/uncertainty.h"
 #include "planner/validity.h"
 #include "planner/worker_pool.h"
@@ -80,6 +81,9 @@ class PlanningContext {
   /// R_goal. Throws Error for bad input.
   PlanningContext(const RunConfig& run, const ManipulationKnowledge& km,
                   const EngineRegistry& engines, const std::string& engine, int threads);
+  // separatedDraw_ points into uncertainty_ and checker_.
+  PlanningContext(const PlanningContext&) = delete;
+  PlanningContext& operator=(const PlanningContext&) = delete;
 
   const RunConfig& run() const { return run_; }
   const SceneDescription& scene() const { return *run_.scene; }
@@ -89,6 +93,8 @@ class PlanningContext {
   const ValidityChecker& checker() const { return checker_; }
   const GoalRegion& goal() const { return goal_; }
   const UncertaintyModel& uncertainty() const { return uncertainty_; }
+  /// Draws of U_E without new interpenetration, for every trial's start (separated_draw.h).
+  const SeparatedDraw& separatedDraw() const { return separatedDraw_; }
   WorkerPool& pool() { return *pool_; }
   const std::string& engine() const { return engine_; }
   /// E_init: the world's state after construction (the scene at rest).
@@ -120,6 +126,7 @@ class PlanningContext {
   ValidityChecker checker_;
   GoalRegion goal_;
   UncertaintyModel uncertainty_;
+  SeparatedDraw separatedDraw_;
   std::unique_ptr<WorkerPool> pool_;
   WorldState start_;
   int targetUncertain_ = -1;

@@ -10,22 +10,7 @@
 namespace kpmp {
 namespace {
 constexpr std::uint64_t kTagExecution = 0x45584543ULL;
-
-/// The body pairs, each with a drawn (uncertain) body, that overlap in `s` by more than
-/// ExecutionReport::kOverlapDepth in `s` (collision detection, no step); the table (objects rest on it) left out.
-std::vector<std::pair<BodyId, BodyId>> overlaps(IPhysicsWorld& world, const BodyTable& bodies,
-                                                const std::vector<char>& drawn, const WorldState& s) {
-  // Collision detection only: a deep overlap fed to a solver step can abort ODE's LCP.
-  world.setState(s);
-  std::vector<std::pair<BodyId, BodyId>> out;
-  for (const Contact& c : world.detectContacts()) {
-    if (!(c.depth > ExecutionReport::kOverlapDepth)) continue;
-    if (bodies[c.a].role == BodyRole::Table || bodies[c.b].role == BodyRole::Table) continue;
-    if (!drawn[static_cast<std::size_t>(c.a)] && !drawn[static_cast<std::size_t>(c.b)]) continue;
-    out.emplace_back(std::min(c.a, c.b), std::max(c.a, c.b));
-  }
-  return out;
-}
+static_assert(SeparatedDraw::kMaxDraws == ExecutionReport::kMaxStartDraws, "one limit on start draws");
 }  // namespace
 
 ExecutionReport executePlan(const Plan& plan, const RunConfig& runIn, const ManipulationKnowledge& km,
@@ -136,10 +121,9 @@ ExecutionReport executePlan(const Plan& plan, const RunConfig& runIn, const Mani
   report.results.resize(static_cast<std::size_t>(options.trials));
   std::vector<WorldState> buffers(static_cast<std::size_t>(context.pool().size() * 2));
   // Overlaps the scene itself has (touching objects authored a little into each other) are not
-  // the draw's doing: only new ones make a draw impossible.
-  std::vector<char> drawn(context.bodies().size(), 0);
-  for (BodyId id : context.uncertainty().bodies()) drawn[static_cast<std::size_t>(id)] = 1;
-  const auto nominalOverlaps = overlaps(context.pool().world(0), context.bodies(), drawn, context.startState());
+  // the draw's doing: only new ones make a draw impossible (separated_draw.h).
+  const SeparatedDraw& draw = context.separatedDraw();
+  const OverlapPairs nominalOverlaps = draw.overlaps(context.pool().world(0), context.startState());
 
   context.pool().parallelFor(static_cast<std::size_t>(options.trials), [&](std::size_t t, int worker) {
     TrialResult& r = report.results[t];
@@ -150,20 +134,7 @@ ExecutionReport executePlan(const Plan& plan, const RunConfig& runIn, const Mani
     } else {
       // The true world has no interpenetrating bodies: such draws are drawn again.
       Rng rng(streamSeed(options.seed, t, 0, kTagExecution));
-      context.uncertainty().sampleState(context.startState(), region, rng, a);
-      auto overlapping = [&] {
-        for (const auto& pair : overlaps(context.pool().world(worker), context.bodies(), drawn, a))
-          if (std::find(nominalOverlaps.begin(), nominalOverlaps.end(), pair) == nominalOverlaps.end()) return true;
-        return false;
-      };
-      while (overlapping()) {
-        if (r.redraws + 1 >= ExecutionReport::kMaxStartDraws) {
-          r.redraws = ExecutionReport::kMaxStartDraws;
-          break;
-        }
-        ++r.redraws;
-        context.uncertainty().sampleState(context.startState(), region, rng, a);
-      }
+      r.redraws = draw.sample(context.pool().world(worker), context.startState(), region, nominalOverlaps, rng, a);
     }
     const Pose reference = a.bodies[static_cast<std::size_t>(target)].pose;
     ProfileCounters& counters = context.counters()[static_cast<std::size_t>(worker)];

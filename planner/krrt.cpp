@@ -122,8 +122,7 @@ KRRT::Node* KRRT::addNode(Node* parent, const WorldState& state, std::vector<dou
   return node;
 }
 
-int KRRT::arrangementOf(const WorldState& state, const UncertaintyRegion& region) {
-  if (settings_.arrangementBias <= 0.0) return -1;
+std::vector<int> KRRT::arrangementKey(const WorldState& state) const {
   const WorldState& start = context_.startState();
   std::vector<int> key;
   key.reserve(2 * arrangementBodies_.size());
@@ -133,6 +132,17 @@ int KRRT::arrangementOf(const WorldState& state, const UncertaintyRegion& region
     key.push_back(static_cast<int>(std::floor(d.x() / KrrtSettings::kArrangementCell + 0.5)));
     key.push_back(static_cast<int>(std::floor(d.y() / KrrtSettings::kArrangementCell + 0.5)));
   }
+  return key;
+}
+
+bool KRRT::opensArrangement(const WorldState& state) const {
+  if (settings_.arrangementBias <= 0.0) return false;
+  return arrangementIndex_.find(arrangementKey(state)) == arrangementIndex_.end();
+}
+
+int KRRT::arrangementOf(const WorldState& state, const UncertaintyRegion& region) {
+  if (settings_.arrangementBias <= 0.0) return -1;
+  std::vector<int> key = arrangementKey(state);
   const auto found = arrangementIndex_.find(key);
   if (found != arrangementIndex_.end()) return found->second;
   const int index = static_cast<int>(arrangements_.size());
@@ -482,29 +492,31 @@ KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<doubl
   Confidence result;
   if (trialSteps < 0 || trialSteps > steps) trialSteps = steps;
   const int n = std::max(1, settings_.confidenceSamples);
-  const UncertaintyModel& model = context_.uncertainty();
   const BodyId target = context_.checker().target();
   const bool carried = !near.particles.empty();
   const std::size_t trials = carried ? near.particles.size() : static_cast<std::size_t>(n);
   if (!carried) trialNear_.resize(std::max(trialNear_.size(), trials));
   trialNew_.resize(std::max(trialNew_.size(), trials));
   trialValid_.assign(trials, 0);
+  const SeparatedDraw& draw = context_.separatedDraw();
+  // Worker 0 is this thread, idle until parallelFor.
+  const OverlapPairs nearOverlaps = carried ? OverlapPairs{} : draw.overlaps(context_.pool().world(0), near.state->world);
   auto trial = [&](std::size_t t, int worker) {
     const double t0 = nowSeconds();
     ProfileCounters& counters = context_.counters()[static_cast<std::size_t>(worker)];
     // Carried trials start from the node's own copies; fresh ones are drawn into trialNear_.
     const WorldState* start = carried ? &near.particles[t] : &trialNear_[t];
+    IPhysicsWorld& world = context_.pool().world(worker);
     Pose reference;
     if (carried) {
       reference = near.particleTargets[t];
     } else {
       Rng rng(streamSeed(settings_.seed, iteration, t, kTagTrial));
-      model.sampleState(near.state->world, near.region, rng, trialNear_[t]);
+      draw.sample(world, near.state->world, near.region, nearOverlaps, rng, trialNear_[t]);
       // The target may not move away from where this trial placed it.
       reference = trialNear_[t].bodies[static_cast<std::size_t>(target)].pose;
     }
     const std::uint64_t stepsBefore = counters.steps;
-    IPhysicsWorld& world = context_.pool().world(worker);
     ControlOutcome o = propagateControl(world, context_.checker(), *start, u, trialSteps, reference, nullptr,
                                         trialNew_[t], counters, nullptr, Rules::All, context_.interrupt());
     bool valid = o.validity == Validity::Valid && o.steps == trialSteps;
@@ -566,13 +578,15 @@ bool KRRT::validatePlan(const Node& goal, std::uint64_t iteration, const std::fu
   const auto m = static_cast<std::size_t>(settings_.validationTrials);
   validationOk_.assign(m, 0);
   validationStates_.resize(static_cast<std::size_t>(2 * context_.pool().size()));
+  const SeparatedDraw& draw = context_.separatedDraw();
+  const OverlapPairs rootOverlaps = draw.overlaps(context_.pool().world(0), root.state->world);
   auto replay = [&](std::size_t t, int worker) {
     const double t0 = nowSeconds();
     ProfileCounters& counters = context_.counters()[static_cast<std::size_t>(worker)];
     WorldState& a = validationStates_[static_cast<std::size_t>(2 * worker)];
     WorldState& b = validationStates_[static_cast<std::size_t>(2 * worker + 1)];
     Rng rng(streamSeed(settings_.seed, iteration, t, kTagValidation));
-    context_.uncertainty().sampleState(root.state->world, root.region, rng, a);
+    draw.sample(context_.pool().world(worker), root.state->world, root.region, rootOverlaps, rng, a);
     const Pose reference = a.bodies[static_cast<std::size_t>(target)].pose;
     bool ok = true;
     for (const Node* n : path) {
@@ -655,10 +669,13 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
       const int n = std::max(1, settings_.confidenceSamples);
       const BodyId target = context_.checker().target();
       root->particles.resize(static_cast<std::size_t>(n));
+      const SeparatedDraw& draw = context_.separatedDraw();
+      IPhysicsWorld& world = context_.pool().world(0);
+      const OverlapPairs rootOverlaps = draw.overlaps(world, root->state->world);
       for (int t = 0; t < n; ++t) {
         Rng rng(streamSeed(settings_.seed, 0, static_cast<std::uint64_t>(t), kTagParticle));
         WorldState& p = root->particles[static_cast<std::size_t>(t)];
-        context_.uncertainty().sampleState(root->state->world, root->region, rng, p);
+        draw.sample(world, root->state->world, root->region, rootOverlaps, rng, p);
         root->particleTargets.push_back(p.bodies[static_cast<std::size_t>(target)].pose);
       }
     }
@@ -736,7 +753,9 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
       Vec3 loosest = context_.targetSigma(near->region);
       loosest.z() = 0.0;
       const bool mayBeGoal = context_.goal().contains(context_.endEffector(end), tw, loosest, end.fingers);
-      if (trials && settings_.lazyConfidence && !mayBeGoal) {
+      // A node opening an arrangement is evaluated at once too: the eager order has that cell
+      // (drawn among by arrangement_bias, judged open or not) only if the node passes.
+      if (trials && settings_.lazyConfidence && !mayBeGoal && !opensArrangement(end)) {
         Node* node = addNode(near, end, cand.u, cand.outcome.steps, 1.0, near->region, /*pending=*/true);
         node->iteration = it;
         node->freeMotion = cand.free;

@@ -293,6 +293,10 @@ class KRRT : public ompl::base::Planner {
   /// The arrangement of `state` (created if new, its openness judged with `region`, the U_E of
   /// the parent of the node that reached it); -1 when arrangementBias is 0.
   int arrangementOf(const WorldState& state, const UncertaintyRegion& region);
+  /// The cell key of `state`'s object arrangement (kArrangementCell from the start).
+  std::vector<int> arrangementKey(const WorldState& state) const;
+  /// Whether a node at `state` would open an arrangement no node of the tree is in yet.
+  bool opensArrangement(const WorldState& state) const;
   /// The nearest-neighbour structure `nearest(p, arrangement)` searches.
   const std::shared_ptr<ompl::NearestNeighbors<Node*>>& structureOf(int arrangement) const;
   /// Out of nearest-neighbour selection (the node stays owned by nodes_).

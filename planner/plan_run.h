@@ -259,13 +259,10 @@ struct ExecutionReport {
   double ciLow = 0.0;   ///< Wilson 95% interval of the success rate
   double ciHigh = 0.0;
   std::vector<TrialResult> results;  ///< one per trial, in trial order
-  /// A drawn start in which an uncertain object penetrates another object or the robot (a
-  /// contact deeper than kOverlapDepth, found by collision detection alone, that the nominal start
-  /// does not have)
+  /// A drawn start in which an uncertain object penetrates another object or the robot anew
   /// cannot be the true world: it is drawn again from the trial's stream, up to kMaxStartDraws
-  /// times in all (the last draw is then kept). Planning's confidence trials keep such draws
-  /// (Alg. 2 counts them as failures), so plans are judged on the pessimistic side.
-  static constexpr double kOverlapDepth = 0.0;  ///< m, penetration (any: a draw touching a body anew)
+  /// draws in all (the last draw is then kept). Planning's confidence trials, root particles and
+  /// plan validation draw the same way (planner/separated_draw.h).
   static constexpr int kMaxStartDraws = 100;
   int redrawnTrials = 0;     ///< trials whose first draw overlapped
   int overlappingStarts = 0; ///< trials still overlapping after kMaxStartDraws draws

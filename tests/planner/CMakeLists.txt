@@ -5,6 +5,7 @@ kpmp_add_test(planner_tests
     mock_world_test.cpp
     validity_test.cpp
     uncertainty_test.cpp
+    separated_draw_test.cpp
     free_motion_test.cpp
     goal_region_test.cpp
     pose_sampler_test.cpp

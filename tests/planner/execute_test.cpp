@@ -12,15 +12,20 @@ using namespace kpmp;
 using namespace kpmp::test;
 
 namespace {
-/// A plan that reaches R_goal in `scene` (the mock world's), made from makeRun(scene).
-Plan solvedPlan(SceneHandle scene, std::uint64_t seed = 1) {
+/// `scene` (the mock world's) planned from makeRun(scene) with 3000 iterations.
+Plan mockPlan(SceneHandle scene, std::uint64_t seed) {
   RunConfig run = makeRun(scene);
   run.planner.maxIterations = 3000;
   run.planner.seed = seed;
   PlanOptions options;
   options.engines = mockRegistry();
   options.threads = 2;
-  Plan plan = planRun(run, makeKnowledge(*scene), options);
+  return planRun(run, makeKnowledge(*scene), options);
+}
+
+/// A plan that reaches R_goal in `scene`, made from makeRun(scene).
+Plan solvedPlan(SceneHandle scene, std::uint64_t seed = 1) {
+  Plan plan = mockPlan(scene, seed);
   REQUIRE(plan.stats.solved);
   return plan;
 }
@@ -43,11 +48,12 @@ ExecutionOptions nominalTrial(Rules judge);
 Plan pushingPlan(SceneHandle scene) {
   const RunConfig run = makeRun(scene);
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-    Plan plan = solvedPlan(scene, seed);
+    Plan plan = mockPlan(scene, seed);
+    if (!plan.stats.solved) continue;
     const auto r = executePlan(plan, run, withoutBlockerRegions(*scene), nominalTrial(Rules::All));
     if (r.results.at(0).outcome == Validity::OutsideManipulationRegion) return plan;
   }
-  FAIL("no seed of 1-10 gives a plan that pushes the blocker");
+  FAIL("no seed of 1-10 gives a solved plan that pushes the blocker");
   return {};
 }
 

@@ -1,0 +1,102 @@
+#include <catch2/catch.hpp>
+
+#include "planner/separated_draw.h"
+#include "tests/planner/harness.h"
+
+using namespace kpmp;
+using namespace kpmp::test;
+
+namespace {
+
+/// makeFreeScene with a fixed wall (a box 0.30 x 0.04 x 0.20) beside the target, its near face
+/// `gap` m from the target's side (y > 0); the scene's sigma is 2 cm, so a fifth of the target's
+/// raw draws put it into the wall.
+std::shared_ptr<SceneDescription> wallBesideTarget(double gap, double positionSigma = 0.02) {
+  auto scene = makeFreeScene();
+  scene->uncertainty.positionSigma = positionSigma;
+  ObjectDescription wall;
+  wall.name = "wall";
+  wall.role = BodyRole::Fixed;
+  wall.shape = Shape::box(Vec3(0.30, 0.04, 0.20));
+  wall.pose = Pose(Vec3(0.72, 0.025 + gap + 0.02, scene->table.topHeight() + 0.10), Quat::Identity());
+  scene->objects.push_back(wall);
+  return scene;
+}
+
+struct DrawFixture {
+  SceneHandle scene;
+  BodyTable bodies;
+  MockWorld world;
+  UncertaintyModel model;
+  SeparatedDraw draw;
+  WorldState mean;
+  UncertaintyRegion region;
+
+  explicit DrawFixture(SceneHandle s)
+      : scene(s), bodies(*s), world(s, PhysicsOptions{0.01}), model({bodies.target()}),
+        draw(model, bodies), mean(world.state()),
+        region(model.initialRegion(mean, s->uncertainty.positionSigma, s->uncertainty.yawSigma)) {}
+};
+
+}  // namespace
+
+TEST_CASE("a draw that puts the target into a fixed wall is drawn again until it touches nothing new",
+          "[separated_draw]") {
+  DrawFixture f(wallBesideTarget(0.015));
+  REQUIRE(f.draw.overlaps(f.world, f.mean).empty());
+  Rng rng(11);
+  WorldState out;
+  int redrawn = 0;
+  const int n = 2000;
+  for (int i = 0; i < n; ++i) {
+    const int refused = f.draw.sample(f.world, f.mean, f.region, {}, rng, out);
+    REQUIRE(refused < SeparatedDraw::kMaxDraws);
+    REQUIRE(f.draw.overlaps(f.world, out).empty());
+    if (refused > 0) ++redrawn;
+  }
+  // P(y > 1.5 cm) for y ~ N(0, 2 cm) is 0.23; the wall's corner adds a little (yawed AABBs).
+  CHECK(redrawn > 0.15 * n);
+  CHECK(redrawn < 0.35 * n);
+}
+
+TEST_CASE("a draw that overlaps nothing is the uncertainty model's own draw from the same stream",
+          "[separated_draw]") {
+  DrawFixture f(wallBesideTarget(0.5));
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    Rng a(seed), b(seed);
+    WorldState separated, raw;
+    CHECK(f.draw.sample(f.world, f.mean, f.region, {}, a, separated) == 0);
+    f.model.sampleState(f.mean, f.region, b, raw);
+    CHECK(separated.hash() == raw.hash());
+  }
+}
+
+TEST_CASE("an overlap the mean state has itself does not make its draws refused", "[separated_draw]") {
+  // The wall authored 5 mm into the target: every draw near the wall keeps that pair.
+  DrawFixture f(wallBesideTarget(-0.005, 0.001));
+  const OverlapPairs meanOverlaps = f.draw.overlaps(f.world, f.mean);
+  REQUIRE(meanOverlaps.size() == 1);
+  CHECK(meanOverlaps[0] == std::make_pair(f.bodies.target(), f.bodies.find("wall")));
+  Rng rng(3);
+  WorldState out;
+  for (int i = 0; i < 200; ++i) REQUIRE(f.draw.sample(f.world, f.mean, f.region, meanOverlaps, rng, out) == 0);
+  // Without the mean's overlaps every draw is refused, and the last of kMaxDraws is kept.
+  CHECK(f.draw.sample(f.world, f.mean, f.region, {}, rng, out) == SeparatedDraw::kMaxDraws);
+}
+
+TEST_CASE("confidence trials start from separated draws: no trial starts with the target in a wall",
+          "[separated_draw][krrt][confidence]") {
+  auto scene = wallBesideTarget(0.015);
+  const RunConfig run = makeRun(scene);
+  const auto km = makeKnowledge(*scene);
+  REQUIRE(km.inTargetRegion("target"));
+  KrrtSettings settings;
+  settings.confidenceSamples = 500;
+  KrrtHarness h(run, km, mockRegistry(), 2, settings);
+  const std::vector<double> still(7, 0.0);
+  const auto conf = h.krrt->confidenceIndex(*h.krrt->root(), still, 5, 0);
+  REQUIRE(conf.nearTrials.size() == 500);
+  // A fifth of raw draws would start inside the wall.
+  for (const WorldState* s : conf.nearTrials)
+    REQUIRE(h.context->separatedDraw().overlaps(h.context->pool().world(0), *s).empty());
+}
