@@ -77,7 +77,8 @@ class IPhysicsWorld {
   /// The contacts of the current state by collision detection alone: nothing moves, no time
   /// passes, and the next step() is the one it would have been (engine caches as after
   /// setState). contacts() then returns them too. For checking a state (e.g. a drawn start for
-  /// interpenetration) without feeding a deep overlap to the solver.
+  /// interpenetration) without feeding a deep overlap to the solver. Throws Error when the
+  /// engine's collision pass fails (the state cannot be checked).
   virtual const std::vector<Contact>& detectContacts() = 0;
   virtual Pose bodyPose(BodyId id) const = 0;
   /// World pose of the scene's end-effector frame (robot.end_effector).

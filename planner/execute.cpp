@@ -123,7 +123,7 @@ ExecutionReport executePlan(const Plan& plan, const RunConfig& runIn, const Mani
   // Overlaps the scene itself has (touching objects authored a little into each other) are not
   // the draw's doing: only new ones make a draw impossible (separated_draw.h).
   const SeparatedDraw& draw = context.separatedDraw();
-  const OverlapPairs nominalOverlaps = draw.overlaps(context.pool().world(0), context.startState());
+  const Overlaps nominalOverlaps = draw.centreOverlaps(context.pool().world(0), context.startState(), region);
 
   context.pool().parallelFor(static_cast<std::size_t>(options.trials), [&](std::size_t t, int worker) {
     TrialResult& r = report.results[t];

@@ -75,6 +75,8 @@ void KRRT::freeMemory() {
   arrangements_.clear();
   arrangementIndex_.clear();
   arrangementOpen_.clear();
+  arrangementEvaluated_.clear();
+  openEvaluated_ = 0;
   if (openNodes_) openNodes_->clear();
   if (query_) {
     si_->freeState(query_);
@@ -118,6 +120,7 @@ KRRT::Node* KRRT::addNode(Node* parent, const WorldState& state, std::vector<dou
   if (node->arrangement >= 0) {
     arrangements_[static_cast<std::size_t>(node->arrangement)]->add(node);
     if (arrangementOpen_[static_cast<std::size_t>(node->arrangement)]) openNodes_->add(node);
+    if (!pending) countEvaluated(*node, 1);
   }
   return node;
 }
@@ -148,6 +151,7 @@ int KRRT::arrangementOf(const WorldState& state, const UncertaintyRegion& region
   const int index = static_cast<int>(arrangements_.size());
   arrangementIndex_.emplace(std::move(key), index);
   arrangements_.push_back(makeNodeStructure(context_.run().planner.rotationWeight));
+  arrangementEvaluated_.push_back(0);
   arrangementOpen_.push_back(settings_.approachClearance && clearance_.open(state, region, context_.targetSigma(region)) ? 1 : 0);
   return index;
 }
@@ -167,9 +171,16 @@ void removeExactly(ompl::NearestNeighbors<KRRT::Node*>& nn, KRRT::Node* n) {
 }
 }  // namespace
 
+void KRRT::countEvaluated(const Node& n, int delta) {
+  if (n.arrangement < 0) return;
+  arrangementEvaluated_[static_cast<std::size_t>(n.arrangement)] += delta;
+  if (arrangementOpen_[static_cast<std::size_t>(n.arrangement)]) openEvaluated_ += delta;
+}
+
 void KRRT::removeFromSelection(Node* n) {
   removeExactly(*nn_, n);
   if (n->arrangement < 0) return;
+  if (!n->pending && !n->rejected) countEvaluated(*n, -1);
   removeExactly(*arrangements_[static_cast<std::size_t>(n->arrangement)], n);
   if (arrangementOpen_[static_cast<std::size_t>(n->arrangement)]) removeExactly(*openNodes_, n);
 }
@@ -200,6 +211,7 @@ KRRT::Node* KRRT::selectNear(const Pose& p, int arrangement) {
     if (interrupted_) return nullptr;  // T_max: the node stays pending, undecided
     if (passed) {
       n->pending = false;
+      countEvaluated(*n, 1);
       n->confidence = e.c;
       n->region = std::move(e.region);
       n->particles = std::move(e.particles);
@@ -500,7 +512,8 @@ KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<doubl
   trialValid_.assign(trials, 0);
   const SeparatedDraw& draw = context_.separatedDraw();
   // Worker 0 is this thread, idle until parallelFor.
-  const OverlapPairs nearOverlaps = carried ? OverlapPairs{} : draw.overlaps(context_.pool().world(0), near.state->world);
+  const Overlaps nearOverlaps =
+      carried ? Overlaps{} : draw.centreOverlaps(context_.pool().world(0), near.state->world, near.region);
   auto trial = [&](std::size_t t, int worker) {
     const double t0 = nowSeconds();
     ProfileCounters& counters = context_.counters()[static_cast<std::size_t>(worker)];
@@ -579,7 +592,7 @@ bool KRRT::validatePlan(const Node& goal, std::uint64_t iteration, const std::fu
   validationOk_.assign(m, 0);
   validationStates_.resize(static_cast<std::size_t>(2 * context_.pool().size()));
   const SeparatedDraw& draw = context_.separatedDraw();
-  const OverlapPairs rootOverlaps = draw.overlaps(context_.pool().world(0), root.state->world);
+  const Overlaps rootOverlaps = draw.centreOverlaps(context_.pool().world(0), root.state->world, root.region);
   auto replay = [&](std::size_t t, int worker) {
     const double t0 = nowSeconds();
     ProfileCounters& counters = context_.counters()[static_cast<std::size_t>(worker)];
@@ -671,7 +684,7 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
       root->particles.resize(static_cast<std::size_t>(n));
       const SeparatedDraw& draw = context_.separatedDraw();
       IPhysicsWorld& world = context_.pool().world(0);
-      const OverlapPairs rootOverlaps = draw.overlaps(world, root->state->world);
+      const Overlaps rootOverlaps = draw.centreOverlaps(world, root->state->world, root->region);
       for (int t = 0; t < n; ++t) {
         Rng rng(streamSeed(settings_.seed, 0, static_cast<std::uint64_t>(t), kTagParticle));
         WorldState& p = root->particles[static_cast<std::size_t>(t)];
@@ -726,11 +739,11 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     // The draw comes last so that arrangement_bias 0 leaves every other draw of the stream as it was.
     int arrangement = -1;
     if (settings_.arrangementBias > 0.0 && arrangements_.size() > 1 && rng.uniform01() < settings_.arrangementBias) {
-      if (settings_.approachClearance && !arrangementOpen_.front() && openNodes_->size() > 0) {
+      if (settings_.approachClearance && !arrangementOpen_.front() && openEvaluated_ > 0) {
         arrangement = kOpenArrangements;
       } else {
         arrangement = rng.uniformInt(0, static_cast<int>(arrangements_.size()) - 1);
-        if (arrangements_[static_cast<std::size_t>(arrangement)]->size() == 0) arrangement = -1;
+        if (arrangementEvaluated_[static_cast<std::size_t>(arrangement)] == 0) arrangement = -1;
       }
     }
     Node* near = settings_.lazyConfidence ? selectNear(pRand, arrangement)

@@ -301,6 +301,8 @@ class KRRT : public ompl::base::Planner {
   const std::shared_ptr<ompl::NearestNeighbors<Node*>>& structureOf(int arrangement) const;
   /// Out of nearest-neighbour selection (the node stays owned by nodes_).
   void removeFromSelection(Node* n);
+  /// Adds `delta` to the evaluated counts of `n`'s arrangement (and of the open ones).
+  void countEvaluated(const Node& n, int delta);
   void freeMemory();
 
   const ompl::control::SpaceInformation* siC_;
@@ -318,6 +320,11 @@ class KRRT : public ompl::base::Planner {
   std::vector<std::shared_ptr<ompl::NearestNeighbors<Node*>>> arrangements_;
   std::vector<char> arrangementOpen_;
   std::shared_ptr<ompl::NearestNeighbors<Node*>> openNodes_;
+  // Evaluated (passed, still selectable) nodes per arrangement and among the open ones: what
+  // the eager order's structures hold, so the arrangement draw asks these, not the structures'
+  // sizes, which count pending nodes too.
+  std::vector<int> arrangementEvaluated_;
+  int openEvaluated_ = 0;
   std::vector<Node*> nodes_;
   Node* solution_ = nullptr;
   mutable omplglue::WorldStateSpace::StateType* query_ = nullptr;

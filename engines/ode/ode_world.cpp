@@ -628,7 +628,8 @@ const std::vector<Contact>& OdeWorld::detectContacts() {
   if (!guardedCollideAndStep(space_, this, &OdeWorld::nearCallback, nullptr, 0.0)) {
     faulted_ = blownUp_ = true;
     contacts_.clear();
-    return contacts_;
+    // An empty list would say "no contact": a caller checking a state must not trust it.
+    throw Error("ode: collision detection failed in this state (ODE internal error)");
   }
   dJointGroupEmpty(contactGroup_);
   return contacts_;

@@ -8,6 +8,7 @@
 #include "engines/builtin.h"
 #include "knowledge/reasoner.h"
 #include "planner/plan_run.h"
+#include "planner/separated_draw.h"
 
 using namespace kpmp;
 
@@ -261,6 +262,43 @@ TEST_CASE("execution draws start poses again where an uncertain object penetrate
     exec.threads = 2;
     CHECK(again.redrawnTrials == report.redrawnTrials);
     CHECK(again.failures == report.failures);
+  }
+}
+
+TEST_CASE("a draw may deepen an overlap its centre has by the slack only", "[engine][separated_draw]") {
+  // scenario1's blocker placed 2 mm into the target: the pair overlaps at the centre, and a draw
+  // that pushes the blocker deeper in than 2 mm + kDepthSlack is refused, in both engines.
+  const RunConfig& run = scenario1().run;
+  const SceneDescription& scene = *run.scene;
+  const BodyTable bodies(scene);
+  const BodyId blocker = bodies.find("blocker"), target = bodies.target();
+  REQUIRE(blocker >= 0);
+  const auto& b = scene.objects[static_cast<std::size_t>(bodies[blocker].objectIndex)];
+  const auto& t = scene.objects[static_cast<std::size_t>(bodies[target].objectIndex)];
+  const UncertaintyModel model({std::min(blocker, target), std::max(blocker, target)});
+  const SeparatedDraw draw(model, bodies);
+  for (const std::string& engine : builtinEngines().names()) {
+    INFO("engine " << engine);
+    auto world = builtinEngines().make(engine, run.scene, run.physics);
+    WorldState centre = world->state();
+    // Along x, the blocker's face 2 mm past the target's.
+    centre.bodies[static_cast<std::size_t>(blocker)].pose.position.x() =
+        t.pose.position.x() - t.shape.radius - 0.5 * b.shape.size.x() + 0.002;
+    centre.bodies[static_cast<std::size_t>(blocker)].pose.position.y() = t.pose.position.y();
+    const UncertaintyRegion region = model.initialRegion(centre, 0.01, 0.0);
+    const Overlaps allowed = draw.centreOverlaps(*world, centre, region);
+    REQUIRE(allowed.size() == 1);
+    const double depth = allowed[0].depth;
+    CHECK(depth == Approx(0.002).margin(0.001));
+    Rng rng(9);
+    WorldState out;
+    int refused = 0;
+    for (int i = 0; i < 200; ++i) {
+      if (draw.sample(*world, centre, region, allowed, rng, out) > 0) ++refused;
+      for (const Overlap& o : draw.overlaps(*world, out)) REQUIRE(o.depth <= depth + SeparatedDraw::kDepthSlack);
+    }
+    // Blocker and target each drawn with sigma 1 cm: about half of the draws bring them closer.
+    CHECK(refused > 40);
   }
 }
 

@@ -71,17 +71,33 @@ TEST_CASE("a draw that overlaps nothing is the uncertainty model's own draw from
   }
 }
 
-TEST_CASE("an overlap the mean state has itself does not make its draws refused", "[separated_draw]") {
-  // The wall authored 5 mm into the target: every draw near the wall keeps that pair.
+TEST_CASE("an overlap the region's centre has itself does not make its draws refused", "[separated_draw]") {
+  // The wall authored 5 mm into the target: every draw near the wall keeps that pair (the mock's
+  // contacts all have a depth of 1 mm, so no draw deepens it).
   DrawFixture f(wallBesideTarget(-0.005, 0.001));
-  const OverlapPairs meanOverlaps = f.draw.overlaps(f.world, f.mean);
-  REQUIRE(meanOverlaps.size() == 1);
-  CHECK(meanOverlaps[0] == std::make_pair(f.bodies.target(), f.bodies.find("wall")));
+  const Overlaps centre = f.draw.centreOverlaps(f.world, f.mean, f.region);
+  REQUIRE(centre.size() == 1);
+  CHECK(centre[0].a == f.bodies.target());
+  CHECK(centre[0].b == f.bodies.find("wall"));
   Rng rng(3);
   WorldState out;
-  for (int i = 0; i < 200; ++i) REQUIRE(f.draw.sample(f.world, f.mean, f.region, meanOverlaps, rng, out) == 0);
-  // Without the mean's overlaps every draw is refused, and the last of kMaxDraws is kept.
+  for (int i = 0; i < 200; ++i) REQUIRE(f.draw.sample(f.world, f.mean, f.region, centre, rng, out) == 0);
+  // Without the centre's overlaps every draw is refused, and the last of kMaxDraws is kept.
   CHECK(f.draw.sample(f.world, f.mean, f.region, {}, rng, out) == SeparatedDraw::kMaxDraws);
+}
+
+TEST_CASE("the draws are centred on the region's mean, not on the node's own pose", "[separated_draw]") {
+  // The node's nominal target is clear of the wall, but Alg. 3's mean (where draws are centred)
+  // lies in it: the overlap is the centre's, so its draws are not refused for it.
+  DrawFixture f(wallBesideTarget(0.015, 0.001));
+  UncertaintyRegion region = f.region;
+  region.objects[0].mean.y() += 0.02;
+  REQUIRE(f.draw.overlaps(f.world, f.mean).empty());
+  const Overlaps centre = f.draw.centreOverlaps(f.world, f.mean, region);
+  REQUIRE(centre.size() == 1);
+  Rng rng(5);
+  WorldState out;
+  for (int i = 0; i < 50; ++i) REQUIRE(f.draw.sample(f.world, f.mean, region, centre, rng, out) == 0);
 }
 
 TEST_CASE("confidence trials start from separated draws: no trial starts with the target in a wall",
