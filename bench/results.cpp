@@ -1,5 +1,7 @@
 #include "bench/results.h"
 
+#include "core/input_file.h"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -105,7 +107,12 @@ bool parseNumber(const std::string& s, T& out) {
   return true;
 }
 
+constexpr const char* kUtf8Bom = "\xEF\xBB\xBF";
+
 std::string readAll(const std::string& path) {
+  // A FIFO would block the read and /dev/zero never ends it.
+  if (const std::string problem = inputFileProblem(path); !problem.empty())
+    throw Error(Diagnostic{path, 0, 0, "", "results CSV " + problem});
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(Diagnostic{path, 0, 0, "", "cannot open results CSV"});
   std::stringstream ss;
@@ -309,7 +316,8 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
   CsvContents out;
   for (const auto& path : paths) {
     const std::string text = readAll(path);
-    std::size_t pos = 0;
+    // A spreadsheet that saved the file may have put a UTF-8 byte-order mark before the header.
+    std::size_t pos = text.compare(0, 3, kUtf8Bom) == 0 ? 3 : 0;
     int lineNo = 0;
     std::vector<std::string> header;
     out.tornTail = false;
@@ -570,6 +578,10 @@ bool judgeByRulesIfMixed(std::vector<RunResult>& rows) {
 CsvAppender::CsvAppender(const std::string& path, std::vector<std::string> header)
     : path_(path), header_(std::move(header)) {
   std::error_code ec;
+  // A FIFO or a device in the results' place is refused, not appended to.
+  if (fs::exists(path, ec))
+    if (const std::string problem = inputFileProblem(path); !problem.empty())
+      throw Error(Diagnostic{path, 0, 0, "", "results CSV " + problem});
   const bool exists = fs::exists(path, ec) && fs::file_size(path, ec) > 0;
   if (exists) {
     const std::string text = readAll(path);
@@ -582,7 +594,8 @@ CsvAppender::CsvAppender(const std::string& path, std::vector<std::string> heade
     }
     if (keep > 0) {
       std::vector<std::string> first;
-      splitCsv(text.substr(0, text.find('\n')), first);
+      const std::size_t from = text.compare(0, 3, kUtf8Bom) == 0 ? 3 : 0;
+      splitCsv(text.substr(from, text.find('\n') - from), first);
       if (!first.empty() && !first.back().empty() && first.back().back() == '\r')
         first.back().pop_back();
       // A sweep begun before the task columns, inputs_hash or a later parameter goes on in its

@@ -733,7 +733,8 @@ ReportOutcome writeReports(const SweepSpec& sweep, const std::string& outDir,
   std::vector<std::string> csvs;
   for (const auto& entry : fs::directory_iterator(outDir)) {
     const auto name = entry.path().filename().string();
-    if (entry.is_regular_file() && name.rfind("results", 0) == 0 &&
+    // Not only regular files: a FIFO named results.csv is refused when read, not passed over.
+    if (!entry.is_directory() && name.rfind("results", 0) == 0 &&
         entry.path().extension() == ".csv")
       csvs.push_back(entry.path().string());
   }

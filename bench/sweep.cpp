@@ -320,8 +320,10 @@ class SweepReader {
           if (path.is_relative()) path = base_ / path;
           path = path.lexically_normal();
           std::error_code ec;
-          if (!fs::is_regular_file(path, ec))
-            p_.error(item, itemKey, "run file not found: " + path.string());
+          if (const std::string problem = inputFileProblem(path.string()); !problem.empty())
+            p_.error(item, itemKey,
+                     problem == "does not exist" ? "run file not found: " + path.string()
+                                                 : "run file " + path.string() + " " + problem);
           else
             path = fs::canonical(path, ec);
           // The stem names the run in ids and plots; two files with one stem would collide.

@@ -9,6 +9,7 @@ kpmp_add_library(kpmp_core kpmp::core
     scene_loader.cpp
     run_config.cpp
     yaml_util.cpp
+    decimal.cpp
     yaml_document.cpp
     world_state.cpp
     body_table.cpp

@@ -86,6 +86,12 @@ constexpr double kMinGravity = 0.5;
 constexpr double kGravityTilt = 0.0875;
 // m: a pose estimate's standard deviation beyond the size of any table.
 constexpr double kMaxPositionSigma = 1.0;
+// m: the lengths kpmp simulates. Below a millimetre ODE's box collider fails on a slab (a
+// 1e-20 m table aborted the process), and beyond 100 m no arm reaches across it; the rules'
+// regions are bounded by 1000 m (knowledge/bridge.pl), so are scene coordinates.
+constexpr double kMinLength = 0.001;
+constexpr double kMaxLength = 100.0;
+constexpr double kMaxCoordinate = 1000.0;
 // m: how far inside the table's edge an object's centre must be.
 constexpr double kEdgeMargin = 0.005;
 constexpr double kPi = 3.14159265358979323846;
@@ -153,10 +159,15 @@ class Checker {
       if (!finite(t.size) || (t.size.array() <= 0.0).any())
         add("table.size", "table size must be three positive lengths (m), got [" + fmt(t.size.x()) +
                               ", " + fmt(t.size.y()) + ", " + fmt(t.size.z()) + "]");
+      else if (!lengthInRange(t.size))
+        add("table.size", "table size [" + general(t.size.x()) + ", " + general(t.size.y()) + ", " +
+                              general(t.size.z()) + "] m: each length must lie in " + lengthRange());
     }
     if (!broken("table.pose")) {
       if (!finite(t.pose))
         add("table.pose", "table pose must be finite");
+      else if (!coordinateInRange(t.pose))
+        add("table.pose", "table position beyond " + general(kMaxCoordinate) + " m from the origin");
       else if (std::abs(t.pose.rotation()(2, 2)) < kVerticalCos)
         add("table.pose", "the table must be level (only a yaw rotation is allowed), got rpy [" +
                               fmt(t.pose.rpy().x()) + ", " + fmt(t.pose.rpy().y()) + ", " +
@@ -168,19 +179,26 @@ class Checker {
 
   bool tableUsable() const {
     const auto& t = scene_.table;
-    return !broken("table") && finite(t.size) && (t.size.array() > 0.0).all() && finite(t.pose) &&
-           std::abs(t.pose.rotation()(2, 2)) >= kVerticalCos;
+    return !broken("table") && finite(t.size) && lengthInRange(t.size) && finite(t.pose) &&
+           coordinateInRange(t.pose) && std::abs(t.pose.rotation()(2, 2)) >= kVerticalCos;
   }
+
+  static bool lengthInRange(double v) { return v >= kMinLength && v <= kMaxLength; }
+  static bool lengthInRange(const Vec3& v) {
+    return lengthInRange(v.x()) && lengthInRange(v.y()) && lengthInRange(v.z());
+  }
+  static std::string lengthRange() { return "[" + general(kMinLength) + ", " + general(kMaxLength) + "] m"; }
+  static bool coordinateInRange(const Pose& p) { return p.position.cwiseAbs().maxCoeff() <= kMaxCoordinate; }
 
   static bool shapeValid(const Shape& s) {
     switch (s.type) {
       case ShapeType::Box:
-        return finite(s.size) && (s.size.array() > 0.0).all();
+        return finite(s.size) && lengthInRange(s.size);
       case ShapeType::Cylinder:
       case ShapeType::Capsule:
-        return std::isfinite(s.radius) && s.radius > 0 && std::isfinite(s.length) && s.length > 0;
+        return lengthInRange(s.radius) && lengthInRange(s.length);
       case ShapeType::Sphere:
-        return std::isfinite(s.radius) && s.radius > 0;
+        return lengthInRange(s.radius);
     }
     return false;
   }
@@ -192,16 +210,23 @@ class Checker {
           if (!(std::isfinite(s.size[a]) && s.size[a] > 0.0)) {
             add(key + ".size[" + std::to_string(a) + "]",
                 "box sizes must be positive lengths (m), got " + fmt(s.size[a]));
+          } else if (!lengthInRange(s.size[a])) {
+            add(key + ".size[" + std::to_string(a) + "]",
+                "box size " + general(s.size[a]) + " m: it must lie in " + lengthRange());
           }
         break;
       case ShapeType::Cylinder:
       case ShapeType::Capsule:
         if (!(std::isfinite(s.length) && s.length > 0.0))
           add(key + ".length", "length must be positive (m), got " + fmt(s.length));
+        else if (!lengthInRange(s.length))
+          add(key + ".length", "length " + general(s.length) + " m: it must lie in " + lengthRange());
         [[fallthrough]];
       case ShapeType::Sphere:
         if (!(std::isfinite(s.radius) && s.radius > 0.0))
           add(key + ".radius", "radius must be positive (m), got " + fmt(s.radius));
+        else if (!lengthInRange(s.radius))
+          add(key + ".radius", "radius " + general(s.radius) + " m: it must lie in " + lengthRange());
         break;
     }
   }
@@ -219,6 +244,8 @@ class Checker {
                                toString(o.role));
       if (!broken(key + ".shape")) checkShape(key + ".shape", o.shape);
       if (!broken(key + ".pose") && !finite(o.pose)) add(key + ".pose", "pose must be finite");
+      else if (!broken(key + ".pose") && !coordinateInRange(o.pose))
+        add(key + ".pose", "position of '" + o.name + "' beyond " + general(kMaxCoordinate) + " m from the origin");
       if (o.role != BodyRole::Fixed && !broken(key + ".mass") &&
           !(std::isfinite(o.mass) && o.mass > 0.0))
         add(key + ".mass", "mass of '" + o.name + "' must be positive (kg), got " + fmt(o.mass));
@@ -345,6 +372,8 @@ class Checker {
     const auto& r = scene_.robot;
     if (!broken("robot.base_pose") && !finite(r.basePose))
       add("robot.base_pose", "base pose must be finite");
+    else if (!broken("robot.base_pose") && !coordinateInRange(r.basePose))
+      add("robot.base_pose", "base position beyond " + general(kMaxCoordinate) + " m from the origin");
     if (!broken("robot.friction") && !(std::isfinite(r.friction) && r.friction >= 0.0))
       add("robot.friction", "friction must be a finite number >= 0, got " + fmt(r.friction));
     if (!broken("robot.gripper_opening") &&

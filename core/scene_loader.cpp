@@ -105,7 +105,10 @@ void parseObject(Reader& reader, const YAML::Node& node, std::size_t index,
   if (!map.ok()) return;
   map.string("name", object.name, Need::Required);
   const bool roleKnown = parseRole(map, object.role);
-  map.string("class", object.objectClass, Need::Optional);
+  // Left out, the rules infer the class from the shape; given, it must name one.
+  if (map.string("class", object.objectClass, Need::Optional) && object.objectClass.empty())
+    reader.error(map.keyLocation("class"), key + ".class",
+                 "is empty; name an ontology class or leave the key out to let the rules infer it");
   parseShape(map, object.shape);
   map.pose("pose", object.pose, Need::Required);
   // Fixed objects never move, so their mass is irrelevant and may be left out.

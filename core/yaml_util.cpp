@@ -1,5 +1,7 @@
 #include "core/yaml_util.h"
 
+#include "core/decimal.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -167,15 +169,24 @@ bool scalarNumber(const YAML::Node& node, double& out, std::string& why) {
       why = "expected a number, got an empty value";
       return false;
     }
-    errno = 0;
-    char* end = nullptr;
-    value = std::strtod(text.c_str(), &end);
-    if (end != text.c_str() + text.size()) {
-      why = "expected a number, got '" + text + "'";
-      return false;
+    if (const auto decimal = parseDecimal(text)) {
+      value = *decimal;
+    } else {
+      // Tell a number out of a double's range from text that is no decimal number at all.
+      errno = 0;
+      char* end = nullptr;
+      const double v = std::strtod(text.c_str(), &end);
+      const bool read = end == text.c_str() + text.size() && text.find_first_of("xXnNiI") == std::string::npos;
+      if (read && errno == ERANGE && !std::isinf(v)) {
+        why = "'" + text + "' is too small for a double (it would read as " + (v == 0.0 ? "0" : "a denormal") + ")";
+        return false;
+      }
+      if (!read || !(errno == ERANGE && std::isinf(v))) {
+        why = "expected a decimal number, got '" + text + "'";
+        return false;
+      }
+      value = v;  // overflow: reported as not finite below
     }
-    // strtod reports overflow as +-HUGE_VAL with ERANGE; that is a non-finite input.
-    if (errno == ERANGE && std::isinf(value)) parsed = true;
   }
   if (!std::isfinite(value)) {
     why = "must be a finite number, got '" + text + "'";

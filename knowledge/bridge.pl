@@ -319,9 +319,14 @@ stop_new_threads(Before) :-
              thread_property(T, detached(false)) ),
            catch(thread_join(T, _), _, true)).
 
+% SWI-Prolog's own: its helpers' aliases begin with '__' (__rdf_GC), and the atom garbage
+% collector's is gc (started when atoms are first collected).
 system_thread(T) :-
     catch(thread_property(T, alias(A)), _, fail),
-    sub_atom(A, 0, _, _, '__').
+    (   A == gc
+    ->  true
+    ;   sub_atom(A, 0, _, _, '__')
+    ).
 
 wait_stopped(_, 0) :- !.
 wait_stopped(Threads, Tries) :-

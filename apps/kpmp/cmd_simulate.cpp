@@ -17,6 +17,7 @@
 
 #include "apps/kpmp/commands.h"
 #include "apps/kpmp/option_checks.h"
+#include "core/decimal.h"
 #include "core/error.h"
 #include "core/run_config.h"
 #include "engines/builtin.h"
@@ -72,10 +73,9 @@ std::vector<double> parseControl(const std::string& spec, const RobotModel& robo
       throw controlError("unknown arm joint '" + name + "'; use j1..j" +
                          std::to_string(robot.dof()) + " or one of:" + names);
     }
-    char* end = nullptr;
-    const double v = std::strtod(value.c_str(), &end);
-    if (end != value.c_str() + value.size() || !std::isfinite(v))
-      throw controlError("value of '" + name + "' is not a finite number: '" + value + "'");
+    const auto parsed = parseDecimal(value);
+    if (!parsed) throw controlError("value of '" + name + "' is not a finite decimal number: '" + value + "'");
+    const double v = *parsed;
     if (seen[static_cast<std::size_t>(index)])
       throw controlError("joint '" + name + "' given twice");
     // Beyond the URDF limit the motors cannot follow it, and a huge value blows the step up.

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "core/decimal.h"
 #include "core/error.h"
 #include "core/run_config.h"
 #include "engines/builtin.h"
@@ -57,13 +58,11 @@ inline CLI::Validator finiteIn(double lo, double hi, bool openBelow) {
   const std::string range = (openBelow ? "(" : "[") + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]";
   return CLI::Validator(
       [=](std::string& s) -> std::string {
-        // Decimal notation only: strtod also reads hex floats ("0x1p3") and skips leading spaces.
-        const bool decimal = s.find_first_not_of("0123456789+-.eE") == std::string::npos;
-        char* end = nullptr;
-        const double v = decimal ? std::strtod(s.c_str(), &end) : 0.0;
-        if (!decimal) end = const_cast<char*>(s.c_str());
+        // Decimal notation only (parseDecimal): strtod also reads hex floats ("0x1p3").
+        const auto parsed = parseDecimal(s);
+        const double v = parsed ? *parsed : 0.0;
         const bool aboveLow = openBelow ? v > lo : v >= lo;
-        if (s.empty() || !decimal || *end != '\0' || !std::isfinite(v) || !aboveLow || v > hi)
+        if (!parsed || !aboveLow || v > hi)
           return "must be a number " + std::string(openBelow ? "> " : ">= ") + CLI::detail::to_string(lo) +
                  " and <= " + CLI::detail::to_string(hi) + ", got '" + s + "'";
         return {};

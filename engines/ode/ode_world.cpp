@@ -46,20 +46,25 @@ void odeFault(int errnum, const char* format, va_list args) {
   std::abort();
 }
 
-/// Collides and steps `world`; false when ODE failed an internal check on the way. No object
-/// with a destructor lives in this frame: the jump back into it skips nothing of ours.
-bool guardedCollideAndStep(dSpaceID space, void* data, dNearCallback* callback, dWorldID world, double dt) {
+enum class OdeFault { None, InCollision, InStep };
+
+/// Collides and steps `world`; where ODE failed an internal check on the way, if it did. No
+/// object with a destructor lives in this frame: the jump back into it skips nothing of ours.
+/// `volatile`: a local changed between setjmp and longjmp is otherwise indeterminate after it.
+OdeFault guardedCollideAndStep(dSpaceID space, void* data, dNearCallback* callback, dWorldID world, double dt) {
   std::jmp_buf here;
   std::jmp_buf* const outer = tOdeFaultJump;
+  volatile OdeFault phase = OdeFault::InCollision;
   tOdeFaultJump = &here;
   if (setjmp(here) != 0) {
     tOdeFaultJump = outer;
-    return false;
+    return phase;
   }
   dSpaceCollide(space, data, callback);
+  phase = OdeFault::InStep;
   if (world) dWorldStep(world, dt);
   tOdeFaultJump = outer;
-  return true;
+  return OdeFault::None;
 }
 
 void ensureOdeForThisThread() {
@@ -142,8 +147,11 @@ class OdeWorld final : public IPhysicsWorld {
 
   void release() {
     if (contactGroup_) dJointGroupDestroy(contactGroup_);
-    if (space_) dSpaceDestroy(space_);  // cleanup mode destroys the geoms too
-    if (world_) {
+    // A fault inside dSpaceCollide jumped past its unlock: destroying the space, or a body with a
+    // geom in it, fails ODE's "locked space" check (an abort), so both are left allocated, one
+    // world's memory per such fault (a degenerate shape the scene check now refuses).
+    if (space_ && !spaceLocked_) dSpaceDestroy(space_);  // cleanup mode destroys the geoms too
+    if (world_ && !spaceLocked_) {
       dWorldSetStepThreadingImplementation(world_, nullptr, nullptr);
       dWorldDestroy(world_);
     }
@@ -153,6 +161,7 @@ class OdeWorld final : public IPhysicsWorld {
     if (threading_ && !faulted_) dThreadingFreeImplementation(threading_);
     contactGroup_ = nullptr;
     space_ = nullptr;
+    spaceLocked_ = false;
     world_ = nullptr;
     threading_ = nullptr;
     // Handles into the destroyed world: build() fills them again.
@@ -208,6 +217,7 @@ class OdeWorld final : public IPhysicsWorld {
   double time_ = 0.0;
   bool blownUp_ = false;
   bool faulted_ = false;  ///< ODE failed an internal check: rebuild before the next setState
+  bool spaceLocked_ = false;  ///< that check failed inside dSpaceCollide (see release())
   // The state last set, reported by state() until the next step(): ODE holds the centre of mass,
   // so converting back to link frames would differ from what was set in the last bits.
   WorldState restored_;
@@ -608,8 +618,10 @@ StepStatus OdeWorld::step() {
     dJointSetSliderParam(fingers_[i], dParamVel, std::clamp(gain * error, -limit, limit));
   }
   contacts_.clear();
-  if (!guardedCollideAndStep(space_, this, &OdeWorld::nearCallback, world_, plan_->options.timeStep)) {
+  if (const OdeFault fault = guardedCollideAndStep(space_, this, &OdeWorld::nearCallback, world_, plan_->options.timeStep);
+      fault != OdeFault::None) {
     faulted_ = blownUp_ = true;
+    spaceLocked_ = fault == OdeFault::InCollision;
     time_ += plan_->options.timeStep;
     return StepStatus::BlownUp;
   }
@@ -625,8 +637,9 @@ const std::vector<Contact>& OdeWorld::detectContacts() {
   if (blownUp_) return contacts_;
   // The near callback records each contact and makes its joint; emptying the group drops the
   // joints before any step could use them.
-  if (!guardedCollideAndStep(space_, this, &OdeWorld::nearCallback, nullptr, 0.0)) {
+  if (guardedCollideAndStep(space_, this, &OdeWorld::nearCallback, nullptr, 0.0) != OdeFault::None) {
     faulted_ = blownUp_ = true;
+    spaceLocked_ = true;
     contacts_.clear();
     // An empty list would say "no contact": a caller checking a state must not trust it.
     throw Error("ode: collision detection failed in this state (ODE internal error)");

@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -216,6 +217,42 @@ TEST_CASE("resume reads finished ids and survives a torn last line", "[bench][cs
   REQUIRE(contents.rows.size() == 3);
   CHECK(contents.rows[2].id == "c");
   CHECK(contents.rows[2].planningTime == sampleResult(2, "c").planningTime);
+}
+
+TEST_CASE("a results CSV saved with a UTF-8 byte-order mark reads back and resumes", "[bench][csv]") {
+  TempDir dir;
+  const auto path = dir.file("results.csv");
+  const auto header = csvHeader(kEngines);
+  {
+    CsvAppender csv(path, header);
+    csv.append(sampleResult(0, "a"));
+  }
+  std::stringstream text;
+  text << std::ifstream(path, std::ios::binary).rdbuf();
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << "\xEF\xBB\xBF" << text.str();
+  CHECK(finishedIds(readResultsCsv({path}).rows) == std::set<std::string>{"a"});
+  {
+    CsvAppender csv(path, header);
+    csv.append(sampleResult(1, "b"));
+  }
+  CHECK(finishedIds(readResultsCsv({path}).rows) == std::set<std::string>{"a", "b"});
+}
+
+TEST_CASE("a FIFO or a device in a results CSV's place is refused, not read or appended to", "[bench][csv]") {
+  TempDir dir;
+  const auto fifo = dir.file("results.csv");
+  REQUIRE(::mkfifo(fifo.c_str(), 0644) == 0);
+  // Reading a FIFO blocked; /dev/zero never ended and grew the reader without bound.
+  for (const std::string& path : {fifo, std::string("/dev/zero")}) {
+    INFO(path);
+    try {
+      readResultsCsv({path});
+      FAIL("read");
+    } catch (const Error& e) {
+      CHECK_THAT(e.what(), Catch::Contains("not a regular file"));
+    }
+    CHECK_THROWS_AS(CsvAppender(path, csvHeader(kEngines)), Error);
+  }
 }
 
 TEST_CASE("shard CSVs merge by concatenation", "[bench][csv]") {

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <map>
@@ -185,6 +187,13 @@ TEST_CASE("bad sweep files are rejected with line and key", "[bench][sweep]") {
     const auto ds = f.errors(
         "name: x\nruns:\n  - runs/nope.yaml\nengines: [ode]\nplanners: [krrt]\nseeds: 1\n");
     CHECK(hasDiagnostic(ds, "runs[0]", 3));
+  }
+  SECTION("a run file that is a FIFO is said to be one, not missing") {
+    REQUIRE(::mkfifo(f.dir.file("runs/pipe.yaml").c_str(), 0644) == 0);
+    const auto ds = f.errors(
+        "name: x\nruns:\n  - runs/pipe.yaml\nengines: [ode]\nplanners: [krrt]\nseeds: 1\n");
+    REQUIRE(hasDiagnostic(ds, "runs[0]", 3));
+    CHECK_THAT(ds[0].message, Catch::Contains("not a regular file"));
   }
   SECTION("unknown planner, wrong types, missing keys, all reported at once") {
     const auto ds = f.errors(

@@ -6,6 +6,7 @@ kpmp_add_test(core_tests
   SOURCES
     robot_model_test.cpp
     types_test.cpp
+    decimal_test.cpp
     world_state_test.cpp
     robot_collision_test.cpp
     output_file_test.cpp

@@ -590,7 +590,7 @@ TEST_CASE("validateScene refuses gravity that does not point down", "[config]") 
 TEST_CASE("validateScene refuses control characters in names", "[config]") {
   // YAML escapes put them past the file's own check: "blo\0cker", "blo\ncker", "\e[31m".
   auto scene = inlineScene();
-  for (const std::string bad : {std::string("blo\0cker", 8), std::string("blo\ncker"), std::string("\x1b[31mred"),
+  for (const std::string& bad : {std::string("blo\0cker", 8), std::string("blo\ncker"), std::string("\x1b[31mred"),
                                 std::string("c1\xc2\x85")}) {
     scene.objects[1].name = bad;
     const auto ds = validateScene(scene);
@@ -598,7 +598,7 @@ TEST_CASE("validateScene refuses control characters in names", "[config]") {
     CHECK(ds[0].key == "objects[1].name");
     CHECK_THAT(ds[0].message, Catch::Contains("control character"));
   }
-  scene.objects[1].name = "bl\xc3\xb6cker";  // non-ASCII text is fine
+  scene.objects[1].name = "bl\xc3\xb6" "cker";  // non-ASCII text is fine (split: \xb6c would be one escape)
   CHECK(validateScene(scene).empty());
 }
 

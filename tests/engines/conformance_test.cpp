@@ -612,6 +612,29 @@ TEST_CASE("a runaway simulation is reported as BlownUp and a restore recovers",
   CHECK(world->step() == StepStatus::Ok);
 }
 
+TEST_CASE("an engine's internal error in collision detection is a blown-up step, and the world recovers and is destroyed",
+          "[engines][errors]") {
+  // A table 1e-20 m thick (scene validation refuses it; the engine may still meet such a slab):
+  // ODE's box collider fails an internal check in dSpaceCollide, and the jump out of it left the
+  // space locked, so destroying the world aborted the process ("locked space in ~dxSpace").
+  const std::string engine = GENERATE(from_range(engineNames()));
+  INFO("engine " << engine);
+  auto scene = std::make_shared<SceneDescription>(*test::makeTestScene({}));
+  scene->table.size.z() = 1e-20;
+  scene->table.pose.position.z() = test::kTableTop;
+  int blownUp = 0;
+  {
+    auto world = makeWorld(engine, scene);
+    const WorldState start = world->state();
+    for (int i = 0; i < 20; ++i) blownUp += world->step() == StepStatus::BlownUp;
+    world->setState(start);  // after a fault: rebuilt from the scene
+    for (int i = 0; i < 3; ++i) world->step();
+    auto clone = world->clone();
+    clone->step();
+  }  // destroyed here: the test is that the process is still alive
+  if (engine == "ode") CHECK(blownUp > 0);
+}
+
 TEST_CASE("every shipped scene rests: objects move less than the tolerance in 2 s",
           "[engines][rest][scenes]") {
   namespace fs = std::filesystem;

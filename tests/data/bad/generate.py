@@ -116,6 +116,18 @@ case('on_table_edge.yaml', 'a blocker whose centre is 1 um inside the table edge
      [('pose: {xyz: [0.57', 0, '    pose: {xyz: [0.57, 0.599999, 0.45]}')], 'objects[1].pose')
 case('huge_sigma.yaml', 'a position sigma of 1000 m', S,
      [('uncertainty:', 0, 'uncertainty: {position_sigma: 1000, yaw_sigma: 0.05}')], 'uncertainty.position_sigma')
+case('wafer_table.yaml', 'a table 1e-20 m thick (ODE aborted on it)', S,
+     [('size: [1.0, 1.2', 0, '  size: [1.0, 1.2, 1.0e-20]'), ('pose: {xyz: [0.65', 0, '  pose: {xyz: [0.65, 0, 0.4]}')],
+     'table.size', expect_at=lambda L: idx(L, 'size: [1.0, 1.2'))
+case('far_away_object.yaml', 'a fixed wall 1e5 m from the origin', S,
+     [('pose: {xyz: [0.72, 0.11', 0, '    pose: {xyz: [100000.72, 0.11, 0.50]}')], 'objects[2].pose')
+case('empty_class.yaml', "an object's class given as ''", S,
+     [('role: manipulatable', 0, ['    role: manipulatable', "    class: ''"])], 'objects[1].class',
+     expect_at=lambda L: idx(L, 'class:'))
+case('hex_float.yaml', 'a mass written as a hex float (0x1p-2), which YAML has not', S,
+     [('mass: 0.3', 0, '    mass: 0x1p-2')], 'objects[1].mass')
+case('underflowing_number.yaml', 'a friction of 1e-5000 (below a double: it would read as 0)', S,
+     [('friction: 0.5', 1, '    friction: 1e-5000')], 'objects[1].friction')
 case('huge_mass.yaml', 'a blocker of 1e300 kg', S,
      [('mass: 0.3', 0, '    mass: 1.0e300')], 'objects[1].mass')
 case('infinite_value.yaml', 'an infinite friction coefficient', S,
