@@ -9,6 +9,7 @@ void ProfileCounters::add(const ProfileCounters& o) {
   steps += o.steps;
   trialSteps += o.trialSteps;
   validityChecks += o.validityChecks;
+  refusedDraws += o.refusedDraws;
   stepSeconds += o.stepSeconds;
   restoreSeconds += o.restoreSeconds;
   validitySeconds += o.validitySeconds;

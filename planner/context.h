@@ -28,6 +28,7 @@ struct ProfileCounters {
   std::uint64_t steps = 0;
   std::uint64_t trialSteps = 0;  ///< of `steps`, those of KRRT's confidence trials
   std::uint64_t validityChecks = 0;
+  std::uint64_t refusedDraws = 0;  ///< trial starts drawn again (SeparatedDraw::sample)
   double stepSeconds = 0.0;
   double restoreSeconds = 0.0;
   double validitySeconds = 0.0;

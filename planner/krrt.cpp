@@ -525,7 +525,8 @@ KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<doubl
       reference = near.particleTargets[t];
     } else {
       Rng rng(streamSeed(settings_.seed, iteration, t, kTagTrial));
-      draw.sample(world, near.state->world, near.region, nearOverlaps, rng, trialNear_[t]);
+      counters.refusedDraws += static_cast<std::uint64_t>(
+          draw.sample(world, near.state->world, near.region, nearOverlaps, rng, trialNear_[t]));
       // The target may not move away from where this trial placed it.
       reference = trialNear_[t].bodies[static_cast<std::size_t>(target)].pose;
     }
@@ -599,7 +600,8 @@ bool KRRT::validatePlan(const Node& goal, std::uint64_t iteration, const std::fu
     WorldState& a = validationStates_[static_cast<std::size_t>(2 * worker)];
     WorldState& b = validationStates_[static_cast<std::size_t>(2 * worker + 1)];
     Rng rng(streamSeed(settings_.seed, iteration, t, kTagValidation));
-    draw.sample(context_.pool().world(worker), root.state->world, root.region, rootOverlaps, rng, a);
+    counters.refusedDraws += static_cast<std::uint64_t>(
+        draw.sample(context_.pool().world(worker), root.state->world, root.region, rootOverlaps, rng, a));
     const Pose reference = a.bodies[static_cast<std::size_t>(target)].pose;
     bool ok = true;
     for (const Node* n : path) {
@@ -688,7 +690,8 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
       for (int t = 0; t < n; ++t) {
         Rng rng(streamSeed(settings_.seed, 0, static_cast<std::uint64_t>(t), kTagParticle));
         WorldState& p = root->particles[static_cast<std::size_t>(t)];
-        draw.sample(world, root->state->world, root->region, rootOverlaps, rng, p);
+        context_.counters().front().refusedDraws +=
+            static_cast<std::uint64_t>(draw.sample(world, root->state->world, root->region, rootOverlaps, rng, p));
         root->particleTargets.push_back(p.bodies[static_cast<std::size_t>(target)].pose);
       }
     }

@@ -8,6 +8,8 @@
 //   "edges": [{control, steps, duration, confidence, end_effector, q, state_hash, objects}] }
 // Poses are {"xyz": [x, y, z], "quat": [w, x, y, z]} in the world frame (m); doubles are written
 // with 17 significant digits, so a plan reads back bit-identically.
+#include <algorithm>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include <climits>
@@ -447,7 +449,7 @@ json statsJson(const PlanStatistics& s) {
               {"steps", s.steps}, {"trial_steps", s.trialSteps}, {"validity_checks", s.validityChecks},
               {"rejected_by_confidence", s.rejectedByConfidence},
               {"rejected_plans", s.rejectedPlans}, {"no_valid_control", s.noValidControl},
-              {"settled_edges", s.settledEdges}, {"arrangements", s.arrangements},
+              {"settled_edges", s.settledEdges}, {"refused_draws", s.refusedDraws}, {"arrangements", s.arrangements},
               {"open_arrangements", s.openArrangements}, {"start_arrangement_open", s.startArrangementOpen},
               {"engine_step_seconds", s.engineStepSeconds}, {"restore_seconds", s.restoreSeconds},
               {"validity_seconds", s.validitySeconds}, {"cpu_seconds", s.cpuSeconds},
@@ -473,6 +475,8 @@ void readStats(const json& j, PlanStatistics& s) {
   s.noValidControl = unsignedAt(j, "statistics", "no_valid_control");
   const auto settled = j.find("settled_edges");  // absent before free-motion trials were settled
   s.settledEdges = settled == j.end() ? 0 : unsignedInteger(*settled, "statistics.settled_edges");
+  const auto refused = j.find("refused_draws");  // absent before session 19
+  s.refusedDraws = refused == j.end() ? 0 : unsignedInteger(*refused, "statistics.refused_draws");
   // Absent before session 17.
   const auto arrangements = j.find("arrangements");
   s.arrangements = arrangements == j.end() ? 0 : unsignedInteger(*arrangements, "statistics.arrangements");
@@ -541,8 +545,19 @@ Plan readPlanJson(const std::string& path) {
     throw Error(Diagnostic{path, 0, 0, "", "is a directory, not a plan file"});
   if (const std::string problem = inputFileProblem(path); !problem.empty() && problem != "does not exist")
     throw Error(Diagnostic{path, 0, 0, "", problem});
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(Diagnostic{path, 0, 0, "", "cannot open plan file"});
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw Error(Diagnostic{path, 0, 0, "", "cannot open plan file"});
+  std::stringstream bytes;
+  bytes << file.rdbuf();
+  std::istringstream in(bytes.str());
+  // nlohmann's lexer reads a NUL byte as the end of the input: whatever follows one would be
+  // dropped unread.
+  if (const std::string& s = in.str(); s.find('\0') != std::string::npos) {
+    const auto nul = s.find('\0');
+    const int line = 1 + static_cast<int>(std::count(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(nul), '\n'));
+    throw Error(Diagnostic{path, line, 0, "", "contains a NUL byte (at byte " + std::to_string(nul) +
+                                                   "): not a plan file kpmp wrote"});
+  }
   Plan plan;
   plan.sourcePath = path;
   bool solvedAtTop = false;
@@ -603,6 +618,11 @@ Plan readPlanJson(const std::string& path) {
     if (const auto h = j.find("content_hash"); h != j.end()) {  // absent in plans of an earlier kpmp
       recordedContentHash = fileHashField(*h, "content_hash", "the plan's content hash");
       contentHashNow = contentHash(j);
+    } else if (!plan.robotHash.empty()) {
+      // Every kpmp that records the URDF's hash records the content hash too: deleting it would
+      // switch the edit checks off.
+      throw BadField{"content_hash", "is missing, but the plan records scene.robot_hash, which kpmp writes only "
+                                     "with it (an edited plan file?); re-plan"};
     }
     plan.config.sourcePath = plan.runPath;
     plan.config.scenePath = plan.scenePath;

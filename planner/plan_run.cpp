@@ -46,6 +46,7 @@ void fillStats(PlanStatistics& stats, const ProfileCounters& total) {
   stats.steps = total.steps;
   stats.trialSteps = total.trialSteps;
   stats.validityChecks = total.validityChecks;
+  stats.refusedDraws = total.refusedDraws;
   stats.engineStepSeconds = total.stepSeconds;
   stats.restoreSeconds = total.restoreSeconds;
   stats.validitySeconds = total.validitySeconds;

@@ -106,6 +106,9 @@ struct PlanStatistics {
   std::uint64_t noValidControl = 0;        ///< KRRT: iterations where all k controls failed
   /// KRRT: evaluated edges whose trials were settled as free motions (KrrtSettings::settleFreeTrials).
   std::uint64_t settledEdges = 0;
+  /// KRRT: draws of trial starts (confidence trials, particles, validation replays) drawn again
+  /// because an uncertain object penetrated another body anew (planner/separated_draw.h).
+  std::uint64_t refusedDraws = 0;
   /// KRRT with arrangement_bias: object arrangements the tree reached (the start's included), and
   /// how many of them leave room for the hand at R_goal (approach_clearance 1; 0 when it is off).
   /// 0 / 0 otherwise.

@@ -135,6 +135,9 @@ int runPlan(const PlanArgs& args) {
                 static_cast<unsigned long long>(s.rejectedByConfidence), static_cast<unsigned long long>(s.noValidControl));
   if (plan.plannerType == "krrt" && s.settledEdges > 0)
     std::printf(", %llu free motions' trials settled early", static_cast<unsigned long long>(s.settledEdges));
+  if (plan.plannerType == "krrt" && s.refusedDraws > 0)
+    std::printf(", %llu trial starts drawn again (an object in another body)",
+                static_cast<unsigned long long>(s.refusedDraws));
   if (plan.plannerType == "krrt" && plan.config.planner.validationTrials > 0)
     std::printf(", %llu goal-reaching paths rejected (validation: %d replays, >= %.0f %% to pass%s)",
                 static_cast<unsigned long long>(s.rejectedPlans), plan.config.planner.validationTrials,

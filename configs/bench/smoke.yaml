@@ -23,11 +23,11 @@ experiments:
   - name: baselines
     planners: [rrt]
   # One run with the default budget-sized search, so CI also covers executing a solved plan in
-  # both engines (seed 1 solves scenario1 in ODE in 904 iterations; smoke_check.cmake fails if
-  # it stops solving).
+  # both engines (seed 9 solves scenario1 in ODE in 871 iterations, session 19's planner table;
+  # smoke_check.cmake fails if it stops solving).
   - name: execution
     engines: [ode]
-    seeds: [1]
+    seeds: [9]
     time_limit: 60
     set: {max_iterations: 1500, confidence_samples: 10, control_samples: 10, bias: 0.3,
           robustness_threshold: 0.6}

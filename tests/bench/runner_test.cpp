@@ -202,10 +202,10 @@ TEST_CASE("resume across a later parameter's column goes on with the planner fro
 TEST_CASE("resume refuses solved rows executed with another trial count", "[bench][runner]") {
   TempDir dir;
   const std::string runs = std::string(KPMP_SOURCE_DIR) + "/configs/runs/scenario1.yaml";
-  // Seed 7 solves scenario1 in ODE in 843 iterations (`kpmp plan --iterations`), so it is executed.
+  // Seed 9 solves scenario1 in ODE in 871 iterations (session 19's planner table), so it is executed.
   auto sweepText = [&](int trials) {
-    return "name: t\nruns: [" + runs + "]\nengines: [ode]\nplanners: [krrt]\nseeds: [7]\ntime_limit: 60\n"
-           "set: {threads: 2, max_iterations: 900}\nexecution: {trials: " + std::to_string(trials) + "}\n";
+    return "name: t\nruns: [" + runs + "]\nengines: [ode]\nplanners: [krrt]\nseeds: [9]\ntime_limit: 60\n"
+           "set: {threads: 2, max_iterations: 960}\nexecution: {trials: " + std::to_string(trials) + "}\n";
   };
   writeText(dir.file("sweep.yaml"), sweepText(2));
   RunContext context(builtinEngines());

@@ -7,6 +7,7 @@
 #include "core/run_config.h"
 #include "engines/builtin.h"
 #include "knowledge/reasoner.h"
+#include "planner/context.h"
 #include "planner/plan_run.h"
 #include "planner/separated_draw.h"
 
@@ -88,15 +89,14 @@ TEST_CASE("KRRT with the paper's control search (all k candidates) plans scenari
   // Alg. 4 line 7 as the paper states it: all k candidates propagated, the valid one ending
   // nearest p_rand kept. The scene cases below run the default, predicted order.
   run.planner.predictedCandidates = 0;
-  // Seed 1 solves it in 426 iterations (commit 0384114, `kpmp plan --iterations`; the same count
-  // and executions with session 16's arrangement_bias 0.6).
-  RunConfig budget = budgeted(run, 1, 470);
+  // Seed 1 solves it in 904 iterations (session 19's separated draws, `kpmp plan --iterations`).
+  RunConfig budget = budgeted(run, 1, 1000);
   const ExecutionReport r = planReplayExecute(s, budget, "ode");
   INFO("perturbed successes " << r.task.successes << "/20 by the task, " << r.rules.successes << " by every rule");
-  // Measured 9/20 both ways: at R = 0.6 per-edge confidences of 0.7-0.9 near the objects
-  // compound along the plan. The bound is below that and far above a non-robust plan's near zero.
-  CHECK(r.rules.successes >= 7);
-  CHECK(r.task.successes >= 7);
+  // Measured 18/20 both ways (session 16's plan of seed 1: 9/20); far above a non-robust plan's
+  // near zero.
+  CHECK(r.rules.successes >= 18);
+  CHECK(r.task.successes >= 18);
 }
 
 TEST_CASE("KRRT with path confidence plans scenario1 in ODE: confidence never rises along the plan, which "
@@ -108,9 +108,9 @@ TEST_CASE("KRRT with path confidence plans scenario1 in ODE: confidence never ri
   run.planner.pathConfidence = 1;
   run.planner.predictedCandidates = 0;
   run.planner.robustnessThreshold = 0.6;
-  // Seed 4 solves it in 744 iterations (session 16, arrangement_bias 0.6, `kpmp plan
-  // --iterations`; seed 1 in 1585, seed 3 in 1515, seeds 2, 5, 6 not within 744).
-  run = budgeted(run, 4, 820);
+  // Seed 2 solves it in 736 iterations (session 19's separated draws, `kpmp plan --iterations`;
+  // seed 1 in 2212, after 19 goal-reaching paths too few of whose trials were graspable).
+  run = budgeted(run, 2, 810);
   PlanOptions options;
   options.engines = builtinEngines();
   options.engine = "ode";
@@ -130,11 +130,11 @@ TEST_CASE("KRRT with path confidence plans scenario1 in ODE: confidence never ri
   const ExecutionReport perturbed = executePlan(plan, s.run, s.km, exec);
   INFO("perturbed successes " << perturbed.task.successes << "/20 by the task, " << perturbed.rules.successes
                                << " by every rule");
-  // Measured 6/20 by every rule (11/20 for seed 1's plan); the planner's own estimate was c > 0.6
-  // of its 10 trials, so fresh draws find it optimistic. The bound is that, far above near zero.
-  CHECK(perturbed.rules.successes >= 6);
-  // Measured 14/20 by the task: most.
-  CHECK(perturbed.task.successes >= 11);
+  // Measured 14/20 by every rule (session 16's plan of seed 4: 6/20); the planner's own estimate
+  // was c > 0.6 of its 10 trials. The bound is that, far above near zero.
+  CHECK(perturbed.rules.successes >= 14);
+  // Measured 19/20 by the task: most.
+  CHECK(perturbed.task.successes >= 19);
 }
 
 namespace {
@@ -154,28 +154,22 @@ TEST_CASE("KRRT plans every shipped scene in both engines, and the plans execute
   // Each case is a seed and an iteration budget (about 10 % above what the seed needs; counts do
   // not depend on the thread count), executed from the bench's execution stream (seed +
   // kBenchExecutionSeedOffset), so each plan's successes are what a planner-table row of that
-  // seed records in its own engine. Re-chosen in session 16, when arrangement_bias 0.6 changed
-  // the plans, with `kpmp plan --iterations` and `kpmp execute --trials 20`: the fastest solved
-  // seed whose plan does the task in most (>= 11) of its 20 executions, among seeds 1-6, or
-  // among the seeds 1-10 of session 16's A/B runs tried fastest first where those were known
-  // (scenario1 and scenario2 in ODE at R = 0.6, scenario2 in Bullet at R = 0.6 and in ODE at
-  // R = 0.9). scenario2 at R = 0.9 is solved by few seeds (2 of 10 within 12000 iterations).
-  // Session 17's approach clearance (planner/approach_clearance.h) changed the plans of the scenes
-  // whose start leaves no room for the hand: scenario3's cases were chosen again the same way
-  // among seeds 1-6 (its Bullet R = 0.9 case stayed seed 2), scenario2's ODE cases plan as before
-  // and its Bullet case is the same seed, solved sooner.
+  // seed records in its own engine. Chosen again in session 19, when separated draws changed every
+  // plan, from that session's planner table (bench/results/planner_table_separated_{ode,bullet}):
+  // of the seeds whose plan does the task in most (>= 11) of its 20 executions, the one solved in
+  // the fewest iterations, or a close second that keeps more rules.
   const SceneCase c = GENERATE(values<SceneCase>({
-      {"scenario1.yaml", "ode", 0.6, 7, 930, 9, 12},        // 843 iterations, 9/20 (task 12/20)
-      {"scenario1.yaml", "bullet", 0.6, 2, 1200, 1, 14},    // 1084, 1/20 (14/20)
-      {"real_robot.yaml", "ode", 0.6, 3, 740, 10, 14},      // 665, 10/20 (14/20)
-      {"real_robot.yaml", "bullet", 0.6, 3, 300, 10, 12},   // 269, 10/20 (12/20)
-      {"scenario3.yaml", "ode", 0.6, 4, 190, 13, 14},       // 173, 13/20 (14/20)
-      {"scenario3.yaml", "bullet", 0.6, 6, 245, 5, 15},     // 220, 5/20 (15/20)
-      {"scenario3.yaml", "ode", 0.9, 5, 720, 6, 15},        // 653, 6/20 (15/20)
-      {"scenario3.yaml", "bullet", 0.9, 2, 540, 10, 13},    // 488, 10/20 (13/20)
-      {"scenario2.yaml", "ode", 0.6, 6, 490, 9, 20},        // 437, 9/20 (20/20)
-      {"scenario2.yaml", "ode", 0.9, 10, 5650, 9, 15},      // 5131, 9/20 (15/20)
-      {"scenario2.yaml", "bullet", 0.6, 8, 1270, 3, 12},    // 1147, 3/20 (12/20)
+      {"scenario1.yaml", "ode", 0.6, 9, 960, 19, 19},       // 871 iterations, 19/20 (task 19/20)
+      {"scenario1.yaml", "bullet", 0.6, 1, 1300, 16, 19},   // 1178, 16/20 (19/20)
+      {"real_robot.yaml", "ode", 0.6, 10, 1210, 13, 15},    // 1101, 13/20 (15/20)
+      {"real_robot.yaml", "bullet", 0.6, 4, 620, 4, 12},    // 561, 4/20 (12/20)
+      {"scenario3.yaml", "ode", 0.6, 4, 310, 15, 15},       // 281, 15/20 (15/20)
+      {"scenario3.yaml", "bullet", 0.6, 4, 335, 13, 17},    // 303, 13/20 (17/20)
+      {"scenario3.yaml", "ode", 0.9, 3, 590, 7, 13},        // 538, 7/20 (13/20)
+      {"scenario3.yaml", "bullet", 0.9, 10, 470, 6, 13},    // 428, 6/20 (13/20)
+      {"scenario2.yaml", "ode", 0.6, 6, 1230, 2, 16},       // 1115, 2/20 (16/20)
+      {"scenario2.yaml", "ode", 0.9, 9, 1760, 7, 18},       // 1597, 7/20 (18/20)
+      {"scenario2.yaml", "bullet", 0.6, 10, 715, 1, 14},    // 648, 1/20 (14/20)
   }));
   if (!builtinEngines().has(c.engine)) return;
   const Shipped s = load(c.run);
@@ -191,10 +185,10 @@ TEST_CASE("KRRT plans every shipped scene in both engines, and the plans execute
 
 TEST_CASE("settling free motions' trials leaves the real engines' scenario1 plans unchanged",
           "[engine][krrt][free_motion]") {
-  // The pinned scenario1 cases above (seed 7 in ODE, 2 in Bullet), planned again with every
+  // The pinned scenario1 cases above, planned again with every
   // trial simulated to its end: the same tree, so the same plan, from about a third more steps.
-  for (const auto& [engine, seed, iterations] : {std::tuple<const char*, int, int>{"ode", 7, 930},
-                                                 std::tuple<const char*, int, int>{"bullet", 2, 1200}}) {
+  for (const auto& [engine, seed, iterations] : {std::tuple<const char*, int, int>{"ode", 9, 960},
+                                                 std::tuple<const char*, int, int>{"bullet", 1, 1300}}) {
     if (!builtinEngines().has(engine)) continue;
     INFO("engine " << engine);
     const RunConfig run = budgeted(scenario1().run, seed, iterations);
@@ -304,19 +298,16 @@ TEST_CASE("a draw may deepen an overlap its centre has by the slack only", "[eng
 
 TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that passes its replays",
           "[engine][krrt][validation]") {
-  // The defaults with validation_trials 20, validation_success 0.6, scenario3 (measured with
-  // `kpmp plan --iterations`): in ODE, seed 1 (session 16: of seeds 1-10, seed 4 solves sooner,
-  // in 175 iterations, but passes its first goal path; the others are slower), 1 goal-reaching
-  // path fails validation before one passes (460 iterations; a rejected goal node leaves
-  // selection); in Bullet, seed 4 passes its first goal path (173 iterations). Bullet has no
-  // case that rejects: with session 16's arrangement_bias none of seeds 2, 3, 5, 6 and 10 is
-  // solved within 4500 iterations (session 15's seed 10 rejected 20 paths before one passed);
-  // real_robot seed 3 rejects 49 before one passes at 2394 iterations, too slow for this suite.
-  // The executions draw their own initial states (execution seed 1), not the validation's
-  // replays: these plans succeed in 11 (ODE) and 8 (Bullet) of these 20 by every rule. A plan
-  // that passes 12 of 20 replays after others failed is partly
-  // chosen by the replays' luck (bench/results/planner_table_validated: 58-66 % of executions
-  // succeed in the planning engine on scenario1 and scenario3).
+  // The defaults with validation_trials 20, validation_success 0.6, scenario3, chosen again in
+  // session 19 (separated draws) with `kpmp plan --iterations` among seeds 1-6: in ODE, seed 3
+  // rejects 8 goal-reaching paths before one passes its replays (2196 iterations; a rejected goal
+  // node leaves selection; seed 4 solves in 235 but passes its first path, seeds 1, 2, 5, 6 not
+  // within 2500); in Bullet, seed 4 passes its first goal path (303 iterations; seed 3 rejects 4
+  // before one passes, in 2196, seed 5 10 in 2450, seeds 1 and 2 not within 2500). The executions draw their
+  // own initial states (execution seed 1), not the validation's replays. A plan that passes 12 of
+  // 20 replays after others failed is partly chosen by the replays' luck
+  // (bench/results/planner_table_validated: 58-66 % of executions succeed in the planning engine
+  // on scenario1 and scenario3).
   struct ValidatedCase {
     const char* run;
     const char* engine;
@@ -327,8 +318,8 @@ TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that 
     int minTaskSuccesses;  ///< of the same 20, judged by the task
   };
   const ValidatedCase c = GENERATE(values<ValidatedCase>({
-      {"scenario3.yaml", "ode", 1, 510, true, 11, 14},     // 460 iterations, 1 path rejected; 11/20 (task 14/20)
-      {"scenario3.yaml", "bullet", 4, 190, false, 8, 12},   // 173, none rejected; 8/20 (12/20)
+      {"scenario3.yaml", "ode", 3, 2420, true, 14, 19},    // 2196 iterations, 8 paths rejected; 14/20 (task 19/20)
+      {"scenario3.yaml", "bullet", 4, 335, false, 10, 15},  // 303, none rejected; 10/20 (15/20)
   }));
   if (!builtinEngines().has(c.engine)) return;
   const Shipped s = load(c.run);
@@ -347,10 +338,11 @@ TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that 
   CHECK(r.task.successes >= c.minTaskSuccesses);
 }
 
-TEST_CASE("an internal error of ODE's LCP solver is a blown-up step and the planner goes on", "[engine][ode]") {
-  // Seven 10 g, 2 cm boxes resting on the table behind the target: in the confidence trials of
-  // the first iterations ODE's Dantzig solver meets a zero pivot ("d[i] != 0" in dxLDLTRemove)
-  // and its default handler aborted the process (exit 134).
+TEST_CASE("an internal error of ODE's LCP solver is a blown-up step and the world goes on", "[engine][ode]") {
+  // Seven 10 g, 2 cm boxes resting on the table behind the target, the rows 1 cm apart: states
+  // drawn with 1 cm sigma push boxes into each other, and there ODE's Dantzig solver meets a zero
+  // pivot ("d[i] != 0" in dxLDLTRemove), whose default handler aborted the process (exit 134).
+  // Planning now draws such starts again (separated_draw.h), so the raw draws are propagated here.
   Shipped s = scenario1();
   auto scene = std::make_shared<SceneDescription>(*s.run.scene);
   const ObjectDescription target = scene->objects[static_cast<std::size_t>(scene->targetIndex())];
@@ -368,19 +360,32 @@ TEST_CASE("an internal error of ODE's LCP solver is a blown-up step and the plan
   s.run.scene = scene;
   s.run.knowledge.individuals.clear();
   s.km = reason(s.run);
+  PlanningContext context(s.run, s.km, builtinEngines(), "ode", 1);
+  const UncertaintyRegion region = context.uncertainty().initialRegion(context.startState(), 0.01, 0.05);
+  IPhysicsWorld& world = context.pool().world(0);
+  const std::vector<double> still(7, 0.0);
+  ProfileCounters counters;
+  WorldState drawn, out;
+  int blownUp = 0;
+  for (std::uint64_t t = 0; t < 200 && blownUp == 0; ++t) {
+    Rng rng(t + 1);
+    context.uncertainty().sampleState(context.startState(), region, rng, drawn);
+    const ControlOutcome o = propagateControl(world, context.checker(), drawn, still, 20, context.startTargetPose(),
+                                              nullptr, out, counters);
+    if (o.validity == Validity::BlownUp) ++blownUp;
+  }
+  REQUIRE(blownUp > 0);  // this scene does reach the fault
+  // The world that faulted is rebuilt at its next restore and steps as before.
+  const ControlOutcome calm = propagateControl(world, context.checker(), context.startState(), still, 20,
+                                               context.startTargetPose(), nullptr, out, counters);
+  CHECK(calm.validity == Validity::Valid);
+  // And the planner on this scene runs its budget (its separated draws may meet the fault too).
   PlanOptions options;
   options.engines = builtinEngines();
   options.engine = "ode";
   options.threads = 1;
   const Plan plan = planRun(budgeted(s.run, 1, 20), s.km, options);
   CHECK(plan.stats.iterations == 20);
-  // The failed step was counted as a blow-up: this scene does reach the fault.
-  REQUIRE(plan.stats.rejections.count("blown_up"));
-  CHECK(plan.stats.rejections.at("blown_up") >= 1);
-  // The world that faulted was rebuilt: the same budget plans the same tree again.
-  const Plan again = planRun(budgeted(s.run, 1, 20), s.km, options);
-  CHECK(again.stats.treeSize == plan.stats.treeSize);
-  CHECK(again.stats.propagations == plan.stats.propagations);
 }
 
 TEST_CASE("OMPL baselines run on the real engines without crashing", "[engine][baselines]") {

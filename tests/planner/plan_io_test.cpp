@@ -81,6 +81,7 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   CHECK(back.stats.treeSize == plan.stats.treeSize);
   CHECK(back.stats.trialSteps == plan.stats.trialSteps);
   CHECK(back.stats.settledEdges == plan.stats.settledEdges);
+  CHECK(back.stats.refusedDraws == plan.stats.refusedDraws);
   CHECK(back.stats.planningTime == plan.stats.planningTime);
   CHECK(back.stats.rejections == plan.stats.rejections);
   CHECK(back.start.bitwiseEqual(plan.start));
@@ -107,10 +108,12 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   CHECK_FALSE(leftover.good());
 
   // A file from before push sampling and path confidence existed reads them as off (it has no
-  // content_hash either: that came later still).
+  // content_hash or robot_hash either: those came later still).
   nlohmann::json j;
   std::ifstream(path) >> j;
+  REQUIRE(j["scene"].contains("robot_hash"));
   j.erase("content_hash");
+  j["scene"].erase("robot_hash");
   j["config"]["planner"].erase("push_bias");
   j["config"]["planner"].erase("arrangement_bias");
   j["config"]["planner"].erase("approach_clearance");
@@ -176,6 +179,18 @@ TEST_CASE("malformed plan files are rejected with the file named", "[planio]") {
   }
   CHECK_THROWS_AS(readPlanJson(path), Error);
   CHECK_THROWS_AS(readPlanJson(tempPath("does_not_exist.json")), Error);
+  {
+    // nlohmann's lexer ends the input at a NUL byte: what follows it would go unread.
+    std::ofstream out(path, std::ios::binary);
+    out << "{\"format\": \"kpmp-plan\"}\n" << '\0' << "{\"edges\": 1}";
+  }
+  try {
+    readPlanJson(path);
+    FAIL("expected an Error");
+  } catch (const Error& e) {
+    CHECK(e.diagnostics().at(0).line == 2);
+    CHECK_THAT(e.what(), Catch::Contains("NUL byte"));
+  }
   std::remove(path.c_str());
 }
 
@@ -217,6 +232,8 @@ TEST_CASE("a plan file with a bad edge or bad recorded parameters is rejected at
       {"content_hash", [](nlohmann::json& j) { j["config"]["goal"]["position_tolerance"] = 0.5; }},
       {"content_hash", [](nlohmann::json& j) { j["content_hash"] = "0123456789abcdef"; }},
       {"content_hash", [](nlohmann::json& j) { j["content_hash"] = "edited"; }},
+      // Deleted with the newer keys kept: kpmp never wrote robot_hash without it.
+      {"content_hash", [](nlohmann::json& j) { j.erase("content_hash"); }},
       // Edges and start objects that still parse: duplicated edges replayed twice, joint values
       // far beyond the limits, renamed objects, huge sigmas, a negative planning time.
       {"content_hash", [](nlohmann::json& j) { j["edges"].push_back(j["edges"][0]); }},

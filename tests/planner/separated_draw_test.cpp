@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include "planner/plan_run.h"
 #include "planner/separated_draw.h"
 #include "tests/planner/harness.h"
 
@@ -115,4 +116,20 @@ TEST_CASE("confidence trials start from separated draws: no trial starts with th
   // A fifth of raw draws would start inside the wall.
   for (const WorldState* s : conf.nearTrials)
     REQUIRE(h.context->separatedDraw().overlaps(h.context->pool().world(0), *s).empty());
+}
+
+TEST_CASE("a plan counts the trial starts it drew again, the same from any thread count", "[separated_draw][krrt]") {
+  // sigma 1 cm (R_goal has no room for 2 cm) and a 5 mm gap: a third of raw draws touch the wall.
+  RunConfig run = makeRun(wallBesideTarget(0.005, 0.01));
+  run.planner.maxIterations = 30;
+  const auto km = makeKnowledge(*run.scene);
+  auto plan = [&](int threads) {
+    PlanOptions options;
+    options.engines = mockRegistry();
+    options.threads = threads;
+    return planRun(run, km, options);
+  };
+  const Plan one = plan(1), two = plan(2);
+  CHECK(one.stats.refusedDraws > 0);
+  CHECK(two.stats.refusedDraws == one.stats.refusedDraws);
 }
