@@ -296,6 +296,24 @@ TEST_CASE("a draw may deepen an overlap its centre has by the slack only", "[eng
   }
 }
 
+TEST_CASE("a target just in front of a fixed wall is planned in both engines: draws into the wall are drawn again",
+          "[engine][krrt][separated_draw]") {
+  // Before separated draws U_E drifted away from the wall over free motions that never touched
+  // the target, and 3 of 4 ODE runs and 3 of 3 Bullet runs were unsolved in 60 s. Seed 2 solves
+  // it in 121 iterations in both engines (a free motion: the same plan in each).
+  Shipped s;
+  s.run = loadRun(std::string(KPMP_SOURCE_DIR) + "/tests/data/wall/run.yaml");
+  s.km = reason(s.run);
+  for (const std::string& engine : builtinEngines().names()) {
+    INFO("engine " << engine);
+    Plan plan;
+    const ExecutionReport r = planReplayExecute(s, budgeted(s.run, 2, 140), engine, &plan);
+    CHECK(plan.stats.refusedDraws > 0);
+    INFO("perturbed successes " << r.task.successes << "/20 by the task");
+    CHECK(r.task.successes >= 15);  // measured 17/20
+  }
+}
+
 TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that passes its replays",
           "[engine][krrt][validation]") {
   // The defaults with validation_trials 20, validation_success 0.6, scenario3, chosen again in
