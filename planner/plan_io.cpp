@@ -307,9 +307,10 @@ WorldState worldState(const json& j, const std::string& key) {
   s.time = finiteAt(member(j, "time", key + ".time"), key + ".time");
   s.q = finiteVector(member(j, "q", key + ".q"), key + ".q");
   s.qd = finiteVector(member(j, "qd", key + ".qd"), key + ".qd");
+  // Either list may be the edited one: the message names both.
   if (s.qd.size() != s.q.size())
-    throw BadField{key + ".qd", "has " + std::to_string(s.qd.size()) + " joint velocities for " +
-                                    std::to_string(s.q.size()) + " joints"};
+    throw BadField{key + ".qd", "has " + std::to_string(s.qd.size()) + " joint velocities, but " + key + ".q has " +
+                                    std::to_string(s.q.size()) + " joint values; the two lists must match"};
   s.fingers = finiteVector(member(j, "fingers", key + ".fingers"), key + ".fingers");
   s.fingersVel = finiteVector(member(j, "fingers_vel", key + ".fingers_vel"), key + ".fingers_vel");
   for (const auto& b : arrayMember(j, "bodies", key + ".bodies")) {

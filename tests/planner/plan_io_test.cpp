@@ -242,6 +242,8 @@ TEST_CASE("a plan file with a bad edge or bad recorded parameters is rejected at
       {"content_hash", [](nlohmann::json& j) { j["start_objects"][0]["sigma"] = {0.5, 0.5, 0.5}; }},
       {"content_hash", [](nlohmann::json& j) { j["statistics"]["planning_time"] = 1e9; }},
       {"start.qd", [](nlohmann::json& j) { j["start"]["qd"].erase(0); }},
+      // q shortened: the pair is reported where the velocities are, and the message names start.q.
+      {"start.qd", [](nlohmann::json& j) { j["start"]["q"].erase(0); }},
       {"start.bodies[0].pose.quat", [](nlohmann::json& j) { j["start"]["bodies"][0]["pose"]["quat"] = {1, 1, 0, 0}; }},
       {"start_objects[0].sigma", [](nlohmann::json& j) { j["start_objects"][0]["sigma"] = {0.01, -0.01, 0.05}; }},
       {"start_objects[0].pose.xyz", [](nlohmann::json& j) { j["start_objects"][0]["pose"]["xyz"] = {0, nullptr, 0}; }},
