@@ -1,15 +1,13 @@
 #include "knowledge/xml_prescan.h"
 
 #include <algorithm>
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <map>
 #include <string_view>
 #include <utility>
 
+#include "core/decimal.h"
 #include "core/error.h"
 
 namespace kpmp {
@@ -211,16 +209,10 @@ void checkNumericLiterals(const std::string& path, const std::string& key) {
     lexical = b == std::string::npos ? "" : lexical.substr(b, e - b + 1);
     if (lexical.find('&') != std::string::npos) continue;
     const bool integral = type != "double" && type != "float" && type != "decimal";
-    // XML Schema spells numbers with digits, a sign, a point and an exponent: anything strtod
-    // reads beyond that (nan, inf, hex) is not one.
-    bool ok = !lexical.empty() &&
-              lexical.find_first_not_of(integral ? "+-0123456789" : "+-0123456789.eE") == std::string::npos;
-    if (ok) {
-      errno = 0;
-      char* stop = nullptr;
-      const double v = std::strtod(lexical.c_str(), &stop);
-      ok = stop == lexical.c_str() + lexical.size() && std::isfinite(v) && errno != ERANGE;
-    }
+    // XML Schema spells numbers with digits, a sign, a point and an exponent (parseDecimal);
+    // integer types without the point and the exponent.
+    const bool ok = parseDecimal(lexical).has_value() &&
+                    (!integral || lexical.find_first_of(".eE") == std::string::npos);
     if (ok) continue;
     line += static_cast<int>(std::count(text.begin() + static_cast<std::ptrdiff_t>(counted),
                                         text.begin() + static_cast<std::ptrdiff_t>(lt), '\n'));
