@@ -12,6 +12,7 @@ void ProfileCounters::add(const ProfileCounters& o) {
   refusedDraws += o.refusedDraws;
   stepSeconds += o.stepSeconds;
   restoreSeconds += o.restoreSeconds;
+  drawSeconds += o.drawSeconds;
   validitySeconds += o.validitySeconds;
   busySeconds += o.busySeconds;
   for (std::size_t i = 0; i < rejections.size(); ++i) rejections[i] += o.rejections[i];

@@ -31,6 +31,7 @@ struct ProfileCounters {
   std::uint64_t refusedDraws = 0;  ///< trial starts drawn again (SeparatedDraw::sample)
   double stepSeconds = 0.0;
   double restoreSeconds = 0.0;
+  double drawSeconds = 0.0;  ///< in SeparatedDraw::sample (a restore and a collision pass per draw)
   double validitySeconds = 0.0;
   double busySeconds = 0.0;
   std::array<std::uint64_t, static_cast<std::size_t>(Validity::Count)> rejections{};

@@ -527,6 +527,7 @@ KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<doubl
       Rng rng(streamSeed(settings_.seed, iteration, t, kTagTrial));
       counters.refusedDraws += static_cast<std::uint64_t>(
           draw.sample(world, near.state->world, near.region, nearOverlaps, rng, trialNear_[t]));
+      counters.drawSeconds += nowSeconds() - t0;
       // The target may not move away from where this trial placed it.
       reference = trialNear_[t].bodies[static_cast<std::size_t>(target)].pose;
     }
@@ -602,6 +603,7 @@ bool KRRT::validatePlan(const Node& goal, std::uint64_t iteration, const std::fu
     Rng rng(streamSeed(settings_.seed, iteration, t, kTagValidation));
     counters.refusedDraws += static_cast<std::uint64_t>(
         draw.sample(context_.pool().world(worker), root.state->world, root.region, rootOverlaps, rng, a));
+    counters.drawSeconds += nowSeconds() - t0;
     const Pose reference = a.bodies[static_cast<std::size_t>(target)].pose;
     bool ok = true;
     for (const Node* n : path) {
@@ -686,6 +688,7 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
       root->particles.resize(static_cast<std::size_t>(n));
       const SeparatedDraw& draw = context_.separatedDraw();
       IPhysicsWorld& world = context_.pool().world(0);
+      const double t0 = nowSeconds();
       const Overlaps rootOverlaps = draw.centreOverlaps(world, root->state->world, root->region);
       for (int t = 0; t < n; ++t) {
         Rng rng(streamSeed(settings_.seed, 0, static_cast<std::uint64_t>(t), kTagParticle));
@@ -694,6 +697,7 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
             static_cast<std::uint64_t>(draw.sample(world, root->state->world, root->region, rootOverlaps, rng, p));
         root->particleTargets.push_back(p.bodies[static_cast<std::size_t>(target)].pose);
       }
+      context_.counters().front().drawSeconds += nowSeconds() - t0;
     }
   }
   const double startTime = nowSeconds();

@@ -453,6 +453,7 @@ json statsJson(const PlanStatistics& s) {
               {"settled_edges", s.settledEdges}, {"refused_draws", s.refusedDraws}, {"arrangements", s.arrangements},
               {"open_arrangements", s.openArrangements}, {"start_arrangement_open", s.startArrangementOpen},
               {"engine_step_seconds", s.engineStepSeconds}, {"restore_seconds", s.restoreSeconds},
+              {"draw_seconds", s.drawSeconds},
               {"validity_seconds", s.validitySeconds}, {"cpu_seconds", s.cpuSeconds},
               {"best_goal_distance", s.bestGoalDistance}, {"rejections", s.rejections}};
 }
@@ -489,6 +490,7 @@ void readStats(const json& j, PlanStatistics& s) {
   s.startArrangementOpen = j.contains("start_arrangement_open") && flagAt(j, "statistics", "start_arrangement_open");
   s.engineStepSeconds = numberAt(j, "statistics", "engine_step_seconds");
   s.restoreSeconds = numberAt(j, "statistics", "restore_seconds");
+  if (j.contains("draw_seconds")) s.drawSeconds = numberAt(j, "statistics", "draw_seconds");  // absent before session 20
   s.validitySeconds = numberAt(j, "statistics", "validity_seconds");
   s.cpuSeconds = numberAt(j, "statistics", "cpu_seconds");
   s.bestGoalDistance = numberAt(j, "statistics", "best_goal_distance");

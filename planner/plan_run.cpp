@@ -49,6 +49,7 @@ void fillStats(PlanStatistics& stats, const ProfileCounters& total) {
   stats.refusedDraws = total.refusedDraws;
   stats.engineStepSeconds = total.stepSeconds;
   stats.restoreSeconds = total.restoreSeconds;
+  stats.drawSeconds = total.drawSeconds;
   stats.validitySeconds = total.validitySeconds;
   stats.cpuSeconds = total.busySeconds;
   stats.rejections.clear();

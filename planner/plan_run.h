@@ -117,6 +117,9 @@ struct PlanStatistics {
   bool startArrangementOpen = false;  ///< whether the start's arrangement is one of the open ones
   double engineStepSeconds = 0.0;    ///< s, summed over threads, spent inside IPhysicsWorld::step
   double restoreSeconds = 0.0;       ///< s, summed over threads, spent in setState
+  /// s, summed over threads, spent drawing trial starts (SeparatedDraw: a restore and a collision
+  /// pass per draw, the refused ones included); not part of restoreSeconds.
+  double drawSeconds = 0.0;
   double validitySeconds = 0.0;      ///< s, summed over threads, in the validity checker
   double cpuSeconds = 0.0;           ///< s, summed busy time of all workers (for the profile)
   /// m + w*rad: the best (evaluated) tree node's distance to R_goal; for an approximate KRRT plan,

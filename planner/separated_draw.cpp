@@ -33,7 +33,11 @@ Overlaps SeparatedDraw::centreOverlaps(IPhysicsWorld& world, const WorldState& n
   for (std::size_t i = 0; i < model_->bodies().size(); ++i)
     setPlanarPose(centre.bodies[static_cast<std::size_t>(model_->bodies()[i])].pose, region.objects[i].mean,
                   model_->headingAxis(i));
-  return overlaps(world, centre);
+  try {
+    return overlaps(world, centre);
+  } catch (const Error&) {
+    return {};  // planning goes on; the draws themselves are checked (separated)
+  }
 }
 
 bool SeparatedDraw::separated(IPhysicsWorld& world, const WorldState& s, const Overlaps& allowed) const {

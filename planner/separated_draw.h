@@ -49,6 +49,8 @@ class SeparatedDraw {
 
   /// The overlaps of the state the draws are centred on: `nominal` with each uncertain object at
   /// its mean in `region` (below the root, Alg. 3's mean of the trials, not the node's own pose).
+  /// None when the engine cannot check the centre: nothing is allowed then, so each draw is
+  /// checked on its own (and the trial fed a state the engine refuses ends as engine_error).
   Overlaps centreOverlaps(IPhysicsWorld& world, const WorldState& nominal, const UncertaintyRegion& region) const;
 
   /// `out` = a draw of `region` around `nominal` (UncertaintyModel::sampleState) with no overlap

@@ -51,7 +51,8 @@ void printProfile(const Plan& plan) {
   std::printf("  engine step  %8.3f s  %5.1f %%\n", s.engineStepSeconds, pct(s.engineStepSeconds));
   std::printf("  restore      %8.3f s  %5.1f %%\n", s.restoreSeconds, pct(s.restoreSeconds));
   std::printf("  validity     %8.3f s  %5.1f %%\n", s.validitySeconds, pct(s.validitySeconds));
-  const double other = busy - s.engineStepSeconds - s.restoreSeconds - s.validitySeconds;
+  if (s.drawSeconds > 0) std::printf("  start draws  %8.3f s  %5.1f %%\n", s.drawSeconds, pct(s.drawSeconds));
+  const double other = busy - s.engineStepSeconds - s.restoreSeconds - s.validitySeconds - s.drawSeconds;
   std::printf("  other        %8.3f s  %5.1f %%\n", other > 0 ? other : 0.0, pct(other > 0 ? other : 0.0));
   std::printf("  %.0f propagations/s, %.0f steps/s, %.2f us per step\n", s.propagations / wall, s.steps / wall,
               s.steps ? 1e6 * s.engineStepSeconds / s.steps : 0.0);

@@ -82,6 +82,7 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   CHECK(back.stats.trialSteps == plan.stats.trialSteps);
   CHECK(back.stats.settledEdges == plan.stats.settledEdges);
   CHECK(back.stats.refusedDraws == plan.stats.refusedDraws);
+  CHECK(back.stats.drawSeconds == plan.stats.drawSeconds);
   CHECK(back.stats.planningTime == plan.stats.planningTime);
   CHECK(back.stats.rejections == plan.stats.rejections);
   CHECK(back.start.bitwiseEqual(plan.start));

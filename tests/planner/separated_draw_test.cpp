@@ -118,7 +118,7 @@ TEST_CASE("confidence trials start from separated draws: no trial starts with th
     REQUIRE(h.context->separatedDraw().overlaps(h.context->pool().world(0), *s).empty());
 }
 
-TEST_CASE("a plan counts the trial starts it drew again, the same from any thread count", "[separated_draw][krrt]") {
+TEST_CASE("a plan counts the trial starts it drew again (the same from any thread count) and the time drawing took", "[separated_draw][krrt]") {
   // sigma 1 cm (R_goal has no room for 2 cm) and a 5 mm gap: a third of raw draws touch the wall.
   RunConfig run = makeRun(wallBesideTarget(0.005, 0.01));
   run.planner.maxIterations = 30;
@@ -132,4 +132,7 @@ TEST_CASE("a plan counts the trial starts it drew again, the same from any threa
   const Plan one = plan(1), two = plan(2);
   CHECK(one.stats.refusedDraws > 0);
   CHECK(two.stats.refusedDraws == one.stats.refusedDraws);
+  // The time is profiled beside the engine's, restore's and validity's (not inside them).
+  CHECK(one.stats.drawSeconds > 0.0);
+  CHECK(one.stats.drawSeconds < one.stats.cpuSeconds);
 }
