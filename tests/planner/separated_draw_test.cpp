@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include "core/error.h"
 #include "planner/plan_run.h"
 #include "planner/separated_draw.h"
 #include "tests/planner/harness.h"
@@ -85,6 +86,26 @@ TEST_CASE("an overlap the region's centre has itself does not make its draws ref
   for (int i = 0; i < 200; ++i) REQUIRE(f.draw.sample(f.world, f.mean, f.region, centre, rng, out) == 0);
   // Without the centre's overlaps every draw is refused, and the last of kMaxDraws is kept.
   CHECK(f.draw.sample(f.world, f.mean, f.region, {}, rng, out) == SeparatedDraw::kMaxDraws);
+}
+
+TEST_CASE("an engine that cannot check the centre allows nothing and a draw it cannot check counts as overlapping",
+          "[separated_draw]") {
+  DrawFixture f(wallBesideTarget(0.5));
+  f.world.setDetectHook([](const WorldState&) { throw Error("collision pass failed"); });
+  CHECK_THROWS_AS(f.draw.overlaps(f.world, f.mean), Error);
+  // Planning goes on: the centre's overlaps are none, not an error.
+  CHECK(f.draw.centreOverlaps(f.world, f.mean, f.region).empty());
+  Rng rng(3);
+  WorldState out;
+  CHECK(f.draw.sample(f.world, f.mean, f.region, {}, rng, out) == SeparatedDraw::kMaxDraws);
+  // Only the centre's pass (the first) fails: the centre allows nothing, and the draws are
+  // checked on their own.
+  int passes = 0;
+  f.world.setDetectHook([&](const WorldState&) {
+    if (passes++ == 0) throw Error("collision pass failed");
+  });
+  CHECK(f.draw.centreOverlaps(f.world, f.mean, f.region).empty());
+  CHECK(f.draw.sample(f.world, f.mean, f.region, {}, rng, out) == 0);
 }
 
 TEST_CASE("the draws are centred on the region's mean, not on the node's own pose", "[separated_draw]") {

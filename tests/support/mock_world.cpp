@@ -121,6 +121,7 @@ StepStatus MockWorld::step() {
 }
 
 const std::vector<Contact>& MockWorld::detectContacts() {
+  if (detectHook_) detectHook_(state_);
   // The touching flags are the last step's, which the next step compares against: keep them.
   const std::vector<char> touching = touching_;
   computeContacts(touching);

@@ -31,6 +31,9 @@ class MockWorld final : public IPhysicsWorld {
   /// Hook called at the end of every step with the mutable state (bodies, q); it may change
   /// object poses. The world recomputes contacts after it.
   using StepHook = std::function<void(WorldState& state, int stepIndex)>;
+  /// Hook called at the start of every detectContacts with the current state; it may throw
+  /// (an engine whose collision pass fails, IPhysicsWorld::detectContacts's contract).
+  using DetectHook = std::function<void(const WorldState& state)>;
 
   MockWorld(SceneHandle scene, const PhysicsOptions& options);
 
@@ -50,6 +53,7 @@ class MockWorld final : public IPhysicsWorld {
   std::unique_ptr<IPhysicsWorld> clone() const override;
 
   void setStepHook(StepHook hook) { hook_ = std::move(hook); }
+  void setDetectHook(DetectHook hook) { detectHook_ = std::move(hook); }
   /// Number of step() calls since construction (for tests of the planner's bookkeeping).
   long stepCount() const { return stepCount_; }
 
@@ -72,6 +76,7 @@ class MockWorld final : public IPhysicsWorld {
   std::vector<Contact> contacts_;
   std::vector<char> touching_;  // per body pair index a*n+b: robot-object contact last step
   StepHook hook_;
+  DetectHook detectHook_;
   long stepCount_ = 0;
   int stepIndex_ = 0;
 };
