@@ -399,6 +399,8 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
         const auto& col = header[i];
         const auto& v = f[i];
         bool ok = true;
+        // Counts are whole numbers and times, distances and limits are never negative.
+        std::string expected = "a finite number >= 0 (a whole number for a count)";
         auto bad = [&](const std::string& what) {
           throw Error(Diagnostic{path, lineNo, static_cast<int>(i + 1), col,
                                  "expected " + what + ", got '" + v + "'"});
@@ -420,14 +422,14 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
         else if (col == "seed")
           ok = parseNumber(v, r.seed);
         else if (col == "time_limit")
-          ok = parseNumber(v, r.timeLimit);
+          ok = parseNumber(v, r.timeLimit) && r.timeLimit >= 0.0;
         else if (col == "status")
           r.status = v;
         else if (col == "solved") {
           if (v != "0" && v != "1") bad("0 or 1");
           r.solved = v == "1";
         } else if (col == "planning_time")
-          ok = parseNumber(v, r.planningTime);
+          ok = parseNumber(v, r.planningTime) && r.planningTime >= 0.0;
         else if (col == "iterations")
           ok = parseNumber(v, r.iterations);
         else if (col == "tree_size")
@@ -437,7 +439,7 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
         else if (col == "engine_steps")
           ok = parseNumber(v, r.engineSteps);
         else if (col == "engine_step_time")
-          ok = parseNumber(v, r.engineStepTime);
+          ok = parseNumber(v, r.engineStepTime) && r.engineStepTime >= 0.0;
         else if (col == "validity_checks")
           ok = parseNumber(v, r.validityChecks);
         else if (col == "rejected_by_confidence")
@@ -445,24 +447,25 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
         else if (col == "rejected_plans")
           ok = parseNumber(v, r.rejectedPlans);
         else if (col == "restore_time")
-          ok = parseNumber(v, r.restoreTime);
+          ok = parseNumber(v, r.restoreTime) && r.restoreTime >= 0.0;
         else if (col == "validity_time")
-          ok = parseNumber(v, r.validityTime);
+          ok = parseNumber(v, r.validityTime) && r.validityTime >= 0.0;
         else if (col == "cpu_time")
-          ok = parseNumber(v, r.cpuTime);
+          ok = parseNumber(v, r.cpuTime) && r.cpuTime >= 0.0;
         else if (col == "goal_distance")
-          ok = parseNumber(v, r.goalDistance);
+          ok = parseNumber(v, r.goalDistance) && r.goalDistance >= 0.0;
         else if (col == "plan_controls")
           ok = parseNumber(v, r.planControls);
         else if (col == "plan_duration")
-          ok = parseNumber(v, r.planDuration);
+          ok = parseNumber(v, r.planDuration) && r.planDuration >= 0.0;
         else if (col == "inputs_hash")
           r.inputsHash = v;
         else if (col == "wall_time")
-          ok = parseNumber(v, r.wallTime);
+          ok = parseNumber(v, r.wallTime) && r.wallTime >= 0.0;
         else if (col == "error")
           r.error = v;
         else if (findSweepParameter(col)) {
+          expected = "a finite number";
           if (!v.empty()) {
             double x = 0;
             ok = parseNumber(v, x);
@@ -484,7 +487,7 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
               break;
           }
         }
-        if (!ok) bad("a finite number");
+        if (!ok) bad(expected);
       }
       // Counts the writer could not have written would give rates outside [0, 1].
       for (const auto& [engine, t] : exec) {

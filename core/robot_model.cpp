@@ -9,6 +9,7 @@
 #include <mutex>
 #include <set>
 #include <sstream>
+#include <cstdio>
 #include <cstring>
 
 #include <Eigen/Eigenvalues>
@@ -20,6 +21,13 @@
 
 namespace kpmp {
 namespace {
+
+// %g: a limit of 1e30 in fixed notation is 31 digits.
+std::string general(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", value);
+  return buffer;
+}
 
 [[noreturn]] void fail(const std::string& file, const std::string& message, int line = 0) {
   Diagnostic d;
@@ -328,6 +336,15 @@ std::shared_ptr<const RobotModel> RobotModel::fromUrdfString(const std::string& 
             l.effort >= 0.0))
         fail(sourceName,
              "joint '" + uj.name + "' has a negative or non-finite velocity or effort limit");
+      // A motor far beyond any arm's (1e30 rad/s passed as a limit) blows the engines' solvers up
+      // at the first command: refused as a unit slip.
+      if (joint.type != JointType::Fixed && (l.velocity > kMaxJointVelocity || l.effort > kMaxJointEffort))
+        fail(sourceName,
+             "joint '" + uj.name + "' has " + (l.velocity > kMaxJointVelocity ? "a velocity" : "an effort") +
+                 " limit of " + general(l.velocity > kMaxJointVelocity ? l.velocity : l.effort) +
+                 "; kpmp drives joints of at most " + general(kMaxJointVelocity) + " rad/s (m/s) and " +
+                 general(kMaxJointEffort) + " N m (N)",
+             elementLine(xml, "joint", uj.name));
       // Both engines drive a moving joint by a velocity motor of at most its effort: zero (URDF's
       // default when a limit is left out) would be a joint that never moves.
       if (joint.type != JointType::Fixed && !(l.effort > 0.0 && l.velocity > 0.0))

@@ -20,6 +20,11 @@ struct JointLimits {
   double effort = 0.0;    ///< N m or N
 };
 
+/// The largest URDF <limit velocity> (rad/s or m/s) and <limit effort> (N m or N) of a moving
+/// joint kpmp loads: far above any arm's, far below what breaks the engines' solvers.
+constexpr double kMaxJointVelocity = 100.0;
+constexpr double kMaxJointEffort = 1e5;
+
 struct Inertial {
   double mass = 0.0;   ///< kg
   Pose origin;         ///< centre of mass and inertia frame, in the link frame

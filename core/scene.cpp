@@ -254,6 +254,9 @@ class Checker {
       else if (o.role != BodyRole::Fixed && !broken(key + ".mass") && (o.mass < kMinObjectMass || o.mass > kMaxObjectMass))
         add(key + ".mass", "mass of '" + o.name + "' is " + fmt(o.mass) + " kg; kpmp simulates objects of " +
                                fmt(kMinObjectMass) + " to " + fmt(kMaxObjectMass) + " kg");
+      // A fixed object's mass is not used (it never moves); a negative one is a slip all the same.
+      if (o.role == BodyRole::Fixed && !broken(key + ".mass") && !(std::isfinite(o.mass) && o.mass >= 0.0))
+        add(key + ".mass", "mass of fixed object '" + o.name + "' must be >= 0 (kg; it is not used: fixed objects do not move), got " + fmt(o.mass));
       if (!broken(key + ".friction") && !(std::isfinite(o.friction) && o.friction >= 0.0))
         add(key + ".friction",
             "friction of '" + o.name + "' must be a finite number >= 0, got " + fmt(o.friction));

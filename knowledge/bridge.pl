@@ -840,7 +840,15 @@ check_asserted_region(File, Name, _, Shape, R, _) :-
                ;   true
                )
            ;   true   % a value left out: the rules report it
-           )).
+           )),
+    % A region below 1 mm along every axis is a point no push can hit: the object would be
+    % silently untouchable.
+    (   region_value(R, hasHalfExtentX, HX, LX), region_value(R, hasHalfExtentY, HY, _),
+        region_value(R, hasHalfExtentZ, HZ, _), max_list([HX, HY, HZ], Max), Max < 0.001
+    ->  fail_with(File, LX, "the manipulation region ~w of scene object '~w' has half extents (~w, ~w, ~w) m, below 1 mm along every axis: a point no push can hit",
+                  [SR, Name, HX, HY, HZ])
+    ;   true
+    ).
 
 region_value(R, Local, Value, Line) :-
     kpmp(Local, P),

@@ -347,9 +347,12 @@ Diagnostic refusal(const std::string& path) {
 }
 }  // namespace
 
-TEST_CASE("nan or inf in a hand-edited results CSV is an error naming line and column", "[bench][csv]") {
-  for (const char* bad : {"nan", "inf", "-inf"}) {
-    INFO(bad);
+TEST_CASE("nan or inf or a negative time or count in a hand-edited results CSV is an error naming line and column",
+          "[bench][csv]") {
+  for (const auto& [col, bad] : std::vector<std::pair<std::string, std::string>>{
+           {"planning_time", "nan"}, {"planning_time", "inf"}, {"planning_time", "-inf"}, {"planning_time", "-5"},
+           {"goal_distance", "-1"}, {"iterations", "-3"}}) {
+    INFO(col << " = " << bad);
     TempDir dir;
     const auto path = dir.file("results.csv");
     const auto header = csvHeader(kEngines);
@@ -367,7 +370,7 @@ TEST_CASE("nan or inf in a hand-edited results CSV is an error naming line and c
     }
     const std::size_t rowStart = text.find('\n') + 1;
     std::size_t column = 0;
-    while (header[column] != "planning_time") ++column;
+    while (header[column] != col) ++column;
     std::size_t begin = rowStart;
     for (std::size_t c = 0; c < column; ++c) begin = text.find(',', begin) + 1;
     const std::size_t end = text.find(',', begin);
@@ -378,8 +381,8 @@ TEST_CASE("nan or inf in a hand-edited results CSV is an error naming line and c
     }
     const Diagnostic d = refusal(path);
     CHECK(d.line == 2);
-    CHECK(d.key == "planning_time");
-    CHECK_THAT(d.message, Catch::Contains("finite"));
+    CHECK(d.key == col);
+    CHECK_THAT(d.message, Catch::Contains("finite number >= 0"));
   }
 }
 

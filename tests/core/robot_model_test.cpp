@@ -496,6 +496,11 @@ TEST_CASE("URDFs no engine can simulate are rejected at the link or joint's line
   };
   CHECK(lineOf(withLimit("velocity='1' effort='0'")) == 3);
   CHECK(lineOf(withLimit("velocity='0' effort='1'")) == 3);
+  // A limit far beyond any arm's (1e30) blew the engines' solvers up at the first command.
+  CHECK(lineOf(withLimit("velocity='1e30' effort='1'")) == 3);
+  CHECK(lineOf(withLimit("velocity='1' effort='1e30'")) == 3);
+  CHECK_THAT(messageOf(withLimit("velocity='1e30' effort='1'")), Catch::Contains("a velocity limit of 1e+30"));
+  CHECK(lineOf(withLimit("velocity='100' effort='100000'")) == -1);  // the largest allowed
   // An exported tensor rounded to 5 digits (a thin rod turned 45 deg): its smallest principal
   // moment comes out at -1e-7, rounding, not a bad inertia.
   CHECK(lineOf(urdf("<inertial><mass value='1'/><inertia ixx='0.00294' iyy='0.0010416' izz='0.0010416' ixy='0' ixz='0' iyz='0.0010417'/></inertial>",

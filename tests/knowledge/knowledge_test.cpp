@@ -952,6 +952,27 @@ TEST_CASE("an asserted manipulation region that is no region of a manipulatable 
     CHECK_THAT(d.message, Catch::Contains("hasHalfExtentX") && Catch::Contains("'blocker'"));
   }
   {
+    // A region below 1 mm along every axis: a point no push can hit, which left the blocker
+    // silently untouchable (exit 0).
+    auto extent = [](char axis, const std::string& v) {
+      return std::string("<kpmp:hasHalfExtent") + axis + " rdf:datatype=\"&xsd;double\">" + v + "</kpmp:hasHalfExtent" + axis + ">";
+    };
+    for (const std::string tiny : {"0", "1e-300"}) {
+      const std::string path = editedIndividuals(
+          dir, {{extent('X', "0.01"), extent('X', tiny)}, {extent('Y', "0.06"), extent('Y', tiny)},
+                {extent('Z', "0.03"), extent('Z', tiny)}});
+      const Diagnostic d = individualsError(path);
+      CHECK(d.file == path);
+      CHECK(d.line > 0);
+      CHECK_THAT(d.message, Catch::Contains("'blocker'") && Catch::Contains("below 1 mm along every axis"));
+    }
+    // One zero axis is a face region, which pushes can hit.
+    const ManipulationKnowledge face = reason(
+        *loadRun(kSource + "/configs/runs/scenario1.yaml").scene,
+        KnowledgeConfig{kOntology, kRules, editedIndividuals(dir, {{extent('X', "0.01"), extent('X', "0")}})});
+    CHECK_FALSE(face.objectsInTargetRegion.empty());
+  }
+  {
     // A centre 5 m from the box (regions are in the object's frame).
     const std::string path = editedIndividuals(dir, {{centre, "<kpmp:hasCentreX rdf:datatype=\"&xsd;double\">5</kpmp:hasCentreX>"}});
     const Diagnostic d = individualsError(path);

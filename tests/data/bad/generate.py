@@ -128,6 +128,9 @@ case('hex_float.yaml', 'a mass written as a hex float (0x1p-2), which YAML has n
      [('mass: 0.3', 0, '    mass: 0x1p-2')], 'objects[1].mass')
 case('underflowing_number.yaml', 'a friction of 1e-5000 (below a double: it would read as 0)', S,
      [('friction: 0.5', 1, '    friction: 1e-5000')], 'objects[1].friction')
+case('negative_fixed_mass.yaml', 'a fixed wall given a mass of -5 kg (not used, a slip all the same)', S,
+     [('pose: {xyz: [0.72, 0.11', 0, ['    pose: {xyz: [0.72, 0.11, 0.50]}', '    mass: -5'])], 'objects[2].mass',
+     expect_at=lambda L: idx(L, 'mass: -5'))
 case('huge_mass.yaml', 'a blocker of 1e300 kg', S,
      [('mass: 0.3', 0, '    mass: 1.0e300')], 'objects[1].mass')
 case('infinite_value.yaml', 'an infinite friction coefficient', S,
