@@ -697,7 +697,10 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
             static_cast<std::uint64_t>(draw.sample(world, root->state->world, root->region, rootOverlaps, rng, p));
         root->particleTargets.push_back(p.bodies[static_cast<std::size_t>(target)].pose);
       }
-      context_.counters().front().drawSeconds += nowSeconds() - t0;
+      // Busy time too, so the profile's shares add up (the trials' draws are inside theirs).
+      const double drawn = nowSeconds() - t0;
+      context_.counters().front().drawSeconds += drawn;
+      context_.counters().front().busySeconds += drawn;
     }
   }
   const double startTime = nowSeconds();
