@@ -797,6 +797,9 @@ check_geometry(File, SceneFile, ObjectFacts, Pairs) :-
              (   Mass > 0.0
              ->  MassTolerance is max(0.001, 0.01 * Mass),
                  check_value(File, SceneFile, SLine, Name, Iri, hasMass, Mass, MassTolerance)
+             ;   region_value(Iri, hasMass, FixedMass, MassLine), FixedMass < 0
+             ->  fail_with(File, MassLine, "kpmp:hasMass of the fixed scene object '~w' is ~w; a mass is >= 0 (kg; a fixed object's is not used)",
+                           [Name, FixedMass])
              ;   true   % a fixed object: the scene gives it no mass
              ),
              check_value(File, SceneFile, SLine, Name, Iri, hasFriction, Friction, 0.01),

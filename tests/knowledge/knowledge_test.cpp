@@ -992,6 +992,17 @@ TEST_CASE("an asserted manipulation region that is no region of a manipulatable 
   }
 }
 
+TEST_CASE("a negative mass on a fixed object in the individuals file is rejected at its line", "[knowledge][errors]") {
+  // A fixed object's mass is not used, but -5 kg is a slip all the same: it was accepted.
+  const std::string path = editedIndividuals(
+      scratchDir("fixed_mass"),
+      {{"  </kpmp:FixedObject>", "    <kpmp:hasMass rdf:datatype=\"&xsd;double\">-5</kpmp:hasMass>\n  </kpmp:FixedObject>"}});
+  const Diagnostic d = individualsError(path);
+  CHECK(d.file == path);
+  CHECK(d.line > 0);
+  CHECK_THAT(d.message, Catch::Contains("'wall'") && Catch::Contains("hasMass"));
+}
+
 TEST_CASE("a robot with a continuous joint is described without position limits", "[knowledge]") {
   // Its +-infinite limits have no xsd:double literal; they used to overflow in the bridge.
   auto scene = clutteredScene();
