@@ -400,7 +400,7 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
         const auto& v = f[i];
         bool ok = true;
         // Counts are whole numbers and times, distances and limits are never negative.
-        std::string expected = "a finite number >= 0 (a whole number for a count)";
+        const char* expected = "a finite number >= 0 (a whole number for a count)";
         auto bad = [&](const std::string& what) {
           throw Error(Diagnostic{path, lineNo, static_cast<int>(i + 1), col,
                                  "expected " + what + ", got '" + v + "'"});

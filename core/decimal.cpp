@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 namespace kpmp {
@@ -33,6 +34,12 @@ std::optional<double> parseDecimal(const std::string& text) {
   // ERANGE: beyond a double's range either way (overflow to inf, underflow to 0 or a denormal).
   if (end != text.c_str() + n || errno == ERANGE || !std::isfinite(value)) return std::nullopt;
   return value;
+}
+
+std::string formatGeneral(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", value);
+  return buffer;
 }
 
 }  // namespace kpmp

@@ -9,25 +9,18 @@
 #include <mutex>
 #include <set>
 #include <sstream>
-#include <cstdio>
 #include <cstring>
 
 #include <Eigen/Eigenvalues>
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include "core/decimal.h"
 #include "core/error.h"
 #include "core/input_file.h"
 
 namespace kpmp {
 namespace {
-
-// %g: a limit of 1e30 in fixed notation is 31 digits.
-std::string general(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%g", value);
-  return buffer;
-}
 
 [[noreturn]] void fail(const std::string& file, const std::string& message, int line = 0) {
   Diagnostic d;
@@ -341,9 +334,9 @@ std::shared_ptr<const RobotModel> RobotModel::fromUrdfString(const std::string& 
       if (joint.type != JointType::Fixed && (l.velocity > kMaxJointVelocity || l.effort > kMaxJointEffort))
         fail(sourceName,
              "joint '" + uj.name + "' has " + (l.velocity > kMaxJointVelocity ? "a velocity" : "an effort") +
-                 " limit of " + general(l.velocity > kMaxJointVelocity ? l.velocity : l.effort) +
-                 "; kpmp drives joints of at most " + general(kMaxJointVelocity) + " rad/s (m/s) and " +
-                 general(kMaxJointEffort) + " N m (N)",
+                 " limit of " + formatGeneral(l.velocity > kMaxJointVelocity ? l.velocity : l.effort) +
+                 "; kpmp drives joints of at most " + formatGeneral(kMaxJointVelocity) + " rad/s (m/s) and " +
+                 formatGeneral(kMaxJointEffort) + " N m (N)",
              elementLine(xml, "joint", uj.name));
       // Both engines drive a moving joint by a velocity motor of at most its effort: zero (URDF's
       // default when a limit is left out) would be a joint that never moves.

@@ -24,6 +24,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/decimal.h"
 #include "core/input_file.h"
 #include "core/yaml_util.h"
 
@@ -38,11 +39,6 @@ using detail::Reader;
 constexpr double kMaxMotorGain = 1000.0;
 constexpr double kMaxRotationWeight = 1000.0;
 
-std::string fmt(double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%g", value);
-  return buffer;
-}
 
 // Reads an integer key into an int, reporting values that do not fit.
 void readInt(MapReader& map, const std::string& key, int& out) {
@@ -285,10 +281,10 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
   };
   auto positive = [&](const std::string& key, double value, const char* unit) {
     if (!(std::isfinite(value) && value > 0.0))
-      add(key, std::string("must be a positive number (") + unit + "), got " + fmt(value));
+      add(key, std::string("must be a positive number (") + unit + "), got " + formatGeneral(value));
   };
   auto unitInterval = [&](const std::string& key, double value) {
-    if (!(value >= 0.0 && value <= 1.0)) add(key, "must lie in [0, 1], got " + fmt(value));
+    if (!(value >= 0.0 && value <= 1.0)) add(key, "must lie in [0, 1], got " + formatGeneral(value));
   };
 
   if (run.engine.empty()) add("engine", "the engine name is empty");
@@ -297,9 +293,9 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
   positive("physics.time_step", ph.timeStep, "s");
   // Beyond 0.1 s a rigid-body step cannot resolve a push at all; it is surely a unit mistake.
   if (std::isfinite(ph.timeStep) && ph.timeStep > 0.1)
-    add("physics.time_step", "time step " + fmt(ph.timeStep) + " s is too large (at most 0.1 s)");
+    add("physics.time_step", "time step " + formatGeneral(ph.timeStep) + " s is too large (at most 0.1 s)");
   else if (std::isfinite(ph.timeStep) && ph.timeStep > 0.0 && ph.timeStep < kMinTimeStep)
-    add("physics.time_step", "time step " + fmt(ph.timeStep) + " s is too small (at least " + fmt(kMinTimeStep) +
+    add("physics.time_step", "time step " + formatGeneral(ph.timeStep) + " s is too small (at least " + formatGeneral(kMinTimeStep) +
                                  " s: every planned second would take more than 10000 steps)");
   if (ph.solverIterations < 1)
     add("physics.solver_iterations",
@@ -310,14 +306,14 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
   // The speed beyond which a body counts as blown up: below the arm's own speeds every step of
   // every motion would be a blow-up.
   if (std::isfinite(ph.maxSpeed) && ph.maxSpeed > 0.0 && ph.maxSpeed < 1.0)
-    add("physics.max_speed", "a blow-up speed of " + fmt(ph.maxSpeed) +
+    add("physics.max_speed", "a blow-up speed of " + formatGeneral(ph.maxSpeed) +
                                  " m/s is below the arm's own speeds (at least 1 m/s; the default is 50)");
   positive("physics.motor_gain", ph.motorGain, "dimensionless");
   // A scale of the engines' own motor gains: far beyond them a gain times a zero position error
   // overflowed to NaN, and the scene's objects were reported blown up.
   if (std::isfinite(ph.motorGain) && ph.motorGain > kMaxMotorGain)
-    add("physics.motor_gain", "a scale of the engine's motor gains; at most " + fmt(kMaxMotorGain) + ", got " +
-                                  fmt(ph.motorGain));
+    add("physics.motor_gain", "a scale of the engine's motor gains; at most " + formatGeneral(kMaxMotorGain) + ", got " +
+                                  formatGeneral(ph.motorGain));
 
   if (run.knowledge.ontology.empty()) add("knowledge.ontology", "no ontology file given");
   if (run.knowledge.rules.empty()) add("knowledge.rules", "no rules file given");
@@ -326,7 +322,7 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
   positive("goal.position_tolerance", g.positionTolerance, "m");
   positive("goal.orientation_tolerance", g.orientationTolerance, "rad");
   if (std::isfinite(g.orientationTolerance) && g.orientationTolerance > M_PI)
-    add("goal.orientation_tolerance", "must be at most pi rad, got " + fmt(g.orientationTolerance));
+    add("goal.orientation_tolerance", "must be at most pi rad, got " + formatGeneral(g.orientationTolerance));
   positive("goal.uncertainty_sigmas", g.uncertaintySigmas, "standard deviations");
 
   const auto& v = run.validity;
@@ -334,9 +330,9 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
   positive("validity.target_move_tolerance", v.targetMoveTolerance, "m");
   positive("validity.fall_height", v.fallHeight, "m");
   if (!(std::isfinite(v.tiltLimit) && v.tiltLimit >= 0.0))
-    add("validity.tilt_limit", "must be a finite number >= 0 (rad; 0 = off), got " + fmt(v.tiltLimit));
+    add("validity.tilt_limit", "must be a finite number >= 0 (rad; 0 = off), got " + formatGeneral(v.tiltLimit));
   else if (v.tiltLimit > M_PI)
-    add("validity.tilt_limit", "must be at most pi rad, got " + fmt(v.tiltLimit));
+    add("validity.tilt_limit", "must be at most pi rad, got " + formatGeneral(v.tiltLimit));
 
   const auto& p = run.planner;
   if (std::find(plannerTypes().begin(), plannerTypes().end(), p.type) == plannerTypes().end()) {
@@ -351,7 +347,7 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
   // An edge is kept when its confidence c > R_threshold (Alg. 4), so R = 1 would keep none.
   if (!(p.robustnessThreshold >= 0.0 && p.robustnessThreshold < 1.0))
     add("planner.robustness_threshold",
-        "must lie in [0, 1) (an edge is kept when its confidence exceeds it), got " + fmt(p.robustnessThreshold));
+        "must lie in [0, 1) (an edge is kept when its confidence exceeds it), got " + formatGeneral(p.robustnessThreshold));
   // Upper bounds as for a sweep's set/vary (bench/sweep.cpp): beyond them a run cannot finish
   // (each confidence sample and control is a simulation) or its buffers cannot be allocated.
   if (p.confidenceSamples < 1)
@@ -376,18 +372,18 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
                                         std::to_string(kMaxControlSteps) + " propagation steps)");
   else if (std::isfinite(ph.timeStep) && ph.timeStep > 0.0 && dmax * ph.timeStep > kMaxControlSeconds)
     add("planner.control_duration", "a control of " + std::to_string(dmax) + " steps lasts " +
-                                        fmt(dmax * ph.timeStep) + " s; at most " + fmt(kMaxControlSeconds) +
+                                        formatGeneral(dmax * ph.timeStep) + " s; at most " + formatGeneral(kMaxControlSeconds) +
                                         " s (" + std::to_string(static_cast<long long>(kMaxControlSeconds / ph.timeStep)) +
                                         " steps of physics.time_step)");
   if (!(std::isfinite(p.velocityScale) && p.velocityScale > 0.0 && p.velocityScale <= 1.0))
-    add("planner.velocity_scale", "must lie in (0, 1], got " + fmt(p.velocityScale));
+    add("planner.velocity_scale", "must lie in (0, 1], got " + formatGeneral(p.velocityScale));
   if (!(std::isfinite(p.rotationWeight) && p.rotationWeight >= 0.0))
     add("planner.rotation_weight",
-        "must be a finite number >= 0 (m/rad), got " + fmt(p.rotationWeight));
+        "must be a finite number >= 0 (m/rad), got " + formatGeneral(p.rotationWeight));
   // A metre per 1e-3 rad already ranks poses by orientation alone; far beyond, distances
   // overflowed to inf and nearest-node selection broke down.
   else if (p.rotationWeight > kMaxRotationWeight)
-    add("planner.rotation_weight", "at most " + fmt(kMaxRotationWeight) + " m/rad, got " + fmt(p.rotationWeight));
+    add("planner.rotation_weight", "at most " + formatGeneral(kMaxRotationWeight) + " m/rad, got " + formatGeneral(p.rotationWeight));
   if (p.steeredControls < 0)
     add("planner.steered_controls", "must be >= 0, got " + std::to_string(p.steeredControls));
   if (p.goalSteeredControls < 0)

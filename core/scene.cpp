@@ -11,6 +11,7 @@
 #include <map>
 #include <optional>
 
+#include "core/decimal.h"
 #include "core/scene_validation.h"
 #include "core/yaml_util.h"
 
@@ -66,12 +67,6 @@ std::string fmt(double value, int digits = 4) {
 
 std::string deg(double rad) { return fmt(rad * 180.0 / M_PI, 1); }
 
-// %g: for values far out of range, which fixed notation prints with hundreds of digits.
-std::string general(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%g", value);
-  return buffer;
-}
 
 bool finite(const Vec3& v) { return v.allFinite(); }
 bool finite(const Pose& p) { return p.position.allFinite() && p.orientation.coeffs().allFinite(); }
@@ -160,14 +155,14 @@ class Checker {
         add("table.size", "table size must be three positive lengths (m), got [" + fmt(t.size.x()) +
                               ", " + fmt(t.size.y()) + ", " + fmt(t.size.z()) + "]");
       else if (!lengthInRange(t.size))
-        add("table.size", "table size [" + general(t.size.x()) + ", " + general(t.size.y()) + ", " +
-                              general(t.size.z()) + "] m: each length must lie in " + lengthRange());
+        add("table.size", "table size [" + formatGeneral(t.size.x()) + ", " + formatGeneral(t.size.y()) + ", " +
+                              formatGeneral(t.size.z()) + "] m: each length must lie in " + lengthRange());
     }
     if (!broken("table.pose")) {
       if (!finite(t.pose))
         add("table.pose", "table pose must be finite");
       else if (!coordinateInRange(t.pose))
-        add("table.pose", "table position beyond " + general(kMaxCoordinate) + " m from the origin");
+        add("table.pose", "table position beyond " + formatGeneral(kMaxCoordinate) + " m from the origin");
       else if (std::abs(t.pose.rotation()(2, 2)) < kVerticalCos)
         add("table.pose", "the table must be level (only a yaw rotation is allowed), got rpy [" +
                               fmt(t.pose.rpy().x()) + ", " + fmt(t.pose.rpy().y()) + ", " +
@@ -187,7 +182,7 @@ class Checker {
   static bool lengthInRange(const Vec3& v) {
     return lengthInRange(v.x()) && lengthInRange(v.y()) && lengthInRange(v.z());
   }
-  static std::string lengthRange() { return "[" + general(kMinLength) + ", " + general(kMaxLength) + "] m"; }
+  static std::string lengthRange() { return "[" + formatGeneral(kMinLength) + ", " + formatGeneral(kMaxLength) + "] m"; }
   static bool coordinateInRange(const Pose& p) { return p.position.cwiseAbs().maxCoeff() <= kMaxCoordinate; }
 
   static bool shapeValid(const Shape& s) {
@@ -212,7 +207,7 @@ class Checker {
                 "box sizes must be positive lengths (m), got " + fmt(s.size[a]));
           } else if (!lengthInRange(s.size[a])) {
             add(key + ".size[" + std::to_string(a) + "]",
-                "box size " + general(s.size[a]) + " m: it must lie in " + lengthRange());
+                "box size " + formatGeneral(s.size[a]) + " m: it must lie in " + lengthRange());
           }
         break;
       case ShapeType::Cylinder:
@@ -220,13 +215,13 @@ class Checker {
         if (!(std::isfinite(s.length) && s.length > 0.0))
           add(key + ".length", "length must be positive (m), got " + fmt(s.length));
         else if (!lengthInRange(s.length))
-          add(key + ".length", "length " + general(s.length) + " m: it must lie in " + lengthRange());
+          add(key + ".length", "length " + formatGeneral(s.length) + " m: it must lie in " + lengthRange());
         [[fallthrough]];
       case ShapeType::Sphere:
         if (!(std::isfinite(s.radius) && s.radius > 0.0))
           add(key + ".radius", "radius must be positive (m), got " + fmt(s.radius));
         else if (!lengthInRange(s.radius))
-          add(key + ".radius", "radius " + general(s.radius) + " m: it must lie in " + lengthRange());
+          add(key + ".radius", "radius " + formatGeneral(s.radius) + " m: it must lie in " + lengthRange());
         break;
     }
   }
@@ -245,7 +240,7 @@ class Checker {
       if (!broken(key + ".shape")) checkShape(key + ".shape", o.shape);
       if (!broken(key + ".pose") && !finite(o.pose)) add(key + ".pose", "pose must be finite");
       else if (!broken(key + ".pose") && !coordinateInRange(o.pose))
-        add(key + ".pose", "position of '" + o.name + "' beyond " + general(kMaxCoordinate) + " m from the origin");
+        add(key + ".pose", "position of '" + o.name + "' beyond " + formatGeneral(kMaxCoordinate) + " m from the origin");
       if (o.role != BodyRole::Fixed && !broken(key + ".mass") &&
           !(std::isfinite(o.mass) && o.mass > 0.0))
         add(key + ".mass", "mass of '" + o.name + "' must be positive (kg), got " + fmt(o.mass));
@@ -339,10 +334,10 @@ class Checker {
     // A sensor that misplaces an object by more than the table is not a pose estimate; a yaw
     // spread beyond pi is a uniform heading already (it was printed as 6e+301 deg).
     else if (!broken("uncertainty.yaw_sigma") && u.yawSigma > kPi)
-      add("uncertainty.yaw_sigma", "at most pi rad (beyond it every heading is as likely), got " + general(u.yawSigma));
+      add("uncertainty.yaw_sigma", "at most pi rad (beyond it every heading is as likely), got " + formatGeneral(u.yawSigma));
     if (!broken("uncertainty.position_sigma") && std::isfinite(u.positionSigma) &&
         u.positionSigma > kMaxPositionSigma)
-      add("uncertainty.position_sigma", "at most " + general(kMaxPositionSigma) + " m, got " + general(u.positionSigma));
+      add("uncertainty.position_sigma", "at most " + formatGeneral(kMaxPositionSigma) + " m, got " + formatGeneral(u.positionSigma));
     if (!broken("gravity") && !finite(scene_.gravity)) add("gravity", "gravity must be finite");
     // Beyond 10 g no push stays slow enough to check: every step of a planning run blew up.
     else if (!broken("gravity") && scene_.gravity.norm() > 100.0)
@@ -376,7 +371,7 @@ class Checker {
     if (!broken("robot.base_pose") && !finite(r.basePose))
       add("robot.base_pose", "base pose must be finite");
     else if (!broken("robot.base_pose") && !coordinateInRange(r.basePose))
-      add("robot.base_pose", "base position beyond " + general(kMaxCoordinate) + " m from the origin");
+      add("robot.base_pose", "base position beyond " + formatGeneral(kMaxCoordinate) + " m from the origin");
     if (!broken("robot.friction") && !(std::isfinite(r.friction) && r.friction >= 0.0))
       add("robot.friction", "friction must be a finite number >= 0, got " + fmt(r.friction));
     if (!broken("robot.gripper_opening") &&
