@@ -52,16 +52,18 @@ def without_task(header):
     return [c for c in header if not is_task_column(c)]
 
 
-def read_rows(paths):
+def read_rows(paths, keep=None):
+    """Rows of the CSVs, one per id. keep: a set of (path, line) to report, None for all rows."""
     rows, seen, header = [], set(), None
     for path in paths:
-        with open(path, newline="") as f:
+        with open(path, newline="", encoding="utf-8-sig") as f:
             text = f.read()
         if text and not text.endswith("\n"):
             text = text[: text.rfind("\n") + 1]  # a torn last row is not a finished run
-        reader = csv.reader(text.splitlines())
         file_header = None
-        for fields in reader:
+        # Lines are counted as kpmp counts them (split at '\n' only) so that keep's lines match.
+        for line_no, line in enumerate(text.split("\n"), start=1):
+            fields = next(csv.reader([line.rstrip("\r")]), [])
             if not fields:
                 continue
             # Each file starts with a header; files concatenated by hand repeat it, with or without
@@ -74,6 +76,8 @@ def read_rows(paths):
                     sys.exit("%s: header differs from %s" % (path, paths[0]))
                 continue
             if fields == file_header:
+                continue
+            if keep is not None and (path, line_no) not in keep:
                 continue
             row = dict(zip(file_header, fields))
             if row["id"] in seen:
@@ -441,6 +445,8 @@ def main():
     ap.add_argument("--out", required=True, help="directory for the PNGs and summary.md")
     ap.add_argument("--name", default="sweep", help="sweep name for the summary title")
     ap.add_argument("--note", default="", help="text placed under the summary title (e.g. how a sweep was reduced)")
+    ap.add_argument("--rows", help="file of 'path<TAB>line' pairs: report only these rows (kpmp bench passes the "
+                    "rows it reports, leaving out rows of other runs and repeats)")
     args = ap.parse_args()
 
     # Empty panels (a configuration without valid runs) make numpy warn about all-NaN data.
@@ -453,7 +459,11 @@ def main():
         sys.exit("plots.py needs matplotlib (Debian: apt-get install python3-matplotlib; run it with "
                  "/usr/bin/python3): %s" % e)
 
-    header, rows = read_rows(args.csv)
+    keep = None
+    if args.rows:
+        with open(args.rows) as f:
+            keep = {(p, int(n)) for p, n in (l.rstrip("\n").rsplit("\t", 1) for l in f if l.strip())}
+    header, rows = read_rows(args.csv, keep)
     os.makedirs(args.out, exist_ok=True)
     md = ["# Benchmark summary: %s\n" % args.name]
     if args.note:

@@ -529,6 +529,7 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
         if (p.later() && std::find(header.begin(), header.end(), p.name) == header.end())
           r.parameters[p.name] = p.before;
       out.rows.push_back(std::move(r));
+      out.origins.push_back(CsvRowOrigin{path, lineNo, line});
     }
   }
   return out;

@@ -94,9 +94,15 @@ std::string formatCsvRow(const RunResult& result, const std::vector<std::string>
 /// columns of the rows after it. Throws Error naming file:line for a complete line that does not
 /// parse (wrong field count, bad number) or a header that differs from the first file's in more
 /// than the task columns.
+struct CsvRowOrigin {
+  std::string path;
+  int line = 0;      ///< 1-based, the header being line 1
+  std::string text;  ///< the line as read (no newline): repeated rows are told apart by it
+};
 struct CsvContents {
   std::vector<std::string> header;
   std::vector<RunResult> rows;
+  std::vector<CsvRowOrigin> origins;  ///< where each of `rows` was read, index for index
   bool tornTail = false;  ///< the (last) file ended in a partial row
 };
 CsvContents readResultsCsv(const std::vector<std::string>& paths);

@@ -417,11 +417,38 @@ void logLine(std::ostream* log, std::size_t done, std::size_t total, const RunRe
 }  // namespace
 
 namespace {
+bool differs(double a, double b) { return std::abs(a - b) > 1e-9 * std::max({1.0, std::abs(a), std::abs(b)}); }
+
+/// How row `r` differs from the run `s` of the sweep in what the sweep itself sets (engine,
+/// planner, seed, time limit, overridden parameters, execution trials), or "" when it does not.
+std::string recordedOtherwise(const RunResult& r, const RunSpec& s) {
+  if (r.engine != s.engine) return "engine " + r.engine + " (the sweep: " + s.engine + ")";
+  if (r.planner != s.planner) return "planner " + r.planner + " (the sweep: " + s.planner + ")";
+  if (r.seed != s.seed) return "seed " + std::to_string(r.seed) + " (the sweep: " + std::to_string(s.seed) + ")";
+  if (s.timeLimit > 0 && differs(r.timeLimit, s.timeLimit))
+    return "time_limit " + std::to_string(r.timeLimit) + " (the sweep: " + std::to_string(s.timeLimit) + ")";
+  for (const auto& [name, value] : s.parameters) {
+    const auto p = r.parameters.find(name);
+    if (p != r.parameters.end() && differs(p->second, value))
+      return name + " " + std::to_string(p->second) + " (the sweep: " + std::to_string(value) + ")";
+  }
+  // A solved run was executed with the sweep's trial count in each execution engine.
+  if (r.status == "exact" || r.status == "approximate")
+    for (const auto& [engine, tally] : r.execution)
+      if (tally.trials > 0 && s.execution.trials > 0 && tally.trials != s.execution.trials)
+        return "execution.trials " + std::to_string(tally.trials) + " in " + engine + " (the sweep: " +
+               std::to_string(s.execution.trials) + ")";
+  return "";
+}
+}  // namespace
+
+namespace {
 // A resumed sweep must be the one that wrote the rows: a row whose id the sweep still has but
 // whose recorded engine, planner, seed, time limit or overridden parameters differ would be
 // skipped as done and mixed into the tables as if it were this sweep's run.
-void requireSameRuns(const std::vector<RunResult>& rows, const std::vector<RunSpec>& specs,
+void requireSameRuns(const CsvContents& contents, const std::vector<RunSpec>& specs,
                      const std::string& csvPath, std::ostream* log) {
+  const std::vector<RunResult>& rows = contents.rows;
   std::map<std::string, const RunSpec*> byId;
   for (const auto& s : specs) byId[s.id] = &s;
   // A row records every parameter its run used, the run file's included: compare them all, so a
@@ -448,7 +475,7 @@ void requireSameRuns(const std::vector<RunResult>& rows, const std::vector<RunSp
   std::vector<Diagnostic> problems;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const RunResult& r = rows[i];
-    const int line = static_cast<int>(i) + 2;  // after the header
+    const int line = contents.origins[i].line;
     if (!seen.insert(r.id).second) ++duplicates;
     const auto it = byId.find(r.id);
     if (it == byId.end()) {
@@ -456,29 +483,8 @@ void requireSameRuns(const std::vector<RunResult>& rows, const std::vector<RunSp
       continue;
     }
     const RunSpec& s = *it->second;
-    std::string why;
-    auto differs = [](double a, double b) { return std::abs(a - b) > 1e-9 * std::max({1.0, std::abs(a), std::abs(b)}); };
-    if (r.engine != s.engine) why = "engine " + r.engine + " (the sweep: " + s.engine + ")";
-    else if (r.planner != s.planner) why = "planner " + r.planner + " (the sweep: " + s.planner + ")";
-    else if (r.seed != s.seed) why = "seed " + std::to_string(r.seed);
-    else if (s.timeLimit > 0 && differs(r.timeLimit, s.timeLimit))
-      why = "time_limit " + std::to_string(r.timeLimit) + " (the sweep: " + std::to_string(s.timeLimit) + ")";
-    else {
-      for (const auto& [name, value] : s.parameters) {
-        const auto p = r.parameters.find(name);
-        if (p != r.parameters.end() && differs(p->second, value)) {
-          why = name + " " + std::to_string(p->second) + " (the sweep: " + std::to_string(value) + ")";
-          break;
-        }
-      }
-      // A solved run was executed with the sweep's trial count in each execution engine.
-      if (why.empty() && (r.status == "exact" || r.status == "approximate"))
-        for (const auto& [engine, tally] : r.execution)
-          if (tally.trials > 0 && s.execution.trials > 0 && tally.trials != s.execution.trials) {
-            why = "execution.trials " + std::to_string(tally.trials) + " in " + engine + " (the sweep: " +
-                  std::to_string(s.execution.trials) + ")";
-            break;
-          }
+    std::string why = recordedOtherwise(r, s);
+    {
       const std::optional<RunConfig> run = why.empty() ? resolved(s) : std::nullopt;
       if (run && !r.inputsHash.empty()) {
         const std::string now = inputsHash(*run);
@@ -545,23 +551,7 @@ void requireRecordable(const std::vector<std::string>& header, const std::vector
 
 SweepOutcome runSweep(const SweepSpec& sweep, const SweepOptions& options, RunContext& context) {
   SweepOutcome outcome;
-  requireOutputDirectory(options.outDir, false, options.jobs > 1 || options.isolate);
-  outcome.csvPath = csvPathFor(options.outDir, options.shard);
-  const auto header = csvHeader(sweep.executionEngines());
-
-  std::set<std::string> done;
-  std::error_code ec;
-  if (fs::exists(outcome.csvPath, ec) && fs::file_size(outcome.csvPath, ec) > 0) {
-    if (!options.resume)
-      throw Error(Diagnostic{
-          outcome.csvPath, 0, 0, "--resume",
-          "results already exist; pass --resume to continue this sweep or choose another --out"});
-    const std::vector<RunResult> rows = readResultsCsv({outcome.csvPath}).rows;
-    done = finishedIds(rows);
-    requireSameRuns(rows, sweep.expand(), outcome.csvPath, options.log);
-  }
-  CsvAppender csv(outcome.csvPath, header);
-
+  // The selection is checked first: a run --only names wrongly must not leave an empty CSV.
   auto selected = options.shard.select(sweep.expand());
   if (!options.only.empty()) {
     std::set<std::string> all;
@@ -579,6 +569,23 @@ SweepOutcome runSweep(const SweepSpec& sweep, const SweepOptions& options, RunCo
                                  std::to_string(options.shard.index) + "/" + std::to_string(options.shard.count) +
                                  "; run it without --shard or with its own"});
   }
+  requireOutputDirectory(options.outDir, false, options.jobs > 1 || options.isolate);
+  outcome.csvPath = csvPathFor(options.outDir, options.shard);
+  const auto header = csvHeader(sweep.executionEngines());
+
+  std::set<std::string> done;
+  std::error_code ec;
+  if (fs::exists(outcome.csvPath, ec) && fs::file_size(outcome.csvPath, ec) > 0) {
+    if (!options.resume)
+      throw Error(Diagnostic{
+          outcome.csvPath, 0, 0, "--resume",
+          "results already exist; pass --resume to continue this sweep or choose another --out"});
+    const CsvContents contents = readResultsCsv({outcome.csvPath});
+    done = finishedIds(contents.rows);
+    requireSameRuns(contents, sweep.expand(), outcome.csvPath, options.log);
+  }
+  CsvAppender csv(outcome.csvPath, header);
+
   requireRecordable(csv.header(), selected, outcome.csvPath);
   outcome.selected = selected.size();
   std::deque<RunSpec> pending;
@@ -711,6 +718,104 @@ std::string shellQuote(const std::string& s) {
 
 }  // namespace
 
+namespace {
+
+/// A file in the temporary directory holding `text`, removed when this goes out of scope.
+class TempFile {
+ public:
+  TempFile(const std::string& stem, const std::string& text) {
+    std::string name = (fs::temp_directory_path() / (stem + "-XXXXXX")).string();
+    const int fd = ::mkstemp(name.data());
+    if (fd < 0) throw Error(Diagnostic{name, 0, 0, "", std::string("cannot create a temporary file: ") + std::strerror(errno)});
+    path_ = name;
+    std::size_t done = 0;
+    while (done < text.size()) {
+      const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) {
+        const int err = errno;
+        ::close(fd);
+        throw Error(Diagnostic{path_, 0, 0, "", std::string("cannot write a temporary file: ") + std::strerror(err)});
+      }
+      done += static_cast<std::size_t>(n);
+    }
+    ::close(fd);
+  }
+  ~TempFile() {
+    std::error_code ec;
+    fs::remove(path_, ec);
+  }
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+std::string where(const CsvRowOrigin& o) { return o.path + ":" + std::to_string(o.line); }
+
+/// The rows the reports are built from, by index into `contents`: one per run of the sweep. Rows
+/// the reports would otherwise mix in are left out, each kind with a warning: rows of runs the
+/// sweep does not have (an experiment since removed), rows recorded with another engine, planner,
+/// seed or override than the sweep's run of that id, and repeats of an id (the first row read
+/// is reported; a repeat with other results is named, since either could be the one meant).
+std::vector<std::size_t> reportedRows(const SweepSpec& sweep, const CsvContents& contents, std::ostream* log) {
+  std::map<std::string, RunSpec> byId;
+  for (auto& s : sweep.expand()) byId.emplace(s.id, s);
+  std::map<std::string, std::size_t> first;
+  std::vector<std::size_t> kept;
+  std::vector<std::string> unknown, otherwise, conflicting;
+  std::size_t repeats = 0;
+  for (std::size_t i = 0; i < contents.rows.size(); ++i) {
+    const RunResult& r = contents.rows[i];
+    const CsvRowOrigin& o = contents.origins[i];
+    const auto spec = byId.find(r.id);
+    if (spec == byId.end()) {
+      unknown.push_back(where(o) + " (" + r.id + ")");
+      continue;
+    }
+    if (const std::string why = recordedOtherwise(r, spec->second); !why.empty()) {
+      otherwise.push_back(where(o) + ": run " + r.id + " was recorded with " + why);
+      continue;
+    }
+    const auto [it, isFirst] = first.emplace(r.id, i);
+    if (isFirst) {
+      kept.push_back(i);
+      continue;
+    }
+    ++repeats;
+    const CsvRowOrigin& earlier = contents.origins[it->second];
+    if (earlier.text != o.text)
+      conflicting.push_back(where(o) + " repeats run " + r.id + " of " + where(earlier) + " with other results");
+  }
+  if (log) {
+    auto list = [&](const std::vector<std::string>& items) {
+      for (std::size_t k = 0; k < items.size() && k < 5; ++k) *log << "  " << items[k] << "\n";
+      if (items.size() > 5) *log << "  ... and " << items.size() - 5 << " more\n";
+    };
+    if (!unknown.empty()) {
+      *log << "warning: " << unknown.size() << " row(s) of runs sweep '" << sweep.name
+           << "' does not have are not reported:\n";
+      list(unknown);
+    }
+    if (!otherwise.empty()) {
+      *log << "warning: " << otherwise.size()
+           << " row(s) recorded otherwise than the sweep's run of that id are not reported:\n";
+      list(otherwise);
+    }
+    if (!conflicting.empty()) {
+      *log << "warning: " << conflicting.size() << " of " << repeats
+           << " repeated row(s) differ from the first row of their run, which is the one reported:\n";
+      list(conflicting);
+    }
+    *log << std::flush;
+  }
+  return kept;
+}
+
+}  // namespace
+
 ReportOptions defaultReportOptions() {
   ReportOptions o;
 #ifdef KPMP_BENCH_PYTHON
@@ -745,10 +850,9 @@ ReportOutcome writeReports(const SweepSpec& sweep, const std::string& outDir,
     *options.log << "warning: " << csvs.back()
                  << " ends in a line without its newline (a run cut mid-write, or not a kpmp CSV); that line is not "
                     "reported\n";
+  const std::vector<std::size_t> kept = reportedRows(sweep, contents, options.log);
   std::vector<RunResult> rows;
-  std::set<std::string> seen;
-  for (auto& r : contents.rows)
-    if (seen.insert(r.id).second) rows.push_back(std::move(r));
+  for (const std::size_t i : kept) rows.push_back(contents.rows[i]);
   std::sort(rows.begin(), rows.end(), [](const RunResult& a, const RunResult& b) {
     return a.index != b.index ? a.index < b.index : a.id < b.id;
   });
@@ -783,6 +887,12 @@ ReportOutcome writeReports(const SweepSpec& sweep, const std::string& outDir,
     std::string cmd = shellQuote(options.python) + " " + shellQuote(options.plotsScript) +
                       " --out " + shellQuote(outDir) + " --name " + shellQuote(sweep.name);
     if (!sweep.description.empty()) cmd += " --note " + shellQuote(sweep.description);
+    // plots.py reads the CSVs itself; it is told which rows the logs and database report.
+    std::string rowsText;
+    for (const std::size_t i : kept)
+      rowsText += contents.origins[i].path + "\t" + std::to_string(contents.origins[i].line) + "\n";
+    const TempFile rowsFile("kpmp-report-rows", rowsText);
+    cmd += " --rows " + shellQuote(rowsFile.path());
     for (const auto& c : csvs) cmd += " " + shellQuote(c);
     if (options.log) *options.log << "plots: " << cmd << std::endl;
     const int rc = std::system(cmd.c_str());

@@ -66,17 +66,22 @@ CommandRunner addBenchCommand(CLI::App& app) {
       "Run a benchmark sweep (configs/bench/*.yaml): CSV, OMPL logs, Planner Arena DB, plots");
   sub->add_option("sweep", a->sweep, "sweep file (BENCH.yaml)")->required();
   sub->add_option("--out", a->out, "output directory (default: bench-<sweep name>)")->check(nonEmptyPath());
-  sub->add_option("-j,--jobs", a->jobs, "runs in parallel, each in its own process")
-      ->check(integerIn(1, kMaxThreads));
-  sub->add_flag("--resume", a->resume,
-                "continue an interrupted sweep: skip runs already in the CSV");
-  sub->add_option(
+  auto* jobs = sub->add_option("-j,--jobs", a->jobs, "runs in parallel, each in its own process")
+                   ->check(integerIn(1, kMaxThreads));
+  auto* resume = sub->add_flag("--resume", a->resume,
+                               "continue an interrupted sweep: skip runs already in the CSV");
+  auto* shard = sub->add_option(
       "--shard", a->shard,
       "run only slice i of N (0 <= i < N), e.g. $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT");
+  auto* only = sub->add_option("--only", a->only, "run just the run with this id (see the CSV's id column)");
+  // Options that choose what to run would be ignored by a command that runs nothing.
   sub->add_flag("--report-only", a->reportOnly,
-                "run nothing; rebuild logs, database, plots from the CSVs in --out");
+                "run nothing; rebuild logs, database, plots from the CSVs in --out")
+      ->excludes(jobs)
+      ->excludes(resume)
+      ->excludes(shard)
+      ->excludes(only);
   sub->add_flag("--no-plots", a->noPlots, "skip plots.py (CSV, logs and database only)");
-  sub->add_option("--only", a->only, "run just the run with this id (see the CSV's id column)");
   sub->add_option("--worker", a->worker)->group("");
   sub->add_option("--worker-out", a->workerOut)->group("");
 
@@ -97,8 +102,9 @@ CommandRunner addBenchCommand(CLI::App& app) {
     }
 
     const std::string out = a->out.empty() ? "bench-" + sweep.name : a->out;
-    // Checked before any run: a sweep that cannot write its results would fail after the first.
-    bench::requireOutputDirectory(out, a->reportOnly, !a->reportOnly);
+    bench::Shard slice;
+    if (!a->shard.empty()) slice = bench::Shard::parse(a->shard);  // before --out is created
+    if (a->reportOnly) bench::requireOutputDirectory(out, true, false);
     if (!a->reportOnly) {
       // A bad run file would otherwise be an error row for each of its runs, and exit 0.
       if (auto problems = bench::sweepRunProblems(sweep, engines.names()); !problems.empty()) throw Error(problems);
@@ -107,7 +113,7 @@ CommandRunner addBenchCommand(CLI::App& app) {
       options.jobs = a->jobs;
       options.isolate = true;  // one process per run, also at --jobs 1: an abort ends only its run
       options.resume = a->resume;
-      if (!a->shard.empty()) options.shard = bench::Shard::parse(a->shard);
+      options.shard = slice;
       options.log = &std::cout;
       options.workerArgv = {"/proc/self/exe", "bench",
                             std::filesystem::absolute(a->sweep).string()};

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <set>
 #include <sstream>
 
@@ -233,6 +234,52 @@ TEST_CASE("only with a shard that does not hold the run is an error", "[bench][r
   CHECK_THROWS_AS(runSweep(s.sweep, options, context), Error);
   options.shard = Shard{1, 2};
   CHECK(runSweep(s.sweep, options, context).ran == 1);
+}
+
+TEST_CASE("a run given to only that the sweep lacks leaves no output behind", "[bench][runner]") {
+  BrokenSweep s;
+  RunContext context(builtinEngines());
+  auto options = s.options("out");
+  options.only = {"no/such/run"};
+  CHECK_THROWS_AS(runSweep(s.sweep, options, context), Error);
+  CHECK_FALSE(std::filesystem::exists(s.dir.file("out")));
+}
+
+TEST_CASE("the reports leave out rows of other runs and name repeats with other results",
+          "[bench][runner]") {
+  BrokenSweep s;
+  RunContext context(builtinEngines());
+  const auto first = runSweep(s.sweep, s.options("out"), context);
+  REQUIRE(first.ran == 6);
+  const std::string csv = readText(first.csvPath);
+  std::vector<std::string> lines;
+  std::istringstream in(csv);
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  REQUIRE(lines.size() == 7);
+  // A row of a run the sweep does not have, one whose seed is not its id's, a repeat as it was
+  // and a repeat with another wall time.
+  const CsvContents back = readResultsCsv({first.csvPath});
+  RunResult gone = back.rows[0];
+  gone.id = "gone/run/s1";
+  RunResult reseeded = back.rows[1];
+  reseeded.seed += 7;
+  RunResult slower = back.rows[3];
+  slower.wallTime += 1.5;
+  writeText(first.csvPath, csv + formatCsvRow(gone, back.header) + "\n" + formatCsvRow(reseeded, back.header) +
+                               "\n" + lines[3] + "\n" + formatCsvRow(slower, back.header) + "\n");
+
+  std::ostringstream log;
+  ReportOptions report;
+  report.log = &log;
+  const auto r = writeReports(s.sweep, s.dir.file("out"), report);
+  CHECK(r.rows == 6);
+  const std::string said = log.str();
+  CHECK(said.find("1 row(s) of runs sweep 't' does not have are not reported") != std::string::npos);
+  CHECK(said.find("(gone/run/s1)") != std::string::npos);
+  CHECK(said.find("recorded otherwise") != std::string::npos);
+  CHECK(said.find("1 of 2 repeated row(s) differ") != std::string::npos);
+  CHECK(said.find(first.csvPath + ":11 repeats run " + slower.id + " of " + first.csvPath + ":5 with other results") !=
+        std::string::npos);
 }
 
 TEST_CASE("worker processes give the same rows as in-process runs", "[bench][runner]") {
