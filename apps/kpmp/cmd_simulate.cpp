@@ -61,7 +61,8 @@ std::vector<double> parseControl(const std::string& spec, const RobotModel& robo
     for (std::size_t i = 0; i < robot.dof(); ++i)
       if (robot.joints()[static_cast<std::size_t>(robot.armJoints()[i])].name == name)
         index = static_cast<int>(i);
-    if (index < 0 && name.size() > 1 && name[0] == 'j' &&
+    // jK counts from j1 as written: "j01" or "j+1" is not a name this accepts.
+    if (index < 0 && name.size() > 1 && name[0] == 'j' && name[1] != '0' &&
         name.find_first_not_of("0123456789", 1) == std::string::npos) {
       const long n = std::strtol(name.c_str() + 1, nullptr, 10);
       if (n >= 1 && n <= static_cast<long>(robot.dof())) index = static_cast<int>(n - 1);

@@ -24,7 +24,7 @@ if(TARGET kpmp)
       set_tests_properties(simulate_${_engine}_${_name}_rests PROPERTIES FAIL_REGULAR_EXPRESSION " NO\n")
     endforeach()
   endforeach()
-  foreach(_bad "j1=abc" "j9=0.1" "j1=0.1,j1=0.2" "j1" "lwr_joint_2=nan" "j2=0x1" "j2=inf")
+  foreach(_bad "j1=abc" "j9=0.1" "j1=0.1,j1=0.2" "j1" "lwr_joint_2=nan" "j2=0x1" "j2=inf" "j01=0.1" "j0=0.1")
     string(MAKE_C_IDENTIFIER "${_bad}" _id)
     add_test(NAME simulate_bad_control_${_id}
       COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:kpmp>
