@@ -10,6 +10,7 @@ void ProfileCounters::add(const ProfileCounters& o) {
   trialSteps += o.trialSteps;
   validityChecks += o.validityChecks;
   refusedDraws += o.refusedDraws;
+  supersededSteps += o.supersededSteps;
   stepSeconds += o.stepSeconds;
   restoreSeconds += o.restoreSeconds;
   drawSeconds += o.drawSeconds;

@@ -29,6 +29,11 @@ struct ProfileCounters {
   std::uint64_t trialSteps = 0;  ///< of `steps`, those of KRRT's confidence trials
   std::uint64_t validityChecks = 0;
   std::uint64_t refusedDraws = 0;  ///< trial starts drawn again (SeparatedDraw::sample)
+  /// Steps of propagations an ordered search ran past the item that decided it (a worker that
+  /// went on instead of waiting; WorkerPool::parallelPrefix). Not in the counts above, which are
+  /// those of the search's deciding items and so do not depend on timing; their time is in the
+  /// seconds below.
+  std::uint64_t supersededSteps = 0;
   double stepSeconds = 0.0;
   double restoreSeconds = 0.0;
   double drawSeconds = 0.0;  ///< in SeparatedDraw::sample (a restore and a collision pass per draw)
@@ -48,7 +53,7 @@ struct GoalStop {
 /// Asked from every worker thread while a propagation runs: true once planning must stop.
 using Interrupt = std::function<bool()>;
 /// Steps between two questions to an Interrupt (one step costs tens of microseconds).
-constexpr int kInterruptSteps = 16;
+constexpr int kInterruptSteps = 4;
 
 struct ControlOutcome {
   Validity validity = Validity::Valid;  ///< of the first invalid step, or Valid

@@ -327,20 +327,32 @@ int KRRT::searchControls(const Node& near, const Pose& pRand, std::uint64_t iter
   auto propagate = [&](std::size_t j, int worker) {
     const double t0 = nowSeconds();
     Candidate& c = candidates_[j];
-    ProfileCounters& counters = context_.counters()[static_cast<std::size_t>(worker)];
+    ProfileCounters& counters = itemCounters_[j];
     c.propagated = true;
     FreeMotionWatch watch{&freeProbe_, &near.region, watchFree};
+    bool superseded = false;
+    const Interrupt interrupt = stopWhenSuperseded(c.rank, superseded);
     c.outcome = propagateControl(context_.pool().world(worker), context_.checker(), near.state->world, c.u,
                                  c.steps, reference, &stop, candidateStates_[j], counters, &watch, Rules::All,
-                                 context_.interrupt());
-    if (c.outcome.validity == Validity::Interrupted) interrupted_ = true;
+                                 &interrupt);
+    if (c.outcome.validity == Validity::Interrupted && !superseded) interrupted_ = true;
     c.free = watch.free;
     c.distance = poseDistance(context_.endEffector(candidateStates_[j]), pRand, w);
     counters.busySeconds += nowSeconds() - t0;
   };
-  for (Candidate& c : candidates_) c.propagated = false;
-  if (settings_.predictedCandidates) return searchInPredictedOrder(near, pRand, stop.targetSigma, propagate);
+  for (Candidate& c : candidates_) {
+    c.propagated = false;
+    c.rank = static_cast<std::size_t>(-1);
+  }
+  itemCounters_.assign(static_cast<std::size_t>(k), ProfileCounters{});
+  if (settings_.predictedCandidates) {
+    const int chosen = searchInPredictedOrder(near, pRand, stop.targetSigma, propagate);
+    const std::size_t last = chosen < 0 ? candidates_.size() : candidates_[static_cast<std::size_t>(chosen)].rank;
+    tallyItems([&](std::size_t j) { return candidates_[j].rank <= last; });
+    return chosen;
+  }
   context_.pool().parallelFor(static_cast<std::size_t>(k), propagate);
+  tallyItems([](std::size_t) { return true; });
   int best = -1;
   for (int j = 0; j < k; ++j) {
     const Candidate& c = candidates_[static_cast<std::size_t>(j)];
@@ -404,19 +416,16 @@ int KRRT::searchInPredictedOrder(const Node& near, const Pose& pRand, const Vec3
   std::stable_sort(order.begin(), order.end(), [](const Ranked& a, const Ranked& b) {
     return a.missesGoal != b.missesGoal ? a.missesGoal < b.missesGoal : a.distance < b.distance;
   });
-  // One batch of one candidate per worker at a time; the first valid one in rank order wins,
-  // whatever the batch size, so the choice does not depend on the thread count.
-  const std::size_t batch = static_cast<std::size_t>(context_.pool().size());
-  for (std::size_t start = 0; start < order.size(); start += batch) {
-    const std::size_t count = std::min(batch, order.size() - start);
-    context_.pool().parallelFor(count, [&](std::size_t i, int worker) {
-      propagate(static_cast<std::size_t>(order[start + i].index), worker);
-    });
-    for (std::size_t i = start; i < start + count; ++i)
-      if (candidates_[static_cast<std::size_t>(order[i].index)].outcome.validity == Validity::Valid)
-        return order[i].index;
-  }
-  return -1;
+  // The first valid one in rank order wins, so the choice does not depend on the thread count
+  // (only how many candidates past it were propagated too).
+  for (std::size_t i = 0; i < order.size(); ++i) candidates_[static_cast<std::size_t>(order[i].index)].rank = i;
+  auto valid = [&](std::size_t rank) {
+    return candidates_[static_cast<std::size_t>(order[rank].index)].outcome.validity == Validity::Valid;
+  };
+  const std::size_t chosen = context_.pool().parallelPrefix(
+      order.size(), [&](std::size_t i, int worker) { propagate(static_cast<std::size_t>(order[i].index), worker); },
+      valid);
+  return chosen < order.size() ? order[chosen].index : -1;
 }
 
 Pose KRRT::nearestGoalPose(const Pose& tcp, const Pose& target, const Vec3& targetSigma) const {
@@ -499,6 +508,35 @@ std::vector<double> KRRT::steeredControl(const std::vector<double>& q, double fi
   return u;
 }
 
+void KRRT::tallyItems(const std::function<bool(std::size_t)>& counted) {
+  ProfileCounters& total = context_.counters().front();
+  for (std::size_t i = 0; i < itemCounters_.size(); ++i) {
+    const ProfileCounters& c = itemCounters_[i];
+    if (counted(i)) {
+      total.add(c);
+      continue;
+    }
+    // Superseded: only the time it took, and its steps apart.
+    ProfileCounters time;
+    time.stepSeconds = c.stepSeconds;
+    time.restoreSeconds = c.restoreSeconds;
+    time.drawSeconds = c.drawSeconds;
+    time.validitySeconds = c.validitySeconds;
+    time.busySeconds = c.busySeconds;
+    time.supersededSteps = c.steps;
+    total.add(time);
+  }
+}
+
+Interrupt KRRT::stopWhenSuperseded(std::size_t item, bool& superseded) const {
+  const Interrupt* tMax = context_.interrupt();
+  WorkerPool& pool = context_.pool();
+  return [tMax, &pool, item, &superseded] {
+    if (pool.superseded(item)) return superseded = true;
+    return tMax && (*tMax)();
+  };
+}
+
 KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<double>& u, int steps,
                                        std::uint64_t iteration, int trialSteps, bool stopOnceRejected) {
   Confidence result;
@@ -510,13 +548,14 @@ KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<doubl
   if (!carried) trialNear_.resize(std::max(trialNear_.size(), trials));
   trialNew_.resize(std::max(trialNew_.size(), trials));
   trialValid_.assign(trials, 0);
+  itemCounters_.assign(trials, ProfileCounters{});
   const SeparatedDraw& draw = context_.separatedDraw();
   // Worker 0 is this thread, idle until parallelFor.
   const Overlaps nearOverlaps =
       carried ? Overlaps{} : draw.centreOverlaps(context_.pool().world(0), near.state->world, near.region);
   auto trial = [&](std::size_t t, int worker) {
     const double t0 = nowSeconds();
-    ProfileCounters& counters = context_.counters()[static_cast<std::size_t>(worker)];
+    ProfileCounters& counters = itemCounters_[t];
     // Carried trials start from the node's own copies; fresh ones are drawn into trialNear_.
     const WorldState* start = carried ? &near.particles[t] : &trialNear_[t];
     IPhysicsWorld& world = context_.pool().world(worker);
@@ -525,15 +564,16 @@ KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<doubl
       reference = near.particleTargets[t];
     } else {
       Rng rng(streamSeed(settings_.seed, iteration, t, kTagTrial));
-      counters.refusedDraws += static_cast<std::uint64_t>(
-          draw.sample(world, near.state->world, near.region, nearOverlaps, rng, trialNear_[t]));
+      counters.refusedDraws +=
+          static_cast<std::uint64_t>(draw.sample(world, near.state->world, near.region, nearOverlaps, rng, trialNear_[t]));
       counters.drawSeconds += nowSeconds() - t0;
       // The target may not move away from where this trial placed it.
       reference = trialNear_[t].bodies[static_cast<std::size_t>(target)].pose;
     }
-    const std::uint64_t stepsBefore = counters.steps;
+    bool superseded = false;
+    const Interrupt interrupt = stopWhenSuperseded(t, superseded);
     ControlOutcome o = propagateControl(world, context_.checker(), *start, u, trialSteps, reference, nullptr,
-                                        trialNew_[t], counters, nullptr, Rules::All, context_.interrupt());
+                                        trialNew_[t], counters, nullptr, Rules::All, &interrupt);
     bool valid = o.validity == Validity::Valid && o.steps == trialSteps;
     // A settled free motion's trial runs on while an object still moves (free_motion.h).
     const double rest = (steps - trialSteps) * context_.run().physics.timeStep;
@@ -541,30 +581,31 @@ KRRT::Confidence KRRT::confidenceIndex(const Node& near, const std::vector<doubl
         !freeProbe_.atRest(trialNew_[t], rest)) {
       const WorldState reached = trialNew_[t];
       o = propagateControl(world, context_.checker(), reached, u, steps - trialSteps, reference, nullptr, trialNew_[t],
-                           counters, nullptr, Rules::All, context_.interrupt());
+                           counters, nullptr, Rules::All, &interrupt);
       valid = o.validity == Validity::Valid && o.steps == steps - trialSteps;
     }
-    if (o.validity == Validity::Interrupted) interrupted_ = true;
+    if (o.validity == Validity::Interrupted && !superseded) interrupted_ = true;
     trialValid_[t] = valid ? 1 : 0;
-    counters.trialSteps += counters.steps - stepsBefore;
+    counters.trialSteps += counters.steps;
     counters.busySeconds += nowSeconds() - t0;
   };
+  // The trials that count: all, or with stopOnceRejected those up to the one whose failure put
+  // c > R_threshold out of reach (a worker may have run some past it; they are not counted, so c
+  // and the counters do not depend on the thread count or on timing).
+  std::size_t counted = trials;
   if (!stopOnceRejected) {
     context_.pool().parallelFor(trials, trial);
   } else {
-    // Chunks of a fixed size, not of the thread count, so where the trials stop (and the
-    // counters) do not depend on it.
     int passed = 0;
-    for (std::size_t begin = 0; begin < trials; begin += kTrialChunk) {
-      const std::size_t count = std::min(kTrialChunk, trials - begin);
-      context_.pool().parallelFor(count, [&](std::size_t i, int worker) { trial(begin + i, worker); });
-      for (std::size_t t = begin; t < begin + count; ++t) passed += trialValid_[t];
-      const std::size_t left = trials - begin - count;
-      if (static_cast<double>(passed + left) / n <= settings_.robustnessThreshold) break;
-    }
+    const std::size_t decided = context_.pool().parallelPrefix(trials, trial, [&](std::size_t t) {
+      passed += trialValid_[t];
+      return static_cast<double>(passed + static_cast<int>(trials - t - 1)) / n <= settings_.robustnessThreshold;
+    });
+    if (decided < trials) counted = decided + 1;
   }
+  tallyItems([&](std::size_t t) { return t < counted; });
   int valid = 0;
-  for (std::size_t t = 0; t < trials; ++t) {
+  for (std::size_t t = 0; t < counted; ++t) {
     if (!trialValid_[t]) continue;
     ++valid;
     result.nearTrials.push_back(carried ? &near.particles[t] : &trialNear_[t]);

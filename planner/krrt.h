@@ -205,6 +205,9 @@ class KRRT : public ompl::base::Planner {
     /// first valid one are not; their outcome and distance are stale).
     bool propagated = false;
     bool free = false;  ///< a free motion for the near node's U_E (FreeMotionWatch)
+    /// Its place in the predicted order (WorkerPool::superseded stops it once an earlier one is
+    /// valid); -1 = not ranked.
+    std::size_t rank = static_cast<std::size_t>(-1);
   };
   /// `maxTcpSpeed` (m/s) caps the speed of the p_rand-steered candidates (push samples), as
   /// steeredControl does.
@@ -242,11 +245,17 @@ class KRRT : public ompl::base::Planner {
   /// c = survivors / n.
   /// `trialSteps` (< steps) simulates each trial for that many steps only, and on to `steps` while
   /// an object still moves (settled free motions, free_motion.h). With `stopOnceRejected` the
-  /// trials run in chunks of kTrialChunk and stop once c > R_threshold is out of reach: the
+  /// trials run in index order and stop once c > R_threshold is out of reach: the
   /// edge is rejected either way, and c is then the passed trials so far over n.
+  /// (WorkerPool::parallelPrefix: a worker does not wait for the others between trials.)
+  /// The interrupt of parallelPrefix item `item`'s propagation: T_max, or an earlier item that
+  /// decided the search (then `superseded` is set: not an interrupt by T_max).
+  Interrupt stopWhenSuperseded(std::size_t item, bool& superseded) const;
+  /// Adds itemCounters_ to the context's counters: all of an item `counted` says the search
+  /// used, only the time and ProfileCounters::supersededSteps of the others.
+  void tallyItems(const std::function<bool(std::size_t)>& counted);
   Confidence confidenceIndex(const Node& near, const std::vector<double>& u, int steps,
                              std::uint64_t iteration, int trialSteps = -1, bool stopOnceRejected = false);
-  static constexpr std::size_t kTrialChunk = 4;
   /// Path confidence: the fraction of the n trials whose state at `node` is graspable.
   double graspableFraction(const Node& node) const;
   /// The node nearest `p` by TCP pose distance (evaluated or not).
@@ -333,6 +342,9 @@ class KRRT : public ompl::base::Planner {
   std::vector<WorldState> candidateStates_;
   std::vector<WorldState> trialNear_, trialNew_;
   std::vector<char> trialValid_;
+  /// Per candidate or trial of the current search: its counters, added to the context's by
+  /// tallyItems once the search knows which items it used.
+  std::vector<ProfileCounters> itemCounters_;
   std::vector<char> validationOk_;
   std::function<bool()> stop_;  ///< the termination condition of the running solve()
   /// A propagation of this solve() stopped at T_max (Validity::Interrupted), or plan validation

@@ -450,7 +450,8 @@ json statsJson(const PlanStatistics& s) {
               {"steps", s.steps}, {"trial_steps", s.trialSteps}, {"validity_checks", s.validityChecks},
               {"rejected_by_confidence", s.rejectedByConfidence},
               {"rejected_plans", s.rejectedPlans}, {"no_valid_control", s.noValidControl},
-              {"settled_edges", s.settledEdges}, {"refused_draws", s.refusedDraws}, {"arrangements", s.arrangements},
+              {"settled_edges", s.settledEdges}, {"refused_draws", s.refusedDraws},
+              {"superseded_steps", s.supersededSteps}, {"arrangements", s.arrangements},
               {"open_arrangements", s.openArrangements}, {"start_arrangement_open", s.startArrangementOpen},
               {"engine_step_seconds", s.engineStepSeconds}, {"restore_seconds", s.restoreSeconds},
               {"draw_seconds", s.drawSeconds},
@@ -479,6 +480,8 @@ void readStats(const json& j, PlanStatistics& s) {
   s.settledEdges = settled == j.end() ? 0 : unsignedInteger(*settled, "statistics.settled_edges");
   const auto refused = j.find("refused_draws");  // absent before session 19
   s.refusedDraws = refused == j.end() ? 0 : unsignedInteger(*refused, "statistics.refused_draws");
+  const auto superseded = j.find("superseded_steps");  // absent before session 21
+  s.supersededSteps = superseded == j.end() ? 0 : unsignedInteger(*superseded, "statistics.superseded_steps");
   // Absent before session 17.
   const auto arrangements = j.find("arrangements");
   s.arrangements = arrangements == j.end() ? 0 : unsignedInteger(*arrangements, "statistics.arrangements");

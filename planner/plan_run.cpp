@@ -47,6 +47,7 @@ void fillStats(PlanStatistics& stats, const ProfileCounters& total) {
   stats.trialSteps = total.trialSteps;
   stats.validityChecks = total.validityChecks;
   stats.refusedDraws = total.refusedDraws;
+  stats.supersededSteps = total.supersededSteps;
   stats.engineStepSeconds = total.stepSeconds;
   stats.restoreSeconds = total.restoreSeconds;
   stats.drawSeconds = total.drawSeconds;

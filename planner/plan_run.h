@@ -109,6 +109,9 @@ struct PlanStatistics {
   /// KRRT: draws of trial starts (confidence trials, particles, validation replays) drawn again
   /// because an uncertain object penetrated another body anew (planner/separated_draw.h).
   std::uint64_t refusedDraws = 0;
+  /// KRRT: physics steps of candidates and trials run past the one that decided their search,
+  /// while a worker would otherwise have waited (not in `steps`; their time is in the seconds).
+  std::uint64_t supersededSteps = 0;
   /// KRRT with arrangement_bias: object arrangements the tree reached (the start's included), and
   /// how many of them leave room for the hand at R_goal (approach_clearance 1; 0 when it is off).
   /// 0 / 0 otherwise.

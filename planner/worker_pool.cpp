@@ -21,6 +21,7 @@ WorkerPool::~WorkerPool() {
 
 void WorkerPool::runItems(int worker) {
   for (;;) {
+    if (claimStop_.load()) return;
     const std::size_t item = next_.fetch_add(1);
     if (item >= items_) return;
     try {
@@ -28,6 +29,18 @@ void WorkerPool::runItems(int worker) {
     } catch (...) {
       std::lock_guard<std::mutex> lock(mutex_);
       if (!error_) error_ = std::current_exception();
+      claimStop_.store(true);  // the call rethrows it: nothing after it will be used
+    }
+    if (!decides_) continue;
+    std::lock_guard<std::mutex> lock(mutex_);
+    finished_[item] = 1;
+    while (!error_ && decidedAt_ == items_ && prefix_ < items_ && finished_[prefix_]) {
+      if ((*decides_)(prefix_)) {
+        decidedAt_ = prefix_;
+        decidedItem_.store(prefix_);
+        claimStop_.store(true);
+      }
+      ++prefix_;
     }
   }
 }
@@ -50,16 +63,40 @@ void WorkerPool::workerLoop(int worker) {
 }
 
 void WorkerPool::parallelFor(std::size_t n, const std::function<void(std::size_t, int)>& f) {
+  decidedItem_.store(static_cast<std::size_t>(-1));
   if (n == 0) return;
   if (threads_.empty() || n == 1) {
     for (std::size_t i = 0; i < n; ++i) f(i, 0);
     return;
   }
+  run(n, f, nullptr);
+}
+
+std::size_t WorkerPool::parallelPrefix(std::size_t n, const std::function<void(std::size_t, int)>& f,
+                                       const std::function<bool(std::size_t)>& decides) {
+  decidedItem_.store(static_cast<std::size_t>(-1));  // one at a time: none is ever superseded
+  if (threads_.empty() || n <= 1) {
+    for (std::size_t i = 0; i < n; ++i) {
+      f(i, 0);
+      if (decides(i)) return i;
+    }
+    return n;
+  }
+  return run(n, f, &decides);
+}
+
+std::size_t WorkerPool::run(std::size_t n, const std::function<void(std::size_t, int)>& f,
+                            const std::function<bool(std::size_t)>* decides) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     job_ = &f;
+    decides_ = decides;
     items_ = n;
     next_.store(0);
+    claimStop_.store(false);
+    if (decides) finished_.assign(n, 0);
+    prefix_ = 0;
+    decidedAt_ = n;
     active_ = static_cast<int>(threads_.size());
     error_ = nullptr;
     ++generation_;
@@ -69,7 +106,9 @@ void WorkerPool::parallelFor(std::size_t n, const std::function<void(std::size_t
   std::unique_lock<std::mutex> lock(mutex_);
   done_.wait(lock, [&] { return active_ == 0; });
   job_ = nullptr;
+  decides_ = nullptr;
   if (error_) std::rethrow_exception(error_);
+  return decidedAt_;
 }
 
 }  // namespace kpmp

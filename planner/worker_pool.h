@@ -34,7 +34,24 @@ class WorkerPool {
   /// Runs f(item, worker) for every item; rethrows the first exception a worker threw.
   void parallelFor(std::size_t n, const std::function<void(std::size_t, int)>& f);
 
+  /// An ordered search: runs f(item, worker) on items claimed in index order until `decides`
+  /// says an item settles the outcome. Each time the run of finished items [0, p) grows,
+  /// decides(i) is called for every item i that joined it, in index order, one call at a time
+  /// (under the pool's lock: it must not use the pool). Once it returns true no further item is
+  /// claimed; items already running finish before this returns. Returns that deciding item, or
+  /// n if none decided. The caller may use the results of [0, returned] only: that set is the
+  /// same for every number of workers, while which items past it also ran is not (a worker
+  /// that finishes early goes on to the next item instead of waiting for a batch to end).
+  std::size_t parallelPrefix(std::size_t n, const std::function<void(std::size_t, int)>& f,
+                             const std::function<bool(std::size_t)>& decides);
+  /// Inside parallelPrefix's f: an earlier item has decided, so this item's result will not be
+  /// used and it may stop (false in parallelFor, and before any item decided).
+  bool superseded(std::size_t item) const { return decidedItem_.load(std::memory_order_relaxed) < item; }
+
  private:
+  /// Both calls on the workers: decides null for parallelFor. Returns parallelPrefix's result.
+  std::size_t run(std::size_t n, const std::function<void(std::size_t, int)>& f,
+                  const std::function<bool(std::size_t)>* decides);
   void workerLoop(int worker);
   void runItems(int worker);
 
@@ -45,6 +62,13 @@ class WorkerPool {
   const std::function<void(std::size_t, int)>* job_ = nullptr;
   std::size_t items_ = 0;
   std::atomic<std::size_t> next_{0};
+  // parallelPrefix's state (decides_ null in parallelFor), guarded by mutex_ but claimStop_.
+  const std::function<bool(std::size_t)>* decides_ = nullptr;
+  std::vector<char> finished_;
+  std::size_t prefix_ = 0;
+  std::size_t decidedAt_ = 0;
+  std::atomic<bool> claimStop_{false};
+  std::atomic<std::size_t> decidedItem_{static_cast<std::size_t>(-1)};  ///< decidedAt_, for superseded()
   int active_ = 0;
   std::uint64_t generation_ = 0;
   bool stop_ = false;

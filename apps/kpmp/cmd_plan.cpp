@@ -54,12 +54,16 @@ void printProfile(const Plan& plan) {
   if (s.drawSeconds > 0) std::printf("  start draws  %8.3f s  %5.1f %%\n", s.drawSeconds, pct(s.drawSeconds));
   const double other = busy - s.engineStepSeconds - s.restoreSeconds - s.validitySeconds - s.drawSeconds;
   std::printf("  other        %8.3f s  %5.1f %%\n", other > 0 ? other : 0.0, pct(other > 0 ? other : 0.0));
-  std::printf("  %.0f propagations/s, %.0f steps/s, %.2f us per step\n", s.propagations / wall, s.steps / wall,
-              s.steps ? 1e6 * s.engineStepSeconds / s.steps : 0.0);
+  const double allSteps = static_cast<double>(s.steps + s.supersededSteps);  // the step time covers both
+  std::printf("  %.0f propagations/s, %.0f steps/s, %.2f us per step\n", s.propagations / wall, allSteps / wall,
+              allSteps > 0 ? 1e6 * s.engineStepSeconds / allSteps : 0.0);
   if (plan.plannerType == "krrt" && s.steps > 0)
     std::printf("  physics steps: %llu in confidence trials (%.1f %%), %llu in control candidates and plan replays\n",
                 static_cast<unsigned long long>(s.trialSteps), 100.0 * static_cast<double>(s.trialSteps) / s.steps,
                 static_cast<unsigned long long>(s.steps - s.trialSteps));
+  if (s.supersededSteps > 0)
+    std::printf("  and %llu steps of candidates and trials a worker ran on while another decided the search\n",
+                static_cast<unsigned long long>(s.supersededSteps));
   std::printf("  rejections per step:");
   if (s.rejections.empty()) std::printf(" none");
   for (const auto& [reason, n] : s.rejections) std::printf(" %s=%llu", reason.c_str(), static_cast<unsigned long long>(n));

@@ -14,6 +14,7 @@ kpmp_add_test(planner_tests
     krrt_test.cpp
     plan_io_test.cpp
     execute_test.cpp
+    worker_pool_test.cpp
   LIBS kpmp::planner kpmp_test_support)
 
 if(TARGET kpmp::engines AND TARGET kpmp::knowledge)

@@ -301,16 +301,17 @@ TEST_CASE("predicted candidates: the first valid control in predicted order is c
       if (chosen < 0) continue;
       REQUIRE(rank < order.size());
       CHECK(c[static_cast<std::size_t>(chosen)].outcome.validity == Validity::Valid);
-      // Past the chosen one's batch of `threads` candidates, nothing was propagated.
-      const std::size_t batchEnd = (rank / static_cast<std::size_t>(threads) + 1) * static_cast<std::size_t>(threads);
-      for (std::size_t r = batchEnd; r < order.size(); ++r) {
-        CHECK_FALSE(c[static_cast<std::size_t>(order[r].second)].propagated);
-        ++unpropagated;
-      }
+      // On one thread nothing past the chosen one was propagated; on more, a worker may have
+      // started later ones while an earlier one ran (they do not change the choice).
+      if (threads == 1)
+        for (std::size_t r = rank + 1; r < order.size(); ++r) {
+          CHECK_FALSE(c[static_cast<std::size_t>(order[r].second)].propagated);
+          ++unpropagated;
+        }
     }
     // The scene exercised both paths: collisions ranked first, and work saved.
     CHECK(skippedInvalid > 0);
-    CHECK(unpropagated > 0);
+    if (threads == 1) CHECK(unpropagated > 0);
   }
 }
 
