@@ -145,13 +145,21 @@ def fmt_rate(k, n):
     return "%.0f%% [%.0f, %.0f] (%d/%d)" % (100 * k / n, 100 * lo, 100 * hi, k, n)
 
 
+def publish(tmp, path):
+    """Renames tmp to path with the mode a new file gets (mkstemp makes it 0600)."""
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o666 & ~umask)
+    os.replace(tmp, path)
+
+
 def save(fig, path):
     # Atomic: a reader never sees a half-written PNG.
     d = os.path.dirname(path) or "."
     fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path), suffix=".png", dir=d)
     os.close(fd)
     fig.savefig(tmp, dpi=120, bbox_inches="tight")
-    os.replace(tmp, path)
+    publish(tmp, path)
 
 
 def yerr(k, n):
@@ -498,7 +506,7 @@ def main():
     fd, tmp = tempfile.mkstemp(prefix=".summary", suffix=".md", dir=args.out)
     with os.fdopen(fd, "w") as f:
         f.write("\n".join(md) + "\n")
-    os.replace(tmp, path)
+    publish(tmp, path)
     print("wrote %s and plots in %s" % (path, args.out))
 
 

@@ -458,9 +458,12 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
           ok = parseNumber(v, r.planControls);
         else if (col == "plan_duration")
           ok = parseNumber(v, r.planDuration) && r.planDuration >= 0.0;
-        else if (col == "inputs_hash")
+        else if (col == "inputs_hash") {
+          // 16 hex digits as written (FNV-1a), or empty: --resume compares it as text.
           r.inputsHash = v;
-        else if (col == "wall_time")
+          expected = "16 hexadecimal digits or nothing";
+          ok = v.empty() || (v.size() == 16 && v.find_first_not_of("0123456789abcdef") == std::string::npos);
+        } else if (col == "wall_time")
           ok = parseNumber(v, r.wallTime) && r.wallTime >= 0.0;
         else if (col == "error")
           r.error = v;
@@ -531,6 +534,9 @@ CsvContents readResultsCsv(const std::vector<std::string>& paths) {
       out.rows.push_back(std::move(r));
       out.origins.push_back(CsvRowOrigin{path, lineNo, line});
     }
+    // kpmp writes the header when it creates the file: one without it is not a results CSV.
+    if (header.empty() && !out.tornTail)
+      throw Error(Diagnostic{path, 0, 0, "", "is empty: not a kpmp results CSV (a sweep writes its header line first)"});
   }
   return out;
 }

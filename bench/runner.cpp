@@ -839,9 +839,12 @@ ReportOutcome writeReports(const SweepSpec& sweep, const std::string& outDir,
   for (const auto& entry : fs::directory_iterator(outDir)) {
     const auto name = entry.path().filename().string();
     // Not only regular files: a FIFO named results.csv is refused when read, not passed over.
-    if (!entry.is_directory() && name.rfind("results", 0) == 0 &&
-        entry.path().extension() == ".csv")
-      csvs.push_back(entry.path().string());
+    if (name.rfind("results", 0) != 0 || entry.path().extension() != ".csv") continue;
+    if (entry.is_directory())
+      throw Error(Diagnostic{entry.path().string(), 0, 0, "--out",
+                             "is a directory, but the reports read the results CSVs (results*.csv) here: remove it "
+                             "or choose another --out"});
+    csvs.push_back(entry.path().string());
   }
   std::sort(csvs.begin(), csvs.end());
   if (csvs.empty()) throw Error(Diagnostic{outDir, 0, 0, "--out", "no results*.csv to report on"});

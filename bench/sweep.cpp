@@ -177,6 +177,11 @@ class Parser {
       error(node, key, "must not contain '/' or blanks: '" + out + "'");
       return false;
     }
+    // It becomes part of log file names: "." and ".." made logs/.....scenario1.ode.log, hidden.
+    if (!out.empty() && out.front() == '.') {
+      error(node, key, "must not start with '.': '" + out + "' (it names the OMPL log files, which would be hidden)");
+      return false;
+    }
     return true;
   }
 

@@ -17,4 +17,10 @@ constexpr std::uintmax_t kMaxInputFileBytes = 256u * 1024u * 1024u;
 /// larger than 256 MB"); empty when it can be read.
 std::string inputFileProblem(const std::string& path);
 
+/// Why a name read from an input file (an object's, a link's, a joint's) cannot be used, or empty:
+/// a name is printed, written into plan files and CSVs and made an IRI, so a NUL would cut it
+/// short, a newline split a report line, an escape sequence recolour the terminal. Returns "holds
+/// the control character U+001B (at byte 5); names are printable text" for C0, DEL and C1 codes.
+std::string controlCharacterProblem(const std::string& name);
+
 }  // namespace kpmp

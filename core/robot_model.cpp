@@ -48,14 +48,17 @@ std::string elementsOnly(std::string xml) {
   return xml;
 }
 
-// urdfdom keeps no line numbers: the line of `<tag ... name="NAME"` in the text, or 0.
-int elementLine(const std::string& raw, const std::string& tag, const std::string& name) {
+// urdfdom keeps no line numbers: the line of `<tag ... name="NAME"` in the text, or 0. With
+// `prefix`, of the first such element whose name starts with NAME (a name written with a
+// character reference, &#27;, is matched by its part before it).
+int elementLine(const std::string& raw, const std::string& tag, const std::string& name, bool prefix = false) {
   const std::string xml = elementsOnly(raw);
   for (std::size_t at = xml.find("<" + tag); at != std::string::npos; at = xml.find("<" + tag, at + 1)) {
     const std::size_t end = xml.find('>', at);
     const std::string element = xml.substr(at, end == std::string::npos ? std::string::npos : end - at);
-    if (element.find("name=\"" + name + "\"") != std::string::npos ||
-        element.find("name='" + name + "'") != std::string::npos)
+    const std::string close = prefix ? "" : "\"", closeSingle = prefix ? "" : "'";
+    if (element.find("name=\"" + name + close) != std::string::npos ||
+        element.find("name='" + name + closeSingle) != std::string::npos)
       return 1 + static_cast<int>(std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
   }
   return 0;
@@ -70,6 +73,23 @@ constexpr double kMaxJointOffset = 100.0;
 constexpr double kMinMovingLinkMass = 1e-3;
 constexpr double kMaxMovingLinkMass = 1e4;
 constexpr double kMinMovingLinkInertia = 1e-9;
+// m: a link's radius of gyration (sqrt(moment / mass)) beyond this is a unit error, not a part.
+constexpr double kMaxInertiaRadius = 10.0;
+
+// The line of the element whose name holds a control character (written there as &#NN; or raw).
+int nameLine(const std::string& xml, const std::string& tag, const std::string& name) {
+  if (const int line = elementLine(xml, tag, name)) return line;
+  std::size_t clean = 0;
+  while (clean < name.size() && static_cast<unsigned char>(name[clean]) >= 0x20 && name[clean] != 0x7F) ++clean;
+  return elementLine(xml, tag, name.substr(0, clean), true);
+}
+
+// A name with its control characters shown as '?', for the message that refuses it.
+std::string printableName(std::string name) {
+  for (char& c : name)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) c = '?';
+  return name;
+}
 
 // urdfdom reports why it rejected a file only through console_bridge. While we parse, collect
 // those messages so the Error can carry them; on success, pass warnings on to whoever was
@@ -284,10 +304,15 @@ std::shared_ptr<const RobotModel> RobotModel::fromUrdfString(const std::string& 
     const urdf::Link& ul = *e.link;
     Link link;
     link.name = ul.name;
+    // Link and joint names are printed (kpmp check's body table, errors) and written to plans.
+    if (const std::string bad = controlCharacterProblem(ul.name); !bad.empty())
+      fail(sourceName, "the name of link '" + printableName(ul.name) + "' " + bad, nameLine(xml, "link", ul.name));
     if (e.joint) {
       const urdf::Joint& uj = *e.joint;
       Joint joint;
       joint.name = uj.name;
+      if (const std::string bad = controlCharacterProblem(uj.name); !bad.empty())
+        fail(sourceName, "the name of joint '" + printableName(uj.name) + "' " + bad, nameLine(xml, "joint", uj.name));
       joint.type = toJointType(uj, sourceName);
       joint.parentLink = model->findLink(uj.parent_link_name);
       if (joint.parentLink < 0)
@@ -388,6 +413,15 @@ std::shared_ptr<const RobotModel> RobotModel::fromUrdfString(const std::string& 
           std::ostringstream m;
           m << "link '" << ul.name << "': inertia is not positive semi-definite (principal moments "
             << moments.x() << ", " << moments.y() << ", " << moments.z() << " kg m^2)";
+          fail(sourceName, m.str(), elementLine(xml, "link", ul.name));
+        }
+        // No part of a robot has a moment beyond its mass at 10 m from its centre: 1e30 kg m^2
+        // on a 1 kg link passed and blew Bullet up at the first push.
+        if (moments.maxCoeff() > kMaxInertiaRadius * kMaxInertiaRadius * inertial.mass) {
+          std::ostringstream m;
+          m << "link '" << ul.name << "': a principal moment of inertia of " << moments.maxCoeff() << " kg m^2 for "
+            << inertial.mass << " kg is its mass at " << std::sqrt(moments.maxCoeff() / inertial.mass)
+            << " m from its centre; kpmp accepts up to " << kMaxInertiaRadius << " m (check the units of <inertia>)";
           fail(sourceName, m.str(), elementLine(xml, "link", ul.name));
         }
       }

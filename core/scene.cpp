@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "core/decimal.h"
+#include "core/input_file.h"
 #include "core/scene_validation.h"
 #include "core/yaml_util.h"
 
@@ -59,6 +60,8 @@ using detail::kRestTolerance;
 using Vec2 = Eigen::Vector2d;
 
 std::string fmt(double value, int digits = 4) {
+  // 1e300 in fixed notation is 301 digits of noise.
+  if (!std::isfinite(value) || std::abs(value) >= 1e9) return formatGeneral(value);
   if (std::abs(value) < 0.5 * std::pow(10.0, -digits)) value = 0.0;  // no "-0.0000"
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
@@ -122,25 +125,15 @@ class Checker {
     out_.push_back(std::move(d));
   }
 
+  // Coulomb coefficients of real surfaces stay below about 2 (rubber on rubber); beyond 10 a
+  // value is a typo, and 1e300 squared in the engines' friction cones overflows.
+  static constexpr double kMaxFriction = 10.0;
+  static bool frictionOk(double mu) { return std::isfinite(mu) && mu >= 0.0 && mu <= kMaxFriction; }
+
   static std::string objectKey(std::size_t i) { return "objects[" + std::to_string(i) + "]"; }
 
-  // A name is printed, written into plan files and CSVs and made an IRI: a NUL would cut it short,
-  // a newline split a report line, an escape sequence recolour the terminal. YAML's escapes
-  // ("a\0b", "a\nb", "a\e[31m") put them past the stream's own check.
-  static std::string controlCharacter(const std::string& name) {
-    for (std::size_t i = 0; i < name.size(); ++i) {
-      const auto c = static_cast<unsigned char>(name[i]);
-      const bool c1 = c == 0xC2 && i + 1 < name.size() && static_cast<unsigned char>(name[i + 1]) >= 0x80 &&
-                      static_cast<unsigned char>(name[i + 1]) <= 0x9F;
-      if (c < 0x20 || c == 0x7F || c1) {
-        char code[16];
-        std::snprintf(code, sizeof code, "U+%04X", c1 ? static_cast<unsigned char>(name[i + 1]) : c);
-        return std::string("holds the control character ") + code + " (at byte " + std::to_string(i + 1) +
-               "); names are printable text";
-      }
-    }
-    return {};
-  }
+  // YAML's escapes ("a\0b", "a\nb", "a\e[31m") put control characters past the stream's own check.
+  static std::string controlCharacter(const std::string& name) { return controlCharacterProblem(name); }
 
   void checkName() {
     if (scene_.name.empty() && !broken("name")) add("name", "the scene needs a non-empty name");
@@ -168,8 +161,8 @@ class Checker {
                               fmt(t.pose.rpy().x()) + ", " + fmt(t.pose.rpy().y()) + ", " +
                               fmt(t.pose.rpy().z()) + "]");
     }
-    if (!broken("table.friction") && !(std::isfinite(t.friction) && t.friction >= 0.0))
-      add("table.friction", "friction must be a finite number >= 0, got " + fmt(t.friction));
+    if (!broken("table.friction") && !frictionOk(t.friction))
+      add("table.friction", "friction must be a number in [0, " + formatGeneral(kMaxFriction) + "], got " + fmt(t.friction));
   }
 
   bool tableUsable() const {
@@ -252,9 +245,9 @@ class Checker {
       // A fixed object's mass is not used (it never moves); a negative one is a slip all the same.
       if (o.role == BodyRole::Fixed && !broken(key + ".mass") && !(std::isfinite(o.mass) && o.mass >= 0.0))
         add(key + ".mass", "mass of fixed object '" + o.name + "' must be >= 0 (kg; it is not used: fixed objects do not move), got " + fmt(o.mass));
-      if (!broken(key + ".friction") && !(std::isfinite(o.friction) && o.friction >= 0.0))
+      if (!broken(key + ".friction") && !frictionOk(o.friction))
         add(key + ".friction",
-            "friction of '" + o.name + "' must be a finite number >= 0, got " + fmt(o.friction));
+            "friction of '" + o.name + "' must be a number in [0, " + formatGeneral(kMaxFriction) + "], got " + fmt(o.friction));
       if (!broken(key + ".restitution") &&
           !(std::isfinite(o.restitution) && o.restitution >= 0.0 && o.restitution <= 1.0))
         add(key + ".restitution",
@@ -372,8 +365,8 @@ class Checker {
       add("robot.base_pose", "base pose must be finite");
     else if (!broken("robot.base_pose") && !coordinateInRange(r.basePose))
       add("robot.base_pose", "base position beyond " + formatGeneral(kMaxCoordinate) + " m from the origin");
-    if (!broken("robot.friction") && !(std::isfinite(r.friction) && r.friction >= 0.0))
-      add("robot.friction", "friction must be a finite number >= 0, got " + fmt(r.friction));
+    if (!broken("robot.friction") && !frictionOk(r.friction))
+      add("robot.friction", "friction must be a number in [0, " + formatGeneral(kMaxFriction) + "], got " + fmt(r.friction));
     if (!broken("robot.gripper_opening") &&
         !(std::isfinite(r.gripperOpening) && r.gripperOpening >= 0.0))
       add("robot.gripper_opening",
@@ -410,6 +403,25 @@ class Checker {
         add("robot.end_effector", "end-effector frame '" + r.endEffector + "' does not move with the last arm joint '" +
                                       model->joints()[static_cast<std::size_t>(model->armJoints().back())].name +
                                       "'; name the gripper's frame (e.g. its TCP link)");
+      // R_goal holds the target between the fingers along the frame's y axis (goal_region.h):
+      // fingers that slide along another axis would close beside it, and plans would look fine.
+      const std::vector<double> zero(model->dof(), 0.0);
+      const Pose tcp = model->linkPose(model->findLink(r.endEffector), Pose(), zero);
+      const Vec3 closing = tcp.rotation().col(1);
+      for (const int f : model->fingerJoints()) {
+        if (!belowLast) break;
+        const Joint& j = model->joints()[static_cast<std::size_t>(f)];
+        const Vec3 axis = model->linkPose(j.childLink, Pose(), zero).rotation() * j.axis;
+        if (std::abs(axis.dot(closing)) < std::cos(5.0 * kPi / 180.0)) {
+          const Vec3 local = tcp.rotation().transpose() * axis;
+          add("robot.end_effector", "finger joint '" + j.name + "' slides along (" + fmt(local.x(), 3) + ", " +
+                                        fmt(local.y(), 3) + ", " + fmt(local.z(), 3) + ") in the end-effector frame '" +
+                                        r.endEffector +
+                                        "'; kpmp's grasp closes the fingers along that frame's y axis: name a frame "
+                                        "whose y axis the fingers slide along");
+          break;
+        }
+      }
     }
 
     if (!broken("robot.initial_joints")) {

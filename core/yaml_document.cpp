@@ -91,6 +91,23 @@ std::string overlongKeyHint(const std::string& text, int line) {
   return {};
 }
 
+// yaml-cpp reports a tab in indentation as "illegal map value" or "end of map not found": name
+// the tab, at the first line up to the error's that indents with one.
+std::string tabIndentHint(const std::string& text, int errorLine) {
+  int line = 1;
+  for (std::size_t start = 0; start < text.size() && line <= errorLine + 1; ++line) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    std::size_t i = start;
+    while (i < end && (text[i] == ' ' || text[i] == '\t')) ++i;
+    const bool content = i < end && text[i] != '#' && text[i] != '\r';
+    if (content && text.find('\t', start) < i)
+      return " (line " + std::to_string(line) + " indents with a tab; YAML indents with spaces only)";
+    start = end + 1;
+  }
+  return {};
+}
+
 }  // namespace
 
 YAML::Node parseSingleYamlDocument(const std::string& text, const std::string& file,
@@ -121,7 +138,7 @@ YAML::Node parseSingleYamlDocument(const std::string& text, const std::string& f
     return doc;
   } catch (const YAML::Exception& e) {
     const auto at = detail::toLocation(e.mark);
-    problems.push_back(Diagnostic{file, at.line, at.column, "", "YAML syntax error: " + e.msg + overlongKeyHint(text, at.line)});
+    problems.push_back(Diagnostic{file, at.line, at.column, "", "YAML syntax error: " + e.msg + overlongKeyHint(text, at.line) + tabIndentHint(text, at.line)});
     return YAML::Node();
   }
 }

@@ -110,8 +110,10 @@ Location Reader::locate(const std::string& key) const {
 }
 
 bool Reader::broken(const std::string& key) const {
+  // Broken at the key or below it, or above it: under an object entry that is not a mapping,
+  // every field keeps its default, and checking those only added errors of values never written.
   return std::any_of(brokenKeys_.begin(), brokenKeys_.end(),
-                     [&](const std::string& b) { return keyCovers(key, b); });
+                     [&](const std::string& b) { return keyCovers(key, b) || keyCovers(b, key); });
 }
 
 std::string Reader::resolvePath(const std::string& relativeOrAbsolute) const {

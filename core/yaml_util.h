@@ -60,7 +60,7 @@ class Reader {
   void remember(const std::string& key, Location at);
   /// Location of the key or, failing that, of its nearest recorded ancestor.
   Location locate(const std::string& key) const;
-  /// True when a parse error was reported at `key` or anywhere below it.
+  /// True when a parse error was reported at `key`, anywhere below it, or above it.
   bool broken(const std::string& key) const;
 
   /// Absolute, lexically normalised path of `relativeOrAbsolute` taken from this file's folder.

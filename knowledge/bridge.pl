@@ -263,27 +263,51 @@ bridge_clauses_hash(Hash) :-
 
 %   Rules run inside kpmp: halt/0,1 there would end kpmp with the rule's status and no message.
 %   While a rules file loads or runs, halt is cancelled (it then fails) and reported afterwards.
-:- dynamic halt_requested/0.
+%   The guard is a fact, not a global variable (those are per thread): a halt from a thread the
+%   rules started is cancelled too.
+:- dynamic halt_requested/0, halt_guarded/0, forbidden_called/1.
 
 halt_guard :-
-    (   nb_current(kpmp_guard_halt, true)
+    (   halt_guarded
     ->  assertz(halt_requested),
         cancel_halt('a kpmp rules file called halt')
     ;   true
     ).
 
 %   guarded(+Rules, :Goal): Goal with halt cancelled; succeeds or fails as Goal does, and throws
-%   kpmp_failed if Goal tried to halt.
+%   kpmp_failed if Goal tried to halt or called a predicate forbidden_in_rules/1 names (even if
+%   it caught the error that call raised).
 guarded(Rules, Goal) :-
     retractall(halt_requested),
-    setup_call_cleanup(nb_setval(kpmp_guard_halt, true),
+    retractall(forbidden_called(_)),
+    setup_call_cleanup(assertz(halt_guarded),
                        ( catch(Goal, E, true) -> Ok = true ; Ok = false ),
-                       nb_setval(kpmp_guard_halt, false)),
+                       retract(halt_guarded)),
     (   halt_requested
     ->  fail_with(Rules, 0, "the rules called halt/0,1; a rules file may not end kpmp", [])
+    ;   forbidden_called(PI)
+    ->  fail_with(Rules, 0, "the rules called ~w; a rules file may not end or signal kpmp's threads", [PI])
     ;   nonvar(E) -> throw(E)
     ;   Ok == true
     ).
+
+%   Called on kpmp's own thread, these end it (thread_exit/1: kpmp crashed in the query that
+%   ran the rule) or run any goal there (thread_signal/2, e.g. thread_exit from a helper).
+%   Each rules module gets its own definitions of them that refuse the call.
+forbidden_in_rules(thread_exit(_)).
+forbidden_in_rules(thread_signal(_, _)).
+
+forbid_in_module(Module) :-
+    forall(forbidden_in_rules(Head),
+           (   functor(Head, Name, Arity),
+               Module:redefine_system_predicate(Head),
+               assertz(Module:(Head :- kpmp_bridge:forbidden_call(Name/Arity)))
+           )).
+
+forbidden_call(PI) :-
+    assertz(forbidden_called(PI)),
+    throw(error(permission_error(call, procedure, PI),
+                context(_, 'a kpmp rules file may not end or signal kpmp\'s threads'))).
 
 %!  kpmp_reason(+Request, -Result) is det.
 %
@@ -506,6 +530,7 @@ load_rules(Rules, TimeLimit, Module) :-
     % non-module file into a second module, and would skip a file it considers loaded. The
     % name keeps the file's directory, so relative use_module/1 directives in it still work.
     format(atom(SourceId), '~w#~d', [Rules, N]),
+    forbid_in_module(Module),
     % Its directives run now: the rule time limit and the halt guard cover them too.
     guarded(Rules,
             with_capture(Rules,

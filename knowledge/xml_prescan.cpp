@@ -115,7 +115,7 @@ void checkEntityExpansion(const std::string& path, const std::string& key) {
   std::size_t counted = 0;
   for (std::size_t at = text.find("<!ENTITY", open); at != std::string::npos && at < close;
        at = text.find("<!ENTITY", at + 1)) {
-    // <!ENTITY [% ] name "value"> or 'value'; external (SYSTEM / PUBLIC) ones have no value here.
+    // <!ENTITY [% ] name "value"> or 'value'; external (SYSTEM / PUBLIC) ones are refused.
     std::size_t i = at + 8;
     if (i >= close || !isSpace(text[i])) continue;
     while (i < close && isSpace(text[i])) ++i;
@@ -130,6 +130,18 @@ void checkEntityExpansion(const std::string& path, const std::string& key) {
     if (i == nameBegin || i >= close || !isSpace(text[i])) continue;
     const std::string name = text.substr(nameBegin, i - nameBegin);
     while (i < close && isSpace(text[i])) ++i;
+    // An external entity is a file (or device, or FIFO) the parser would read, and a parameter
+    // one is read as part of the DTD: /dev/zero grew kpmp by 512 MB, a FIFO blocked it.
+    if (text.compare(i, 6, "SYSTEM") == 0 || text.compare(i, 6, "PUBLIC") == 0) {
+      Diagnostic d;
+      d.file = path;
+      d.line = line + static_cast<int>(std::count(text.begin() + static_cast<std::ptrdiff_t>(counted),
+                                                  text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+      d.key = key;
+      d.message = std::string("the XML entity '") + (parameter ? "%" : "") + name + "' is external (" +
+                  text.substr(i, 6) + "); kpmp reads only the file itself: write the entity's text in place";
+      throw Error(d);
+    }
     if (i >= close || (text[i] != '"' && text[i] != '\'')) continue;
     const std::size_t valueEnd = text.find(text[i], i + 1);
     if (valueEnd == std::string::npos || valueEnd > close) continue;

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 
 #include <iostream>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -34,6 +35,21 @@ int main(int argc, char** argv) {
 #ifdef KPMP_CLI_BENCH
   add(&kpmp::cli::addBenchCommand);
 #endif
+
+  // CLI11 says only "A subcommand is required" for a misspelt one.
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    for (const auto& [sub, run] : commands) {
+      known = known || sub->check_name(argv[1]);
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::cerr << "error: <command line>: unknown command '" << argv[1] << "'; kpmp's commands are " << names
+                << " (kpmp --help)\n";
+      return kpmp::kExitBadInput;
+    }
+  }
 
   try {
     app.parse(argc, argv);

@@ -347,6 +347,31 @@ Diagnostic refusal(const std::string& path) {
 }
 }  // namespace
 
+TEST_CASE("an empty results CSV or a malformed inputs hash is an error, not zero rows or a hash never matched",
+          "[bench][csv]") {
+  TempDir dir;
+  const auto empty = dir.file("results.csv");
+  { std::ofstream out(empty); }
+  CHECK_THAT(refusal(empty).message, Catch::Contains("is empty"));
+  const auto path = dir.file("hash.csv");
+  const auto header = csvHeader(kEngines);
+  RunResult r = sampleResult(0, "a");
+  r.inputsHash = "zzzz";
+  {
+    CsvAppender csv(path, header);
+    csv.append(r);
+  }
+  const Diagnostic d = refusal(path);
+  CHECK(d.line == 2);
+  CHECK(d.key == "inputs_hash");
+  r.inputsHash = "0123456789abcdef";
+  {
+    CsvAppender csv(dir.file("good.csv"), header);
+    csv.append(r);
+  }
+  CHECK(readResultsCsv({dir.file("good.csv")}).rows.front().inputsHash == "0123456789abcdef");
+}
+
 TEST_CASE("nan or inf or a negative time or count in a hand-edited results CSV is an error naming line and column",
           "[bench][csv]") {
   for (const auto& [col, bad] : std::vector<std::pair<std::string, std::string>>{

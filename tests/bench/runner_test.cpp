@@ -423,6 +423,17 @@ TEST_CASE("an output directory whose logs or work entry is a file is refused bef
   }
 }
 
+TEST_CASE("a directory named like a results CSV is refused by the reports, not passed over", "[bench][runner]") {
+  BrokenSweep s;
+  std::filesystem::create_directories(s.dir.file("out/results.csv"));
+  try {
+    writeReports(s.sweep, s.dir.file("out"), ReportOptions{});
+    FAIL("a results.csv directory was passed over");
+  } catch (const Error& e) {
+    CHECK_THAT(e.diagnostics().front().message, Catch::Contains("is a directory"));
+  }
+}
+
 TEST_CASE("a benchmark.db that is a directory is refused before any run", "[bench][runner]") {
   BrokenSweep s;
   RunContext context(builtinEngines());

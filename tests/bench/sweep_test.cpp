@@ -382,6 +382,11 @@ TEST_CASE("sweep and experiment names with control characters are refused", "[be
       CHECK(findDiagnostic(ds, "name", 1));
     }
   }
+  SECTION("a name starting with a dot would hide its OMPL log files") {
+    CHECK(findDiagnostic(f.errors("name: ..\n" + rest), "name", 1));
+    const auto ds = f.errors(kMinimal + "experiments:\n  - name: .\n");
+    CHECK_THAT(messageAt(ds, "experiments[0].name", 7), Catch::Contains("must not start with '.'"));
+  }
   SECTION("CSV metacharacters are quoted, not refused") {
     CHECK_NOTHROW(f.parse(kMinimal + "experiments:\n  - name: \"a,b\\\"c\"\n"));
   }

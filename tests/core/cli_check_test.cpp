@@ -40,10 +40,16 @@ std::string quote(const std::string& s) {
   return q + "'";
 }
 
+Result runCommand(const std::string& arguments);
+
 Result runCheck(const std::vector<std::string>& files) {
-  std::string command = quote(cliPath()) + " check";
-  for (const auto& f : files) command += " " + quote(f);
-  command += " 2>&1";
+  std::string arguments = "check";
+  for (const auto& f : files) arguments += " " + quote(f);
+  return runCommand(arguments);
+}
+
+Result runCommand(const std::string& arguments) {
+  const std::string command = quote(cliPath()) + " " + arguments + " 2>&1";
   Result r;
   FILE* pipe = ::popen(command.c_str(), "r");
   REQUIRE(pipe);
@@ -203,6 +209,13 @@ TEST_CASE("kpmp check prints a huge static base mass in exponent form", "[cli]")
   CHECK(r.exitCode == 0);
   CHECK(r.output.find("total mass 1e+300 kg") != std::string::npos);
   CHECK(r.output.size() < 1000);
+}
+
+TEST_CASE("an unknown command is bad input that names it and the commands there are", "[cli]") {
+  const Result r = runCommand("frobnicate x.yaml");
+  INFO(r.output);
+  CHECK(r.exitCode == 2);
+  CHECK_THAT(r.output, Catch::Contains("unknown command 'frobnicate'") && Catch::Contains("check"));
 }
 
 TEST_CASE("kpmp check on a missing file is bad input", "[cli]") {

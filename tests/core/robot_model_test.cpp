@@ -486,6 +486,23 @@ TEST_CASE("URDFs no engine can simulate are rejected at the link or joint's line
   CHECK(lineOf(urdf(inertial("1", "0"), "0 0 0.1")) == 7);
   CHECK_THAT(messageOf(urdf(inertial("1", "0"), "0 0 0.1")), Catch::Contains("principal moment"));
   CHECK(lineOf(urdf(inertial("0.001", "1e-9"), "0 0 0.1")) == -1);  // a gram, the smallest allowed
+  // 1e30 kg m^2 on 1 kg passed every check and blew Bullet up at the first push: a moment is at
+  // most the mass at 10 m.
+  CHECK(lineOf(urdf(inertial("1", "1e30"), "0 0 0.1")) == 7);
+  CHECK_THAT(messageOf(urdf(inertial("1", "1e30"), "0 0 0.1")), Catch::Contains("units of <inertia>"));
+  CHECK(lineOf(urdf(inertial("1", "100"), "0 0 0.1")) == -1);  // 10 m, the largest allowed
+  // Names are printed and written to plans: a control character (written as a character
+  // reference) is refused at its element's line.
+  {
+    std::string xml = urdf(good, "0 0 0.1");
+    xml.replace(xml.find("name='arm'>"), 11, "name='ar&#27;[31mm'>");
+    xml.replace(xml.find("child link='arm'"), 16, "child link='ar&#27;[31mm'");
+    CHECK(lineOf(xml) == 7);
+    CHECK_THAT(messageOf(xml), Catch::Contains("control character U+001B"));
+    std::string joint = urdf(good, "0 0 0.1");
+    joint.replace(joint.find("name='j1'"), 9, "name='j&#10;1'");
+    CHECK(lineOf(joint) == 3);
+  }
   // A moving joint with a zero effort or velocity limit (URDF's default for a left-out one):
   // ODE and Bullet refused it only when a world was built, so kpmp check passed it.
   auto withLimit = [&](const std::string& limit) {

@@ -6,6 +6,7 @@
 #include "tests/core/bad_corpus.h"
 
 #include <algorithm>
+#include <iterator>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -270,6 +271,19 @@ TEST_CASE("a value that fails to parse gives one error, not follow-on errors", "
   REQUIRE(ds.size() == 1);
   CHECK(ds[0].key == "objects[1].pose.xyz[2]");
   CHECK(ds[0].message.find("'high'") != std::string::npos);
+}
+
+TEST_CASE("an object entry that is not a mapping gives one error, not one per field left at its default",
+          "[config]") {
+  TempDir dir;
+  for (const std::string entry : {"  - 5\n", "  -\n", "  - [1, 2]\n"}) {
+    const auto path = dir.write("entry.yaml", sceneYaml(std::string(kTargetLine) + entry));
+    const auto ds = diagnosticsOf(path);
+    INFO(entry << describe(ds));
+    REQUIRE(ds.size() == 1);
+    CHECK(ds[0].key == "objects[1]");
+    CHECK(ds[0].message.find("must be a mapping") != std::string::npos);
+  }
 }
 
 TEST_CASE("loadScene reads every field of the schema", "[config]") {
@@ -556,6 +570,32 @@ TEST_CASE("validateScene refuses an end effector that the last arm joint does no
   REQUIRE(ds.size() == 1);
   CHECK(ds[0].key == "robot.end_effector");
   CHECK(ds[0].message.find("does not move with the last arm joint") != std::string::npos);
+}
+
+TEST_CASE("a scene whose fingers do not slide along the end effector's y axis is refused at robot.end_effector",
+          "[config]") {
+  // R_goal closes the fingers along the TCP's y axis: fingers sliding along x passed kpmp check,
+  // and every grasp would have closed beside the target.
+  TempDir dir;
+  std::string urdf;
+  {
+    std::ifstream in(urdfPath());
+    urdf.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  // The fingers are the last two joints of the file.
+  for (const char* axis : {"<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0 -1 0\"/>"}) {
+    const auto at = urdf.rfind(axis);
+    REQUIRE(at != std::string::npos);
+    urdf.replace(at, std::string(axis).size(), "<axis xyz=\"1 0 0\"/>");
+  }
+  const std::string turned = dir.write("turned.urdf", urdf);
+  std::string yaml = sceneYaml(kTargetLine);
+  yaml.replace(yaml.find(urdfPath()), urdfPath().size(), turned);
+  const auto ds = diagnosticsOf(dir.write("turned.yaml", yaml));
+  INFO(describe(ds));
+  CHECK(hasDiagnostic(ds, "robot.end_effector", "slides along (1.000, 0.000, 0.000)"));
+  // The shipped gripper passes.
+  CHECK(diagnosticsOf(dir.write("shipped.yaml", sceneYaml(kTargetLine))).empty());
 }
 
 TEST_CASE("validateScene refuses gravity beyond 10 g", "[config]") {

@@ -16,6 +16,7 @@
 #include <sstream>
 #include <limits>
 #include <string>
+#include <tuple>
 #include <thread>
 
 #include <sys/wait.h>
@@ -513,6 +514,25 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
     const std::string path = writeFile(dir, "long_attribute.owl", owl);
     CHECK_NOTHROW(reason(*scene, KnowledgeConfig{path, kRules, ""}));
   }
+  SECTION("an external entity, general or parameter, is refused at its declaration") {
+    // A parameter entity was read as part of the DTD: /dev/zero grew kpmp by 512 MB, a FIFO
+    // blocked it, and the error named the rules file.
+    for (const std::string declaration : {"<!ENTITY % p SYSTEM \"/dev/zero\">", "<!ENTITY z SYSTEM \"/etc/hostname\">",
+                                          "<!ENTITY q PUBLIC \"-//x//y\" \"/etc/hostname\">"}) {
+      std::string owl = readFile(kOntology);
+      const auto at = owl.find("<!ENTITY owl");
+      REQUIRE(at != std::string::npos);
+      owl.insert(at, declaration + "\n  ");
+      const std::string path = writeFile(dir, "external.owl", owl);
+      const auto line = 1 + std::count(owl.begin(), owl.begin() + static_cast<std::ptrdiff_t>(at), '\n');
+      const Diagnostic d = expectError(*scene, KnowledgeConfig{path, kRules, ""});
+      INFO(declaration);
+      CHECK(d.file == path);
+      CHECK(d.key == "knowledge.ontology");
+      CHECK(d.line == line);
+      CHECK_THAT(d.message, Catch::Contains("is external"));
+    }
+  }
   SECTION("a file that is not RDF at all") {
     const std::string path = writeFile(dir, "plain.owl", "this is not an ontology\n");
     const Diagnostic d = expectError(*scene, KnowledgeConfig{path, kRules, ""});
@@ -706,6 +726,30 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
       CHECK(d.file == path);
       CHECK_THAT(d.message, Catch::Contains("halt"));
     }
+  }
+  SECTION("halt from a thread the rules started is an error too") {
+    // The guard was a per-thread global variable: a helper thread's halt ended kpmp with status 0.
+    const std::string path = editedRules(dir, "tall_thin_ratio(1.5).",
+                                         "tall_thin_ratio(1.5).\n:- thread_create(halt(0), _, [detached(true)]), sleep(0.5).");
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
+    CHECK(d.file == path);
+    CHECK_THAT(d.message, Catch::Contains("halt"));
+  }
+  SECTION("thread_exit or thread_signal in a rule or a directive is an error, not a crash") {
+    // thread_exit/1 on kpmp's own thread ended the engine under the running query: SIGSEGV.
+    for (const auto& [from, to, called] :
+         {std::tuple<std::string, std::string, std::string>{"    gripper(G),\n", "    gripper(G), thread_exit(done),\n",
+                                                            "thread_exit/1"},
+          {"tall_thin_ratio(1.5).", "tall_thin_ratio(1.5).\n:- thread_exit(done).", "thread_exit/1"},
+          {"tall_thin_ratio(1.5).", "tall_thin_ratio(1.5).\n:- catch(thread_signal(main, thread_exit(x)), _, true).",
+           "thread_signal/2"}}) {
+      const std::string path = editedRules(dir, from, to);
+      const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, path, ""});
+      CHECK(d.file == path);
+      CHECK_THAT(d.message, Catch::Contains("the rules called " + called));
+    }
+    // The rules' module is fresh each call: the next reasoning with the shipped rules works.
+    CHECK_NOTHROW(reason(*scene, shippedConfig()));
   }
   SECTION("a directive that never ends is stopped by the time limit") {
     const std::string path = editedRules(dir, "tall_thin_ratio(1.5).", "tall_thin_ratio(1.5).\n:- repeat, fail.");

@@ -233,6 +233,12 @@ case('two_documents.yaml', 'a second YAML document after ---, which would be ign
      'YAML documents', expect_at=lambda L: idx(L, 'name: second'))
 case('run_unknown_key.yaml', "a typo in a planner key: 'thread'", R,
      [('threads:', 0, '  thread: 2')], 'planner.thread')
+case('huge_friction.yaml', 'a friction coefficient of 1e300 (a typo; it overflows the friction cone)', S,
+     [('friction: 0.5', 1, '    friction: 1.0e300')], 'objects[1].friction')
+case('object_not_a_mapping.yaml', 'an object entry that is a number, not a mapping (one error, not one per field)', S,
+     [('- name: blocker', 0, ['  - 5', '  - name: blocker'])], 'objects[1]')
+case('tab_indent.yaml', 'a line indented with a tab', S,
+     [('friction: 0.5', 1, '\tfriction: 0.5')], 'indents with a tab')
 
 with open(os.path.join(OUT, 'EXPECTED.tsv'), 'w') as tsv:
     tsv.write('# file\tline\tkey substring (the diagnostic at that line must have a key containing it; '
