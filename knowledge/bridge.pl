@@ -364,6 +364,7 @@ wait_stopped(Threads, Tries) :-
 reason(request(Ontology, Individuals, SceneFile, Rules, TimeLimit, Facts, TargetName),
        km(TRgn, InNames, Objects)) :-
     rdf_reset_db,
+    retractall(individuals_lines_cache(_, _)),
     % For errors of the rules that are the fault of a file describing an individual.
     nb_setval(kpmp_individuals_file, Individuals),
     nb_setval(kpmp_scene_file, SceneFile),
@@ -468,7 +469,7 @@ require_regular_file(File) :-
 %   Literals of the individuals file must fit their property's declared numeric range: a typo or
 %   a NaN there is that file's error, reported with its line, not a rule's failure later.
 check_literals(File) :-
-    forall(( rdf(S, P, literal(L), individuals:Line),
+    forall(( rdf_line(S, P, literal(L), Line),
              rdf(P, rdfs:range, Range),
              numeric_range(Range, Kind) ),
            check_literal(File, Line, S, P, L, Kind)).
@@ -510,6 +511,65 @@ check_class_cycles(File, Graph) :-
 %   The graph and line of a triple's source (a stream load records no line).
 in_graph(Graph:Line, Graph, Line) :- !.
 in_graph(Graph, Graph, 0).
+
+%   rdf_line(?S, ?P, ?O, -Line): a triple of the individuals file, and the line of the element
+%   (or attribute) that states it. SWI-Prolog's RDF/XML parser records for every triple the line
+%   where its subject's description begins, which left an error a few lines above the value it
+%   named; the property is looked up in the file's text from there, before the next subject's
+%   description, the line that also holds a literal's text first. The description's line when
+%   the text does not show it (a typed node's rdf:type, an entity in the name).
+rdf_line(S, P, O, Line) :-
+    rdf(S, P, O, individuals:Start),
+    (   nb_current(kpmp_individuals_file, File), File \== '',
+        individuals_lines(File, Lines),
+        iri_local(P, Local), Local \== '',
+        (   O = literal(L), literal_text(literal(L), Text), Text \== '',
+            statement_line(Lines, Start, Local, Text, Found)
+        ->  true
+        ;   statement_line(Lines, Start, Local, '', Found)
+        )
+    ->  Line = Found
+    ;   Line = Start
+    ).
+
+:- dynamic individuals_lines_cache/2.
+
+%   The file's lines as a term lines(L1, ..., Ln), read once per reasoning (reason/2 clears it).
+individuals_lines(File, Lines) :-
+    (   individuals_lines_cache(File, Lines)
+    ->  true
+    ;   catch(read_file_to_string(File, String, [encoding(utf8)]), _, fail),
+        split_string(String, "\n", "", Parts),
+        Lines =.. [lines | Parts],
+        assertz(individuals_lines_cache(File, Lines))
+    ).
+
+%   The first line from Start on (at most 400 lines, and not past the next line that begins a
+%   description) holding `:Local` as an element or attribute name, and Text when it is not ''.
+statement_line(Lines, Start, Local, Text, Line) :-
+    functor(Lines, _, N),
+    End is min(N, Start + 400),
+    between(Start, End, Line),
+    arg(Line, Lines, String),
+    (   Line > Start, description_start(String)
+    ->  !, fail
+    ;   names_property(String, Local),
+        ( Text == '' -> true ; sub_string(String, _, _, _, Text) )
+    ),
+    !.
+
+description_start(String) :-
+    ( sub_string(String, _, _, _, "rdf:about=") ; sub_string(String, _, _, _, "rdf:ID=") ), !.
+
+names_property(String, Local) :-
+    atom_string(Local, L),
+    sub_string(String, B, Len, After, L),
+    B > 0, Before is B - 1, sub_string(String, Before, 1, _, ":"),
+    (   After =:= 0
+    ->  true
+    ;   Next is B + Len, sub_string(String, Next, 1, _, C), memberchk(C, [" ", ">", "/", "=", "\t", "\r"])
+    ),
+    !.
 
 declared_class_local(Local) :-
     rdf_global_id(kpmp:Local, Iri),
@@ -716,8 +776,8 @@ check_distinct_individuals(Source, Pairs) :-
 %   first and name the individual after one scene object while sizing it after another.
 check_functional(File) :-
     forall(( rdf(P, rdf:type, owl:'FunctionalProperty'),
-             rdf(S, P, literal(L1), individuals:Line1),
-             rdf(S, P, literal(L2), individuals:Line2),
+             rdf_line(S, P, literal(L1), Line1),
+             rdf_line(S, P, literal(L2), Line2),
              literal_key(L1, K1), literal_key(L2, K2), K1 @< K2 ),
            (   short_iri(S, SS), short_iri(P, SP),
                literal_text(literal(L1), T1), literal_text(literal(L2), T2),
@@ -845,7 +905,7 @@ check_asserted_regions('', _, _) :- !.
 check_asserted_regions(File, ObjectFacts, Pairs) :-
     kpmp(hasManipulationRegion, HR),
     forall(( member(F, ObjectFacts), arg(1, F, Name), arg(2, F, Role), arg(4, F, Shape),
-             memberchk(Name-Iri-_, Pairs), rdf(Iri, HR, R, individuals:Line) ),
+             memberchk(Name-Iri-_, Pairs), rdf_line(Iri, HR, R, Line) ),
            check_asserted_region(File, Name, Role, Shape, R, Line)).
 
 check_asserted_region(File, Name, Role, _, R, Line) :-
@@ -880,7 +940,7 @@ check_asserted_region(File, Name, _, Shape, R, _) :-
 
 region_value(R, Local, Value, Line) :-
     kpmp(Local, P),
-    rdf(R, P, literal(L), individuals:Line), !,
+    rdf_line(R, P, literal(L), Line), !,
     literal_text(literal(L), Text),
     atom_number(Text, Value).
 
@@ -904,7 +964,7 @@ shape_values(sphere(R), [hasRadius-R]).
 check_shape_type(File, SceneFile, SLine, Name, Iri, Shape) :-
     functor(Shape, Want, _),
     kpmp(hasShapeType, P),
-    (   rdf(Iri, P, literal(L), individuals:Line),
+    (   rdf_line(Iri, P, literal(L), Line),
         literal_text(literal(L), Text),
         \+ atom_string(Want, Text)
     ->  scene_ref(SceneFile, SLine, Ref),
@@ -921,7 +981,7 @@ check_value(File, SceneFile, SLine, Name, Iri, Prop, Want, Tolerance) :-
 %   What names the scene's side, e.g. "scene object 'can1' (scene.yaml:12)".
 check_value(File, What, Iri, Prop, Want, Tolerance) :-
     kpmp(Prop, P),
-    forall(( rdf(Iri, P, literal(L), individuals:Line),
+    forall(( rdf_line(Iri, P, literal(L), Line),
              literal_text(literal(L), Text),
              atom_number(Text, Got),
              abs(Got - Want) > Tolerance ),
@@ -948,7 +1008,7 @@ check_orientation(File, SceneFile, SLine, Name, Iri, Want) :-
 
 orientation_literal(Iri, Prop, Value, Line) :-
     kpmp(Prop, P),
-    rdf(Iri, P, literal(L), individuals:Line), !,
+    rdf_line(Iri, P, literal(L), Line), !,
     literal_text(literal(L), Text),
     atom_number(Text, Value).
 

@@ -878,11 +878,14 @@ TEST_CASE("an individual whose shape or pose disagrees with its scene object is 
   }
   {
     // A mass 100 times the scene's: the physics pushes a 0.3 kg box the rules think weighs 30 kg.
-    const Diagnostic d = expectError(
-        *scene, KnowledgeConfig{kOntology, kRules,
-                                editedIndividuals(dir, {{"<kpmp:hasMass rdf:datatype=\"&xsd;double\">0.3</kpmp:hasMass>",
-                                                         "<kpmp:hasMass rdf:datatype=\"&xsd;double\">30</kpmp:hasMass>"}})});
-    CHECK(d.line > 0);
+    const std::string path = editedIndividuals(dir, {{"<kpmp:hasMass rdf:datatype=\"&xsd;double\">0.3</kpmp:hasMass>",
+                                                      "<kpmp:hasMass rdf:datatype=\"&xsd;double\">30</kpmp:hasMass>"}});
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{kOntology, kRules, path});
+    // At the property's own line, not where the individual's description begins (the parser's).
+    const std::string text = readFile(path);
+    const auto at = text.find(">30</kpmp:hasMass>");
+    REQUIRE(at != std::string::npos);
+    CHECK(d.line == 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
     CHECK_THAT(d.message, Catch::Contains("hasMass") && Catch::Contains("'blocker'"));
   }
   // Within the tolerances (a millimetre, a centimetre) the file's own values are used.
@@ -1043,7 +1046,8 @@ TEST_CASE("a negative mass on a fixed object in the individuals file is rejected
       {{"  </kpmp:FixedObject>", "    <kpmp:hasMass rdf:datatype=\"&xsd;double\">-5</kpmp:hasMass>\n  </kpmp:FixedObject>"}});
   const Diagnostic d = individualsError(path);
   CHECK(d.file == path);
-  CHECK(d.line > 0);
+  const std::string text = readFile(path);
+  CHECK(d.line == 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(text.find(">-5</kpmp:hasMass>")), '\n'));
   CHECK_THAT(d.message, Catch::Contains("'wall'") && Catch::Contains("hasMass"));
 }
 
