@@ -121,8 +121,8 @@ struct KrrtSettings {
   /// Line 7 in predicted order (an extension of the paper's direct control sampling, which
   /// propagates all k and keeps the valid one ending nearest p_rand): the k controls are ranked
   /// by forward kinematics of q + u t (R_goal-steered ones that pass through R_goal first, then
-  /// by predicted end distance to p_rand) and propagated in that order, a batch of one per
-  /// worker, until one is valid; that one is chosen. Most candidates that the paper's rule
+  /// by predicted end distance to p_rand) and propagated in that order (an ordered search,
+  /// WorkerPool::parallelPrefix), until one is valid; that one is chosen. Most candidates that the paper's rule
   /// would keep are also the predicted nearest, and an iteration then propagates 1-2 controls
   /// instead of k (about 40 % fewer propagations per iteration on the shipped scenes). The
   /// choice may differ from the paper's when contact bends a motion away from its prediction.
@@ -202,7 +202,8 @@ class KRRT : public ompl::base::Planner {
     ControlOutcome outcome;
     double distance = 0.0;  ///< TCP pose distance of the end state to p_rand
     /// Whether this iteration propagated it (with predicted candidates, those ranked after the
-    /// first valid one are not; their outcome and distance are stale).
+    /// first valid one are not, or were stopped as superseded on more than one thread: their
+    /// outcome and distance are stale or Interrupted).
     bool propagated = false;
     bool free = false;  ///< a free motion for the near node's U_E (FreeMotionWatch)
     /// Its place in the predicted order (WorkerPool::superseded stops it once an earlier one is

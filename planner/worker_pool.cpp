@@ -28,14 +28,28 @@ void WorkerPool::runItems(int worker) {
       (*job_)(item, worker);
     } catch (...) {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (!error_) error_ = std::current_exception();
-      claimStop_.store(true);  // the call rethrows it: nothing after it will be used
+      // The earliest item's: in an ordered search, one past the deciding item is dropped (on
+      // one thread it would never have run), and one before it ends the search there.
+      if (!error_ || item < errorItem_) {
+        error_ = std::current_exception();
+        errorItem_ = item;
+      }
+      claimStop_.store(true);  // every earlier item was claimed already
     }
     if (!decides_) continue;
     std::lock_guard<std::mutex> lock(mutex_);
     finished_[item] = 1;
-    while (!error_ && decidedAt_ == items_ && prefix_ < items_ && finished_[prefix_]) {
-      if ((*decides_)(prefix_)) {
+    while (decidedAt_ == items_ && prefix_ < items_ && finished_[prefix_] && !(error_ && prefix_ >= errorItem_)) {
+      bool decided = false;
+      try {
+        decided = (*decides_)(prefix_);
+      } catch (...) {
+        error_ = std::current_exception();  // prefix_ < errorItem_: it is the earliest
+        errorItem_ = prefix_;
+        claimStop_.store(true);
+        break;
+      }
+      if (decided) {
         decidedAt_ = prefix_;
         decidedItem_.store(prefix_);
         claimStop_.store(true);
@@ -99,6 +113,7 @@ std::size_t WorkerPool::run(std::size_t n, const std::function<void(std::size_t,
     decidedAt_ = n;
     active_ = static_cast<int>(threads_.size());
     error_ = nullptr;
+    errorItem_ = n;
     ++generation_;
   }
   wake_.notify_all();
@@ -106,8 +121,9 @@ std::size_t WorkerPool::run(std::size_t n, const std::function<void(std::size_t,
   std::unique_lock<std::mutex> lock(mutex_);
   done_.wait(lock, [&] { return active_ == 0; });
   job_ = nullptr;
+  const bool searched = decides_ != nullptr;
   decides_ = nullptr;
-  if (error_) std::rethrow_exception(error_);
+  if (error_ && !(searched && decidedAt_ < errorItem_)) std::rethrow_exception(error_);
   return decidedAt_;
 }
 

@@ -39,7 +39,8 @@ class WorkerPool {
   /// decides(i) is called for every item i that joined it, in index order, one call at a time
   /// (under the pool's lock: it must not use the pool). Once it returns true no further item is
   /// claimed; items already running finish before this returns. Returns that deciding item, or
-  /// n if none decided. The caller may use the results of [0, returned] only: that set is the
+  /// n if none decided. An exception (from f or decides) of an item before the deciding one is
+  /// rethrown, one from an item past it dropped, as on one thread, where that item never runs. The caller may use the results of [0, returned] only: that set is the
   /// same for every number of workers, while which items past it also ran is not (a worker
   /// that finishes early goes on to the next item instead of waiting for a batch to end).
   std::size_t parallelPrefix(std::size_t n, const std::function<void(std::size_t, int)>& f,
@@ -69,6 +70,7 @@ class WorkerPool {
   std::size_t decidedAt_ = 0;
   std::atomic<bool> claimStop_{false};
   std::atomic<std::size_t> decidedItem_{static_cast<std::size_t>(-1)};  ///< decidedAt_, for superseded()
+  std::size_t errorItem_ = 0;  ///< the item error_ came from (the earliest that threw)
   int active_ = 0;
   std::uint64_t generation_ = 0;
   bool stop_ = false;

@@ -263,7 +263,7 @@ TEST_CASE("direct control sampling keeps the valid candidate ending nearest p_ra
   }
 }
 
-TEST_CASE("predicted candidates: the first valid control in predicted order is chosen, later ones never run",
+TEST_CASE("predicted candidates: the first valid control in predicted order is chosen, on one thread later ones never run",
           "[krrt]") {
   auto scene = makeBlockedScene();
   RunConfig run = makeRun(scene);
@@ -324,18 +324,19 @@ Plan planMock(RunConfig run, int threads, std::uint64_t seed) {
   return planRun(run, makeKnowledge(*run.scene), options);
 }
 
-/// Same search and plan. With predicted candidates a batch propagates one candidate per worker, so
-/// the work counters (propagations, steps, per-step rejections) include the extra candidates of
-/// the last batch and grow with the thread count; `sameWork` compares them too.
-void requireSamePlan(const Plan& a, const Plan& b, bool sameWork = true) {
+/// Same search and plan, and the same work: the counters (propagations, steps, trial steps,
+/// validity checks, refused draws, per-step rejections) leave out what workers ran past the item
+/// that decided a search (superseded_steps), so they do not depend on the thread count either.
+void requireSamePlan(const Plan& a, const Plan& b) {
   REQUIRE(a.stats.solved == b.stats.solved);
   REQUIRE(a.stats.iterations == b.stats.iterations);
   REQUIRE(a.stats.treeSize == b.stats.treeSize);
-  if (sameWork) {
-    REQUIRE(a.stats.propagations == b.stats.propagations);
-    REQUIRE(a.stats.steps == b.stats.steps);
-    REQUIRE(a.stats.rejections == b.stats.rejections);
-  }
+  REQUIRE(a.stats.propagations == b.stats.propagations);
+  REQUIRE(a.stats.steps == b.stats.steps);
+  REQUIRE(a.stats.trialSteps == b.stats.trialSteps);
+  REQUIRE(a.stats.validityChecks == b.stats.validityChecks);
+  REQUIRE(a.stats.refusedDraws == b.stats.refusedDraws);
+  REQUIRE(a.stats.rejections == b.stats.rejections);
   REQUIRE(a.stats.rejectedByConfidence == b.stats.rejectedByConfidence);
   REQUIRE(a.stats.bestGoalDistance == b.stats.bestGoalDistance);
   REQUIRE(a.edges.size() == b.edges.size());
@@ -355,12 +356,12 @@ TEST_CASE("KRRT plans do not depend on the thread count", "[krrt][determinism]")
   const Plan one = planMock(run, 1, 11);
   const Plan two = planMock(run, 2, 11);
   const Plan three = planMock(run, 3, 11);
-  requireSamePlan(one, two, false);
-  requireSamePlan(one, three, false);
+  requireSamePlan(one, two);
+  requireSamePlan(one, three);
   CHECK(one.stats.treeSize > 1);
   // Selection within object arrangements draws from the iteration's stream, as the rest.
   run.planner.arrangementBias = 0.5;
-  requireSamePlan(planMock(run, 1, 11), planMock(run, 3, 11), false);
+  requireSamePlan(planMock(run, 1, 11), planMock(run, 3, 11));
   {
     // And so does the draw among open arrangements (a start with no room for the hand): the
     // search differs from the uniform draw's, and not with the thread count.
@@ -373,7 +374,7 @@ TEST_CASE("KRRT plans do not depend on the thread count", "[krrt][determinism]")
     enclosed.planner.arrangementBias = 1.0;
     enclosed.planner.pushBias = 0.6;
     const Plan open = planMock(enclosed, 1, 11);
-    requireSamePlan(open, planMock(enclosed, 3, 11), false);
+    requireSamePlan(open, planMock(enclosed, 3, 11));
     enclosed.planner.approachClearance = 0;
     const Plan uniform = planMock(enclosed, 1, 11);
     INFO("open: solved " << open.stats.solved << " it " << open.stats.iterations << " tree " << open.stats.treeSize << " uniform: " << uniform.stats.solved << " it " << uniform.stats.iterations << " tree " << uniform.stats.treeSize);
@@ -392,7 +393,7 @@ TEST_CASE("KRRT plans do not depend on the thread count", "[krrt][determinism]")
   run.planner.pathConfidence = 1;
   const Plan pathOne = planMock(run, 1, 11);
   const Plan pathTwo = planMock(run, 2, 11);
-  requireSamePlan(pathOne, pathTwo, false);
+  requireSamePlan(pathOne, pathTwo);
   CHECK(pathOne.stats.treeSize > 1);
   CHECK(pathOne.stats.rejectedPlans == pathTwo.stats.rejectedPlans);
   // It is on: path confidences are survivor counts over n and never rise along the plan.
@@ -449,7 +450,7 @@ TEST_CASE("an unsolved KRRT run returns the path to the node nearest R_goal as a
   CHECK(nominal.results[0].outcome == Validity::GoalNotReached);
   CHECK(nominal.results[0].finalStateHash == plan.edges.back().stateHash);
   // And it does not depend on the thread count either.
-  requireSamePlan(plan, planMock(run, 1, 5), /*sameWork=*/false);
+  requireSamePlan(plan, planMock(run, 1, 5));
 }
 
 TEST_CASE("planRun rejects bad input", "[krrt]") {

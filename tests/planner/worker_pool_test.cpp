@@ -2,6 +2,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <functional>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -54,22 +56,55 @@ TEST_CASE("an ordered search decides at the first deciding item whatever the thr
 
 TEST_CASE("items past the deciding one learn that they are superseded", "[worker_pool]") {
   auto pool = makePool(2);
-  std::atomic<bool> sawSuperseded{false};
+  std::atomic<bool> started{false}, told{false};
+  const auto waitFor = [](const std::function<bool()>& done) {
+    for (int spin = 0; spin < 4000 && !done(); ++spin) std::this_thread::sleep_for(std::chrono::microseconds(500));
+    return done();
+  };
   const std::size_t found = pool.parallelPrefix(
       2,
       [&](std::size_t i, int) {
-        if (i == 0) return;  // decides at once
-        // Item 1 runs on until it is told its result will not be used (bounded, not forever).
-        for (int spin = 0; spin < 2000 && !pool.superseded(i); ++spin)
-          std::this_thread::sleep_for(std::chrono::microseconds(500));
-        sawSuperseded = pool.superseded(i);
+        if (i == 0) {
+          // Item 1 must be running before item 0 finishes (the other worker claims it).
+          waitFor([&] { return started.load(); });
+          return;
+        }
+        started = true;
+        told = waitFor([&] { return pool.superseded(1); });
       },
       [](std::size_t i) { return i == 0; });
   CHECK(found == 0);
+  REQUIRE(started.load());
+  CHECK(told.load());
   CHECK_FALSE(pool.superseded(0));
-  // Item 1 may not have been claimed before item 0 decided; if it was, it was told.
-  if (sawSuperseded.load()) CHECK(pool.superseded(1));
-  pool.parallelFor(2, [&](std::size_t i, int) { CHECK_FALSE(pool.superseded(i)); });
+  // A later call starts afresh: nothing is superseded in it.
+  std::vector<char> superseded(2, 1);
+  pool.parallelFor(2, [&](std::size_t i, int) { superseded[i] = pool.superseded(i) ? 1 : 0; });
+  CHECK(superseded == std::vector<char>{0, 0});
+}
+
+TEST_CASE("an exception past the deciding item is dropped as on one thread, one before it is rethrown",
+          "[worker_pool]") {
+  for (int threads : {1, 2}) {
+    auto pool = makePool(threads);
+    INFO("threads " << threads);
+    // Item 3 throws after item 1 decided: on one thread it never runs.
+    CHECK(pool.parallelPrefix(
+              6,
+              [](std::size_t i, int) {
+                if (i == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+                if (i == 3) throw std::runtime_error("item 3");
+              },
+              [](std::size_t i) { return i == 1; }) == 1);
+    // decides() throwing is an item's exception too.
+    CHECK_THROWS_AS(pool.parallelPrefix(
+                        4, [](std::size_t, int) {},
+                        [](std::size_t i) -> bool {
+                          if (i == 1) throw std::runtime_error("decides 1");
+                          return false;
+                        }),
+                    std::runtime_error);
+  }
 }
 
 TEST_CASE("an ordered search rethrows what an item threw", "[worker_pool]") {
