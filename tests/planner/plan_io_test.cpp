@@ -57,6 +57,7 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   written.stats.arrangements = 5;
   written.stats.openArrangements = 2;
   written.stats.startArrangementOpen = true;
+  written.stats.supersededSteps = 4242;
   written.knowledgeHashes = {{"ontology", "0123456789abcdef"}, {"rules", "fedcba9876543210"}};
   writePlanJson(written, path);
   const Plan back = readPlanJson(path);
@@ -68,6 +69,7 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   CHECK(back.stats.arrangements == 5);
   CHECK(back.stats.openArrangements == 2);
   CHECK(back.stats.startArrangementOpen);
+  CHECK(back.stats.supersededSteps == 4242);
   CHECK(back.knowledgeHashes == written.knowledgeHashes);
 
   CHECK(back.formatVersion == Plan::kFormatVersion);
