@@ -720,39 +720,6 @@ std::string shellQuote(const std::string& s) {
 
 namespace {
 
-/// A file in the temporary directory holding `text`, removed when this goes out of scope.
-class TempFile {
- public:
-  TempFile(const std::string& stem, const std::string& text) {
-    std::string name = (fs::temp_directory_path() / (stem + "-XXXXXX")).string();
-    const int fd = ::mkstemp(name.data());
-    if (fd < 0) throw Error(Diagnostic{name, 0, 0, "", std::string("cannot create a temporary file: ") + std::strerror(errno)});
-    path_ = name;
-    std::size_t done = 0;
-    while (done < text.size()) {
-      const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-      if (n < 0 && errno == EINTR) continue;
-      if (n < 0) {
-        const int err = errno;
-        ::close(fd);
-        throw Error(Diagnostic{path_, 0, 0, "", std::string("cannot write a temporary file: ") + std::strerror(err)});
-      }
-      done += static_cast<std::size_t>(n);
-    }
-    ::close(fd);
-  }
-  ~TempFile() {
-    std::error_code ec;
-    fs::remove(path_, ec);
-  }
-  TempFile(const TempFile&) = delete;
-  TempFile& operator=(const TempFile&) = delete;
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
-
 std::string where(const CsvRowOrigin& o) { return o.path + ":" + std::to_string(o.line); }
 
 /// The rows the reports are built from, by index into `contents`: one per run of the sweep. Rows
@@ -890,12 +857,14 @@ ReportOutcome writeReports(const SweepSpec& sweep, const std::string& outDir,
     std::string cmd = shellQuote(options.python) + " " + shellQuote(options.plotsScript) +
                       " --out " + shellQuote(outDir) + " --name " + shellQuote(sweep.name);
     if (!sweep.description.empty()) cmd += " --note " + shellQuote(sweep.description);
-    // plots.py reads the CSVs itself; it is told which rows the logs and database report.
+    // plots.py reads the CSVs itself; it is told which rows the logs and database report (the
+    // file stays beside the logs: which row of which CSV each report holds).
     std::string rowsText;
     for (const std::size_t i : kept)
       rowsText += contents.origins[i].path + "\t" + std::to_string(contents.origins[i].line) + "\n";
-    const TempFile rowsFile("kpmp-report-rows", rowsText);
-    cmd += " --rows " + shellQuote(rowsFile.path());
+    const std::string rowsFile = (logDir / "reported_rows.tsv").string();
+    writeFileAtomically(rowsFile, rowsText, "--out");
+    cmd += " --rows " + shellQuote(rowsFile);
     for (const auto& c : csvs) cmd += " " + shellQuote(c);
     if (options.log) *options.log << "plots: " << cmd << std::endl;
     const int rc = std::system(cmd.c_str());
