@@ -112,6 +112,7 @@ KRRT::Node* KRRT::addNode(Node* parent, const WorldState& state, std::vector<dou
   node->goalDistance = goalDistanceOf(*node);
   // A pending node's distance uses its parent's target sigma: it counts once evaluated.
   if (!pending && (nodes_.empty() || node->goalDistance < bestGoalDistance_)) bestGoalDistance_ = node->goalDistance;
+  node->order = nodes_.size();
   nodes_.push_back(node);
   nn_->add(node);
   // Judged with the parent's U_E (the root: its own), the one the edge's trials are drawn from:
@@ -290,6 +291,19 @@ const KRRT::Node* KRRT::nearest(const Pose& p, int arrangement) const {
     return nullptr;
   }
   Node* found = structure->nearest(&q);
+  // GNAT picks its pivots with an OMPL RNG seeded per process, so which of several nodes at the
+  // same distance it answers changed from run to run (a tree node more or less at 1950
+  // iterations): take the nearest of every node within a hair of that distance, the oldest of
+  // equals.
+  const double w = context_.run().planner.rotationWeight;
+  const double d = poseDistance(found->state->ee, p, w);
+  nearTies_.clear();
+  structure->nearestR(&q, d + 1e-9 * (1.0 + d), nearTies_);
+  for (Node* n : nearTies_) {
+    const double dn = poseDistance(n->state->ee, p, w);
+    const double df = poseDistance(found->state->ee, p, w);
+    if (dn < df || (dn == df && n->order < found->order)) found = n;
+  }
   q.state = nullptr;
   return found;
 }

@@ -162,6 +162,7 @@ class KRRT : public ompl::base::Planner {
     std::uint64_t iteration = 0;
     bool freeMotion = false;  ///< the edge from the parent is a free motion (free_motion.h)
     int arrangement = -1;     ///< index into arrangements_ (KrrtSettings::arrangementBias)
+    std::size_t order = 0;    ///< creation order (the root is 0): breaks ties of nearest()
   };
 
   KRRT(const ompl::control::SpaceInformationPtr& si, PlanningContext& context, KrrtSettings settings);
@@ -338,6 +339,7 @@ class KRRT : public ompl::base::Planner {
   std::vector<Node*> nodes_;
   Node* solution_ = nullptr;
   mutable omplglue::WorldStateSpace::StateType* query_ = nullptr;
+  mutable std::vector<Node*> nearTies_;  ///< nearest()'s scratch list of nodes at the nearest distance
 
   std::vector<Candidate> candidates_;
   std::vector<WorldState> candidateStates_;

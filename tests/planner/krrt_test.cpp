@@ -161,8 +161,25 @@ TEST_CASE("the expanded node is the one with the nearest end-effector pose", "[k
       }
     }
     REQUIRE(poseDistance(h.krrt->nearest(p)->state->ee, p, run.planner.rotationWeight) == Approx(bestD));
-    (void)best;
+    CHECK(h.krrt->nearest(p) == best);  // nodes() is in creation order: the oldest of equals
   }
+  // At a node's own pose, nodes with that same pose tie: the oldest of them answers, whatever
+  // the structure's pivots (OMPL seeds them per process).
+  std::size_t tied = 0;
+  for (const auto* n : nodes) {
+    const KRRT::Node* oldest = nullptr;
+    double bestD = 1e300;
+    for (const auto* m : nodes) {
+      const double d = poseDistance(m->state->ee, n->state->ee, run.planner.rotationWeight);
+      if (d < bestD) {
+        bestD = d;
+        oldest = m;
+      }
+    }
+    if (oldest != n) ++tied;
+    CHECK(h.krrt->nearest(n->state->ee) == oldest);
+  }
+  INFO(tied << " nodes share their pose with an older one");
 }
 
 TEST_CASE("arrangement bias: nodes are grouped by where the movable objects are and E_near is the nearest of one group",
