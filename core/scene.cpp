@@ -132,12 +132,10 @@ class Checker {
 
   static std::string objectKey(std::size_t i) { return "objects[" + std::to_string(i) + "]"; }
 
-  // YAML's escapes ("a\0b", "a\nb", "a\e[31m") put control characters past the stream's own check.
-  static std::string controlCharacter(const std::string& name) { return controlCharacterProblem(name); }
 
   void checkName() {
     if (scene_.name.empty() && !broken("name")) add("name", "the scene needs a non-empty name");
-    if (const std::string bad = controlCharacter(scene_.name); !bad.empty() && !broken("name"))
+    if (const std::string bad = controlCharacterProblem(scene_.name); !bad.empty() && !broken("name"))
       add("name", "the scene's name " + bad);
   }
 
@@ -289,7 +287,7 @@ class Checker {
         add(key, "'table' is reserved for the table body");
         continue;
       }
-      if (const std::string bad = controlCharacter(name); !bad.empty()) {
+      if (const std::string bad = controlCharacterProblem(name); !bad.empty()) {
         add(key, "the name " + bad);
         continue;
       }
@@ -298,7 +296,7 @@ class Checker {
         add(key, "the name '" + name + "' begins or ends with white space");
         continue;
       }
-      if (const std::string bad = controlCharacter(scene_.objects[i].objectClass); !bad.empty())
+      if (const std::string bad = controlCharacterProblem(scene_.objects[i].objectClass); !bad.empty())
         add(objectKey(i) + ".class", "the class " + bad);
       if (scene_.robotModel && scene_.robotModel->findLink(name) >= 0) {
         add(key, "'" + name + "' is also the name of a robot link; body names must be unique");

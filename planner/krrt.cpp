@@ -296,13 +296,15 @@ const KRRT::Node* KRRT::nearest(const Pose& p, int arrangement) const {
   // iterations): take the nearest of every node within a hair of that distance, the oldest of
   // equals.
   const double w = context_.run().planner.rotationWeight;
-  const double d = poseDistance(found->state->ee, p, w);
+  double best = poseDistance(found->state->ee, p, w);
   nearTies_.clear();
-  structure->nearestR(&q, d + 1e-9 * (1.0 + d), nearTies_);
+  structure->nearestR(&q, best + 1e-9 * (1.0 + best), nearTies_);
   for (Node* n : nearTies_) {
-    const double dn = poseDistance(n->state->ee, p, w);
-    const double df = poseDistance(found->state->ee, p, w);
-    if (dn < df || (dn == df && n->order < found->order)) found = n;
+    const double d = poseDistance(n->state->ee, p, w);
+    if (d < best || (d == best && n->order < found->order)) {
+      best = d;
+      found = n;
+    }
   }
   q.state = nullptr;
   return found;
