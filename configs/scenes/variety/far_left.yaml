@@ -1,0 +1,16 @@
+# target far left near the table's side edge, ~0.87 m from the shoulder; a box on the line to it
+name: far_left
+robot:
+  urdf: ../../robots/kuka_lwr_gripper.urdf
+  base_pose: {xyz: [0, 0, 0.4], rpy: [0, 0, 0]}
+  end_effector: gripper_tcp
+  initial_joints: [0.0, 0.1, 0.0, 1.9, 0.0, -0.6, 0.0]
+  gripper_opening: 0.10
+  friction: 0.8
+table: {size: [1.0, 1.2, 0.04], pose: {xyz: [0.65, 0, 0.38]}, friction: 0.5}
+objects:
+  - {name: target, role: target, shape: {type: cylinder, radius: 0.025, length: 0.15},
+     pose: {xyz: [0.65, 0.52, 0.475]}, mass: 0.2, friction: 0.6}
+  - {name: blocker, role: manipulatable, shape: {type: box, size: [0.06, 0.12, 0.10]},
+     pose: {xyz: [0.533, 0.426, 0.45], rpy: [0, 0, 0.675]}, mass: 0.3, friction: 0.5}
+uncertainty: {position_sigma: 0.01, yaw_sigma: 0.05}
