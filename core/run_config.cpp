@@ -7,7 +7,8 @@
 //   knowledge: R {ontology: R path, rules: R path, individuals: path}
 //   goal: {position_tolerance, orientation_tolerance, uncertainty_sigmas}
 //   validity: {contact_velocity_threshold, target_move_tolerance, fall_height,
-//              tilt_limit (rad, 0 = off: objects may topple)}
+//              tilt_limit (rad, 0 = off: objects may topple),
+//              joint_limit_margin (rad, 0 = off), self_clearance (m, 0 = off)}
 //   planner: R {type, max_time, max_iterations, bias, robustness_threshold, confidence_samples,
 //               control_samples, control_duration: [min, max] steps, velocity_scale,
 //               rotation_weight, steered_controls, goal_steered_controls, goal_bias, push_bias,
@@ -105,12 +106,15 @@ void parseValidity(MapReader& top, ValidityConfig& validity) {
   const YAML::Node* node = top.get("validity", Need::Optional);
   if (!node) return;
   MapReader map(top.reader(), *node, "validity",
-                {"contact_velocity_threshold", "target_move_tolerance", "fall_height", "tilt_limit"});
+                {"contact_velocity_threshold", "target_move_tolerance", "fall_height", "tilt_limit",
+                 "joint_limit_margin", "self_clearance"});
   if (!map.ok()) return;
   map.number("contact_velocity_threshold", validity.contactVelocityThreshold, Need::Optional);
   map.number("target_move_tolerance", validity.targetMoveTolerance, Need::Optional);
   map.number("fall_height", validity.fallHeight, Need::Optional);
   map.number("tilt_limit", validity.tiltLimit, Need::Optional);
+  map.number("joint_limit_margin", validity.jointLimitMargin, Need::Optional);
+  map.number("self_clearance", validity.selfClearance, Need::Optional);
 }
 
 void parsePlanner(MapReader& top, PlannerConfig& planner) {
@@ -333,6 +337,11 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
     add("validity.tilt_limit", "must be a finite number >= 0 (rad; 0 = off), got " + formatGeneral(v.tiltLimit));
   else if (v.tiltLimit > M_PI)
     add("validity.tilt_limit", "must be at most pi rad, got " + formatGeneral(v.tiltLimit));
+  // Larger margins leave the arm no room: 0.5 rad of every joint's range, 0.1 m around every link.
+  if (!(std::isfinite(v.jointLimitMargin) && v.jointLimitMargin >= 0.0 && v.jointLimitMargin <= 0.5))
+    add("validity.joint_limit_margin", "must be a number in [0, 0.5] (rad; 0 = off), got " + formatGeneral(v.jointLimitMargin));
+  if (!(std::isfinite(v.selfClearance) && v.selfClearance >= 0.0 && v.selfClearance <= 0.1))
+    add("validity.self_clearance", "must be a number in [0, 0.1] (m; 0 = off), got " + formatGeneral(v.selfClearance));
 
   const auto& p = run.planner;
   if (std::find(plannerTypes().begin(), plannerTypes().end(), p.type) == plannerTypes().end()) {

@@ -6,9 +6,12 @@ find_package(ompl REQUIRED)
 # carries its Boost dependencies, so link it alone.
 find_library(KPMP_OMPL_LIBRARY NAMES ompl HINTS ${OMPL_LIBRARY_DIRS} REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# libccd: GJK on the robot's collision primitives for validity.self_clearance (self_clearance.cpp).
+pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
 kpmp_add_library(kpmp_planner kpmp::planner
   SOURCES
     validity.cpp
+    self_clearance.cpp
     uncertainty.cpp
     separated_draw.cpp
     goal_region.cpp
@@ -29,6 +32,7 @@ kpmp_add_library(kpmp_planner kpmp::planner
   PRIVATE_LIBS
     ${KPMP_OMPL_LIBRARY}
     nlohmann_json::nlohmann_json
+    PkgConfig::CCD
 )
 # OMPL's headers are needed by the internal headers (ompl_glue.h, krrt.h) that tests include.
 target_include_directories(kpmp_planner SYSTEM PUBLIC ${OMPL_INCLUDE_DIR})

@@ -1,5 +1,6 @@
 // executePlan: open-loop replay of a plan from perturbed initial states, in any engine.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <utility>
@@ -149,6 +150,9 @@ ExecutionReport executePlan(const Plan& plan, const RunConfig& runIn, const Mani
                                                 plan.edges[e].steps, reference, nullptr, b, counters,
                                                 nullptr, Rules::Task);
       std::swap(a, b);
+      if (o.validity == Validity::Valid && plan.edges[e].q.size() == a.q.size())
+        for (std::size_t j = 0; j < a.q.size(); ++j)
+          r.jointDrift = std::max(r.jointDrift, std::abs(a.q[j] - plan.edges[e].q[j]));
       if (o.guard != Validity::Valid && guard == Validity::Valid) {
         guard = o.guard;
         guardEdge = static_cast<int>(e);

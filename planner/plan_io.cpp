@@ -371,7 +371,9 @@ json configJson(const RunConfig& c) {
       {"validity", {{"contact_velocity_threshold", c.validity.contactVelocityThreshold},
                     {"target_move_tolerance", c.validity.targetMoveTolerance},
                     {"fall_height", c.validity.fallHeight},
-                    {"tilt_limit", c.validity.tiltLimit}}},
+                    {"tilt_limit", c.validity.tiltLimit},
+                    {"joint_limit_margin", c.validity.jointLimitMargin},
+                    {"self_clearance", c.validity.selfClearance}}},
       {"planner", {{"type", p.type}, {"max_time", p.maxTime}, {"max_iterations", p.maxIterations},
                    {"bias", p.bias}, {"robustness_threshold", p.robustnessThreshold},
                    {"confidence_samples", p.confidenceSamples}, {"control_samples", p.controlSamples},
@@ -408,6 +410,9 @@ void readConfig(const json& j, RunConfig& c) {
   c.validity.fallHeight = numberAt(v, "config.validity", "fall_height");
   // Plans written before the tilt check existed were planned without it.
   c.validity.tiltLimit = optionalNumber(v, "tilt_limit", "config.validity.tilt_limit", 0.0);
+  // And those written before the margins were planned without them.
+  c.validity.jointLimitMargin = optionalNumber(v, "joint_limit_margin", "config.validity.joint_limit_margin", 0.0);
+  c.validity.selfClearance = optionalNumber(v, "self_clearance", "config.validity.self_clearance", 0.0);
   const json& p = member(j, "planner", "config.planner");
   auto& q = c.planner;
   q.type = textAt(p, "config.planner", "type");

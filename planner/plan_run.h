@@ -37,6 +37,8 @@ enum class Validity : int {
   TargetMoved,                ///< the target moved beyond validity.target_move_tolerance
   JointLimit,                 ///< an arm joint outside its URDF limits
   SelfCollision,              ///< two non-adjacent robot bodies touched
+  NearJointLimit,             ///< planning guard: an arm joint within validity.joint_limit_margin of a limit
+  NearSelfCollision,          ///< planning guard: two robot bodies closer than validity.self_clearance
   BlownUp,                    ///< the engine reported a blow-up or a non-finite state
   EngineError,                ///< the engine refused to restore a state it produced (setState threw)
   GoalNotReached,             ///< execution only: every state valid but the end pose missed R_goal
@@ -45,10 +47,12 @@ enum class Validity : int {
 };
 
 const char* toString(Validity v);
-/// True for the two rules that only guard planning (Sec. 4.2: states that *may* lead to a failed
-/// execution): a contact outside the object's manipulation regions and a contact above the
-/// velocity threshold. Their consequences (a fall, a hit target, a moved target) are failures of
-/// their own, which the physics shows; execution's task judge does not end a trial on a guard.
+/// True for the rules that only guard planning (Sec. 4.2: states that *may* lead to a failed
+/// execution): a contact outside the object's manipulation regions, a contact above the velocity
+/// threshold, and (extensions) the margins to the joint limits and to self-collision that absorb
+/// an open-loop replay's drift. Their consequences (a fall, a hit target, a moved target, a
+/// self-collision) are failures of their own, which the physics shows; execution's task judge
+/// does not end a trial on a guard.
 bool isPlanningGuard(Validity v);
 
 /// Which rules end a trajectory: every rule (planning, and `kpmp execute --judge rules`), or the
@@ -247,6 +251,11 @@ struct TrialResult {
   std::uint64_t finalStateHash = 0;
   /// Start draws refused because bodies overlapped in them (ExecutionReport::kMaxStartDraws).
   int redraws = 0;
+  /// How far the open-loop replay's arm strayed from the plan: the largest |q_j - q_j(plan)|
+  /// (rad) over the arm joints at the end of every edge the replay completed. Pushes that load
+  /// the arm differently from planning's nominal push make it; a plan that skirts a joint limit
+  /// or a self-collision fails once it exceeds that margin.
+  double jointDrift = 0.0;
 };
 
 /// Successes and failures of a set of trials under one judge.

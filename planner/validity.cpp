@@ -1,7 +1,10 @@
 #include "planner/validity.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
+
+#include "core/robot_collision.h"
 
 namespace kpmp {
 namespace {
@@ -26,6 +29,8 @@ const char* toString(Validity v) {
     case Validity::TargetMoved: return "target_moved";
     case Validity::JointLimit: return "joint_limit";
     case Validity::SelfCollision: return "self_collision";
+    case Validity::NearJointLimit: return "near_joint_limit";
+    case Validity::NearSelfCollision: return "near_self_collision";
     case Validity::BlownUp: return "blown_up";
     case Validity::EngineError: return "engine_error";
     case Validity::GoalNotReached: return "goal_not_reached";
@@ -36,7 +41,8 @@ const char* toString(Validity v) {
 }
 
 bool isPlanningGuard(Validity v) {
-  return v == Validity::OutsideManipulationRegion || v == Validity::ContactTooFast;
+  return v == Validity::OutsideManipulationRegion || v == Validity::ContactTooFast ||
+         v == Validity::NearJointLimit || v == Validity::NearSelfCollision;
 }
 
 const char* toString(Rules r) { return r == Rules::All ? "rules" : "task"; }
@@ -129,6 +135,36 @@ ValidityChecker::ValidityChecker(SceneHandle scene, const ManipulationKnowledge&
     const int link = bodies_[static_cast<BodyId>(id)].linkIndex;
     if (link >= 0) robotGroup_[id] = linkGroup[static_cast<std::size_t>(link)];
   }
+
+  // The margins may not make the start invalid: a joint that starts inside one keeps its start
+  // value as its bound, a pair that starts too close is not checked.
+  const WorldState start = initialState(*scene_, bodies_);
+  for (std::size_t i = 0; i < lower_.size(); ++i) {
+    const double q0 = i < start.q.size() ? start.q[i] : 0.0;
+    marginLower_.push_back(std::min(lower_[i] + config_.jointLimitMargin, q0));
+    marginUpper_.push_back(std::max(upper_[i] - config_.jointLimitMargin, q0));
+  }
+  if (config_.selfClearance > 0.0) {
+    // The pairs the engines collide (core/robot_collision.h) that are self-collisions here.
+    const std::vector<char> never = robotSelfCollisionExclusions(*scene_, bodies_);
+    std::vector<std::pair<BodyId, BodyId>> pairs;
+    const std::size_t n = bodies_.size();
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t b = a + 1; b < n; ++b) {
+        const auto ia = static_cast<BodyId>(a), ib = static_cast<BodyId>(b);
+        if (bodies_[ia].role != BodyRole::Robot || bodies_[ib].role != BodyRole::Robot) continue;
+        if (never[a * n + b] || selfCollisionAllowed(ia, ib)) continue;
+        pairs.emplace_back(ia, ib);
+      }
+    clearance_ = std::make_shared<const SelfClearance>(robot, bodies_, std::move(pairs), config_.selfClearance, start);
+  }
+}
+
+Validity ValidityChecker::checkMargins(const WorldState& state) const {
+  for (std::size_t i = 0; i < state.q.size() && i < marginLower_.size(); ++i)
+    if (state.q[i] < marginLower_[i] || state.q[i] > marginUpper_[i]) return Validity::NearJointLimit;
+  if (clearance_ && clearance_->violated(state)) return Validity::NearSelfCollision;
+  return Validity::Valid;
 }
 
 bool ValidityChecker::withinJointLimits(const std::vector<double>& q) const {
@@ -218,7 +254,9 @@ Validity ValidityChecker::check(const WorldState& state, const std::vector<Conta
     if (v != Validity::Valid && (worst == Validity::Valid || v < worst)) worst = v;
   }
   if (worst != Validity::Valid) return worst;
-  return checkWithoutContacts(state, targetReference);
+  const Validity v = checkWithoutContacts(state, targetReference);
+  if (v != Validity::Valid || rules == Rules::Task) return v;
+  return checkMargins(state);
 }
 
 }  // namespace kpmp

@@ -4,12 +4,14 @@
 // (OMPL's StateValidityChecker wraps it) and execution. Thread-safe: const after construction.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "core/physics_world.h"
 #include "core/run_config.h"
 #include "knowledge/manipulation_knowledge.h"
 #include "planner/plan_run.h"
+#include "planner/self_clearance.h"
 
 namespace kpmp {
 
@@ -22,7 +24,8 @@ class ValidityChecker {
   /// `state` invalid, or Validity::Valid. `contacts` are the contacts of the step that produced
   /// the state (empty for a state that was only restored). `targetReference` is the target pose
   /// the displacement tolerance is measured from. With Rules::Task the planning guards
-  /// (isPlanningGuard) are not checked.
+  /// (isPlanningGuard) are not checked. The margins (NearJointLimit, NearSelfCollision) are
+  /// checked last, on a state every other rule accepts.
   Validity check(const WorldState& state, const std::vector<Contact>& contacts,
                  const Pose& targetReference, StepStatus status = StepStatus::Ok,
                  Rules rules = Rules::All) const;
@@ -41,11 +44,17 @@ class ValidityChecker {
 
  private:
   bool selfCollisionAllowed(BodyId a, BodyId b) const;
+  /// NearJointLimit, NearSelfCollision or Valid.
+  Validity checkMargins(const WorldState& state) const;
 
   SceneHandle scene_;
   BodyTable bodies_;
   ValidityConfig config_;
   std::vector<double> lower_, upper_;
+  /// validity.joint_limit_margin inside lower_/upper_, widened to the start's joints.
+  std::vector<double> marginLower_, marginUpper_;
+  /// validity.self_clearance; null when 0. Shared: the checker is copied, the check is const.
+  std::shared_ptr<const SelfClearance> clearance_;
   /// Per body: manipulation regions (object frame); empty = the robot may not touch it.
   std::vector<std::vector<Box>> regions_;
   /// Per body: rigid group of robot links (links joined by fixed joints share a group), or -1.

@@ -6,7 +6,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev liburdfdom-dev liburdfdom-headers-dev
   libompl-dev libboost-serialization1.74-dev libode-dev libbullet-dev
   swi-prolog-nox nlohmann-json3-dev libcli11-dev catch2 libbenchmark-dev
-  libsqlite3-dev sqlite3 python3 python3-matplotlib
+  libsqlite3-dev sqlite3 python3 python3-matplotlib libccd-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -190,7 +190,8 @@ void printRun(const RunConfig& run, std::ostream& out) {
   const auto& v = run.validity;
   out << "  validity: contact velocity <= " << v.contactVelocityThreshold
       << " m/s, target moves <= " << v.targetMoveTolerance << " m, fall height " << v.fallHeight
-      << " m, tilt limit " << v.tiltLimit << " rad\n";
+      << " m, tilt limit " << v.tiltLimit << " rad, joint limit margin " << v.jointLimitMargin
+      << " rad, self-clearance " << v.selfClearance << " m\n";
   const auto& p = run.planner;
   out << "  planner " << p.type << ": max time " << p.maxTime << " s, max iterations "
       << (p.maxIterations == 0 ? std::string("unlimited") : std::to_string(p.maxIterations))

@@ -133,6 +133,16 @@ void printReport(const Plan& plan, const ExecuteArgs& args, const ExecutionOptio
   } else {
     std::printf("the task's failures alone: %d/%d succeed\n", r.task.successes, r.trials);
   }
+  {
+    // Tells a failure of drift (the arm leaves the planned path: a pushed object loaded it
+    // otherwise) from a failure of the pushes themselves.
+    std::vector<double> drift;
+    for (const TrialResult& t : r.results) drift.push_back(t.jointDrift);
+    std::sort(drift.begin(), drift.end());
+    if (!drift.empty())
+      std::printf("arm drift from the plan (largest joint error at an edge's end): median %.2g rad, max %.2g rad\n",
+                  drift[drift.size() / 2], drift.back());
+  }
   if (r.redrawnTrials > 0)
     std::printf("start poses: %d of %d trials drew again because an uncertain object penetrated another body%s\n",
                 r.redrawnTrials, r.trials,

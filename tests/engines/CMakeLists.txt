@@ -8,13 +8,18 @@ if(TARGET engine_bench)
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
 
-# `kpmp simulate`: every shipped run file with every engine reports every object still on the
-# table and a state hash; a malformed --control is bad input (exit 2).
+# `kpmp simulate`: every shipped run file (the variety suite's too) with every engine reports
+# every object still on the table and a state hash; a malformed --control is bad input (exit 2).
 if(TARGET kpmp)
-  file(GLOB _run_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/runs/*.yaml)
+  file(GLOB _run_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/runs/*.yaml
+    ${PROJECT_SOURCE_DIR}/configs/runs/variety/*.yaml)
   foreach(_engine IN LISTS KPMP_ENGINES)
     foreach(_run IN LISTS _run_files)
       get_filename_component(_name ${_run} NAME_WE)
+      get_filename_component(_dir ${_run} DIRECTORY)
+      if(_dir MATCHES "/variety$")
+        set(_name variety_${_name})
+      endif()
       add_test(NAME simulate_${_engine}_${_name}_rests
         COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:kpmp>
           "-DARGS=simulate;${_run};--engine;${_engine};--seconds;1"

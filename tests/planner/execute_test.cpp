@@ -406,3 +406,41 @@ TEST_CASE("execute refuses a plan whose robot URDF changed, and the plan file ke
   std::remove(scenePath.c_str());
   std::remove(planPath.c_str());
 }
+
+namespace {
+/// A mock engine whose first arm joint lags `lag` rad behind its command at every step: an arm
+/// that pushes and is held back a little, as a real engine's is.
+EngineRegistry laggingArm(double lag) {
+  EngineRegistry registry;
+  registry.add("mock", [lag](SceneHandle scene, const PhysicsOptions& options) {
+    auto world = std::make_unique<MockWorld>(scene, options);
+    world->setStepHook([=](WorldState& s, int) { s.q[0] -= lag; });
+    return std::unique_ptr<IPhysicsWorld>(std::move(world));
+  });
+  return registry;
+}
+}  // namespace
+
+TEST_CASE("a replay reports how far its arm drifted from the plan's joints", "[execute]") {
+  auto scene = makeFreeScene();
+  const Plan plan = solvedPlan(scene);
+  ExecutionOptions options;
+  options.engines = mockRegistry();
+  options.trials = 3;
+  options.includeNominal = true;
+  const ExecutionReport exact = executePlan(plan, makeRun(scene), makeKnowledge(*scene), options);
+  // The mock's arm ignores the objects: every replay follows the plan's joints exactly.
+  for (const TrialResult& t : exact.results) CHECK(t.jointDrift == 0.0);
+  // Lagging joint 1 by `lag` a step, the replay's error after the edges 0..e is their steps x lag
+  // (each edge starts where the last one ended).
+  options.engines = laggingArm(1e-5);
+  options.trials = 1;
+  const ExecutionReport lagging = executePlan(plan, makeRun(scene), makeKnowledge(*scene), options);
+  REQUIRE(lagging.results.size() == 1);
+  int steps = 0;
+  const auto& last = lagging.results[0];
+  for (const auto& e : plan.edges) steps += e.steps;
+  CHECK(last.jointDrift > 0.0);
+  CHECK(last.jointDrift <= steps * 1e-5 * (1.0 + 1e-6));
+  CHECK(last.jointDrift >= plan.edges.front().steps * 1e-5 * (1.0 - 1e-6));
+}

@@ -161,3 +161,101 @@ TEST_CASE("an object tilted past the tilt limit from its resting orientation top
   start.bodies[static_cast<std::size_t>(bodies.find("blocker"))].pose.orientation = Quat::Identity();
   CHECK(checker.check(start, {}, f.targetRef) == Validity::ObjectFell);
 }
+
+namespace {
+
+/// The fixture's state with arm joints q: every link body moved to its forward-kinematics pose.
+WorldState withJoints(const Fixture& f, std::vector<double> q) {
+  WorldState s = f.state;
+  const RobotModel& robot = *f.scene->robotModel;
+  const auto poses = robot.linkPoses(f.scene->robot.basePose, q, s.fingers.empty() ? 0.0 : s.fingers.front());
+  for (std::size_t l = 0; l < robot.links().size(); ++l) {
+    const BodyId id = f.bodies.ofLink(static_cast<int>(l));
+    if (id >= 0) s.bodies[static_cast<std::size_t>(id)].pose = poses[l];
+  }
+  s.q = std::move(q);
+  return s;
+}
+
+/// The smallest wrist bend (joint 6, 0.002 rad steps from the start's) at which `checker` rejects
+/// the state, or -1.
+double firstRejectedBend(const Fixture& f, const ValidityChecker& checker) {
+  for (double bend = f.state.q[5]; bend < 2.0; bend += 0.002) {
+    std::vector<double> q = f.state.q;
+    q[5] = bend;
+    if (checker.check(withJoints(f, q), {}, f.targetRef) != Validity::Valid) return bend;
+  }
+  return -1.0;
+}
+
+}  // namespace
+
+TEST_CASE("a joint within joint_limit_margin of its limit is a planning guard only", "[validity]") {
+  Fixture f;
+  const double upper = f.checker.jointUpper()[5];
+  std::vector<double> q = f.state.q;
+  q[5] = upper - 0.5 * f.config.jointLimitMargin;
+  const WorldState near = withJoints(f, q);
+  CHECK(f.checker.check(near, {}, f.targetRef) == Validity::NearJointLimit);
+  CHECK(f.checker.check(near, {}, f.targetRef, StepStatus::Ok, Rules::Task) == Validity::Valid);
+  CHECK(isPlanningGuard(Validity::NearJointLimit));
+  ValidityConfig off = f.config;
+  off.jointLimitMargin = 0.0;
+  off.selfClearance = 0.0;
+  CHECK(ValidityChecker(f.scene, f.km, off).check(near, {}, f.targetRef) == Validity::Valid);
+}
+
+TEST_CASE("a joint that starts inside the margin may stay there but not move further out", "[validity]") {
+  Fixture f;
+  const double lower = f.checker.jointLower()[0];
+  f.scene->robot.initialJoints[0] = lower + 0.005;
+  const ValidityChecker checker(f.scene, f.km, f.config);
+  std::vector<double> q = f.state.q;
+  q[0] = lower + 0.005;
+  CHECK(checker.check(withJoints(f, q), {}, f.targetRef) == Validity::Valid);
+  q[0] = lower + 0.001;
+  CHECK(checker.check(withJoints(f, q), {}, f.targetRef) == Validity::NearJointLimit);
+}
+
+TEST_CASE("robot bodies closer than self_clearance are rejected before they touch", "[validity]") {
+  Fixture f;
+  ValidityConfig touching = f.config;
+  touching.jointLimitMargin = 0.0;
+  touching.selfClearance = 1e-6;
+  ValidityConfig clear = touching;
+  clear.selfClearance = 0.01;
+  // Bending the wrist far enough brings the gripper's flange into link 5.
+  ValidityConfig half = touching;
+  half.selfClearance = 0.005;
+  const double touch = firstRejectedBend(f, ValidityChecker(f.scene, f.km, touching));
+  const double between = firstRejectedBend(f, ValidityChecker(f.scene, f.km, half));
+  const double margin = firstRejectedBend(f, ValidityChecker(f.scene, f.km, clear));
+  REQUIRE(touch > 0.0);
+  REQUIRE(margin > 0.0);
+  CHECK(touch < f.checker.jointUpper()[5]);
+  // The flange and the gripper body close on link 5 at a slant: each mm of clearance costs
+  // some hundredths of a radian of the wrist's bend.
+  CHECK(margin < between);
+  CHECK(between < touch);
+  CHECK(touch - margin > 0.05);
+  std::vector<double> q = f.state.q;
+  q[5] = margin;
+  const WorldState s = withJoints(f, q);
+  const ValidityChecker checker(f.scene, f.km, clear);
+  CHECK(checker.check(s, {}, f.targetRef) == Validity::NearSelfCollision);
+  CHECK(checker.check(s, {}, f.targetRef, StepStatus::Ok, Rules::Task) == Validity::Valid);
+}
+
+TEST_CASE("a robot pair already within self_clearance at the start is not checked", "[validity]") {
+  Fixture f;
+  ValidityConfig clear = f.config;
+  clear.jointLimitMargin = 0.0;
+  clear.selfClearance = 0.01;
+  const double margin = firstRejectedBend(f, ValidityChecker(f.scene, f.km, clear));
+  REQUIRE(margin > 0.0);
+  f.scene->robot.initialJoints[5] = margin + 0.01;
+  const ValidityChecker checker(f.scene, f.km, clear);
+  std::vector<double> q = f.state.q;
+  q[5] = margin + 0.01;
+  CHECK(checker.check(withJoints(f, q), {}, f.targetRef) == Validity::Valid);
+}

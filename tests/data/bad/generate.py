@@ -239,6 +239,12 @@ case('object_not_a_mapping.yaml', 'an object entry that is a number, not a mappi
      [('- name: blocker', 0, ['  - 5', '  - name: blocker'])], 'objects[1]')
 case('tab_indent.yaml', 'a line indented with a tab', S,
      [('friction: 0.5', 1, '\tfriction: 0.5')], 'indents with a tab')
+case('negative_joint_margin.yaml', 'a negative joint limit margin', R,
+     [('physics:', 0, ['physics: {time_step: 0.005}', 'validity: {joint_limit_margin: -0.02}'])],
+     'validity.joint_limit_margin', expect_at=lambda L: idx(L, 'validity:'))
+case('huge_self_clearance.yaml', 'a self-clearance of 0.5 m (centimetres were meant: the arm could not move)', R,
+     [('physics:', 0, ['physics: {time_step: 0.005}', 'validity: {self_clearance: 0.5}'])],
+     'validity.self_clearance', expect_at=lambda L: idx(L, 'validity:'))
 
 with open(os.path.join(OUT, 'EXPECTED.tsv'), 'w') as tsv:
     tsv.write('# file\tline\tkey substring (the diagnostic at that line must have a key containing it; '

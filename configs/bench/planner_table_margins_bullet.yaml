@@ -1,0 +1,27 @@
+# The planner table, Bullet half, re-recorded with session 22's validity margins: planning keeps the
+# arm joints 0.02 rad inside their limits and the robot's links 5 mm apart
+# (validity.joint_limit_margin, validity.self_clearance), so an open-loop replay that drifts from
+# the plan by ~1e-3 rad no longer self-collides. Everything else as planner_table_ordered_bullet.yaml
+# (every cell: 10 seeds, T_max = 60 s, R = 0.3 / 0.6 / 0.9, two planner threads, one run at a
+# time on 2 cores, plans executed 20 times in both engines). The other half:
+# planner_table_margins_ode.yaml.
+#
+#   kpmp bench configs/bench/planner_table_margins_bullet.yaml --out bench/results/planner_table_margins_bullet --jobs 1
+#   python3 bench/planner_table.py bench/results/planner_table_margins_{ode,bullet}/results.csv
+name: planner-table-margins-bullet
+description: >-
+  KRRT with the defaults (B 0.3, per-edge trials, predicted candidates, goal steering at
+  R_goal's centre, settled free-motion trials, arrangement_bias 0.6 with its approach
+  clearance, separated draws, the ordered search of session 21, the validity margins of session 22) at R_threshold 0.3, 0.6 and 0.9 on every shipped scene in Bullet,
+  10 seeds, T_max = 60 s, two planner threads per run, one run at a time on 2 cores, plans
+  executed 20 times in both engines and judged by the task and by every rule.
+runs: [../runs/scenario1.yaml, ../runs/scenario2.yaml, ../runs/scenario3.yaml, ../runs/real_robot.yaml]
+engines: [bullet]
+planners: [krrt]
+seeds: 10
+time_limit: 60
+set: {threads: 2, bias: 0.3, path_confidence: 0, predicted_candidates: 1}
+execution: {trials: 20, engines: [ode, bullet]}
+experiments:
+  - name: robustness
+    vary: {robustness_threshold: [0.6, 0.3, 0.9]}
