@@ -70,6 +70,8 @@ const std::vector<ParameterField>& parameterFields() {
       KPMP_FIELD("validation_success", planner.validationSuccess),
       KPMP_FIELD("path_confidence", planner.pathConfidence),
       KPMP_FIELD("predicted_candidates", planner.predictedCandidates),
+      KPMP_FIELD("joint_limit_margin", validity.jointLimitMargin),
+      KPMP_FIELD("self_clearance", validity.selfClearance),
   };
   return fields;
 }

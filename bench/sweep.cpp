@@ -44,6 +44,8 @@ const std::vector<SweepParameter>& sweepParameters() {
       {"validation_success", false, 0.0, 1.0, "KRRT success fraction a plan must reach"},
       {"path_confidence", true, 0, 1, "KRRT 1 = confidence trials carried along the path"},
       {"predicted_candidates", true, 0, 1, "KRRT 1 = controls propagated in predicted order"},
+      {"joint_limit_margin", false, 0.0, 0.5, "rad planning keeps the arm joints inside their limits", false, 0.0},
+      {"self_clearance", false, 0.0, 0.1, "m planning keeps between robot links that may collide", false, 0.0},
   };
   return params;
 }

@@ -40,13 +40,15 @@ struct ValidityConfig {
   /// fallen), e.g. 0.6, past the tipping angle of a can twice as tall as wide (27 deg) and short of
   /// a cube's (45 deg). 0 = off, the paper's validity (an object only falls off the table).
   double tiltLimit = 0.0;
-  /// rad (extension; 0 = the paper): planning keeps every arm joint this far inside its URDF
-  /// limits (a joint that starts closer may not move further out), so an open-loop replay that
-  /// drifts from the plan does not run into a limit.
-  double jointLimitMargin = 0.02;
-  /// m (extension; 0 = the paper): planning keeps robot bodies that may collide this far apart
-  /// (a pair that starts closer is not checked), for the same reason (planner/self_clearance.h).
-  double selfClearance = 0.005;
+  /// rad (extension; 0 = off, the paper): planning keeps every arm joint this far inside its
+  /// URDF limits (a joint that starts closer may not move further out), so an open-loop replay
+  /// that drifts from the plan does not run into a limit; e.g. 0.02.
+  double jointLimitMargin = 0.0;
+  /// m (extension; 0 = off, the paper): planning keeps robot bodies that may collide this far
+  /// apart (a pair that starts closer is not checked), for the same reason; e.g. 0.005. Off by
+  /// default: on the planner table it cut the replays' self-collisions by three quarters, but
+  /// their plans failed as often by other means (planner/README.md, "Why the margins exist").
+  double selfClearance = 0.0;
 };
 
 /// Upper bound of planner.threads (and of --threads, --jobs): a worker owns a world clone, and

@@ -139,7 +139,7 @@ ValidityChecker::ValidityChecker(SceneHandle scene, const ManipulationKnowledge&
   // The margins may not make the start invalid: a joint that starts inside one keeps its start
   // value as its bound, a pair that starts too close is not checked.
   const WorldState start = initialState(*scene_, bodies_);
-  for (std::size_t i = 0; i < lower_.size(); ++i) {
+  for (std::size_t i = 0; i < lower_.size() && config_.jointLimitMargin > 0.0; ++i) {
     const double q0 = i < start.q.size() ? start.q[i] : 0.0;
     marginLower_.push_back(std::min(lower_[i] + config_.jointLimitMargin, q0));
     marginUpper_.push_back(std::max(upper_[i] - config_.jointLimitMargin, q0));

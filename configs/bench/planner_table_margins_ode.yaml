@@ -20,7 +20,8 @@ engines: [ode]
 planners: [krrt]
 seeds: 10
 time_limit: 60
-set: {threads: 2, bias: 0.3, path_confidence: 0, predicted_candidates: 1}
+set: {threads: 2, bias: 0.3, path_confidence: 0, predicted_candidates: 1, joint_limit_margin: 0.02,
+      self_clearance: 0.005}
 execution: {trials: 20, engines: [ode, bullet]}
 experiments:
   - name: robustness

@@ -8,6 +8,8 @@
 #
 #   kpmp bench configs/bench/variety.yaml --out bench/results/variety --jobs 2
 #   python3 bench/planner_table.py bench/results/variety/results.csv
+#
+# The same with session 22's planning margins: variety_margins.yaml.
 name: variety
 description: >-
   KRRT with the defaults at R_threshold 0.6 on the 23 scenes of configs/scenes/variety in ODE

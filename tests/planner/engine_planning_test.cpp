@@ -183,6 +183,30 @@ TEST_CASE("KRRT plans every shipped scene in both engines, and the plans execute
   CHECK(r.task.successes >= 11);
 }
 
+TEST_CASE("KRRT with the planning margins plans scenario1 in ODE, and its replays keep clear of self-collision",
+          "[engine][krrt][margins]") {
+  if (!builtinEngines().has("ode")) return;
+  const Shipped& s = scenario1();
+  RunConfig run = s.run;
+  run.validity.jointLimitMargin = 0.02;
+  run.validity.selfClearance = 0.005;
+  // Seed 9 solves it in 442 iterations with the margins (session 22's planner table with them,
+  // bench/results/planner_table_margins_ode: 18/20 by the task, 15/20 by every rule).
+  run = budgeted(run, 9, 490);
+  Plan plan;
+  const ExecutionReport r = planReplayExecute(s, run, "ode", &plan, 9 + kBenchExecutionSeedOffset);
+  INFO("perturbed successes " << r.task.successes << "/20 by the task, " << r.rules.successes << " by every rule");
+  CHECK(r.task.successes >= 18);
+  CHECK(r.rules.successes >= 15);
+  CHECK(r.task.failures.count("self_collision") == 0);
+  // The margins were checked: some propagation came too close.
+  auto rejected = [&](const char* reason) {
+    const auto it = plan.stats.rejections.find(reason);
+    return it == plan.stats.rejections.end() ? std::uint64_t{0} : it->second;
+  };
+  CHECK(rejected("near_self_collision") + rejected("near_joint_limit") > 0);
+}
+
 TEST_CASE("settling free motions' trials leaves the real engines' scenario1 plans unchanged",
           "[engine][krrt][free_motion]") {
   // The pinned scenario1 cases above, planned again with every

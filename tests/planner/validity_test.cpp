@@ -190,26 +190,46 @@ double firstRejectedBend(const Fixture& f, const ValidityChecker& checker) {
 
 }  // namespace
 
+namespace {
+/// The fixture's config with the margins a user would set (both are off by default).
+ValidityConfig withMargins(const Fixture& f) {
+  ValidityConfig c = f.config;
+  c.jointLimitMargin = 0.02;
+  c.selfClearance = 0.005;
+  return c;
+}
+}  // namespace
+
+TEST_CASE("the margins are off by default: the paper's validity", "[validity]") {
+  const ValidityConfig defaults;
+  CHECK(defaults.jointLimitMargin == 0.0);
+  CHECK(defaults.selfClearance == 0.0);
+  // At the limit itself (within the motors' 1e-6 rad of settling) a joint is valid.
+  Fixture f;
+  std::vector<double> q = f.state.q;
+  q[5] = f.checker.jointUpper()[5];
+  CHECK(f.checker.check(withJoints(f, q), {}, f.targetRef) == Validity::Valid);
+}
+
 TEST_CASE("a joint within joint_limit_margin of its limit is a planning guard only", "[validity]") {
   Fixture f;
-  const double upper = f.checker.jointUpper()[5];
+  const ValidityConfig margins = withMargins(f);
+  const ValidityChecker checker(f.scene, f.km, margins);
+  const double upper = checker.jointUpper()[5];
   std::vector<double> q = f.state.q;
-  q[5] = upper - 0.5 * f.config.jointLimitMargin;
+  q[5] = upper - 0.5 * margins.jointLimitMargin;
   const WorldState near = withJoints(f, q);
-  CHECK(f.checker.check(near, {}, f.targetRef) == Validity::NearJointLimit);
-  CHECK(f.checker.check(near, {}, f.targetRef, StepStatus::Ok, Rules::Task) == Validity::Valid);
+  CHECK(checker.check(near, {}, f.targetRef) == Validity::NearJointLimit);
+  CHECK(checker.check(near, {}, f.targetRef, StepStatus::Ok, Rules::Task) == Validity::Valid);
   CHECK(isPlanningGuard(Validity::NearJointLimit));
-  ValidityConfig off = f.config;
-  off.jointLimitMargin = 0.0;
-  off.selfClearance = 0.0;
-  CHECK(ValidityChecker(f.scene, f.km, off).check(near, {}, f.targetRef) == Validity::Valid);
+  CHECK(f.checker.check(near, {}, f.targetRef) == Validity::Valid);
 }
 
 TEST_CASE("a joint that starts inside the margin may stay there but not move further out", "[validity]") {
   Fixture f;
   const double lower = f.checker.jointLower()[0];
   f.scene->robot.initialJoints[0] = lower + 0.005;
-  const ValidityChecker checker(f.scene, f.km, f.config);
+  const ValidityChecker checker(f.scene, f.km, withMargins(f));
   std::vector<double> q = f.state.q;
   q[0] = lower + 0.005;
   CHECK(checker.check(withJoints(f, q), {}, f.targetRef) == Validity::Valid);
@@ -219,7 +239,7 @@ TEST_CASE("a joint that starts inside the margin may stay there but not move fur
 
 TEST_CASE("robot bodies closer than self_clearance are rejected before they touch", "[validity]") {
   Fixture f;
-  ValidityConfig touching = f.config;
+  ValidityConfig touching = withMargins(f);
   touching.jointLimitMargin = 0.0;
   touching.selfClearance = 1e-6;
   ValidityConfig clear = touching;

@@ -5,7 +5,7 @@ physics: {time_step: 0.005, solver_iterations: 50, max_speed: 50}
 knowledge: {ontology: ../../knowledge/kpmp.owl, rules: ../../knowledge/reasoning.pl}
 goal: {position_tolerance: 0.02, orientation_tolerance: 0.35, uncertainty_sigmas: 2}
 validity: {contact_velocity_threshold: 0.3, target_move_tolerance: 0.01, fall_height: 0.02,
-          joint_limit_margin: 0.02, self_clearance: 0.005}   # rad, m: planning margins (extension; 0 = the paper)
+          joint_limit_margin: 0, self_clearance: 0}   # rad, m: planning margins (extension; 0 = off, the paper; e.g. 0.02, 0.005)
 planner:
   type: krrt                     # krrt | rrt | kpiece | sst | est | pdst (OMPL baselines)
   max_time: 60                   # s, T_max
