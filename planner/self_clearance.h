@@ -1,11 +1,11 @@
 // Self-clearance: whether two robot bodies that may collide come closer than a margin. Planning
-// keeps this margin (validity.self_clearance) because an open-loop replay never follows the plan
-// exactly: pushed objects load the arm a little differently in every execution, and the arm ends
-// an edge about 1e-3 rad away from the planned joints (`kpmp execute` prints this drift). Tree
-// growth picks, among the k controls, the one ending nearest p_rand, so when p_rand lies beyond
-// a self-collision the kept edge is the one that grazed it; without the margin such plans fail by
-// self-collision in most replays. Engine-neutral: computed from the URDF's collision primitives at
-// the link poses of a WorldState (libccd's GJK on the shapes grown by the margin).
+// can keep this margin (validity.self_clearance, off by default) because an open-loop replay
+// never follows the plan exactly: pushed objects load the arm a little differently in every
+// execution, and the arm ends an edge about 1e-3 rad away from the planned joints (`kpmp execute`
+// prints this drift). Tree growth picks, among the k controls, the one ending nearest p_rand, so
+// when p_rand lies beyond a self-collision the kept edge is the one that grazed it, and such a
+// plan self-collides in most replays. Engine-neutral: computed from the URDF's collision
+// primitives at the link poses of a WorldState (libccd's GJK on the shapes grown by the margin).
 #pragma once
 
 #include <optional>
