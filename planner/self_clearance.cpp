@@ -67,10 +67,10 @@ SelfClearance::SelfClearance(const RobotModel& robot, const BodyTable& bodies,
       pairs_.emplace_back(a, b);
 }
 
-std::optional<std::pair<BodyId, BodyId>> SelfClearance::violated(const WorldState& state) const {
+bool SelfClearance::violated(const WorldState& state) const {
   for (const auto& [a, b] : pairs_)
-    if (closer(a, b, state)) return std::make_pair(a, b);
-  return std::nullopt;
+    if (closer(a, b, state)) return true;
+  return false;
 }
 
 bool SelfClearance::closer(BodyId a, BodyId b, const WorldState& state) const {

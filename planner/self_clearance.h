@@ -8,7 +8,6 @@
 // primitives at the link poses of a WorldState (libccd's GJK on the shapes grown by the margin).
 #pragma once
 
-#include <optional>
 #include <utility>
 #include <vector>
 
@@ -25,12 +24,8 @@ class SelfClearance {
   SelfClearance(const RobotModel& robot, const BodyTable& bodies, std::vector<std::pair<BodyId, BodyId>> pairs,
                 double margin, const WorldState& start);
 
-  /// The first pair (in `pairs` order) closer than the margin in `state`, or nothing.
-  std::optional<std::pair<BodyId, BodyId>> violated(const WorldState& state) const;
-
-  double margin() const { return margin_; }
-  /// The pairs checked (those of the constructor that the start keeps clear).
-  const std::vector<std::pair<BodyId, BodyId>>& pairs() const { return pairs_; }
+  /// True when some checked pair is closer than the margin in `state`.
+  bool violated(const WorldState& state) const;
 
  private:
   bool closer(BodyId a, BodyId b, const WorldState& state) const;
@@ -38,6 +33,7 @@ class SelfClearance {
   double margin_ = 0.0;
   /// Per body: its collision primitives in the body (link) frame; empty for non-robot bodies.
   std::vector<std::vector<CollisionShape>> shapes_;
+  /// The pairs checked: those of the constructor that the start keeps clear.
   std::vector<std::pair<BodyId, BodyId>> pairs_;
 };
 
