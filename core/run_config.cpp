@@ -324,6 +324,10 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
 
   const auto& g = run.goal;
   positive("goal.position_tolerance", g.positionTolerance, "m");
+  // R_goal puts the TCP within this of the target's centre: a metre is no longer at the target.
+  if (std::isfinite(g.positionTolerance) && g.positionTolerance > 1.0)
+    add("goal.position_tolerance", "must be at most 1 m (the TCP's distance from the target's centre), got " +
+                                       formatGeneral(g.positionTolerance));
   positive("goal.orientation_tolerance", g.orientationTolerance, "rad");
   if (std::isfinite(g.orientationTolerance) && g.orientationTolerance > M_PI)
     add("goal.orientation_tolerance", "must be at most pi rad, got " + formatGeneral(g.orientationTolerance));
@@ -333,6 +337,11 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
   positive("validity.contact_velocity_threshold", v.contactVelocityThreshold, "m/s");
   positive("validity.target_move_tolerance", v.targetMoveTolerance, "m");
   positive("validity.fall_height", v.fallHeight, "m");
+  // Beyond a metre below the top an object is on the floor: the rule could never fire.
+  if (std::isfinite(v.fallHeight) && v.fallHeight > 1.0)
+    add("validity.fall_height", "must be at most 1 m (below the table top), got " + formatGeneral(v.fallHeight));
+  if (std::isfinite(v.targetMoveTolerance) && v.targetMoveTolerance > 1.0)
+    add("validity.target_move_tolerance", "must be at most 1 m, got " + formatGeneral(v.targetMoveTolerance));
   if (!(std::isfinite(v.tiltLimit) && v.tiltLimit >= 0.0))
     add("validity.tilt_limit", "must be a finite number >= 0 (rad; 0 = off), got " + formatGeneral(v.tiltLimit));
   else if (v.tiltLimit > M_PI)
@@ -352,6 +361,9 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
     add("planner.type", message);
   }
   positive("planner.max_time", p.maxTime, "s");
+  // The bound of `kpmp plan --time` and a sweep's time_limit (115 days).
+  if (std::isfinite(p.maxTime) && p.maxTime > 1e7)
+    add("planner.max_time", "must be at most 1e7 s, got " + formatGeneral(p.maxTime));
   unitInterval("planner.bias", p.bias);
   // An edge is kept when its confidence c > R_threshold (Alg. 4), so R = 1 would keep none.
   if (!(p.robustnessThreshold >= 0.0 && p.robustnessThreshold < 1.0))

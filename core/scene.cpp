@@ -377,6 +377,12 @@ class Checker {
       return;
     }
 
+    // The control space is the arm's joint velocities: without a joint there is nothing to plan.
+    if (!broken("robot.urdf") && model->armJoints().empty())
+      add("robot.urdf", "robot '" + model->name() + "' (" + model->sourcePath() +
+                            ") has no arm joint: kpmp moves the arm by its revolute or continuous joints, and every "
+                            "one of this URDF's joints is fixed or prismatic");
+
     if (!broken("robot.end_effector") && model->findLink(r.endEffector) < 0) {
       std::vector<std::string> names;
       for (const auto& l : model->links()) names.push_back(l.name);
@@ -457,7 +463,14 @@ class Checker {
         add("robot.urdf", "robot '" + model->name() + "' (" + model->sourcePath() +
                               ") has no prismatic finger joints: kpmp plans for a parallel gripper, two prismatic "
                               "finger joints below the last arm joint");
+      } else if (model->fingerJoints().size() != 2) {
+        add("robot.urdf", "robot '" + model->name() + "' (" + model->sourcePath() + ") has " +
+                              std::to_string(model->fingerJoints().size()) +
+                              (model->fingerJoints().size() == 1 ? " prismatic finger joint" : " prismatic finger joints") +
+                              ": kpmp plans for a parallel gripper, two prismatic finger "
+                              "joints below the last arm joint, each opened by gripper_opening / 2");
       } else {
+        fingerPairChecks(*model);
         for (int j : model->fingerJoints()) {
           const Joint& joint = model->joints()[static_cast<std::size_t>(j)];
           const Link& finger = model->links()[static_cast<std::size_t>(joint.childLink)];
@@ -483,6 +496,45 @@ class Checker {
 
   // The target must fit between the open fingers along at least one of its axes, otherwise
   // no pre-grasp pose exists whatever the planner does.
+  // GoalRegion and the pads' geometry take the two fingers as a parallel gripper: both move with
+  // the hand (below the last arm joint) and open away from each other along the closing axis.
+  // A finger on the elbow, or two fingers sliding the same way (a flipped <axis>), pass every
+  // other check and leave a gripper that can never hold the target.
+  void fingerPairChecks(const RobotModel& model) {
+    if (model.armJoints().empty()) return;
+    const int last = model.armJoints().back();
+    const std::vector<double> zero(model.dof(), 0.0);
+    std::vector<Vec3> opens;
+    for (const int f : model.fingerJoints()) {
+      const Joint& j = model.joints()[static_cast<std::size_t>(f)];
+      bool belowLast = false;
+      for (int link = j.parentLink; link >= 0 && !belowLast;) {
+        const int joint = model.links()[static_cast<std::size_t>(link)].parentJoint;
+        if (joint < 0) break;
+        belowLast = joint == last;
+        link = model.joints()[static_cast<std::size_t>(joint)].parentLink;
+      }
+      if (!belowLast) {
+        add("robot.urdf", "finger joint '" + j.name + "' of " + model.sourcePath() +
+                              " does not move with the last arm joint '" +
+                              model.joints()[static_cast<std::size_t>(last)].name +
+                              "': both fingers must be on the gripper, below the arm");
+        return;
+      }
+      opens.push_back(model.linkPose(j.childLink, Pose(), zero).rotation() * j.axis);
+    }
+    if (opens[0].normalized().dot(opens[1].normalized()) > -std::cos(5.0 * kPi / 180.0)) {
+      const Joint& a = model.joints()[static_cast<std::size_t>(model.fingerJoints()[0])];
+      const Joint& b = model.joints()[static_cast<std::size_t>(model.fingerJoints()[1])];
+      add("robot.urdf", "finger joints '" + a.name + "' and '" + b.name + "' of " + model.sourcePath() +
+                            " do not open in opposite directions (their <axis> as mounted are " +
+                            fmt(std::acos(std::clamp(opens[0].normalized().dot(opens[1].normalized()), -1.0, 1.0)) *
+                                    180.0 / kPi,
+                                1) +
+                            " deg apart, not 180): each finger moves by gripper_opening / 2 away from the other");
+    }
+  }
+
   void checkTargetFitsGripper(const RobotModel& model) {
     if (model.fingerJoints().empty()) return;
     const double maxOpening = maxGripperOpening(model);

@@ -427,7 +427,14 @@ bool MapReader::pose(const std::string& key, Pose& out, Need need) {
   Vec3 xyz = Vec3::Zero();
   Vec3 rpy = Vec3::Zero();
   const bool gotXyz = pose.vec3("xyz", xyz, Need::Required);
-  const bool rpyGood = !pose.has("rpy") || pose.vec3("rpy", rpy, Need::Optional);
+  bool rpyGood = !pose.has("rpy") || pose.vec3("rpy", rpy, Need::Optional);
+  // Angles of a few turns are a convention; 1e300 rad has no digit of the angle left in it.
+  if (rpyGood && !(rpy.cwiseAbs().maxCoeff() <= kMaxAngle)) {
+    reader_.error(pose.keyLocation("rpy"), pose.keyPath("rpy"),
+                  "angles must be finite and at most " + std::to_string(static_cast<int>(kMaxAngle)) +
+                      " rad in magnitude (a few turns; beyond, the angle is lost to rounding)");
+    rpyGood = false;
+  }
   if (!gotXyz || !rpyGood) return false;
   out = Pose::fromXyzRpy(xyz, rpy);
   return true;

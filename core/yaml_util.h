@@ -92,6 +92,8 @@ class MapReader {
   Reader& reader() { return reader_; }
 
   bool has(const std::string& key) const { return find(key) != nullptr; }
+  /// rad: the largest |roll|, |pitch|, |yaw| pose() accepts.
+  static constexpr double kMaxAngle = 100.0;
   /// The value node of `key`, or nullptr.
   const YAML::Node* find(const std::string& key) const;
   /// Location of the key itself (its line), or of the mapping if absent.

@@ -44,6 +44,12 @@ ExecutionReport executePlan(const Plan& plan, const RunConfig& runIn, const Mani
   }
   // The URDF is a file of its own: a robot with other masses or limits is another problem.
   const std::string urdfPath = runIn.scene->robot.urdfPath;
+  // No hash would skip the check as a missing scene hash would (a plan of an earlier kpmp, or
+  // one whose robot_hash and content_hash were deleted): it could replay on another robot.
+  if (plan.robotHash.empty() && !urdfPath.empty())
+    throw Error(Diagnostic{planFile, 0, 0, "scene.robot_hash",
+                           "the plan records no hash of the robot's URDF, so it cannot be checked against " +
+                               urdfPath + "; re-plan"});
   if (!plan.robotHash.empty() && !urdfPath.empty()) {
     const std::string now = fileHash(urdfPath);
     if (now != plan.robotHash)

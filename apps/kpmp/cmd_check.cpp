@@ -231,6 +231,28 @@ bool isUrdfFile(const std::string& path) {
   return in && c == '<';
 }
 
+// Files kpmp reads elsewhere: checked as YAML or URDF, they would fail with errors about keys
+// or elements that say nothing of the mix-up. "" for a file `kpmp check` reads.
+std::string notCheckedHere(const std::string& path) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension == ".owl" || extension == ".rdf")
+    return "an ontology (OWL) file: check the run file that names it (kpmp check RUN.yaml, or kpmp knowledge "
+           "RUN.yaml to see what the reasoning makes of it)";
+  if (extension == ".pl" || extension == ".pro")
+    return "a Prolog rules file: check the run file that names it (kpmp check RUN.yaml, or kpmp knowledge RUN.yaml)";
+  if (!inputFileProblem(path).empty()) return "";
+  std::ifstream in(path, std::ios::binary);
+  char c = 0;
+  while (in.get(c) && std::isspace(static_cast<unsigned char>(c))) {
+  }
+  if (in && c == '{' && extension == ".json")
+    return "a JSON file (a plan written by kpmp plan --out?): kpmp execute reads plans, and checks them as it "
+           "loads them; kpmp check reads scene, run, sweep and URDF files";
+  return "";
+}
+
 void printRobotModel(const RobotModel& robot, std::ostream& out) {
   double mass = 0.0;
   for (const auto& link : robot.links())
@@ -305,7 +327,9 @@ CommandRunner addCheckCommand(CLI::App& app) {
     int bad = 0;
     for (const auto& file : *files) {
       try {
-        if (isSweepFile(file)) {
+        if (const std::string other = notCheckedHere(file); !other.empty()) {
+          throw Error(Diagnostic{file, 0, 0, "", other});
+        } else if (isSweepFile(file)) {
 #ifdef KPMP_CLI_BENCH
           checkSweep(file, engines, *quiet);
 #else

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <string>
@@ -71,6 +72,12 @@ int runExecute(const ExecuteArgs& args) {
                            "replay it anyway"});
   const std::string runPath = args.run.empty() ? plan.runPath : args.run;
   if (runPath.empty()) throw Error(Diagnostic{args.plan, 0, 0, "run.path", "no run file recorded; pass --run"});
+  // A plan moved to another machine or checkout records a path that is gone: say whose it is.
+  std::error_code ec;
+  if (args.run.empty() && !std::filesystem::exists(runPath, ec))
+    throw Error(Diagnostic{args.plan, 0, 0, "run.path",
+                           "the run file the plan was made with, " + runPath +
+                               ", does not exist (moved?); pass --run with it"});
   const RunConfig run = loadRun(runPath);
   // The replay uses the plan's recorded parameters: another run file's physics, goal and
   // validity keys would be ignored without a word.

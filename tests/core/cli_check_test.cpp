@@ -225,6 +225,21 @@ TEST_CASE("kpmp check on a missing file is bad input", "[cli]") {
   CHECK(r.output.find("does not exist") != std::string::npos);
 }
 
+TEST_CASE("kpmp check names an ontology, a rules file or a plan for what it is and where it is read", "[cli]") {
+  const std::string plan = std::string(KPMP_BINARY_DIR) + "/cli_check_plan.json";
+  std::ofstream(plan) << "{\"format\": \"kpmp-plan\", \"format_version\": 1}\n";
+  const Result r = runCheck({sourceDir() + "/configs/knowledge/kpmp.owl", sourceDir() + "/configs/knowledge/reasoning.pl", plan});
+  INFO(r.output);
+  CHECK(r.exitCode == 2);
+  CHECK(r.output.find("kpmp.owl: an ontology (OWL) file: check the run file that names it") != std::string::npos);
+  CHECK(r.output.find("reasoning.pl: a Prolog rules file") != std::string::npos);
+  CHECK(r.output.find("cli_check_plan.json: a JSON file (a plan written by kpmp plan --out?): kpmp execute reads plans") !=
+        std::string::npos);
+  CHECK(r.output.find("unknown key") == std::string::npos);
+  CHECK(r.output.find("not a valid URDF") == std::string::npos);
+  std::remove(plan.c_str());
+}
+
 TEST_CASE("kpmp check exits 0 on the shipped sweep files and prints their size", "[cli][sweep]") {
   checkShipped("configs/bench",
                {"paper.yaml: sweep OK", "sweep 'paper': 1560 runs",

@@ -937,7 +937,7 @@ TEST_CASE("numbers tagged !!float or !!int load, numbers tagged as strings do no
   CHECK(hasDiagnostic(ds, "objects[0].mass", "tagged !custom"));
 }
 
-TEST_CASE("a robot without prismatic fingers or without the fingers' collision boxes is refused at robot.urdf",
+TEST_CASE("a robot that is not an arm with a parallel two-finger gripper is refused at robot.urdf",
           "[scene][errors]") {
   std::ifstream in(urdfPath());
   const std::string stock((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -955,6 +955,37 @@ TEST_CASE("a robot without prismatic fingers or without the fingers' collision b
     REQUIRE(ds.size() == 1);
     CHECK(ds[0].key == "robot.urdf");
     CHECK(ds[0].message.find("no prismatic finger joints") != std::string::npos);
+  }
+  SECTION("one finger joint fixed: not a parallel gripper") {
+    const std::string left = "<joint name=\"gripper_finger_left_joint\" type=\"prismatic\">";
+    REQUIRE(stock.find(left) != std::string::npos);
+    scene.robotModel = RobotModel::fromUrdfString(
+        replaced(stock, left, "<joint name=\"gripper_finger_left_joint\" type=\"fixed\">"), scene.robot.urdfPath);
+    const auto ds = validateScene(scene);
+    INFO(describe(ds));
+    REQUIRE(ds.size() == 1);
+    CHECK(ds[0].key == "robot.urdf");
+    CHECK(ds[0].message.find("has 1 prismatic finger joint:") != std::string::npos);
+  }
+  SECTION("both fingers opening the same way (a flipped axis)") {
+    const std::string right = "<axis xyz=\"0 -1 0\"/>";
+    REQUIRE(stock.find(right) != std::string::npos);
+    scene.robotModel = RobotModel::fromUrdfString(replaced(stock, right, "<axis xyz=\"0 1 0\"/>"), scene.robot.urdfPath);
+    const auto ds = validateScene(scene);
+    INFO(describe(ds));
+    REQUIRE(ds.size() == 1);
+    CHECK(ds[0].key == "robot.urdf");
+    CHECK(ds[0].message.find("do not open in opposite directions") != std::string::npos);
+  }
+  SECTION("every arm joint fixed: nothing to plan") {
+    scene.robotModel = RobotModel::fromUrdfString(replaced(stock, "type=\"revolute\"", "type=\"fixed\""),
+                                                  scene.robot.urdfPath);
+    scene.robot.initialJoints.clear();
+    const auto ds = validateScene(scene);
+    INFO(describe(ds));
+    REQUIRE_FALSE(ds.empty());
+    CHECK(ds[0].key == "robot.urdf");
+    CHECK(ds[0].message.find("has no arm joint") != std::string::npos);
   }
   SECTION("the fingers' collision boxes removed") {
     const std::string pad = "<collision>\n      <origin xyz=\"0 0.008 0.0375\" rpy=\"0 0 0\"/>\n      <geometry><box size=\"0.02 0.016 0.075\"/></geometry>\n    </collision>";

@@ -53,6 +53,10 @@ if(TARGET kpmp)
     add_test(NAME planner_cli_execute_refuses_plan_without_scene_hash
       COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_plan_without_scene_hash.sh $<TARGET_FILE:kpmp> ${PROJECT_SOURCE_DIR}
               ${CMAKE_CURRENT_BINARY_DIR}/plan_without_scene_hash)
+    # A plan whose recorded run file is gone is refused at its run.path, and replays with --run.
+    add_test(NAME planner_cli_execute_refuses_plan_whose_run_file_moved
+      COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_execute_run_moved.sh $<TARGET_FILE:kpmp> ${PROJECT_SOURCE_DIR}
+              ${CMAKE_CURRENT_BINARY_DIR}/execute_run_moved)
     # A plan is not replayed after its rules file changed (execute reasons K_m again).
     add_test(NAME planner_cli_execute_refuses_plan_after_rules_changed
       COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_execute_knowledge_changed.sh $<TARGET_FILE:kpmp> ${PROJECT_SOURCE_DIR}

@@ -256,6 +256,7 @@ TEST_CASE("execution draws start poses again where an uncertain object penetrate
   plan.config = run;
   plan.engine = "ode";
   plan.knowledgeHashes = {{"ontology", fileHash(run.knowledge.ontology)}, {"rules", fileHash(run.knowledge.rules)}};
+  plan.robotHash = fileHash(scene->robot.urdfPath);
   PlanEdge hold;
   hold.control.assign(7, 0.0);
   hold.steps = 5;

@@ -402,6 +402,13 @@ TEST_CASE("execute refuses a plan whose robot URDF changed, and the plan file ke
   const Diagnostic d = executeError(plan, scene);
   CHECK(d.file == urdf);
   CHECK_THAT(d.message, Catch::Contains("the robot's URDF changed since the plan"));
+  // A plan without the hash (robot_hash and content_hash deleted from its file, or a plan of an
+  // earlier kpmp) cannot be checked: refused too, naming the key.
+  Plan bare = plan;
+  bare.robotHash.clear();
+  const Diagnostic unchecked = executeError(bare, scene);
+  CHECK(unchecked.key == "scene.robot_hash");
+  CHECK_THAT(unchecked.message, Catch::Contains("records no hash of the robot's URDF"));
   std::remove(urdf.c_str());
   std::remove(scenePath.c_str());
   std::remove(planPath.c_str());

@@ -245,6 +245,15 @@ case('negative_joint_margin.yaml', 'a negative joint limit margin', R,
 case('huge_self_clearance.yaml', 'a self-clearance of 0.5 m (centimetres were meant: the arm could not move)', R,
      [('physics:', 0, ['physics: {time_step: 0.005}', 'validity: {self_clearance: 0.5}'])],
      'validity.self_clearance', expect_at=lambda L: idx(L, 'validity:'))
+case('huge_fall_height.yaml', 'a fall height of 1000 m: no object could ever fall', R,
+     [('physics:', 0, ['physics: {time_step: 0.005}', 'validity: {fall_height: 1000}'])],
+     'validity.fall_height', expect_at=lambda L: idx(L, 'validity:'))
+case('huge_position_tolerance.yaml', 'a goal position tolerance of 10 m', R,
+     [('physics:', 0, ['physics: {time_step: 0.005}', 'goal: {position_tolerance: 10}'])],
+     'goal.position_tolerance', expect_at=lambda L: idx(L, 'goal:'))
+case('huge_max_time.yaml', 'T_max = 1e300 s', R, [('max_time:', 0, '  max_time: 1e300')], 'planner.max_time')
+case('huge_angle.yaml', 'a blocker turned by 1e300 rad', S,
+     [('pose: {xyz: [0.57', 0, '    pose: {xyz: [0.57, 0.0, 0.45], rpy: [0, 0, 1e300]}')], 'objects[1].pose.rpy')
 
 with open(os.path.join(OUT, 'EXPECTED.tsv'), 'w') as tsv:
     tsv.write('# file\tline\tkey substring (the diagnostic at that line must have a key containing it; '

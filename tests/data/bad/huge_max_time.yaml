@@ -1,0 +1,16 @@
+# Bad input for kpmp check: T_max = 1e300 s.
+# Expected: an error at line 9, key planner.max_time.
+scene: ../../../configs/scenes/scenario1.yaml
+engine: ode
+physics: {time_step: 0.005}
+knowledge: {ontology: ../../../configs/knowledge/kpmp.owl, rules: ../../../configs/knowledge/reasoning.pl}
+planner:
+  type: krrt
+  max_time: 1e300
+  bias: 0.3
+  robustness_threshold: 0.6
+  confidence_samples: 10
+  control_samples: 10
+  control_duration: [5, 40]
+  seed: 1
+  threads: 2
