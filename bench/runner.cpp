@@ -94,12 +94,15 @@ void applyRunSpec(const RunSpec& spec, RunConfig& run) {
   }
 }
 
-std::vector<Diagnostic> sweepRunProblems(const SweepSpec& sweep, const std::vector<std::string>& engines) {
+std::vector<Diagnostic> sweepRunProblems(const SweepSpec& sweep, const std::vector<std::string>& engines,
+                                         const EngineRegistry* startEngines) {
   const std::vector<RunSpec> runs = sweep.expand();
   std::map<std::string, RunConfig> loaded;
   std::set<std::string> broken;
   std::vector<Diagnostic> problems;
   std::size_t badRuns = 0;
+  std::map<std::string, std::optional<ManipulationKnowledge>> knowledge;  // per run file; empty: reasoning failed
+  std::set<std::pair<std::string, std::string>> started;                   // (run file, engine) checked
   for (const RunSpec& spec : runs) {
     if (broken.count(spec.runFile)) continue;
     auto it = loaded.find(spec.runFile);
@@ -115,7 +118,32 @@ std::vector<Diagnostic> sweepRunProblems(const SweepSpec& sweep, const std::vect
     RunConfig config = it->second;
     applyRunSpec(spec, config);
     const auto found = validateRunParameters(config);
-    if (found.empty()) continue;
+    if (found.empty()) {
+      if (!startEngines || !startEngines->has(config.engine) || !started.insert({spec.runFile, config.engine}).second)
+        continue;
+      auto km = knowledge.find(spec.runFile);
+      if (km == knowledge.end()) {
+        std::optional<ManipulationKnowledge> reasoned;
+        try {
+          ReasonerOptions reasoning;
+          reasoning.exitOnOverrun = true;  // a check never hangs on bad rules
+          reasoned = reason(config, reasoning);
+        } catch (const Error& e) {
+          problems.insert(problems.end(), e.diagnostics().begin(), e.diagnostics().end());
+        }
+        km = knowledge.emplace(spec.runFile, std::move(reasoned)).first;
+      }
+      if (!km->second) continue;
+      try {
+        checkStartState(config, *km->second, *startEngines);
+      } catch (const Error& e) {
+        for (Diagnostic d : e.diagnostics()) {
+          d.message = "in " + config.engine + " (run " + spec.id + "): " + d.message;
+          problems.push_back(std::move(d));
+        }
+      }
+      continue;
+    }
     // One line per problem and run is too many for a big sweep: the first run shows each.
     if (badRuns++ < 3)
       for (Diagnostic d : found) {

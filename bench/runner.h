@@ -28,7 +28,11 @@ void applyRunSpec(const RunSpec& spec, RunConfig& run);
 /// parameters invalid (the first 3 such runs, each problem at the experiment's line). Engine
 /// names are checked against `engines` unless it is empty. `kpmp check` and `kpmp bench` refuse
 /// a sweep with any, before its first run.
-std::vector<Diagnostic> sweepRunProblems(const SweepSpec& sweep, const std::vector<std::string>& engines);
+/// With `startEngines`, also the start check `kpmp plan` makes (checkStartState) of each run file
+/// in each engine the sweep plans it in, with the first such run's parameters: a start that
+/// stays valid in one engine may blow up or slide in another.
+std::vector<Diagnostic> sweepRunProblems(const SweepSpec& sweep, const std::vector<std::string>& engines,
+                                         const EngineRegistry* startEngines = nullptr);
 /// The effective value of every sweepParameters() entry in `run`.
 std::map<std::string, double> effectiveParameters(const RunConfig& run);
 

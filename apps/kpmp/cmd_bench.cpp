@@ -107,7 +107,9 @@ CommandRunner addBenchCommand(CLI::App& app) {
     if (a->reportOnly) bench::requireOutputDirectory(out, true, false);
     if (!a->reportOnly) {
       // A bad run file would otherwise be an error row for each of its runs, and exit 0.
-      if (auto problems = bench::sweepRunProblems(sweep, engines.names()); !problems.empty()) throw Error(problems);
+      // So would a start the run's planning engine refuses (kpmp plan's start check, per engine).
+      if (auto problems = bench::sweepRunProblems(sweep, engines.names(), &engines); !problems.empty())
+        throw Error(problems);
       bench::SweepOptions options;
       options.outDir = out;
       options.jobs = a->jobs;

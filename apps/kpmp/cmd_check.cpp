@@ -286,7 +286,8 @@ using bench::loadSweep;
 /// run file it names, and every run's overrides applied to its run file.
 void checkSweep(const std::string& file, const std::vector<std::string>& engines, bool quiet) {
   const SweepSpec sweep = loadSweep(file, engines);
-  if (auto problems = bench::sweepRunProblems(sweep, engines); !problems.empty()) throw Error(problems);
+  const EngineRegistry registry = builtinEngines();
+  if (auto problems = bench::sweepRunProblems(sweep, engines, &registry); !problems.empty()) throw Error(problems);
   const std::vector<RunSpec> runs = sweep.expand();
   if (quiet) return;
   std::cout << file << ": sweep OK\n  sweep '" << sweep.name << "': " << runs.size() << " runs, "

@@ -240,6 +240,19 @@ TEST_CASE("kpmp check names an ontology, a rules file or a plan for what it is a
   std::remove(plan.c_str());
 }
 
+TEST_CASE("kpmp check refuses a sweep whose start state one of its planning engines cannot simulate", "[cli][sweep]") {
+  // The run file alone is checked in its own engine (ODE), where the needle rests.
+  const std::string data = sourceDir() + "/tests/data/needle";
+  const Result run = runCheck({data + "/run.yaml"});
+  INFO(run.output);
+  CHECK(run.exitCode == 0);
+  const Result sweep = runCheck({data + "/sweep.yaml"});
+  INFO(sweep.output);
+  CHECK(sweep.exitCode == 2);
+  CHECK(sweep.output.find("scene.yaml: objects: in bullet (run both/run/bullet/") != std::string::npos);
+  CHECK(sweep.output.find("blown_up") != std::string::npos);
+}
+
 TEST_CASE("kpmp check exits 0 on the shipped sweep files and prints their size", "[cli][sweep]") {
   checkShipped("configs/bench",
                {"paper.yaml: sweep OK", "sweep 'paper': 1560 runs",
