@@ -452,6 +452,10 @@ bool differs(double a, double b) { return std::abs(a - b) > 1e-9 * std::max({1.0
 /// How row `r` differs from the run `s` of the sweep in what the sweep itself sets (engine,
 /// planner, seed, time limit, overridden parameters, execution trials), or "" when it does not.
 std::string recordedOtherwise(const RunResult& r, const RunSpec& s) {
+  // The tables, logs and database group rows by these: an edited one would file the run under
+  // an experiment or run file it was not made in.
+  if (r.experiment != s.experiment) return "experiment " + r.experiment + " (the sweep: " + s.experiment + ")";
+  if (r.run != s.runName) return "run " + r.run + " (the sweep: " + s.runName + ")";
   if (r.engine != s.engine) return "engine " + r.engine + " (the sweep: " + s.engine + ")";
   if (r.planner != s.planner) return "planner " + r.planner + " (the sweep: " + s.planner + ")";
   if (r.seed != s.seed) return "seed " + std::to_string(r.seed) + " (the sweep: " + std::to_string(s.seed) + ")";
@@ -522,6 +526,8 @@ void requireSameRuns(const CsvContents& contents, const std::vector<RunSpec>& sp
           why = "other input files (inputs_hash " + r.inputsHash + ", now " + now + ": the run file " + s.runFile +
                 ", its scene, URDF or knowledge files were edited)";
       }
+      if (run && why.empty() && !r.scene.empty() && run->scene && r.scene != run->scene->name)
+        why = "scene " + r.scene + " (the run file " + s.runFile + " names scene " + run->scene->name + ")";
       if (run && why.empty()) {
         if (r.status != "crash" && r.timeLimit > 0 && differs(r.timeLimit, run->planner.maxTime))
           why = "time_limit " + std::to_string(r.timeLimit) + " (now " + std::to_string(run->planner.maxTime) + ")";

@@ -120,6 +120,59 @@ TEST_CASE("resume refuses rows that a different sweep recorded under the same id
   CHECK(runSweep(s.sweep, options, context).skipped == 6);
 }
 
+TEST_CASE("resume refuses rows whose experiment run or scene column names another", "[bench][runner]") {
+  // The tables, logs and database group rows by these columns: an edited one would file a run
+  // under an experiment or run file it was not made in (and add a phantom log and database row).
+  TempDir dir;
+  const std::string runs = std::string(KPMP_SOURCE_DIR) + "/configs/runs/scenario1.yaml";
+  writeText(dir.file("sweep.yaml"), "name: t\nruns: [" + runs +
+                                        "]\nengines: [ode]\nplanners: [krrt]\nseeds: 1\ntime_limit: 10\n"
+                                        "execution: {trials: 0}\nset: {threads: 1, max_iterations: 3}\n"
+                                        "experiments:\n  - name: e1\n    vary: {bias: [0.3]}\n");
+  RunContext context(builtinEngines());
+  SweepOptions options;
+  options.outDir = dir.file("out");
+  const SweepSpec sweep = loadSweep(dir.file("sweep.yaml"));
+  REQUIRE(runSweep(sweep, options, context).ran == 1);
+  const std::string csv = dir.file("out/results.csv");
+  const std::string original = readText(csv);
+  std::istringstream lines(original);
+  std::string header, row;
+  std::getline(lines, header);
+  std::getline(lines, row);
+  auto split = [](const std::string& line) {
+    std::vector<std::string> fields;
+    std::stringstream in(line);
+    for (std::string f; std::getline(in, f, ',');) fields.push_back(f);
+    if (!line.empty() && line.back() == ',') fields.emplace_back();  // getline drops a last empty field
+    return fields;
+  };
+  const std::vector<std::string> names = split(header);
+  options.resume = true;
+  for (const auto& [column, value] : {std::pair<std::string, std::string>{"experiment", "e2"}, {"run", "other"},
+                                      {"scene", "scenario9"}}) {
+    INFO(column);
+    const auto at = std::find(names.begin(), names.end(), column);
+    REQUIRE(at != names.end());
+    std::vector<std::string> fields = split(row);
+    fields[static_cast<std::size_t>(at - names.begin())] = value;
+    std::string edited;
+    for (const auto& f : fields) edited += (edited.empty() ? "" : ",") + f;
+    writeText(csv, header + "\n" + edited + "\n");
+    try {
+      runSweep(sweep, options, context);
+      FAIL("resumed over an edited " << column << " column");
+    } catch (const Error& e) {
+      const Diagnostic& d = e.diagnostics().front();
+      INFO(d.format());
+      CHECK(d.key == "--resume");
+      CHECK(d.message.find(column + " " + value) != std::string::npos);
+    }
+  }
+  writeText(csv, original);
+  CHECK(runSweep(sweep, options, context).skipped == 1);
+}
+
 TEST_CASE("resume refuses rows whose run used a value the sweep no longer sets", "[bench][runner]") {
   // The override dropped from the sweep leaves no trace in the new run specs; the rows' recorded
   // parameters (the run file's included) still show the run would differ.
