@@ -22,6 +22,7 @@
 :- use_module(library(uri)).
 :- use_module(library(error)).
 :- use_module(library(sgml)).
+:- use_module(library(isub)).
 
 :- rdf_register_prefix(kpmp, 'http://kpmp.org/ontology/kpmp.owl#', [force(true)]).
 :- rdf_register_prefix(scene, 'http://kpmp.org/scene#', [force(true)]).
@@ -386,6 +387,7 @@ reason(request(Ontology, Individuals, SceneFile, Rules, TimeLimit, Facts, Target
         check_literals(Individuals),
         check_class_cycles(Individuals, individuals),
         check_functional(Individuals),
+        check_properties(Individuals),
         % A file that describes only the objects still gets the robot (and table) of the scene.
         (   rdfs_individual_of(_, kpmp:'Robot')
         ->  check_robot_individual(Individuals, Facts)
@@ -487,6 +489,37 @@ check_literal(File, Line, S, P, L, Kind) :-
 
 finite_of_kind(integer, N) :- integer(N).
 finite_of_kind(real, N) :- number(N), ( float(N) -> float_class(N, C), memberchk(C, [zero, subnormal, normal]) ; true ).
+
+%   A kpmp: property the ontology does not declare is a typo (kpmp:hasManipulationRegon): the
+%   rules read only the declared ones, so the value, or the user's manipulation constraint, was
+%   dropped without a word. A property the file declares itself is the user's own.
+check_properties(File) :-
+    forall(( rdf(_, P, _, individuals:_), rdf_global_id(kpmp:Local, P), Local \== '',
+             \+ declared_property(P) ),
+           (   once(rdf_line(_, P, _, Line)),
+               (   closest_property(Local, Best)
+               ->  format(atom(Hint), "; did you mean kpmp:~w?", [Best])
+               ;   Hint = ''
+               ),
+               fail_with(File, Line, "kpmp:~w is not a property the ontology declares, so nothing reads it~w",
+                         [Local, Hint])
+           )).
+
+declared_property(P) :-
+    member(Type, [owl:'ObjectProperty', owl:'DatatypeProperty', owl:'AnnotationProperty',
+                  owl:'FunctionalProperty', rdf:'Property']),
+    rdf_global_id(Type, T),
+    rdf(P, rdf:type, T), !.
+
+%   The declared kpmp: property most like Local (library(isub)), if any is alike at all.
+closest_property(Local, Best) :-
+    findall(S-L, ( declared_property_local(L), isub(Local, L, S, [normalize(true)]) ), Pairs),
+    Pairs \== [],
+    max_member(Score-Best, Pairs),
+    Score > 0.6.
+
+declared_property_local(L) :-
+    rdf(P, rdf:type, _), rdf_global_id(kpmp:L, P), L \== '', declared_property(P).
 
 check_ontology(Ontology) :-
     forall(required_class(C),

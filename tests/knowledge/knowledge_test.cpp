@@ -1051,6 +1051,23 @@ TEST_CASE("a negative mass on a fixed object in the individuals file is rejected
   CHECK_THAT(d.message, Catch::Contains("'wall'") && Catch::Contains("hasMass"));
 }
 
+TEST_CASE("a kpmp property the ontology does not declare is rejected at its line with the one meant",
+          "[knowledge][errors]") {
+  // Nothing reads a misspelt property: the value (or the user's manipulation constraint) was
+  // dropped without a word, and the rules went on with their defaults.
+  const std::string good = "<kpmp:hasLength rdf:datatype=\"&xsd;double\">0.15</kpmp:hasLength>";
+  const std::string path = editedIndividuals(
+      scratchDir("undeclared_property"),
+      {{good, "<kpmp:hasLenght rdf:datatype=\"&xsd;double\">0.15</kpmp:hasLenght>"}});
+  const Diagnostic d = individualsError(path);
+  CHECK(d.file == path);
+  CHECK(d.key == "knowledge.individuals");
+  const std::string text = readFile(path);
+  CHECK(d.line == 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(text.find("<kpmp:hasLenght")), '\n'));
+  CHECK_THAT(d.message, Catch::Contains("kpmp:hasLenght is not a property the ontology declares") &&
+                            Catch::Contains("did you mean kpmp:hasLength?"));
+}
+
 TEST_CASE("a robot with a continuous joint is described without position limits", "[knowledge]") {
   // Its +-infinite limits have no xsd:double literal; they used to overflow in the bridge.
   auto scene = clutteredScene();
