@@ -403,6 +403,8 @@ reason(request(Ontology, Individuals, SceneFile, Rules, TimeLimit, Facts, Target
     check_asserted_regions(Individuals, ObjectFacts, Pairs),
     (   Individuals == '' -> FromScene = true ; FromScene = false ),
     maplist(check_classes(Source, Ontology, FromScene), Pairs),
+    maplist(check_disjoint(Source), Pairs),
+    (   Individuals == '' -> check_scene_roles(SceneFile, ObjectFacts, Pairs) ; true ),
     memberchk(TargetName-TargetIri-_, Pairs),
     check_target(Source, TargetName, TargetIri),
     process_state(Before),
@@ -1049,6 +1051,40 @@ role_conflict('FixedObject', 'ManipulatableObject').
 role_conflict('ManipulatableObject', 'FixedObject').
 role_conflict('ManipulatableObject', 'TargetObject').
 role_conflict('TargetObject', 'FixedObject').
+
+%   A class of the scene's objects.class may bring a role with it (an ontology's Bottle that is
+%   also a FixedObject or a TargetObject): one that contradicts the object's role in the scene would
+%   give a fixed object manipulation regions, or the scene a second target. The same test as an
+%   individuals file's (check_role), at the object's line of the scene file.
+check_scene_roles(SceneFile, ObjectFacts, Pairs) :-
+    forall(( member(F, ObjectFacts), arg(1, F, Name), arg(2, F, Role), arg(8, F, Line),
+             memberchk(Name-Iri-_, Pairs),
+             role_conflict(Role, Other), kpmp(Other, OC), rdfs_individual_of(Iri, OC) ),
+           fail_with(SceneFile, Line, "object '~w': its class makes it a kpmp:~w, but the scene makes it a ~w",
+                     [Name, Other, Role])).
+
+%   An object that is an instance of two classes the ontology declares disjoint (owl:disjointWith,
+%   owl:AllDisjointClasses) is a contradiction: the rules would compute its regions from whichever
+%   class they meet first.
+check_disjoint(Source, Name-Iri-Line) :-
+    forall(( disjoint_pair(A, B), rdfs_individual_of(Iri, A), rdfs_individual_of(Iri, B) ),
+           (   short_iri(A, SA), short_iri(B, SB),
+               fail_with(Source, Line, "object '~w' is a ~w and a ~w, classes the ontology declares disjoint",
+                         [Name, SA, SB])
+           )).
+
+disjoint_pair(A, B) :-
+    setof(X-Y, disjoint_declared(X, Y), Pairs),
+    member(A-B, Pairs).
+
+disjoint_declared(A, B) :-
+    rdf(X, owl:disjointWith, Y),
+    (   X @< Y -> A = X, B = Y ; A = Y, B = X ).
+disjoint_declared(A, B) :-
+    rdf(D, rdf:type, owl:'AllDisjointClasses'),
+    rdf(D, owl:members, List),
+    rdfs_list_to_prolog_list(List, Members),
+    select(A, Members, Rest), member(B, Rest), A @< B.
 
 %   Every class an object is asserted to be must be a class of the ontology, and a class given in
 %   the scene file (objects[i].class) a shape class.

@@ -294,6 +294,32 @@ TEST_CASE("a user subclass added to the ontology is handled like its superclass"
   CHECK(bottle->regions.front().rule == "tall_thin_below_com");
 }
 
+TEST_CASE("a scene class the ontology makes contradictory is refused: two disjoint classes or another role",
+          "[knowledge][errors]") {
+  // The individuals path refused an individual whose role classes contradict the scene; a class
+  // named in the scene file (objects[i].class) passed with the same contradiction, and the rules
+  // computed regions from whichever class they met first, or a second target.
+  const std::string dir = scratchDir("contradictory_class");
+  const std::string anchor = "<!-- regions -->";
+  for (const auto& [supers, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"#TallThinObject\"/><rdfs:subClassOf rdf:resource=\"#LowWideBox", "classes the ontology declares disjoint"},
+           {"#TallThinObject\"/><rdfs:subClassOf rdf:resource=\"#FixedObject", "classes the ontology declares disjoint"},
+           {"#TallThinObject\"/><rdfs:subClassOf rdf:resource=\"#TargetObject",
+            "its class makes it a kpmp:TargetObject, but the scene makes it a ManipulatableObject"}}) {
+    INFO(supers);
+    std::string owl = readFile(kOntology);
+    const auto at = owl.find(anchor);
+    REQUIRE(at != std::string::npos);
+    owl.insert(at, "<owl:Class rdf:about=\"#Bottle\"><rdfs:subClassOf rdf:resource=\"" + supers +
+                       "\"/></owl:Class>\n");
+    const std::string ontology = writeFile(dir, "kpmp_bottle.owl", owl);
+    auto scene = clutteredScene();
+    scene->objects[scene->findObject("bottle")].objectClass = "Bottle";
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{ontology, kRules, ""});
+    CHECK_THAT(d.message, Catch::Contains("object 'bottle'") && Catch::Contains(expected));
+  }
+}
+
 TEST_CASE("a cycle in the ontology's class hierarchy is refused at a statement on it", "[knowledge][errors]") {
   const std::string dir = scratchDir("cycle");
   std::string owl = readFile(kOntology);
