@@ -149,6 +149,12 @@ std::mutex& consoleMutex() {
 }
 
 urdf::ModelInterfaceSharedPtr parseCapturing(const std::string& xml, const std::string& file) {
+  // urdfdom's XML parser does not read document type declarations: with one, every file failed
+  // as "Could not find the 'robot' element", which named the wrong problem.
+  if (const auto doctype = xml.find("<!DOCTYPE"); doctype != std::string::npos)
+    fail(file,
+         "a <!DOCTYPE> declaration (and the entities it declares) is not supported in a URDF: write the text in place",
+         1 + static_cast<int>(std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(doctype), '\n')));
   std::lock_guard<std::mutex> lock(consoleMutex());
   console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
   CapturingHandler capture;

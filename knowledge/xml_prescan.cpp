@@ -107,6 +107,16 @@ void checkEntityExpansion(const std::string& path, const std::string& key) {
   if (!readText(path, &text)) return;
   const auto doctype = text.find("<!DOCTYPE");
   if (doctype == std::string::npos) return;
+  // XML allows one document type declaration: the checks below read the first, and a second one's
+  // entities reached the parser unchecked (its expansion was then blamed on the rules file).
+  if (const auto second = text.find("<!DOCTYPE", doctype + 1); second != std::string::npos) {
+    Diagnostic d;
+    d.file = path;
+    d.line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(second), '\n'));
+    d.key = key;
+    d.message = "a second <!DOCTYPE> declaration; an XML file has at most one, before its root element";
+    throw Error(d);
+  }
   const auto open = text.find('[', doctype);
   const auto close = text.find("]>", doctype);
   if (open == std::string::npos || close == std::string::npos || open > close) return;

@@ -372,6 +372,18 @@ TEST_CASE("A URDF that is XML but not a robot is an Error naming the file", "[ro
   CHECK_THAT(d.message, Catch::Contains("not a valid URDF"));
 }
 
+TEST_CASE("A URDF with a document type declaration is refused at its line, not as a file without a robot",
+          "[robot][errors]") {
+  const Diagnostic d = expectError([&] {
+    RobotModel::fromUrdfString("<?xml version=\"1.0\"?>\n<!DOCTYPE robot [ <!ENTITY m \"1.0\"> ]>\n<robot name=\"x\">\n"
+                               "  <link name=\"a\"/>\n</robot>\n",
+                               "inline.urdf");
+  });
+  CHECK(d.file == "inline.urdf");
+  CHECK(d.line == 2);
+  CHECK_THAT(d.message, Catch::Contains("<!DOCTYPE> declaration") && !Catch::Contains("robot' element"));
+}
+
 TEST_CASE("A mesh collision is an Error naming the file, the link and the mesh",
           "[robot][errors]") {
   const std::string xml =

@@ -510,6 +510,18 @@ TEST_CASE("errors name the file at fault", "[knowledge][errors]") {
     CHECK(d.line == line);
     CHECK_THAT(d.message, Catch::Contains("'l5' expands to more than"));
   }
+  SECTION("a second document type declaration is refused at its line: its entities went unchecked") {
+    std::string owl = readFile(kOntology);
+    const auto root = owl.find("<rdf:RDF");
+    REQUIRE(root != std::string::npos);
+    owl.insert(root, "<!DOCTYPE rdf:RDF [ <!ENTITY a \"aaaa\"> ]>\n");
+    const std::string path = writeFile(dir, "two_doctypes.owl", owl);
+    const Diagnostic d = expectError(*scene, KnowledgeConfig{path, kRules, ""});
+    CHECK(d.file == path);
+    CHECK(d.key == "knowledge.ontology");
+    CHECK(d.line == 1 + std::count(owl.begin(), owl.begin() + static_cast<std::ptrdiff_t>(root), '\n'));
+    CHECK_THAT(d.message, Catch::Contains("a second <!DOCTYPE>"));
+  }
   SECTION("entity uses that add up past the document limit are refused at the use") {
     // One 512 KB entity used 40 times: each declaration is within the limit, the uses are not
     // (the parser would have built 20 MB of text, and 3000 uses of a 1 MB entity took minutes).
