@@ -267,6 +267,11 @@ std::shared_ptr<const RobotModel> RobotModel::fromUrdfString(const std::string& 
   const urdf::ModelInterfaceSharedPtr urdfModel = parseCapturing(xml, sourceName);
   const urdf::LinkConstSharedPtr root = urdfModel->getRoot();
   if (!root) fail(sourceName, "URDF has no root link");
+  // An arm with a gripper has tens of links; the checks below walk the chain above each joint, so
+  // a generated file with a hundred thousand links kept `kpmp check` busy for minutes.
+  if (urdfModel->links_.size() > kMaxLinks)
+    fail(sourceName, "the URDF has " + std::to_string(urdfModel->links_.size()) + " links; kpmp loads robots of at most " +
+                         std::to_string(kMaxLinks) + " (an arm and its gripper have tens)");
 
   std::shared_ptr<RobotModel> model(new RobotModel());
   model->name_ = urdfModel->getName();

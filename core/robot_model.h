@@ -60,6 +60,8 @@ struct Joint {
 /// order (the control space); "finger joints" are the prismatic joints (the gripper).
 class RobotModel {
  public:
+  /// Links a URDF may have (RobotModel::fromUrdfString refuses more).
+  static constexpr std::size_t kMaxLinks = 1000;
   /// Parses a URDF file. Throws Error naming the file on a missing or unparsable URDF and on
   /// primitives kpmp cannot simulate (meshes).
   static std::shared_ptr<const RobotModel> loadUrdf(const std::string& path);

@@ -100,6 +100,12 @@ class Checker {
       : scene_(scene), ctx_(context) {}
 
   std::vector<Diagnostic> run() {
+    // One error, not one per object of every check below (and their pairwise overlap tests).
+    if (scene_.objects.size() > SceneDescription::kMaxObjects) {
+      add("objects", "the scene has " + std::to_string(scene_.objects.size()) + " objects; kpmp plans among at most " +
+                         std::to_string(SceneDescription::kMaxObjects));
+      return std::move(out_);
+    }
     checkName();
     checkTable();
     checkObjects();
@@ -220,6 +226,7 @@ class Checker {
   void checkObjects() {
     if (scene_.objects.empty() && !broken("objects"))
       add("objects", "the scene has no objects; it needs at least the target");
+
     for (std::size_t i = 0; i < scene_.objects.size(); ++i) {
       const auto& o = scene_.objects[i];
       const std::string key = objectKey(i);

@@ -60,6 +60,9 @@ struct UncertaintyDescription {
 };
 
 struct SceneDescription {
+  /// Objects a scene may have: a cluttered table holds tens; thousands made the engines' start
+  /// check take a minute and gigabytes before anything was planned.
+  static constexpr std::size_t kMaxObjects = 500;
   std::string name;
   std::string sourcePath;  ///< absolute path of the YAML file, empty if built inline
   RobotPlacement robot;

@@ -999,6 +999,35 @@ TEST_CASE("a robot that is not an arm with a parallel two-finger gripper is refu
   }
 }
 
+TEST_CASE("a scene with more objects than kpmp plans among is one error at objects", "[scene][errors]") {
+  SceneDescription scene = inlineScene();
+  const ObjectDescription pebble = scene.objects.back();
+  while (scene.objects.size() <= SceneDescription::kMaxObjects) scene.objects.push_back(pebble);
+  const auto ds = validateScene(scene);
+  INFO(describe(ds));
+  REQUIRE(ds.size() == 1);
+  CHECK(ds[0].key == "objects");
+  CHECK(ds[0].message.find("kpmp plans among at most 500") != std::string::npos);
+}
+
+TEST_CASE("a URDF with more links than a robot has is refused before its checks walk the chain", "[robot][errors]") {
+  // A generated chain of fixed links between the base and the first joint: the per-joint checks
+  // walk the chain above each joint, so 100000 links kept kpmp check busy for minutes.
+  std::string xml = "<robot name=\"chain\">\n  <link name=\"l0\"/>\n";
+  for (std::size_t i = 1; i <= RobotModel::kMaxLinks; ++i)
+    xml += "  <link name=\"l" + std::to_string(i) + "\"/>\n  <joint name=\"j" + std::to_string(i) +
+           "\" type=\"fixed\"><parent link=\"l" + std::to_string(i - 1) + "\"/><child link=\"l" +
+           std::to_string(i) + "\"/></joint>\n";
+  xml += "</robot>\n";
+  try {
+    RobotModel::fromUrdfString(xml, "chain.urdf");
+    FAIL("a URDF of 1001 links loaded");
+  } catch (const Error& e) {
+    CHECK(e.diagnostics().front().file == "chain.urdf");
+    CHECK(e.diagnostics().front().message.find("has 1001 links; kpmp loads robots of at most 1000") != std::string::npos);
+  }
+}
+
 TEST_CASE("a scene file given as a run file is one error that says so", "[config][errors]") {
   try {
     loadRun(sourceDir() + "/configs/scenes/scenario1.yaml");
