@@ -112,6 +112,11 @@ def scene_of(r):
     return r["scene"] or r["run"]
 
 
+def cell(text):
+    """Text for a Markdown table cell: a '|' in a scene or run name would split the cell."""
+    return str(text).replace("\\", "\\\\").replace("|", "\\|").replace("<", "&lt;")
+
+
 def varied(r):
     """{name: value} of the parameters this run's experiment varies (from its id)."""
     parts = r["id"].split("/")
@@ -224,7 +229,7 @@ def figure_sweep(plt, rows, param, success, xlabel, ylabel, title, path, md, md_
         for scene, c in curves.items():
             errorbar_line(ax, [x for x, _, _ in c], [k for _, k, _ in c], [n for _, _, n in c], scene)
             cells = {x: (k, n) for x, k, n in c}
-            md.append("| %s | " % scene + " | ".join(fmt_rate(*cells.get(x, (0, 0))) for x in xs_all) + " |")
+            md.append("| %s | " % cell(scene) + " | ".join(fmt_rate(*cells.get(x, (0, 0))) for x in xs_all) + " |")
         md.append("")
         ax.set_title("%s (%s)" % (title, engine))
         ax.set_xlabel(xlabel)
@@ -264,7 +269,7 @@ def figure_engines(plt, rows, engines_exec, out, md):
             times.append(statistics.median(solved_t) if solved_t else float("nan"))
             ex.append((ek, en))
             md.append("| %s | %s | %s | %s | %s | %s |" % (
-                scene, engine, fmt_rate(k, n),
+                cell(scene), engine, fmt_rate(k, n),
                 "%.2f" % times[-1] if solved_t else "n/a", fmt_rate(ek, en),
                 "%.0f%%" % (100 * step / cpu) if cpu > 0 else "n/a"))
         xs = [i + ei * width for i in range(len(scenes))]
@@ -357,7 +362,7 @@ def failure_table(krrt, scenes, engines, engines_exec, md):
                     for reason, c in exec_failures(r, xe).items():
                         total[reason] = total.get(reason, 0) + c
                 reasons = ", ".join("%s %d" % (x, c) for x, c in sorted(total.items(), key=lambda t: (-t[1], t[0])))
-                lines.append("| %s | %s | %s | %d/%d | %s |" % (scene, pe, xe, n - k, n, reasons or "-"))
+                lines.append("| %s | %s | %s | %d/%d | %s |" % (cell(scene), pe, xe, n - k, n, reasons or "-"))
     if not lines:
         return
     md.append("## Why executions failed (KRRT plans; failed trials by reason)\n")
@@ -398,7 +403,7 @@ def figure_baselines(plt, rows, out, md):
                 een = sum(own_engine_execution(r)[1] for r in es)
                 pp = max([own_engine_execution(r)[1] for r in es] + [0])
                 md.append("| %s | %s | %s | %s | %s | %s |" % (
-                    scene, planner, engine, fmt_rate(kk, len(es)), fmt_rate(eek, een),
+                    cell(scene), planner, engine, fmt_rate(kk, len(es)), fmt_rate(eek, een),
                     fmt_rate(eek, een + (len(es) - kk) * pp) if pp else "n/a"))
         xs = [i + pi * width for i in range(len(scenes))]
         for ax, data in ((axes[0], ps), (axes[1], ts)):
@@ -437,7 +442,7 @@ def status_table(rows, md):
     md.append("|---|---|---|" + "---|" * len(statuses) + "---|")
     for key in sorted(counts):
         walls = [float(r["wall_time"]) for r in rows if (r["experiment"], r["planner"], r["engine"]) == key]
-        md.append("| %s | %s | %s | " % key + " | ".join(str(counts[key][s]) for s in statuses) +
+        md.append("| %s | %s | %s | " % tuple(cell(k) for k in key) + " | ".join(str(counts[key][s]) for s in statuses) +
                   " | %.2f |" % statistics.median(walls))
     errors = [r for r in rows if r["status"] in ("error", "crash")]
     if errors:

@@ -86,6 +86,9 @@ def main(source):
         out = subprocess.run([sys.executable, os.path.join(source, "bench", "planner_table.py"), new_csv],
                              check=True, capture_output=True, text=True).stdout
         assert "(rules " in out, out
+    # A '|' in a scene name would split its Markdown table cell; '<' would open an HTML tag.
+    assert plots.cell("x|y<b>z") == "x\\|y&lt;b>z", plots.cell("x|y<b>z")
+    assert plots.cell("plain_name") == "plain_name"
     print("report scripts: ok")
 
 
