@@ -13,6 +13,7 @@
 #include <ompl/util/Console.h>
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -133,11 +134,29 @@ void requireValidStart(PlanningContext& context, const RunConfig& run) {
       std::snprintf(when, sizeof when, "%.3g s", o.steps * dt);
       std::string what = "the start state does not stay valid with the arm held still: " +
                          std::string(toString(o.validity)) + " after " + when + " in " + context.engine();
-      if (o.validity == Validity::BlownUp)
-        throw Error(Diagnostic{run.scene->sourcePath, 0, 0, "objects", what + ": " + cannotSimulate(run.physics)});
+      const BodyTable& table = context.bodies();
+      if (o.validity == Validity::BlownUp) {
+        // The fastest object where it blew up (a non-finite one first) is the likely culprit: name
+        // it at its line; a blow-up the objects only felt (the arm's) names none.
+        int fastest = -1;
+        double top = 1.0;  // m/s (+ rad/s): faster than anything resting or pushed
+        for (std::size_t i = 0; i < run.scene->objects.size(); ++i) {
+          const BodyState& b = end.bodies[static_cast<std::size_t>(table.ofObject(static_cast<int>(i)))];
+          double speed = b.twist.linear.norm() + b.twist.angular.norm();
+          if (!std::isfinite(speed) || !b.pose.position.allFinite()) speed = std::numeric_limits<double>::infinity();
+          if (speed > top) {
+            top = speed;
+            fastest = static_cast<int>(i);
+          }
+        }
+        if (fastest < 0)
+          throw Error(Diagnostic{run.scene->sourcePath, 0, 0, "objects", what + ": " + cannotSimulate(run.physics)});
+        const auto& object = run.scene->objects[static_cast<std::size_t>(fastest)];
+        throw Error(Diagnostic{run.scene->sourcePath, object.sourceLine, 0, "objects[" + std::to_string(fastest) + "]",
+                               what + " (" + object.name + " the fastest body there): " + cannotSimulate(run.physics)});
+      }
       // Name the object that moved most, at its line; the target itself when it is what moved
       // (everything slides on a frictionless table under tilted gravity, the target with it).
-      const BodyTable& table = context.bodies();
       int moved = -1;
       double most = -1.0;
       for (std::size_t i = 0; i < run.scene->objects.size(); ++i) {

@@ -249,8 +249,10 @@ TEST_CASE("kpmp check refuses a sweep whose start state one of its planning engi
   const Result sweep = runCheck({data + "/sweep.yaml"});
   INFO(sweep.output);
   CHECK(sweep.exitCode == 2);
-  CHECK(sweep.output.find("scene.yaml: objects: in bullet (run both/run/bullet/") != std::string::npos);
-  CHECK(sweep.output.find("blown_up") != std::string::npos);
+  // At the line of the body that blew up.
+  CHECK(sweep.output.find("scene.yaml:16: objects[1]: in bullet (run both/run/bullet/") != std::string::npos);
+  CHECK(sweep.output.find("blown_up after") != std::string::npos);
+  CHECK(sweep.output.find("(needle the fastest body there)") != std::string::npos);
 }
 
 TEST_CASE("kpmp check exits 0 on the shipped sweep files and prints their size", "[cli][sweep]") {
