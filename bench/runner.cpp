@@ -148,8 +148,14 @@ std::vector<Diagnostic> sweepRunProblems(const SweepSpec& sweep, const std::vect
     if (badRuns++ < 3)
       for (Diagnostic d : found) {
         d.file = sweep.sourcePath;
-        for (const ExperimentSpec& x : sweep.experiments)
-          if (x.name == spec.experiment) d.line = x.line;
+        // At the set or vary key that gave the run's value (physics.time_step: time_step), else
+        // at the experiment.
+        const std::string parameter = d.key.substr(d.key.rfind('.') + 1);
+        for (const ExperimentSpec& x : sweep.experiments) {
+          if (x.name != spec.experiment) continue;
+          const auto at = x.parameterLines.find(parameter);
+          d.line = at != x.parameterLines.end() && at->second > 0 ? at->second : x.line;
+        }
         d.message = "run " + spec.id + ": " + d.message;
         problems.push_back(std::move(d));
       }

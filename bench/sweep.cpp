@@ -239,6 +239,7 @@ struct Defaults {
   std::vector<std::uint64_t> seeds;
   double timeLimit = 0.0;
   std::vector<std::pair<std::string, double>> set;
+  std::map<std::string, int> setLines;  ///< line of each `set` key
   ExecutionSpec execution;
   bool hasRuns = false, hasEngines = false, hasPlanners = false, hasSeeds = false;
 };
@@ -393,6 +394,7 @@ class SweepReader {
           const auto& name = kv.name;
           double v = 0;
           if (!parameterValue(kv.key, kv.value, Parser::join(key, name), name, v)) continue;
+          out.setLines[name] = kv.key.Mark().line + 1;
           auto it = std::find_if(out.set.begin(), out.set.end(),
                                  [&](const auto& e) { return e.first == name; });
           if (it != out.set.end())
@@ -497,6 +499,7 @@ class SweepReader {
     e.seeds = d.seeds;
     e.timeLimit = d.timeLimit;
     e.set = d.set;
+    e.parameterLines = d.setLines;
     e.execution = d.execution;
     const auto where = prefix.empty() ? std::string("the sweep") : prefix;
     // A missing list is reported once, at the experiment, unless the top level already erred.
@@ -552,7 +555,10 @@ class SweepReader {
                           e.set.end());
             }
           }
-          if (ok) e.vary.emplace_back(pname, std::move(values));
+          if (ok) {
+            e.vary.emplace_back(pname, std::move(values));
+            e.parameterLines[pname] = kv.first.Mark().line + 1;
+          }
         }
       }
     }

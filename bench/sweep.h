@@ -33,6 +33,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -113,6 +114,8 @@ struct ExperimentSpec {
   double timeLimit = 0.0;
   std::vector<std::pair<std::string, double>> set;
   std::vector<std::pair<std::string, std::vector<double>>> vary;  ///< file order
+  /// Line of the `set` or `vary` key that gives each parameter its value here (0 if none).
+  std::map<std::string, int> parameterLines;
   ExecutionSpec execution;
 };
 
