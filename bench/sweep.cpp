@@ -14,6 +14,7 @@
 
 #include "bench/ompl_log.h"
 #include "core/input_file.h"
+#include "core/run_config.h"
 #include "core/yaml_document.h"
 #include "core/yaml_util.h"
 
@@ -31,7 +32,7 @@ const std::vector<SweepParameter>& sweepParameters() {
       {"rotation_weight", false, 0.0, 100.0, "w, m per rad in the end-effector distance"},
       {"max_iterations", true, 0, 1e12, "iteration budget, 0 = unlimited"},
       {"threads", true, 1, 256, "planner worker threads"},
-      {"time_step", false, 1e-5, 0.1, "s, physics step"},
+      {"time_step", false, kMinTimeStep, 0.1, "s, physics step"},  // the run file's bounds
       {"solver_iterations", true, 1, 10000, "iterative solver iterations"},
       {"steered_controls", true, 0, 1000, "KRRT controls steered towards p_rand"},
       {"goal_steered_controls", true, 0, 1000, "KRRT controls steered towards R_goal"},

@@ -279,12 +279,12 @@ TEST_CASE("kpmp check on a sweep finds what kpmp bench would reject in the middl
   CHECK(r.exitCode == 2);
   CHECK(r.output.find(overrides + ":8: planner.goal_steered_controls: run a/scenario1/ode/krrt/seed=1") !=
         std::string::npos);
-  // An override that is invalid itself is reported at the set (or vary) key that gives it.
-  const std::string tiny = write("tiny_step.yaml", scenario1, "set: {time_step: 0.00002}\n");
-  r = runCheck({tiny});
+  // An override the run's other keys make invalid is reported at the set (or vary) key giving it.
+  const std::string steered = write("steered.yaml", scenario1, "set: {goal_steered_controls: 20}\n");
+  r = runCheck({steered});
   INFO(r.output);
   CHECK(r.exitCode == 2);
-  CHECK(r.output.find(tiny + ":6: physics.time_step: run a/scenario1/ode/krrt/seed=1") != std::string::npos);
+  CHECK(r.output.find(steered + ":6: planner.goal_steered_controls: run a/scenario1/ode/krrt/seed=1") != std::string::npos);
   // A bad run file is reported at its own line, once.
   const std::string badRun = sourceDir() + "/tests/data/bad/bias_out_of_range.yaml";
   const std::string named = write("bad_run.yaml", badRun, "");
