@@ -9,7 +9,10 @@
 //   objects: R list of {name: R, role: R target|manipulatable|fixed, class [inferred],
 //             shape: R {type: box, size: [x, y, z]} | {type: cylinder|capsule, radius, length}
 //                    | {type: sphere, radius},
-//             pose: R pose, mass: R kg (1e-3..1e3) unless fixed, friction [0.5], restitution [0]}
+//             pose: R pose, mass: R kg (1e-3..1e3) unless fixed, friction [0.5],
+//             restitution [0] (bounce between two objects: ODE multiplies the pair's, Bullet
+//             multiplies their square roots; the table and the robot's links have 0, so an object
+//             does not bounce off them)}
 //   uncertainty: {position_sigma [0 m], yaw_sigma [0 rad]}
 //   gravity: [0, 0, -9.81]
 //   pose = {xyz: R [x, y, z], rpy: [roll, pitch, yaw] rad, URDF convention}

@@ -126,7 +126,25 @@ void printReport(const Plan& plan, const ExecuteArgs& args, const ExecutionOptio
               args.plan.c_str(), plan.engine.c_str(), plan.edges.size(), r.trials, r.engine.c_str());
   if (options.sigma) std::printf(" with sigma %.4g", *options.sigma);
   else std::printf(" with the scene's uncertainty");
-  std::printf("\nsuccess (judged by %s): %d/%d = %.1f %% (95%% CI %.1f %% - %.1f %%)\n",
+  std::printf("\n");
+  // Without spread every trial is one and the same replay: its "interval" would read as a
+  // measurement of robustness.
+  bool spread = options.sigma ? *options.sigma > 0.0 : false;
+  if (!options.sigma)
+    for (const ObjectPoseEstimate& o : plan.startObjects)
+      spread = spread || o.sigmaX > 0.0 || o.sigmaY > 0.0 || o.sigmaYaw > 0.0;
+  if (!spread)
+    std::printf("note: the uncertainty is 0, so every trial replays the same start: the rate and its interval "
+                "say nothing about robustness (pass --sigma to perturb the start)\n");
+  if (options.includeNominal && !r.results.empty()) {
+    const TrialResult& t = r.results.front();
+    if (t.outcome == Validity::Valid)
+      std::printf("trial 0 (the nominal start, unperturbed): success\n");
+    else
+      std::printf("trial 0 (the nominal start, unperturbed): %s%s\n", toString(t.outcome),
+                  t.failedEdge >= 0 ? (" at edge " + std::to_string(t.failedEdge)).c_str() : "");
+  }
+  std::printf("success (judged by %s): %d/%d = %.1f %% (95%% CI %.1f %% - %.1f %%)\n",
               r.judge == Rules::Task ? "the task's failures" : "every planning rule", r.successes, r.trials,
               100.0 * r.successRate, 100.0 * r.ciLow, 100.0 * r.ciHigh);
   if (r.judge == Rules::Task) {

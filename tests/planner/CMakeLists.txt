@@ -53,6 +53,10 @@ if(TARGET kpmp)
     add_test(NAME planner_cli_execute_refuses_plan_without_scene_hash
       COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_plan_without_scene_hash.sh $<TARGET_FILE:kpmp> ${PROJECT_SOURCE_DIR}
               ${CMAKE_CURRENT_BINARY_DIR}/plan_without_scene_hash)
+    # execute notes a zero uncertainty (every trial one replay) and reports --nominal's trial 0.
+    add_test(NAME planner_cli_execute_notes_zero_sigma_and_the_nominal_trial
+      COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_execute_notes.sh $<TARGET_FILE:kpmp> ${PROJECT_SOURCE_DIR}
+              ${CMAKE_CURRENT_BINARY_DIR}/execute_notes)
     # A plan whose recorded run file is gone is refused at its run.path, and replays with --run.
     add_test(NAME planner_cli_execute_refuses_plan_whose_run_file_moved
       COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_execute_run_moved.sh $<TARGET_FILE:kpmp> ${PROJECT_SOURCE_DIR}
