@@ -168,6 +168,17 @@ void printReport(const Plan& plan, const ExecuteArgs& args, const ExecutionOptio
       std::printf("arm drift from the plan (largest joint error at an edge's end): median %.2g rad, max %.2g rad\n",
                   drift[drift.size() / 2], drift.back());
   }
+  {
+    // An object already off the table in the first step was drawn there: a sigma that large
+    // measures the draws, not the plan.
+    int drawnOff = 0;
+    for (const TrialResult& t : r.results)
+      if (t.outcome == Validity::ObjectFell && t.failedEdge == 0 && t.failedStep <= 1) ++drawnOff;
+    if (drawnOff > 0)
+      std::printf("note: %d of %d trials had an object fall at their first step: their start draws put it off the "
+                  "table top%s\n",
+                  drawnOff, r.trials, options.sigma ? " (is --sigma too large for the table?)" : "");
+  }
   if (r.redrawnTrials > 0)
     std::printf("start poses: %d of %d trials drew again because an uncertain object penetrated another body%s\n",
                 r.redrawnTrials, r.trials,
