@@ -226,7 +226,6 @@ class Checker {
   void checkObjects() {
     if (scene_.objects.empty() && !broken("objects"))
       add("objects", "the scene has no objects; it needs at least the target");
-
     for (std::size_t i = 0; i < scene_.objects.size(); ++i) {
       const auto& o = scene_.objects[i];
       const std::string key = objectKey(i);
@@ -403,13 +402,7 @@ class Checker {
       add("robot.end_effector", message);
     } else if (!broken("robot.end_effector") && !model->armJoints().empty()) {
       // The goal is a pose of the gripper: its frame must move with the last arm joint.
-      bool belowLast = false;
-      for (int link = model->findLink(r.endEffector); link >= 0;) {
-        const int joint = model->links()[static_cast<std::size_t>(link)].parentJoint;
-        if (joint < 0) break;
-        if (joint == model->armJoints().back()) belowLast = true;
-        link = model->joints()[static_cast<std::size_t>(joint)].parentLink;
-      }
+      const bool belowLast = movesWith(*model, model->findLink(r.endEffector), model->armJoints().back());
       if (!belowLast)
         add("robot.end_effector", "end-effector frame '" + r.endEffector + "' does not move with the last arm joint '" +
                                       model->joints()[static_cast<std::size_t>(model->armJoints().back())].name +
@@ -501,8 +494,6 @@ class Checker {
     }
   }
 
-  // The target must fit between the open fingers along at least one of its axes, otherwise
-  // no pre-grasp pose exists whatever the planner does.
   // GoalRegion and the pads' geometry take the two fingers as a parallel gripper: both move with
   // the hand (below the last arm joint) and open away from each other along the closing axis.
   // A finger on the elbow, or two fingers sliding the same way (a flipped <axis>), pass every
@@ -514,14 +505,7 @@ class Checker {
     std::vector<Vec3> opens;
     for (const int f : model.fingerJoints()) {
       const Joint& j = model.joints()[static_cast<std::size_t>(f)];
-      bool belowLast = false;
-      for (int link = j.parentLink; link >= 0 && !belowLast;) {
-        const int joint = model.links()[static_cast<std::size_t>(link)].parentJoint;
-        if (joint < 0) break;
-        belowLast = joint == last;
-        link = model.joints()[static_cast<std::size_t>(joint)].parentLink;
-      }
-      if (!belowLast) {
+      if (!movesWith(model, j.childLink, last)) {
         add("robot.urdf", "finger joint '" + j.name + "' of " + model.sourcePath() +
                               " does not move with the last arm joint '" +
                               model.joints()[static_cast<std::size_t>(last)].name +
@@ -542,6 +526,8 @@ class Checker {
     }
   }
 
+  // The target must fit between the open fingers along at least one of its axes, otherwise
+  // no pre-grasp pose exists whatever the planner does.
   void checkTargetFitsGripper(const RobotModel& model) {
     if (model.fingerJoints().empty()) return;
     const double maxOpening = maxGripperOpening(model);
@@ -845,6 +831,17 @@ class Checker {
         }
       }
     }
+  }
+
+  // Whether `link` is below `joint` in the kinematic tree (moves when the joint does).
+  static bool movesWith(const RobotModel& model, int link, int joint) {
+    while (link >= 0) {
+      const int parent = model.links()[static_cast<std::size_t>(link)].parentJoint;
+      if (parent < 0) return false;
+      if (parent == joint) return true;
+      link = model.joints()[static_cast<std::size_t>(parent)].parentLink;
+    }
+    return false;
   }
 
   static bool isMountedOnBase(const RobotModel& model, int link) {

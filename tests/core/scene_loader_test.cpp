@@ -977,6 +977,18 @@ TEST_CASE("a robot that is not an arm with a parallel two-finger gripper is refu
     CHECK(ds[0].key == "robot.urdf");
     CHECK(ds[0].message.find("do not open in opposite directions") != std::string::npos);
   }
+  SECTION("a finger mounted on the elbow, not on the hand") {
+    const std::string left = "<joint name=\"gripper_finger_left_joint\" type=\"prismatic\">\n    <parent link=\"gripper_body\"/>";
+    REQUIRE(stock.find(left) != std::string::npos);
+    scene.robotModel = RobotModel::fromUrdfString(
+        replaced(stock, left, "<joint name=\"gripper_finger_left_joint\" type=\"prismatic\">\n    <parent link=\"lwr_link_3\"/>"),
+        scene.robot.urdfPath);
+    const auto ds = validateScene(scene);
+    INFO(describe(ds));
+    REQUIRE_FALSE(ds.empty());
+    CHECK(ds[0].key == "robot.urdf");
+    CHECK(ds[0].message.find("does not move with the last arm joint") != std::string::npos);
+  }
   SECTION("every arm joint fixed: nothing to plan") {
     scene.robotModel = RobotModel::fromUrdfString(replaced(stock, "type=\"revolute\"", "type=\"fixed\""),
                                                   scene.robot.urdfPath);
