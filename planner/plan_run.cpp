@@ -13,10 +13,10 @@
 #include <ompl/util/Console.h>
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "planner/approach_clearance.h"

@@ -216,38 +216,37 @@ void printRun(const RunConfig& run, std::ostream& out) {
       << (p.predictedCandidates ? "in predicted order until one is valid" : "all k propagated (the paper)") << "\n";
 }
 
-// A URDF by its name or, for a robot description under another name, by its first character:
-// YAML cannot begin with '<', so nothing `kpmp check` reads as YAML is taken for one.
-bool isUrdfFile(const std::string& path) {
+std::string lowerExtension(const std::string& path) {
   std::string extension = std::filesystem::path(path).extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (extension == ".urdf") return true;
-  if (!inputFileProblem(path).empty()) return false;
+  return extension;
+}
+
+// The file's first character that is not white space ('\0' if none, or if it cannot be read).
+char firstNonSpace(const std::string& path) {
+  if (!inputFileProblem(path).empty()) return '\0';
   std::ifstream in(path, std::ios::binary);
   char c = 0;
   while (in.get(c) && std::isspace(static_cast<unsigned char>(c))) {
   }
-  return in && c == '<';
+  return in ? c : '\0';
 }
+
+// A URDF by its name or, for a robot description under another name, by its first character:
+// YAML cannot begin with '<', so nothing `kpmp check` reads as YAML is taken for one.
+bool isUrdfFile(const std::string& path) { return lowerExtension(path) == ".urdf" || firstNonSpace(path) == '<'; }
 
 // Files kpmp reads elsewhere: checked as YAML or URDF, they would fail with errors about keys
 // or elements that say nothing of the mix-up. "" for a file `kpmp check` reads.
 std::string notCheckedHere(const std::string& path) {
-  std::string extension = std::filesystem::path(path).extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string extension = lowerExtension(path);
   if (extension == ".owl" || extension == ".rdf")
     return "an ontology (OWL) file: check the run file that names it (kpmp check RUN.yaml, or kpmp knowledge "
            "RUN.yaml to see what the reasoning makes of it)";
   if (extension == ".pl" || extension == ".pro")
     return "a Prolog rules file: check the run file that names it (kpmp check RUN.yaml, or kpmp knowledge RUN.yaml)";
-  if (!inputFileProblem(path).empty()) return "";
-  std::ifstream in(path, std::ios::binary);
-  char c = 0;
-  while (in.get(c) && std::isspace(static_cast<unsigned char>(c))) {
-  }
-  if (in && c == '{' && extension == ".json")
+  if (extension == ".json" && firstNonSpace(path) == '{')
     return "a JSON file (a plan written by kpmp plan --out?): kpmp execute reads plans, and checks them as it "
            "loads them; kpmp check reads scene, run, sweep and URDF files";
   return "";

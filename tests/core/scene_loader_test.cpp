@@ -941,69 +941,59 @@ TEST_CASE("a robot that is not an arm with a parallel two-finger gripper is refu
           "[scene][errors]") {
   std::ifstream in(urdfPath());
   const std::string stock((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  auto replaced = [](std::string xml, const std::string& from, const std::string& to) {
+  SceneDescription scene = inlineScene();
+  // The scene's problems with the stock URDF edited: every `from` replaced by `to`.
+  auto validateEdited = [&](const std::string& from, const std::string& to) {
+    std::string xml = stock;
+    REQUIRE(xml.find(from) != std::string::npos);
     for (std::size_t at = xml.find(from); at != std::string::npos; at = xml.find(from, at + to.size()))
       xml.replace(at, from.size(), to);
-    return xml;
+    scene.robotModel = RobotModel::fromUrdfString(xml, scene.robot.urdfPath);
+    return validateScene(scene);
   };
-  SceneDescription scene = inlineScene();
   SECTION("finger joints fixed") {
-    scene.robotModel = RobotModel::fromUrdfString(
-        replaced(stock, "type=\"prismatic\"", "type=\"fixed\""), scene.robot.urdfPath);
-    const auto ds = validateScene(scene);
+    const auto ds = validateEdited("type=\"prismatic\"", "type=\"fixed\"");
     INFO(describe(ds));
     REQUIRE(ds.size() == 1);
     CHECK(ds[0].key == "robot.urdf");
     CHECK(ds[0].message.find("no prismatic finger joints") != std::string::npos);
   }
   SECTION("one finger joint fixed: not a parallel gripper") {
-    const std::string left = "<joint name=\"gripper_finger_left_joint\" type=\"prismatic\">";
-    REQUIRE(stock.find(left) != std::string::npos);
-    scene.robotModel = RobotModel::fromUrdfString(
-        replaced(stock, left, "<joint name=\"gripper_finger_left_joint\" type=\"fixed\">"), scene.robot.urdfPath);
-    const auto ds = validateScene(scene);
+    const auto ds = validateEdited("<joint name=\"gripper_finger_left_joint\" type=\"prismatic\">",
+                                   "<joint name=\"gripper_finger_left_joint\" type=\"fixed\">");
     INFO(describe(ds));
     REQUIRE(ds.size() == 1);
     CHECK(ds[0].key == "robot.urdf");
     CHECK(ds[0].message.find("has 1 prismatic finger joint:") != std::string::npos);
   }
   SECTION("both fingers opening the same way (a flipped axis)") {
-    const std::string right = "<axis xyz=\"0 -1 0\"/>";
-    REQUIRE(stock.find(right) != std::string::npos);
-    scene.robotModel = RobotModel::fromUrdfString(replaced(stock, right, "<axis xyz=\"0 1 0\"/>"), scene.robot.urdfPath);
-    const auto ds = validateScene(scene);
+    const auto ds = validateEdited("<axis xyz=\"0 -1 0\"/>", "<axis xyz=\"0 1 0\"/>");
     INFO(describe(ds));
     REQUIRE(ds.size() == 1);
     CHECK(ds[0].key == "robot.urdf");
     CHECK(ds[0].message.find("do not open in opposite directions") != std::string::npos);
   }
   SECTION("a finger mounted on the elbow, not on the hand") {
-    const std::string left = "<joint name=\"gripper_finger_left_joint\" type=\"prismatic\">\n    <parent link=\"gripper_body\"/>";
-    REQUIRE(stock.find(left) != std::string::npos);
-    scene.robotModel = RobotModel::fromUrdfString(
-        replaced(stock, left, "<joint name=\"gripper_finger_left_joint\" type=\"prismatic\">\n    <parent link=\"lwr_link_3\"/>"),
-        scene.robot.urdfPath);
-    const auto ds = validateScene(scene);
+    const std::string joint = "<joint name=\"gripper_finger_left_joint\" type=\"prismatic\">\n    <parent link=";
+    const auto ds = validateEdited(joint + "\"gripper_body\"/>", joint + "\"lwr_link_3\"/>");
     INFO(describe(ds));
     REQUIRE_FALSE(ds.empty());
     CHECK(ds[0].key == "robot.urdf");
     CHECK(ds[0].message.find("does not move with the last arm joint") != std::string::npos);
   }
   SECTION("every arm joint fixed: nothing to plan") {
-    scene.robotModel = RobotModel::fromUrdfString(replaced(stock, "type=\"revolute\"", "type=\"fixed\""),
-                                                  scene.robot.urdfPath);
     scene.robot.initialJoints.clear();
-    const auto ds = validateScene(scene);
+    const auto ds = validateEdited("type=\"revolute\"", "type=\"fixed\"");
     INFO(describe(ds));
     REQUIRE_FALSE(ds.empty());
     CHECK(ds[0].key == "robot.urdf");
     CHECK(ds[0].message.find("has no arm joint") != std::string::npos);
   }
   SECTION("the fingers' collision boxes removed") {
-    const std::string pad = "<collision>\n      <origin xyz=\"0 0.008 0.0375\" rpy=\"0 0 0\"/>\n      <geometry><box size=\"0.02 0.016 0.075\"/></geometry>\n    </collision>";
-    REQUIRE(stock.find(pad) != std::string::npos);
-    scene.robotModel = RobotModel::fromUrdfString(replaced(stock, pad, ""), scene.robot.urdfPath);
-    const auto ds = validateScene(scene);
+    const auto ds = validateEdited(
+        "<collision>\n      <origin xyz=\"0 0.008 0.0375\" rpy=\"0 0 0\"/>\n      <geometry><box size=\"0.02 0.016 "
+        "0.075\"/></geometry>\n    </collision>",
+        "");
     INFO(describe(ds));
     REQUIRE(ds.size() == 1);
     CHECK(ds[0].key == "robot.urdf");
