@@ -66,6 +66,7 @@ const std::vector<ParameterField>& parameterFields() {
       KPMP_FIELD("push_bias", planner.pushBias),
       KPMP_FIELD("arrangement_bias", planner.arrangementBias),
       KPMP_FIELD("approach_clearance", planner.approachClearance),
+      KPMP_FIELD("push_pad_inset", planner.pushPadInset),
       KPMP_FIELD("validation_trials", planner.validationTrials),
       KPMP_FIELD("validation_success", planner.validationSuccess),
       KPMP_FIELD("path_confidence", planner.pathConfidence),

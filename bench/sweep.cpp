@@ -41,6 +41,8 @@ const std::vector<SweepParameter>& sweepParameters() {
       {"arrangement_bias", false, 0.0, 1.0, "KRRT probability of E_near from one object arrangement", false, 0.0},
       {"approach_clearance", true, 0, 1, "KRRT 1 = arrangements drawn among those leaving room for the hand", false,
        0.0},
+      {"push_pad_inset", true, 0, 1, "KRRT 1 = push contact heights the pads' half height inside the region", false,
+       0.0},
       {"validation_trials", true, 0, 10000, "KRRT open-loop replays validating a plan"},
       {"validation_success", false, 0.0, 1.0, "KRRT success fraction a plan must reach"},
       {"path_confidence", true, 0, 1, "KRRT 1 = confidence trials carried along the path"},

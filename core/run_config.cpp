@@ -12,7 +12,7 @@
 //   planner: R {type, max_time, max_iterations, bias, robustness_threshold, confidence_samples,
 //               control_samples, control_duration: [min, max] steps, velocity_scale,
 //               rotation_weight, steered_controls, goal_steered_controls, goal_bias, push_bias,
-//               arrangement_bias, approach_clearance (0 | 1), validation_trials,
+//               arrangement_bias, approach_clearance (0 | 1), push_pad_inset (0 | 1), validation_trials,
 //               validation_success, path_confidence (0 | 1),
 //               predicted_candidates (0 | 1), seed,
 //               threads}
@@ -124,7 +124,8 @@ void parsePlanner(MapReader& top, PlannerConfig& planner) {
                 {"type", "max_time", "max_iterations", "bias", "robustness_threshold",
                  "confidence_samples", "control_samples", "control_duration", "velocity_scale",
                  "rotation_weight", "steered_controls", "goal_steered_controls", "goal_bias",
-                 "push_bias", "arrangement_bias", "approach_clearance", "validation_trials", "validation_success",
+                 "push_bias", "arrangement_bias", "approach_clearance", "push_pad_inset", "validation_trials",
+                 "validation_success",
                  "path_confidence",
                  "predicted_candidates", "seed", "threads"});
   if (!map.ok()) return;
@@ -159,6 +160,7 @@ void parsePlanner(MapReader& top, PlannerConfig& planner) {
   map.number("push_bias", planner.pushBias, Need::Optional);
   map.number("arrangement_bias", planner.arrangementBias, Need::Optional);
   readInt(map, "approach_clearance", planner.approachClearance);
+  readInt(map, "push_pad_inset", planner.pushPadInset);
   readInt(map, "validation_trials", planner.validationTrials);
   map.number("validation_success", planner.validationSuccess, Need::Optional);
   readInt(map, "path_confidence", planner.pathConfidence);
@@ -423,6 +425,10 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
     add("planner.approach_clearance",
         "must be 0 (arrangements drawn uniformly) or 1 (among those leaving room for the hand when the start does not), got " +
             std::to_string(p.approachClearance));
+  if (p.pushPadInset != 0 && p.pushPadInset != 1)
+    add("planner.push_pad_inset",
+        "must be 0 (push contacts anywhere in a manipulation region) or 1 (the finger pads' half height inside it), got " +
+            std::to_string(p.pushPadInset));
   if (p.validationTrials < 0)
     add("planner.validation_trials", "must be >= 0 (0 = no plan validation), got " +
                                          std::to_string(p.validationTrials));

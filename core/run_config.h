@@ -84,6 +84,7 @@ struct PlannerConfig {
   double pushBias = 0.4;        ///< probability of p_rand = a push through a manipulation region
   double arrangementBias = 0.6; ///< probability of E_near from one object arrangement's nodes
   int approachClearance = 1;    ///< 1: with a blocked start, that draw among the arrangements leaving room for the hand
+  int pushPadInset = 0;         ///< 1: push contact heights drawn the finger pads' half height inside the region
   int validationTrials = 0;     ///< open-loop replays of a goal-reaching path before accepting it
   double validationSuccess = 0.5;  ///< fraction of those replays that must succeed
   int pathConfidence = 0;       ///< 1: the n trials are carried along the path (c = survivors / n)

@@ -92,7 +92,7 @@ GoalRegion::GoalRegion(SceneHandle scene, const GoalConfig& config, double rotat
       const CollisionShape& c = finger.collisions.front();
       const Vec3 half = c.origin.rotation().cwiseAbs() * c.shape.localHalfExtents();
       fingerLength_ = 2.0 * half.z();
-      fingerHalfHeight_ = half.x();
+      fingerHalfHeight_ = std::abs(c.origin.position.x()) + half.x();
     }
   }
   const int tcpLink = robot.findLink(scene_->robot.endEffector);

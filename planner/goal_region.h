@@ -106,6 +106,9 @@ class GoalRegion {
   const std::vector<Box>& handBoxes() const { return handBoxes_; }
   /// m, the finger pads' extent along the approach axis (TCP z).
   double fingerLength() const { return fingerLength_; }
+  /// m, how far the finger pads reach from the TCP along its x axis, which a side grasp holds
+  /// vertical: the pads' half height above and below the TCP.
+  double fingerHalfHeight() const { return fingerHalfHeight_; }
   double opening() const { return opening_; }
   double heldFingerPosition() const { return heldFinger_; }
   const GoalConfig& config() const { return config_; }
@@ -118,7 +121,7 @@ class GoalRegion {
   double opening_ = 0.0;
   double heldFinger_ = 0.0;
   double fingerLength_ = 0.0;      ///< m, pad extent along the approach axis (TCP z)
-  double fingerHalfHeight_ = 0.0;  ///< m, pad half extent along TCP x
+  double fingerHalfHeight_ = 0.0;  ///< m, see fingerHalfHeight()
   double approachPitch_ = 0.0;     ///< rad, see approachPitch()
   std::vector<Box> handBoxes_;
 };

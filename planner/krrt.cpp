@@ -37,7 +37,7 @@ KRRT::KRRT(const oc::SpaceInformationPtr& si, PlanningContext& context, KrrtSett
       context_(context),
       settings_(settings),
       sampler_(context.scene(), context.knowledge().targetRegion, settings.bias),
-      pushSampler_(context.scene(), context.knowledge()),
+      pushSampler_(context.scene(), context.knowledge(), settings.pushPadInset ? context.goal().fingerHalfHeight() : 0.0),
       freeProbe_(context.scene(), context.bodies(), context.uncertainty()),
       clearance_(context.scene(), context.bodies(), context.goal(), context.uncertainty().bodies()) {
   specs_.approximateSolutions = true;

@@ -91,6 +91,11 @@ struct KrrtSettings {
   /// Whether the arrangement draw above uses the approach clearance (false: always uniform, as
   /// session 16's planner).
   bool approachClearance = true;
+  /// Whether push samples draw their contact height the finger pads' half height
+  /// (GoalRegion::fingerHalfHeight) inside the manipulation region, so the pads above and below
+  /// the TCP touch the object within it, not just the TCP (PushPoseSampler). An extension (false:
+  /// the TCP anywhere in the region, as before session 24).
+  bool pushPadInset = false;
   static constexpr double kArrangementCell = 0.02;  ///< m
   /// Plan validation (an extension of Alg. 4 line 13): when E_new reaches R_goal, the path from
   /// the root is replayed open-loop from this many initial states sampled from U_E_init (as

@@ -382,7 +382,8 @@ json configJson(const RunConfig& c) {
                    {"steered_controls", p.steeredControls},
                    {"goal_steered_controls", p.goalSteeredControls}, {"goal_bias", p.goalBias},
                    {"push_bias", p.pushBias}, {"arrangement_bias", p.arrangementBias},
-                   {"approach_clearance", p.approachClearance}, {"validation_trials", p.validationTrials},
+                   {"approach_clearance", p.approachClearance}, {"push_pad_inset", p.pushPadInset},
+                   {"validation_trials", p.validationTrials},
                    {"validation_success", p.validationSuccess},
                    {"path_confidence", p.pathConfidence},
                    {"predicted_candidates", p.predictedCandidates},
@@ -439,6 +440,7 @@ void readConfig(const json& j, RunConfig& c) {
   q.pushBias = optionalNumber(p, "push_bias", "config.planner.push_bias", 0.0);  // before push sampling existed
   q.arrangementBias = optionalNumber(p, "arrangement_bias", "config.planner.arrangement_bias", 0.0);  // before it existed
   q.approachClearance = optionalInt(p, "approach_clearance", "config.planner.approach_clearance", 0, 0, 1);  // the same
+  q.pushPadInset = optionalInt(p, "push_pad_inset", "config.planner.push_pad_inset", 0, 0, 1);  // the same
   q.validationTrials =
       optionalInt(p, "validation_trials", "config.planner.validation_trials", q.validationTrials, 0, INT_MAX);
   q.validationSuccess = optionalNumber(p, "validation_success", "config.planner.validation_success", q.validationSuccess);

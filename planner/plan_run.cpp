@@ -270,6 +270,7 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
     s.pushBias = run.planner.pushBias;
     s.arrangementBias = run.planner.arrangementBias;
     s.approachClearance = run.planner.approachClearance != 0;
+    s.pushPadInset = run.planner.pushPadInset != 0;
     s.validationTrials = run.planner.validationTrials;
     s.validationSuccess = run.planner.validationSuccess;
     s.pathConfidence = run.planner.pathConfidence != 0;

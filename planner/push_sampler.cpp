@@ -1,5 +1,6 @@
 #include "planner/push_sampler.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "planner/pose_sampler.h"
@@ -13,7 +14,7 @@ constexpr double kCentredRegion = 1e-3;
 }  // namespace
 
 PushPoseSampler::PushPoseSampler(const SceneDescription& scene, const ManipulationKnowledge& km,
-                                 double minDepth, double maxDepth)
+                                 double padHalfHeight, double minDepth, double maxDepth)
     : minDepth_(minDepth), maxDepth_(maxDepth) {
   for (const auto& object : scene.objects) {
     if (object.role != BodyRole::Manipulatable || !km.inTargetRegion(object.name)) continue;
@@ -24,6 +25,13 @@ PushPoseSampler::PushPoseSampler(const SceneDescription& scene, const Manipulati
       Face f;
       f.region.pose = object.pose * r.box.pose;
       f.region.halfExtents = r.box.halfExtents;
+      // Regions are boxes in the object's frame, so "height" is the box axis nearest the vertical
+      // at the object's initial pose (a lying can's region turns with it).
+      const Mat3 axes = f.region.pose.rotation();
+      int up = 0;
+      for (int a = 1; a < 3; ++a)
+        if (std::abs(axes(2, a)) > std::abs(axes(2, up))) up = a;
+      f.region.halfExtents[up] = std::max(0.0, f.region.halfExtents[up] - padHalfHeight);
       f.objectCentre = object.pose.position;
       faces.push_back(f);
     }

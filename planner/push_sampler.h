@@ -9,7 +9,9 @@
 //
 // A draw: an object of the target region with manipulation regions (uniformly), one of its
 // regions (uniformly), a contact point uniform in that region box (object frame, mapped with the
-// object's initial pose), a push direction from the region's centre towards the object's centre
+// object's initial pose; its most vertical axis shrunk by the pads' half height, so the pads
+// above and below the TCP stay within the region: pose uncertainty moves an object in x, y and
+// yaw, never in height), a push direction from the region's centre towards the object's centre
 // projected on the horizontal plane (uniform horizontal if the region is centred on the object;
 // one direction per region, so a face pushes along its normal), and a push
 // depth uniform in [minDepth, maxDepth] along it. The orientation is the pre-grasp one of
@@ -28,8 +30,12 @@ namespace kpmp {
 
 class PushPoseSampler {
  public:
-  PushPoseSampler(const SceneDescription& scene, const ManipulationKnowledge& km, double minDepth = 0.02,
-                  double maxDepth = 0.12);
+  /// `padHalfHeight` (m, GoalRegion::fingerHalfHeight()): how far the finger pads reach above and
+  /// below the TCP in a side grasp. Contact heights are drawn that far inside each region, so the
+  /// pads, not just the TCP, touch the object where K_m allows it (a region lower than the pads
+  /// keeps only its mid-height).
+  PushPoseSampler(const SceneDescription& scene, const ManipulationKnowledge& km, double padHalfHeight,
+                  double minDepth = 0.02, double maxDepth = 0.12);
 
   /// Whether any movable object of the target region has a manipulation region to push at.
   bool empty() const { return objects_.empty(); }

@@ -204,7 +204,8 @@ void printRun(const RunConfig& run, std::ostream& out) {
       << " m/rad, seed " << p.seed << ", threads " << p.threads << "\n"
       << "    steered controls " << p.steeredControls << " towards p_rand, "
       << p.goalSteeredControls << " towards R_goal, goal bias " << p.goalBias << ", push bias "
-      << p.pushBias << ", arrangement bias " << p.arrangementBias
+      << p.pushBias << (p.pushPadInset ? " (contact heights the pads' half height inside the region)" : "")
+      << ", arrangement bias " << p.arrangementBias
       << (p.approachClearance ? " (with approach clearance)" : " (arrangements drawn uniformly)") << "\n"
       << "    plan validation: " << (p.validationTrials > 0 ? std::to_string(p.validationTrials) + " replays, >= " +
                                                            std::to_string(p.validationSuccess) + " to pass"

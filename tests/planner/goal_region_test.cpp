@@ -278,3 +278,10 @@ TEST_CASE("an R_goal that leaves the TCP no room across the pads gets a note and
   CHECK(goalRegionProblems(makeRun(scene)).empty());  // R_goal is not empty, only a plane
   CHECK_THAT(narrowGoalNote(makeRun(scene)), Catch::Contains("0.0 mm of room"));
 }
+
+TEST_CASE("the pads' half height is how far the finger box reaches from the TCP along its x axis", "[goal]") {
+  Fixture f;
+  // configs/robots/kuka_lwr_gripper.urdf: finger boxes 0.02 (x) x 0.016 x 0.075, centred on TCP x.
+  CHECK(f.goal.fingerHalfHeight() == Approx(0.01));
+  CHECK(f.goal.fingerLength() == Approx(0.075));
+}

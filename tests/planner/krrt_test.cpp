@@ -397,6 +397,14 @@ TEST_CASE("KRRT plans do not depend on the thread count", "[krrt][determinism]")
     INFO("open: solved " << open.stats.solved << " it " << open.stats.iterations << " tree " << open.stats.treeSize << " uniform: " << uniform.stats.solved << " it " << uniform.stats.iterations << " tree " << uniform.stats.treeSize);
     CHECK(std::make_pair(open.stats.treeSize, open.stats.bestGoalDistance) !=
           std::make_pair(uniform.stats.treeSize, uniform.stats.bestGoalDistance));
+    // Push contacts the pads' half height inside the regions: another search, as independent of
+    // the thread count.
+    enclosed.planner.approachClearance = 1;
+    enclosed.planner.pushPadInset = 1;
+    const Plan inset = planMock(enclosed, 1, 11);
+    requireSamePlan(inset, planMock(enclosed, 3, 11));
+    CHECK(std::make_pair(open.stats.treeSize, open.stats.bestGoalDistance) !=
+          std::make_pair(inset.stats.treeSize, inset.stats.bestGoalDistance));
   }
   run.planner.arrangementBias = 0.0;
   // The paper's search (all k candidates propagated) is as independent of it.

@@ -54,6 +54,7 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   written.config.planner.pushBias = 0.25;
   written.config.planner.arrangementBias = 0.75;
   written.config.planner.approachClearance = 0;
+  written.config.planner.pushPadInset = 1;
   written.stats.arrangements = 5;
   written.stats.openArrangements = 2;
   written.stats.startArrangementOpen = true;
@@ -66,6 +67,7 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   CHECK(back.config.planner.pushBias == 0.25);
   CHECK(back.config.planner.arrangementBias == 0.75);
   CHECK(back.config.planner.approachClearance == 0);
+  CHECK(back.config.planner.pushPadInset == 1);
   CHECK(back.stats.arrangements == 5);
   CHECK(back.stats.openArrangements == 2);
   CHECK(back.stats.startArrangementOpen);
@@ -120,6 +122,7 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   j["config"]["planner"].erase("push_bias");
   j["config"]["planner"].erase("arrangement_bias");
   j["config"]["planner"].erase("approach_clearance");
+  j["config"]["planner"].erase("push_pad_inset");
   for (const char* key : {"arrangements", "open_arrangements", "start_arrangement_open"}) j["statistics"].erase(key);
   j["config"]["planner"].erase("path_confidence");
   std::ofstream(path) << j.dump();
@@ -128,6 +131,7 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   CHECK(old.config.planner.arrangementBias == 0.0);
   CHECK(old.config.planner.approachClearance == 0);  // the default is 1: absent means older
   CHECK(PlannerConfig{}.approachClearance == 1);
+  CHECK(old.config.planner.pushPadInset == 0);  // before it existed: anywhere in the region
   CHECK(old.stats.arrangements == 0);
   CHECK_FALSE(old.stats.startArrangementOpen);
   CHECK(old.config.planner.pathConfidence == 0);

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "planner/push_sampler.h"
@@ -26,7 +27,7 @@ bool isPushThrough(const PushPoseSampler::Face& f, const Vec3& p, double minDept
 TEST_CASE("push samples lie beyond a manipulation region, pushing into its object", "[sampler]") {
   auto scene = makeBlockedScene();
   const ManipulationKnowledge km = makeKnowledge(*scene);
-  const PushPoseSampler sampler(*scene, km, 0.02, 0.12);
+  const PushPoseSampler sampler(*scene, km, 0.0, 0.02, 0.12);
   REQUIRE_FALSE(sampler.empty());
   // The blocked scene's only movable object, one region wrapping its sides: its centre is offset
   // only in z, so every horizontal direction counts as inward; test the depth along the offset
@@ -60,7 +61,7 @@ TEST_CASE("push samples go through the face they were drawn on", "[sampler]") {
     face.rule = "test_minus_x_face";
     o.regions.assign(1, face);
   }
-  const PushPoseSampler sampler(*scene, km, 0.02, 0.12);
+  const PushPoseSampler sampler(*scene, km, 0.0, 0.02, 0.12);
   REQUIRE(sampler.objects().size() == 1);
   const auto& f = sampler.objects().front().front();
   Rng rng(11);
@@ -75,21 +76,49 @@ TEST_CASE("push samples go through the face they were drawn on", "[sampler]") {
   CHECK(beyondFace == n);
 }
 
+TEST_CASE("push contact heights keep the pads above and below the TCP inside the region", "[sampler]") {
+  auto scene = makeBlockedScene();
+  ManipulationKnowledge km = makeKnowledge(*scene);
+  for (auto& o : km.objects) {
+    if (o.regions.empty()) continue;
+    ManipulationRegion face;
+    face.box.pose = Pose(Vec3(-0.04, 0.0, 0.0), Quat::Identity());
+    face.box.halfExtents = Vec3(0.005, 0.04, 0.03);
+    face.rule = "test_minus_x_face";
+    o.regions.assign(1, face);
+  }
+  const double pad = 0.01;
+  const PushPoseSampler sampler(*scene, km, pad, 0.02, 0.12);
+  const auto& f = sampler.objects().front().front();
+  const double centre = f.region.pose.position.z();
+  Rng rng(5);
+  double highest = 0.0;
+  for (int i = 0; i < 2000; ++i) {
+    const double dz = std::abs(sampler.sample(rng).position.z() - centre);
+    REQUIRE(dz <= 0.03 - pad + 1e-9);
+    highest = std::max(highest, dz);
+  }
+  CHECK(highest > 0.03 - pad - 0.002);  // the shrunk range is used, not collapsed
+  // A region lower than the pads keeps only its mid-height.
+  const PushPoseSampler low(*scene, km, 0.05, 0.02, 0.12);
+  for (int i = 0; i < 100; ++i) REQUIRE(low.sample(rng).position.z() == Approx(centre).margin(1e-12));
+}
+
 TEST_CASE("the push sampler has nothing to push without movable objects in the target region",
           "[sampler]") {
   auto scene = makeBlockedScene();
   ManipulationKnowledge km = makeKnowledge(*scene);
   for (auto& o : km.objects) o.regions.clear();
-  CHECK(PushPoseSampler(*scene, km).empty());
+  CHECK(PushPoseSampler(*scene, km, 0.0).empty());
   km = makeKnowledge(*scene);
   km.objectsInTargetRegion.clear();
-  CHECK(PushPoseSampler(*scene, km).empty());
+  CHECK(PushPoseSampler(*scene, km, 0.0).empty());
 }
 
 TEST_CASE("push samples are a pure function of the seed", "[sampler]") {
   auto scene = makeBlockedScene();
   const ManipulationKnowledge km = makeKnowledge(*scene);
-  const PushPoseSampler sampler(*scene, km);
+  const PushPoseSampler sampler(*scene, km, 0.01);
   Rng a(3), b(3);
   for (int i = 0; i < 100; ++i) {
     const Pose pa = sampler.sample(a), pb = sampler.sample(b);

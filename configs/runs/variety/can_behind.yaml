@@ -23,6 +23,7 @@ planner:
   push_bias: 0.4                 # probability of p_rand = a push pose (extension; 0 = the paper)
   arrangement_bias: 0.6          # probability of E_near from one object arrangement (extension; 0 = the paper)
   approach_clearance: 1          # 1: blocked start: that draw among arrangements with room for the hand (extension; 0 = uniform)
+  push_pad_inset: 0              # 1: push contact heights the pads' half height inside the region (extension; 0 = anywhere in it)
   validation_trials: 0           # open-loop replays a goal path must pass (extension; 0 = the paper)
   validation_success: 0.5        # fraction of those replays that must succeed
   path_confidence: 0             # 1: trials carried along the path, c = survivors / n (0 = the paper)

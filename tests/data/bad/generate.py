@@ -214,6 +214,9 @@ case('path_confidence_not_a_flag.yaml', 'path confidence 2, not 0 or 1', R,
 case('approach_clearance_not_a_flag.yaml', 'approach clearance 3, not 0 or 1', R,
      [('seed:', 0, ['  approach_clearance: 3', '  seed: 1'])], 'planner.approach_clearance',
      expect_at=lambda L: idx(L, 'approach_clearance:'))
+case('push_pad_inset_not_a_flag.yaml', 'push pad inset 2, not 0 or 1', R,
+     [('seed:', 0, ['  push_pad_inset: 2', '  seed: 1'])], 'planner.push_pad_inset',
+     expect_at=lambda L: idx(L, 'push_pad_inset:'))
 case('predicted_candidates_not_a_flag.yaml', 'predicted candidates -1, not 0 or 1', R,
      [('seed:', 0, ['  predicted_candidates: -1', '  seed: 1'])], 'planner.predicted_candidates',
      expect_at=lambda L: idx(L, 'predicted_candidates:'))
