@@ -22,6 +22,21 @@ bool isPushThrough(const PushPoseSampler::Face& f, const Vec3& p, double minDept
   }
   return false;
 }
+
+// The blocked scene's knowledge with the wrapping region replaced by one face on the object's -x
+// side (towards the robot), 6 cm high.
+ManipulationKnowledge minusXFace(const SceneDescription& scene) {
+  ManipulationKnowledge km = makeKnowledge(scene);
+  for (auto& o : km.objects) {
+    if (o.regions.empty()) continue;
+    ManipulationRegion face;
+    face.box.pose = Pose(Vec3(-0.04, 0.0, 0.0), Quat::Identity());
+    face.box.halfExtents = Vec3(0.005, 0.04, 0.03);
+    face.rule = "test_minus_x_face";
+    o.regions.assign(1, face);
+  }
+  return km;
+}
 }  // namespace
 
 TEST_CASE("push samples lie beyond a manipulation region, pushing into its object", "[sampler]") {
@@ -51,16 +66,7 @@ TEST_CASE("push samples lie beyond a manipulation region, pushing into its objec
 
 TEST_CASE("push samples go through the face they were drawn on", "[sampler]") {
   auto scene = makeBlockedScene();
-  ManipulationKnowledge km = makeKnowledge(*scene);
-  // Replace the wrapping region by one face on the object's -x side (towards the robot).
-  for (auto& o : km.objects) {
-    if (o.regions.empty()) continue;
-    ManipulationRegion face;
-    face.box.pose = Pose(Vec3(-0.04, 0.0, 0.0), Quat::Identity());
-    face.box.halfExtents = Vec3(0.005, 0.04, 0.03);
-    face.rule = "test_minus_x_face";
-    o.regions.assign(1, face);
-  }
+  const ManipulationKnowledge km = minusXFace(*scene);
   const PushPoseSampler sampler(*scene, km, 0.0, 0.02, 0.12);
   REQUIRE(sampler.objects().size() == 1);
   const auto& f = sampler.objects().front().front();
@@ -78,15 +84,7 @@ TEST_CASE("push samples go through the face they were drawn on", "[sampler]") {
 
 TEST_CASE("push contact heights keep the pads above and below the TCP inside the region", "[sampler]") {
   auto scene = makeBlockedScene();
-  ManipulationKnowledge km = makeKnowledge(*scene);
-  for (auto& o : km.objects) {
-    if (o.regions.empty()) continue;
-    ManipulationRegion face;
-    face.box.pose = Pose(Vec3(-0.04, 0.0, 0.0), Quat::Identity());
-    face.box.halfExtents = Vec3(0.005, 0.04, 0.03);
-    face.rule = "test_minus_x_face";
-    o.regions.assign(1, face);
-  }
+  const ManipulationKnowledge km = minusXFace(*scene);
   const double pad = 0.01;
   const PushPoseSampler sampler(*scene, km, pad, 0.02, 0.12);
   const auto& f = sampler.objects().front().front();
