@@ -157,7 +157,8 @@ TEST_CASE("KRRT plans every shipped scene in both engines, and the plans execute
   // seed records in its own engine. Chosen again in session 19, when separated draws changed every
   // plan, from that session's planner table (bench/results/planner_table_separated_{ode,bullet}):
   // of the seeds whose plan does the task in most (>= 11) of its 20 executions, the one solved in
-  // the fewest iterations, or a close second that keeps more rules.
+  // the fewest iterations, or a close second that keeps more rules (`bench/pin_seeds.py` lists
+  // them from a table's CSVs).
   const SceneCase c = GENERATE(values<SceneCase>({
       {"scenario1.yaml", "ode", 0.6, 9, 960, 19, 19},       // 871 iterations, 19/20 (task 19/20)
       {"scenario1.yaml", "bullet", 0.6, 1, 1300, 16, 19},   // 1178, 16/20 (19/20)
