@@ -32,66 +32,15 @@ namespace kpmp::bench {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-/// A sweep parameter's run-file field: one table serves both writing a sweep value into a run
-/// and reading the effective value back for the CSV.
-struct ParameterField {
-  const char* name;
-  double (*get)(const RunConfig&);
-  void (*set)(RunConfig&, double);
-};
-
-#define KPMP_FIELD(key, path) \
-  ParameterField { \
-    key, [](const RunConfig& r) { return static_cast<double>(r.path); }, \
-        [](RunConfig& r, double v) { r.path = static_cast<decltype(r.path)>(v); } \
-  }
-
-const std::vector<ParameterField>& parameterFields() {
-  static const std::vector<ParameterField> fields = {
-      KPMP_FIELD("bias", planner.bias),
-      KPMP_FIELD("robustness_threshold", planner.robustnessThreshold),
-      KPMP_FIELD("confidence_samples", planner.confidenceSamples),
-      KPMP_FIELD("control_samples", planner.controlSamples),
-      KPMP_FIELD("velocity_scale", planner.velocityScale),
-      KPMP_FIELD("rotation_weight", planner.rotationWeight),
-      KPMP_FIELD("max_iterations", planner.maxIterations),
-      KPMP_FIELD("threads", planner.threads),
-      KPMP_FIELD("time_step", physics.timeStep),
-      KPMP_FIELD("solver_iterations", physics.solverIterations),
-      KPMP_FIELD("steered_controls", planner.steeredControls),
-      KPMP_FIELD("goal_steered_controls", planner.goalSteeredControls),
-      KPMP_FIELD("goal_bias", planner.goalBias),
-      KPMP_FIELD("push_bias", planner.pushBias),
-      KPMP_FIELD("arrangement_bias", planner.arrangementBias),
-      KPMP_FIELD("approach_clearance", planner.approachClearance),
-      KPMP_FIELD("push_pad_inset", planner.pushPadInset),
-      KPMP_FIELD("validation_trials", planner.validationTrials),
-      KPMP_FIELD("validation_success", planner.validationSuccess),
-      KPMP_FIELD("path_confidence", planner.pathConfidence),
-      KPMP_FIELD("predicted_candidates", planner.predictedCandidates),
-      KPMP_FIELD("joint_limit_margin", validity.jointLimitMargin),
-      KPMP_FIELD("self_clearance", validity.selfClearance),
-  };
-  return fields;
-}
-
-#undef KPMP_FIELD
-
-}  // namespace
-
 void applyRunSpec(const RunSpec& spec, RunConfig& run) {
   run.engine = spec.engine;
   run.planner.type = spec.planner;
   run.planner.seed = spec.seed;
   if (spec.timeLimit > 0) run.planner.maxTime = spec.timeLimit;
   for (const auto& [name, value] : spec.parameters) {
-    const auto& fields = parameterFields();
-    const auto it = std::find_if(fields.begin(), fields.end(),
-                                 [&](const ParameterField& f) { return name == f.name; });
-    if (it == fields.end()) throw Error("sweep parameter '" + name + "' has no run-file field");
-    it->set(run, value);
+    const RunParameter* p = findRunParameter(name);
+    if (!p) throw Error("sweep parameter '" + name + "' has no run-file field");
+    setRunParameter(run, *p, value);
   }
 }
 
@@ -173,7 +122,7 @@ std::vector<Diagnostic> sweepRunProblems(const SweepSpec& sweep, const std::vect
 
 std::map<std::string, double> effectiveParameters(const RunConfig& run) {
   std::map<std::string, double> out;
-  for (const auto& f : parameterFields()) out[f.name] = f.get(run);
+  for (const auto& p : runParameters()) out[p.name] = runParameterValue(run, p);
   return out;
 }
 

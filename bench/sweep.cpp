@@ -22,43 +22,6 @@ namespace kpmp::bench {
 
 namespace fs = std::filesystem;
 
-const std::vector<SweepParameter>& sweepParameters() {
-  static const std::vector<SweepParameter> params = {
-      {"bias", false, 0.0, 1.0, "B, probability of sampling in the target region"},
-      {"robustness_threshold", false, 0.0, 1.0, "R_threshold, minimum confidence index", true},
-      {"confidence_samples", true, 1, 1000, "n, trials of the confidence index"},
-      {"control_samples", true, 1, 1000, "k, controls tried per expansion"},
-      {"velocity_scale", false, 1e-6, 1.0, "fraction of the URDF joint velocity limits"},
-      {"rotation_weight", false, 0.0, 100.0, "w, m per rad in the end-effector distance"},
-      {"max_iterations", true, 0, 1e12, "iteration budget, 0 = unlimited"},
-      {"threads", true, 1, 256, "planner worker threads"},
-      {"time_step", false, kMinTimeStep, 0.1, "s, physics step"},  // the run file's bounds
-      {"solver_iterations", true, 1, 10000, "iterative solver iterations"},
-      {"steered_controls", true, 0, 1000, "KRRT controls steered towards p_rand"},
-      {"goal_steered_controls", true, 0, 1000, "KRRT controls steered towards R_goal"},
-      {"goal_bias", false, 0.0, 1.0, "KRRT probability of p_rand in R_goal"},
-      {"push_bias", false, 0.0, 1.0, "KRRT probability of p_rand = a push pose"},
-      {"arrangement_bias", false, 0.0, 1.0, "KRRT probability of E_near from one object arrangement", false, 0.0},
-      {"approach_clearance", true, 0, 1, "KRRT 1 = arrangements drawn among those leaving room for the hand", false,
-       0.0},
-      {"push_pad_inset", true, 0, 1, "KRRT 1 = push contact heights the pads' half height inside the region", false,
-       0.0},
-      {"validation_trials", true, 0, 10000, "KRRT open-loop replays validating a plan"},
-      {"validation_success", false, 0.0, 1.0, "KRRT success fraction a plan must reach"},
-      {"path_confidence", true, 0, 1, "KRRT 1 = confidence trials carried along the path"},
-      {"predicted_candidates", true, 0, 1, "KRRT 1 = controls propagated in predicted order"},
-      {"joint_limit_margin", false, 0.0, 0.5, "rad planning keeps the arm joints inside their limits", false, 0.0},
-      {"self_clearance", false, 0.0, 0.1, "m planning keeps between robot links that may collide", false, 0.0},
-  };
-  return params;
-}
-
-const SweepParameter* findSweepParameter(const std::string& name) {
-  for (const auto& p : sweepParameters())
-    if (name == p.name) return &p;
-  return nullptr;
-}
-
 const std::vector<std::string>& knownPlanners() {
   static const std::vector<std::string> planners = {"krrt", "rrt", "kpiece", "sst", "est", "pdst"};
   return planners;
@@ -470,22 +433,12 @@ class SweepReader {
                       const std::string& name, double& out) {
     const auto* param = findSweepParameter(name);
     if (!param) {
-      std::string list;
-      for (const auto& sp : sweepParameters())
-        list += (list.empty() ? "" : ", ") + std::string(sp.name);
-      p_.error(keyNode, key, "unknown parameter (known: " + list + ")");
+      p_.error(keyNode, key, "unknown parameter (known: " + runParameterNames() + ")");
       return false;
     }
     if (!p_.number(value, key, out)) return false;
-    if (param->integer && out != std::floor(out)) {
-      p_.error(value, key,
-               std::string(param->meaning) + ": expected a whole number, got " + value.Scalar());
-      return false;
-    }
-    if (out < param->min || out > param->max || (param->maxExcluded && out == param->max)) {
-      p_.error(value, key,
-               std::string(param->meaning) + ": " + value.Scalar() + " is outside [" +
-                   formatNumber(param->min) + ", " + formatNumber(param->max) + (param->maxExcluded ? ")" : "]"));
+    if (const std::string problem = runParameterProblem(*param, out, value.Scalar()); !problem.empty()) {
+      p_.error(value, key, problem);
       return false;
     }
     return true;

@@ -26,7 +26,8 @@
 //       set: {robustness_threshold: 0.6}
 //       execution: {trials: 0}       # plan only
 //
-// Parameters that `set`/`vary` accept: see sweepParameters().
+// Parameters that `set`/`vary` accept: runParameters() (core/run_parameters.h), the names
+// `kpmp plan --set NAME=VALUE` takes too.
 #pragma once
 
 #include <cmath>
@@ -39,6 +40,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/run_parameters.h"
 
 namespace kpmp::bench {
 
@@ -50,26 +52,12 @@ constexpr long long kMaxExecutionTrials = 100000;
 /// minutes when it does): a Cartesian product of many `vary` lists is refused before it is built.
 constexpr double kMaxSweepRuns = 100000;
 
-/// One parameter a sweep may set or vary, with its legal range (inclusive).
-struct SweepParameter {
-  const char* name;  ///< YAML key, as in the run file (e.g. "robustness_threshold")
-  bool integer;      ///< values must be whole numbers
-  double min;
-  double max;
-  const char* meaning;  ///< one line for error messages and docs
-  bool maxExcluded = false;  ///< values must stay below max (robustness_threshold: c > R keeps an edge)
-  /// A parameter that came after results CSVs were first written: a CSV without its column was
-  /// written by a kpmp that behaved as this value (arrangement_bias 0, approach_clearance 0), and
-  /// its rows read back with it, so a sweep resumes across the change and a resume that would
-  /// mix the two planners is refused. NaN: every CSV has the column.
-  double before = std::numeric_limits<double>::quiet_NaN();
-  bool later() const { return !std::isnan(before); }
-};
-
+/// One parameter a sweep may set or vary: a run parameter (core/run_parameters.h).
+using SweepParameter = RunParameter;
 /// Every parameter set/vary accepts, in the fixed order the CSV lists them.
-const std::vector<SweepParameter>& sweepParameters();
+inline const std::vector<SweepParameter>& sweepParameters() { return runParameters(); }
 /// nullptr for an unknown name.
-const SweepParameter* findSweepParameter(const std::string& name);
+inline const SweepParameter* findSweepParameter(const std::string& name) { return findRunParameter(name); }
 
 /// Planner names the sweep accepts (the run file's planner.type values).
 const std::vector<std::string>& knownPlanners();

@@ -8,6 +8,7 @@ kpmp_add_library(kpmp_core kpmp::core
     scene.cpp
     scene_loader.cpp
     run_config.cpp
+    run_parameters.cpp
     yaml_util.cpp
     decimal.cpp
     yaml_document.cpp

@@ -7,12 +7,15 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "apps/kpmp/commands.h"
 #include "apps/kpmp/option_checks.h"
 #include "core/error.h"
 #include "core/output_file.h"
+#include "core/decimal.h"
 #include "core/run_config.h"
+#include "core/run_parameters.h"
 #include "engines/builtin.h"
 #include "knowledge/reasoner.h"
 #include "planner/approach_clearance.h"
@@ -36,6 +39,7 @@ struct PlanArgs {
   bool quiet = false;
   bool eagerConfidence = false;
   bool fullTrials = false;
+  std::vector<std::string> sets;  ///< --set NAME=VALUE, in order
   // 0 is a valid seed and a valid budget (until T_max): "given" is whether the flag was passed.
   const CLI::Option* seedOption = nullptr;
   const CLI::Option* iterationsOption = nullptr;
@@ -70,12 +74,45 @@ void printProfile(const Plan& plan) {
   std::printf("\n");
 }
 
+/// `run` with each --set NAME=VALUE applied in order (a later one of the same name wins), or an
+/// Error naming --set: an unknown name (with the known ones), a value that is not a number or
+/// outside the parameter's range, or a combination the run file's checks refuse.
+RunConfig withOverrides(RunConfig run, const std::vector<std::string>& sets) {
+  if (sets.empty()) return run;
+  for (const std::string& set : sets) {
+    const std::size_t eq = set.find('=');
+    const std::string name = set.substr(0, eq);
+    if (eq == std::string::npos || name.empty())
+      throw Error(Diagnostic{"command line", 0, 0, "--set", "expected NAME=VALUE, got '" + set + "'"});
+    const RunParameter* p = findRunParameter(name);
+    if (!p)
+      throw Error(Diagnostic{"command line", 0, 0, "--set " + name,
+                             "unknown parameter (known: " + runParameterNames() + ")"});
+    const std::string text = set.substr(eq + 1);
+    const std::optional<double> value = parseDecimal(text);
+    if (!value) throw Error(Diagnostic{"command line", 0, 0, "--set " + name, "expected a number, got '" + text + "'"});
+    if (const std::string problem = runParameterProblem(*p, *value, text); !problem.empty())
+      throw Error(Diagnostic{"command line", 0, 0, "--set " + name, problem});
+    setRunParameter(run, *p, *value);
+  }
+  std::vector<Diagnostic> problems = validateRunParameters(run);
+  if (!problems.empty()) {
+    for (Diagnostic& d : problems) {
+      d.file = "command line";
+      d.key = "--set: " + d.key;
+    }
+    throw Error(std::move(problems));
+  }
+  return run;
+}
+
 int runPlan(const PlanArgs& args) {
   // Before anything slow: a plan that cannot be written, or an engine that is not there, would
   // only show up after the whole planning time.
   if (!args.out.empty()) requireWritableFile(args.out, "--out");
   if (!args.engine.empty()) requireEngine(args.engine);
   const RunConfig run = loadRun(args.run);
+  RunConfig effective = withOverrides(run, args.sets);  // before reasoning: a bad --set fails fast
   if (!args.out.empty())
     requireNotAnInput(args.out, "--out",
                       {{"the run file", run.sourcePath},
@@ -95,7 +132,6 @@ int runPlan(const PlanArgs& args) {
   if (args.threads > 0) options.threads = args.threads;
   options.lazyConfidence = !args.eagerConfidence;
   options.settleFreeTrials = !args.fullTrials;
-  RunConfig effective = run;
   if (!args.planner.empty()) effective.planner.type = args.planner;
   if (args.iterationsOption && args.iterationsOption->count() > 0) effective.planner.maxIterations = args.iterations;
   // These change how KRRT evaluates its confidence index; the baselines have none.
@@ -107,9 +143,10 @@ int runPlan(const PlanArgs& args) {
   const std::string engine = options.engine ? *options.engine : run.engine;
   std::printf("planning %s: scene %s, engine %s, planner %s, seed %llu, T_max %.0f s, %d thread(s)\n",
               run.sourcePath.c_str(), run.scene->name.c_str(), engine.c_str(), effective.planner.type.c_str(),
-              static_cast<unsigned long long>(options.seed ? *options.seed : run.planner.seed),
-              options.maxTime ? *options.maxTime : run.planner.maxTime,
-              options.threads ? *options.threads : run.planner.threads);
+              static_cast<unsigned long long>(options.seed ? *options.seed : effective.planner.seed),
+              options.maxTime ? *options.maxTime : effective.planner.maxTime,
+              options.threads ? *options.threads : effective.planner.threads);
+  for (const std::string& set : args.sets) std::printf("  --set %s\n", set.c_str());
   std::fflush(stdout);
   if (const std::string narrow = narrowGoalNote(effective); !narrow.empty()) std::fprintf(stderr, "note: %s\n", narrow.c_str());
   if (!approachOpenPastFixed(effective))
@@ -201,6 +238,12 @@ CommandRunner addPlanCommand(CLI::App& app) {
       ->check(nonEmptyPath());
   sub->add_option("--threads", args->threads, "Worker threads (overrides planner.threads)")
       ->check(integerIn(1, kMaxThreads));
+  sub->add_option("--set", args->sets,
+                  "NAME=VALUE: override a run-file parameter by its key, as a sweep's set: does (e.g. "
+                  "robustness_threshold=0.9, push_pad_inset=1; repeatable; the flags above win)")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);  // one NAME=VALUE per --set, repeatable
   sub->add_flag("--profile", args->profile, "Print where the planning time went");
   sub->add_flag("--quiet", args->quiet, "No progress lines");
   sub->add_flag("--eager-confidence", args->eagerConfidence,

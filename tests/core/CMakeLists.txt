@@ -10,6 +10,7 @@ kpmp_add_test(core_tests
     world_state_test.cpp
     robot_collision_test.cpp
     output_file_test.cpp
+    run_parameters_test.cpp
     ${KPMP_CORE_CONFIG_TESTS}
   LIBS
     kpmp::core

@@ -37,7 +37,9 @@ if(TARGET kpmp)
     foreach(_flags "--time -1" "--time nan" "--time 0x1p3" "--time ' 5'" "--seed 0x10" "--threads 0" "--threads 100000" "--seed -1" "--iterations -1"
                    "--engine physx" "--engine ''" "--out /nonexistent_dir/plan.json" "--out /dev/null" "--out ${CMAKE_CURRENT_BINARY_DIR}" "--out ''"
                    "--planner rrt --full-trials" "--planner sst --eager-confidence" "--planner nonsense"
-                   "--out /proc/kpmp_plan.json")
+                   "--out /proc/kpmp_plan.json" "--set bias=2" "--set biass=0.1" "--set bias" "--set =1"
+                   "--set bias=abc" "--set push_pad_inset=0.5" "--set robustness_threshold=1" "--set steered_controls=10"
+                   "--set threads=0" "--set bias=nan")
       string(MAKE_C_IDENTIFIER "${_flags}" _name)
       add_test(NAME planner_cli_plan_rejects${_name}
         COMMAND sh -c "$<TARGET_FILE:kpmp> plan ${_run} --iterations 50 --quiet ${_flags}; test $? -eq 2")
@@ -45,6 +47,10 @@ if(TARGET kpmp)
     # A bad flag's message names the flag (an unknown planner used to say "<input>").
     add_test(NAME planner_cli_plan_unknown_planner_names_the_flag
       COMMAND sh -c "$<TARGET_FILE:kpmp> plan ${_run} --planner nonsense 2>&1 | grep -q -- '--planner: unknown planner type .nonsense.'")
+    # --set NAME=VALUE overrides a run-file parameter into the plan; a bad one names --set.
+    add_test(NAME planner_cli_plan_set_overrides_a_run_parameter
+      COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_plan_set.sh $<TARGET_FILE:kpmp> ${PROJECT_SOURCE_DIR}
+              ${CMAKE_CURRENT_BINARY_DIR}/plan_set)
     # --out naming one of the plan's own inputs is refused before planning (script says how).
     add_test(NAME planner_cli_plan_refuses_out_that_is_an_input
       COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_out_is_input.sh $<TARGET_FILE:kpmp> ${PROJECT_SOURCE_DIR}
