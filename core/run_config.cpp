@@ -371,7 +371,7 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
   if (!(p.robustnessThreshold >= 0.0 && p.robustnessThreshold < 1.0))
     add("planner.robustness_threshold",
         "must lie in [0, 1) (an edge is kept when its confidence exceeds it), got " + formatGeneral(p.robustnessThreshold));
-  // Upper bounds as for a sweep's set/vary (bench/sweep.cpp): beyond them a run cannot finish
+  // Upper bounds as for a sweep's set/vary and kpmp plan --set (core/run_parameters.cpp): beyond them a run cannot finish
   // (each confidence sample and control is a simulation) or its buffers cannot be allocated.
   if (p.confidenceSamples < 1)
     add("planner.confidence_samples",

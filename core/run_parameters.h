@@ -26,6 +26,7 @@ struct RunParameter {
   /// its rows read back with it, so a sweep resumes across the change and a resume that would
   /// mix the two planners is refused. NaN: every CSV has the column.
   double before = std::numeric_limits<double>::quiet_NaN();
+  bool krrtOnly = false;  ///< read by KRRT alone: the OMPL baselines ignore it
   bool later() const { return !std::isnan(before); }
 };
 

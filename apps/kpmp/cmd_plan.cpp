@@ -11,9 +11,9 @@
 
 #include "apps/kpmp/commands.h"
 #include "apps/kpmp/option_checks.h"
+#include "core/decimal.h"
 #include "core/error.h"
 #include "core/output_file.h"
-#include "core/decimal.h"
 #include "core/run_config.h"
 #include "core/run_parameters.h"
 #include "engines/builtin.h"
@@ -140,6 +140,12 @@ int runPlan(const PlanArgs& args) {
     if (given && effective.planner.type != "krrt")
       throw Error(Diagnostic{"command line", 0, 0, flag,
                              "applies to KRRT's confidence index; planner " + effective.planner.type + " has none"});
+  // An override the chosen planner never reads would change nothing: say so rather than plan.
+  if (effective.planner.type != "krrt")
+    for (const std::string& set : args.sets)
+      if (const RunParameter* p = findRunParameter(set.substr(0, set.find('='))); p && p->krrtOnly)
+        throw Error(Diagnostic{"command line", 0, 0, std::string("--set ") + p->name,
+                               "is read by KRRT only; planner " + effective.planner.type + " ignores it"});
   const std::string engine = options.engine ? *options.engine : run.engine;
   std::printf("planning %s: scene %s, engine %s, planner %s, seed %llu, T_max %.0f s, %d thread(s)\n",
               run.sourcePath.c_str(), run.scene->name.c_str(), engine.c_str(), effective.planner.type.c_str(),

@@ -25,6 +25,11 @@ TEST_CASE("every run parameter writes and reads back its own run-file field", "[
       if (&other != &p) CHECK(runParameterValue(run, other) == runParameterValue(defaults, other));
   }
   CHECK(findRunParameter("nonsense") == nullptr);
+  // What the OMPL baselines never read.
+  CHECK(findRunParameter("robustness_threshold")->krrtOnly);
+  CHECK(findRunParameter("push_pad_inset")->krrtOnly);
+  CHECK_FALSE(findRunParameter("control_samples")->krrtOnly);  // k: every planner's control sampler
+  CHECK_FALSE(findRunParameter("time_step")->krrtOnly);
   CHECK(runParameterNames().rfind("bias, robustness_threshold", 0) == 0);
 }
 

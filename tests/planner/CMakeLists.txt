@@ -39,7 +39,7 @@ if(TARGET kpmp)
                    "--planner rrt --full-trials" "--planner sst --eager-confidence" "--planner nonsense"
                    "--out /proc/kpmp_plan.json" "--set bias=2" "--set biass=0.1" "--set bias" "--set =1"
                    "--set bias=abc" "--set push_pad_inset=0.5" "--set robustness_threshold=1" "--set steered_controls=10"
-                   "--set threads=0" "--set bias=nan")
+                   "--set threads=0" "--set bias=nan" "--planner rrt --set push_pad_inset=1")
       string(MAKE_C_IDENTIFIER "${_flags}" _name)
       add_test(NAME planner_cli_plan_rejects${_name}
         COMMAND sh -c "$<TARGET_FILE:kpmp> plan ${_run} --iterations 50 --quiet ${_flags}; test $? -eq 2")
