@@ -76,8 +76,9 @@ void printProfile(const Plan& plan) {
 
 /// `run` with each --set NAME=VALUE applied in order (a later one of the same name wins), or an
 /// Error naming --set: an unknown name (with the known ones), a value that is not a number or
-/// outside the parameter's range, or a combination the run file's checks refuse.
-RunConfig withOverrides(RunConfig run, const std::vector<std::string>& sets) {
+/// outside the parameter's range, a KRRT parameter when `plannerType` is a baseline (which would
+/// ignore it), or a combination the run file's checks refuse.
+RunConfig withOverrides(RunConfig run, const std::vector<std::string>& sets, const std::string& plannerType) {
   if (sets.empty()) return run;
   for (const std::string& set : sets) {
     const std::size_t eq = set.find('=');
@@ -88,6 +89,9 @@ RunConfig withOverrides(RunConfig run, const std::vector<std::string>& sets) {
     if (!p)
       throw Error(Diagnostic{"command line", 0, 0, "--set " + name,
                              "unknown parameter (known: " + runParameterNames() + ")"});
+    if (p->krrtOnly && plannerType != "krrt")
+      throw Error(Diagnostic{"command line", 0, 0, "--set " + name,
+                             "is read by KRRT only; planner " + plannerType + " ignores it"});
     const std::string text = set.substr(eq + 1);
     const std::optional<double> value = parseDecimal(text);
     if (!value) throw Error(Diagnostic{"command line", 0, 0, "--set " + name, "expected a number, got '" + text + "'"});
@@ -112,7 +116,8 @@ int runPlan(const PlanArgs& args) {
   if (!args.out.empty()) requireWritableFile(args.out, "--out");
   if (!args.engine.empty()) requireEngine(args.engine);
   const RunConfig run = loadRun(args.run);
-  RunConfig effective = withOverrides(run, args.sets);  // before reasoning: a bad --set fails fast
+  // Before reasoning: a bad --set fails fast.
+  RunConfig effective = withOverrides(run, args.sets, args.planner.empty() ? run.planner.type : args.planner);
   if (!args.out.empty())
     requireNotAnInput(args.out, "--out",
                       {{"the run file", run.sourcePath},
@@ -140,12 +145,6 @@ int runPlan(const PlanArgs& args) {
     if (given && effective.planner.type != "krrt")
       throw Error(Diagnostic{"command line", 0, 0, flag,
                              "applies to KRRT's confidence index; planner " + effective.planner.type + " has none"});
-  // An override the chosen planner never reads would change nothing: say so rather than plan.
-  if (effective.planner.type != "krrt")
-    for (const std::string& set : args.sets)
-      if (const RunParameter* p = findRunParameter(set.substr(0, set.find('='))); p && p->krrtOnly)
-        throw Error(Diagnostic{"command line", 0, 0, std::string("--set ") + p->name,
-                               "is read by KRRT only; planner " + effective.planner.type + " ignores it"});
   const std::string engine = options.engine ? *options.engine : run.engine;
   std::printf("planning %s: scene %s, engine %s, planner %s, seed %llu, T_max %.0f s, %d thread(s)\n",
               run.sourcePath.c_str(), run.scene->name.c_str(), engine.c_str(), effective.planner.type.c_str(),
