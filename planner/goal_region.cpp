@@ -161,13 +161,13 @@ double GoalRegion::targetHalfWidth(const Pose& target, const Vec3& axis) const {
       return std::abs(a.x()) * h.x() + std::abs(a.y()) * h.y() + std::abs(a.z()) * h.z();
     }
     case ShapeType::Sphere: return targetShape_.radius;
-    case ShapeType::Cylinder:
-    case ShapeType::Capsule: {
+    case ShapeType::Cylinder: {
       const double along = std::abs(a.z());
       const double across = std::sqrt(std::max(0.0, 1.0 - along * along));
-      const double cap = targetShape_.type == ShapeType::Capsule ? targetShape_.radius : 0.0;
-      return targetShape_.radius * across + (0.5 * targetShape_.length) * along + cap * along;
+      return targetShape_.radius * across + (0.5 * targetShape_.length) * along;
     }
+    // A segment swept by a sphere: its support along any unit axis is the segment's plus r.
+    case ShapeType::Capsule: return targetShape_.radius + 0.5 * targetShape_.length * std::abs(a.z());
   }
   return targetShape_.localHalfExtents().maxCoeff();
 }

@@ -285,3 +285,40 @@ TEST_CASE("the pads' half height is how far the finger box reaches from the TCP 
   CHECK(f.goal.fingerHalfHeight() == Approx(0.01));
   CHECK(f.goal.fingerLength() == Approx(0.075));
 }
+
+TEST_CASE("a target's half width across the pads is its support: a capsule is its segment's plus the radius",
+          "[goal]") {
+  // Brute force over surface points: the largest projection on the closing axis.
+  auto widest = [](const Shape& shape, const Vec3& axis) {
+    double best = 0.0;
+    const int n = 180;
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const double th = M_PI * i / n, ph = 2 * M_PI * j / n;
+        const Vec3 dir(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
+        Vec3 p;
+        if (shape.type == ShapeType::Capsule) {
+          p = shape.radius * dir + Vec3(0, 0, (dir.z() >= 0 ? 0.5 : -0.5) * shape.length);
+        } else {  // cylinder: rim points at either end
+          p = Vec3(shape.radius * std::cos(ph), shape.radius * std::sin(ph), (i < n / 2 ? 0.5 : -0.5) * shape.length);
+        }
+        best = std::max(best, p.dot(axis));
+      }
+    return best;
+  };
+  for (const Shape& shape : {Shape::capsule(0.02, 0.06), Shape::cylinder(0.02, 0.06)}) {
+    auto scene = makeFreeScene();
+    auto& t = scene->objects[static_cast<std::size_t>(scene->targetIndex())];
+    t.shape = shape;
+    const GoalRegion goal(scene, GoalConfig{}, 0.2);
+    for (double tilt : {0.0, M_PI / 6, M_PI / 4, M_PI / 3, M_PI / 2}) {
+      const Vec3 axis(std::sin(tilt), 0.0, std::cos(tilt));  // in the target's frame (identity pose)
+      CHECK(goal.targetHalfWidth(Pose(), axis) == Approx(widest(shape, axis)).margin(2e-4));
+    }
+  }
+  // The case that was too wide: a capsule at 45 deg, 0.0412 m (0.0495 before).
+  auto scene = makeFreeScene();
+  scene->objects[static_cast<std::size_t>(scene->targetIndex())].shape = Shape::capsule(0.02, 0.06);
+  const GoalRegion goal(scene, GoalConfig{}, 0.2);
+  CHECK(goal.targetHalfWidth(Pose(), Vec3(M_SQRT1_2, 0.0, M_SQRT1_2)) == Approx(0.02 + 0.03 * M_SQRT1_2));
+}
