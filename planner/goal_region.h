@@ -52,7 +52,9 @@ class GoalRegion {
   /// gripper close on the target from this TCP pose? Fingers open, axes horizontal as in R_goal,
   /// the target fits between the pads along the closing axis, its centre lies between the
   /// fingertips' plane (+ position_tolerance) and the palm end of the pads (finger length) along
-  /// the approach axis, and the pads overlap it vertically. R_goal itself is stricter (centred
+  /// the approach axis, and the pads lie within its height (the TCP at most its half height less
+  /// the pads' half height from its centre, or position_tolerance for a target lower than the
+  /// pads), not merely overlapping it: a grasp on an edge slips. R_goal itself is stricter (centred
   /// within position_tolerance, k-sigma margin) because the planner cannot see the true pose.
   bool graspable(const Pose& tcp, const Pose& target, const std::vector<double>& fingers) const;
 
