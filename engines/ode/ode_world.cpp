@@ -657,6 +657,16 @@ Pose OdeWorld::bodyPose(BodyId id) const {
 
 std::unique_ptr<IPhysicsWorld> OdeWorld::clone() const {
   auto copy = std::make_unique<OdeWorld>(plan_);
+  if (blownUp_) {
+    // As Bullet's clone: a blown-up state is not restored (a non-finite one cannot be, and one
+    // past max_speed would step on as if nothing happened); the clone reports it, and steps
+    // blown up, until its next setState.
+    copy->restored_ = state();
+    copy->hasRestored_ = true;
+    copy->time_ = time_;
+    copy->blownUp_ = true;
+    return copy;
+  }
   copy->setState(state());
   copy->command_ = command_;
   return copy;

@@ -608,6 +608,13 @@ TEST_CASE("a runaway simulation is reported as BlownUp and a restore recovers",
   world->setState(wild);
   CHECK(world->step() == StepStatus::BlownUp);
   CHECK(world->step() == StepStatus::BlownUp);
+  // A clone of the blown-up world is blown up too, with the same state, until it is restored.
+  auto copy = world->clone();
+  CHECK(copy->step() == StepStatus::BlownUp);
+  CHECK(copy->state().bodies[static_cast<std::size_t>(idOf(*world, "box"))].pose.position ==
+        world->state().bodies[static_cast<std::size_t>(idOf(*world, "box"))].pose.position);
+  copy->setState(good);
+  CHECK(copy->step() == StepStatus::Ok);
   world->setState(good);
   CHECK(world->step() == StepStatus::Ok);
 }
