@@ -222,6 +222,10 @@ class OdeWorld final : public IPhysicsWorld {
   // so converting back to link frames would differ from what was set in the last bits.
   WorldState restored_;
   bool hasRestored_ = false;
+  // dJointGetHingeAngle wraps into (-pi, pi]; the arm's q is continuous (Bullet's, the URDF's
+  // limits): the angle nearest the last reported one, which setState and each step() update.
+  std::vector<double> qReference_;
+  double armAngle(std::size_t i) const;
 };
 
 void OdeWorld::build() {
@@ -386,7 +390,7 @@ WorldState OdeWorld::state() const {
   s.q.reserve(arm_.size());
   s.qd.reserve(arm_.size());
   for (dJointID j : arm_) {
-    s.q.push_back(dJointGetHingeAngle(j));
+    s.q.push_back(armAngle(s.q.size()));
     s.qd.push_back(dJointGetHingeAngleRate(j));
   }
   for (dJointID j : fingers_) {
@@ -473,6 +477,7 @@ void OdeWorld::setState(const WorldState& s) {
   blownUp_ = false;
   restored_ = s;
   hasRestored_ = true;
+  qReference_ = s.q;
 }
 
 // The state's link poses are what setState() applies to the robot; its joint values must describe
@@ -628,7 +633,18 @@ StepStatus OdeWorld::step() {
   dJointGroupEmpty(contactGroup_);
   time_ += plan_->options.timeStep;
   blownUp_ = checkBlownUp();
+  if (!blownUp_)
+    for (std::size_t i = 0; i < arm_.size() && i < qReference_.size(); ++i) qReference_[i] = armAngle(i);
   return blownUp_ ? StepStatus::BlownUp : StepStatus::Ok;
+}
+
+double OdeWorld::armAngle(std::size_t i) const {
+  const double raw = dJointGetHingeAngle(arm_[i]);
+  if (i >= qReference_.size()) return raw;
+  // A step turns a joint far less than pi, so the turn count nearest the reference is the one.
+  // Within (-pi, pi] the count is 0 and the angle is ODE's to the bit.
+  constexpr double kTwoPi = 2.0 * M_PI;
+  return raw + kTwoPi * std::round((qReference_[i] - raw) / kTwoPi);
 }
 
 const std::vector<Contact>& OdeWorld::detectContacts() {

@@ -4,7 +4,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -593,6 +595,47 @@ TEST_CASE("bad commands and states are rejected with an Error", "[engines][error
   // A rejected input leaves the world usable and unchanged.
   CHECK(world->state().bitwiseEqual(good));
   CHECK(world->step() == StepStatus::Ok);
+}
+
+TEST_CASE("an arm joint whose URDF range reaches past pi reports a continuous angle across pi",
+          "[engines][state]") {
+  // Joint 1 of the shipped arm with its range widened to +-3.6 rad (a Panda's joint 6 reaches
+  // 3.75): turned from 3.0 rad at 1 rad/s for 0.5 s it must read about 3.5, not 3.5 - 2 pi.
+  std::ifstream in(test::sourcePath("configs/robots/kuka_lwr_gripper.urdf"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string xml = text.str();
+  const std::string limit = "lower=\"-2.96705972839\" upper=\"2.96705972839\"";
+  const auto at = xml.find(limit);
+  REQUIRE(at != std::string::npos);
+  xml.replace(at, limit.size(), "lower=\"-3.6\" upper=\"3.6\"");
+  auto robot = RobotModel::fromUrdfString(xml, "wide_joint1.urdf");
+  REQUIRE(robot->joints()[static_cast<std::size_t>(robot->armJoints().front())].limits.upper == Approx(3.6));
+  std::vector<double> q = test::waitingJoints();
+  q[0] = 3.0;
+  auto scene = std::make_shared<SceneDescription>(*test::makeTestScene({}, q));
+  scene->robotModel = robot;
+  const std::string engine = GENERATE(from_range(engineNames()));
+  INFO("engine " << engine);
+  auto world = makeWorld(engine, scene);
+  std::vector<double> u(q.size(), 0.0);
+  u[0] = 1.0;
+  world->setJointVelocityCommand(u);
+  double last = world->state().q[0];
+  const int steps = stepsFor(*world, 0.5);
+  for (int i = 0; i < steps; ++i) {
+    REQUIRE(world->step() == StepStatus::Ok);
+    const double now = world->state().q[0];
+    REQUIRE(std::abs(now - last) < 0.05);  // no jump of 2 pi
+    last = now;
+  }
+  CHECK(last == Approx(3.5).margin(0.02));
+  // A clone, and a restore of that state, read the same continuous angle.
+  CHECK(world->clone()->state().q[0] == Approx(last).margin(1e-9));
+  auto copy = world->clone();
+  copy->setJointVelocityCommand(u);
+  REQUIRE(copy->step() == StepStatus::Ok);
+  CHECK(copy->state().q[0] == Approx(last + 0.005).margin(0.002));
 }
 
 TEST_CASE("a runaway simulation is reported as BlownUp and a restore recovers",
