@@ -75,8 +75,8 @@ ControlOutcome propagateControl(IPhysicsWorld& world, const ValidityChecker& che
     }
     if (watch && watch->free && !watch->probe->clear(out, world.contacts(), *watch->region)) watch->free = false;
     if (goal && goal->region &&
-        goal->region->contains(world.endEffectorPose(), out.bodies[static_cast<std::size_t>(target)].pose,
-                               goal->targetSigma, out.fingers)) {
+        goal->region->contains(goal->context ? goal->context->endEffector(out) : world.endEffectorPose(),
+                               out.bodies[static_cast<std::size_t>(target)].pose, goal->targetSigma, out.fingers)) {
       counters.validitySeconds += nowSeconds() - t1;
       outcome.reachedGoal = true;
       return outcome;

@@ -44,10 +44,17 @@ struct ProfileCounters {
   void add(const ProfileCounters& o);
 };
 
+class PlanningContext;
+
 /// Stop a propagation early when the TCP enters R_goal (for the given target uncertainty).
 struct GoalStop {
   const GoalRegion* region = nullptr;
   Vec3 targetSigma = Vec3::Zero();  ///< (sigma_x, sigma_y, sigma_yaw) of the target
+  /// Whose forward kinematics gives the TCP (PlanningContext::endEffector), as every other R_goal
+  /// decision takes it: an engine's own link poses sit up to ~1e-4 m off it (ODE while pushing),
+  /// and a stop by those could end a candidate "in R_goal" that its node is not. Null: the
+  /// engine's endEffectorPose().
+  const PlanningContext* context = nullptr;
 };
 
 /// Asked from every worker thread while a propagation runs: true once planning must stop.

@@ -334,7 +334,7 @@ int KRRT::searchControls(const Node& near, const Pose& pRand, std::uint64_t iter
       c.u = steeredControl(w.q, finger, goal, duration);
     }
   }
-  GoalStop stop{&context_.goal(), targetSigma};
+  GoalStop stop{&context_.goal(), targetSigma, &context_};
   const Pose reference = context_.startTargetPose();
   const double w = context_.run().planner.rotationWeight;
   // Only fresh trials from a spread region can be settled (KrrtSettings::settleFreeTrials).

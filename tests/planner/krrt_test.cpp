@@ -366,6 +366,27 @@ void requireSamePlan(const Plan& a, const Plan& b) {
 }
 }  // namespace
 
+TEST_CASE("the engine's own TCP pose does not steer KRRT: the same plan with it a metre off forward kinematics",
+          "[krrt][goal]") {
+  // Every R_goal decision takes the TCP by forward kinematics of q, the candidates' goal stop
+  // included (it took the engine's pose before session 25: a candidate could stop "in R_goal"
+  // and not be a goal node).
+  RunConfig run = makeRun(makeFreeScene());
+  run.planner.maxIterations = 400;
+  // Long fixed durations: a candidate steered at R_goal's centre enters R_goal well before its
+  // end, so the stop decides where the goal edge ends.
+  run.planner.controlDuration = {{40, 40}};
+  const Plan fk = planMock(run, 1, 11);
+  REQUIRE(fk.stats.solved);
+  REQUIRE(!fk.edges.empty());
+  CHECK(fk.edges.back().steps < 40);
+  PlanOptions options;
+  options.engines = mockRegistry(Vec3(1.0, 0.0, 0.0));
+  options.threads = 1;
+  options.seed = 11;
+  requireSamePlan(fk, planRun(run, makeKnowledge(*run.scene), options));
+}
+
 TEST_CASE("KRRT plans do not depend on the thread count", "[krrt][determinism]") {
   auto scene = makeBlockedScene();
   RunConfig run = makeRun(scene);

@@ -181,7 +181,9 @@ Pose MockWorld::bodyPose(BodyId id) const {
 
 Pose MockWorld::endEffectorPose() const {
   const double finger = state_.fingers.empty() ? 0.0 : state_.fingers.front();
-  return scene_->robotModel->linkPose(tcpLink_, scene_->robot.basePose, state_.q, finger);
+  Pose tcp = scene_->robotModel->linkPose(tcpLink_, scene_->robot.basePose, state_.q, finger);
+  tcp.position += tcpOffset_;
+  return tcp;
 }
 
 std::unique_ptr<IPhysicsWorld> MockWorld::clone() const {
@@ -193,6 +195,16 @@ EngineRegistry mockRegistry() {
   EngineRegistry registry;
   registry.add("mock", [](SceneHandle scene, const PhysicsOptions& options) {
     return std::unique_ptr<IPhysicsWorld>(new MockWorld(std::move(scene), options));
+  });
+  return registry;
+}
+
+EngineRegistry mockRegistry(const Vec3& tcpOffset) {
+  EngineRegistry registry;
+  registry.add("mock", [tcpOffset](SceneHandle scene, const PhysicsOptions& options) {
+    auto world = std::make_unique<MockWorld>(std::move(scene), options);
+    world->setEndEffectorOffset(tcpOffset);
+    return std::unique_ptr<IPhysicsWorld>(std::move(world));
   });
   return registry;
 }

@@ -53,6 +53,9 @@ class MockWorld final : public IPhysicsWorld {
   std::unique_ptr<IPhysicsWorld> clone() const override;
 
   void setStepHook(StepHook hook) { hook_ = std::move(hook); }
+  /// The engine's own TCP pose (endEffectorPose) sits this far off forward kinematics of q, as
+  /// ODE's link poses sit up to ~1e-4 m off it while the arm pushes.
+  void setEndEffectorOffset(const Vec3& offset) { tcpOffset_ = offset; }
   void setDetectHook(DetectHook hook) { detectHook_ = std::move(hook); }
   /// Number of step() calls since construction (for tests of the planner's bookkeeping).
   long stepCount() const { return stepCount_; }
@@ -79,9 +82,12 @@ class MockWorld final : public IPhysicsWorld {
   DetectHook detectHook_;
   long stepCount_ = 0;
   int stepIndex_ = 0;
+  Vec3 tcpOffset_ = Vec3::Zero();
 };
 
 /// A registry holding only "mock".
 EngineRegistry mockRegistry();
+/// The same, its worlds' endEffectorPose() `tcpOffset` off forward kinematics.
+EngineRegistry mockRegistry(const Vec3& tcpOffset);
 
 }  // namespace kpmp::test
