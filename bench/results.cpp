@@ -307,7 +307,7 @@ std::string formatCsvRow(const RunResult& r, const std::vector<std::string>& hea
     }
     if (!first) line += ',';
     first = false;
-    line += quote(v);
+    line += quote(oneLine(v));  // a row is one line whatever a text field holds
   }
   return line;
 }

@@ -428,6 +428,17 @@ std::string recordedOtherwise(const RunResult& r, const RunSpec& s) {
       if (tally.trials > 0 && s.execution.trials > 0 && tally.trials != s.execution.trials)
         return "execution.trials " + std::to_string(tally.trials) + " in " + engine + " (the sweep: " +
                std::to_string(s.execution.trials) + ")";
+  // ... and in every engine the sweep executes in: a row kept from a sweep that executed in fewer
+  // engines, or not at all, would never be executed in the others.
+  if (r.status == "exact" && s.execution.trials > 0) {
+    const auto engines = s.execution.engines.empty() ? std::vector<std::string>{s.engine} : s.execution.engines;
+    for (const auto& engine : engines) {
+      const auto t = r.execution.find(engine);
+      if (t == r.execution.end() || t->second.trials == 0)
+        return "no execution in " + engine + " (the sweep: execution.trials " + std::to_string(s.execution.trials) +
+               " in it)";
+    }
+  }
   return "";
 }
 }  // namespace

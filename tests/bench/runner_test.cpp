@@ -275,6 +275,19 @@ TEST_CASE("resume refuses solved rows executed with another trial count", "[benc
   } catch (const Error& e) {
     CHECK(e.diagnostics().front().message.find("execution.trials 2") != std::string::npos);
   }
+  // Nor one executed in fewer engines than the sweep now executes in.
+  std::string twoEngines = sweepText(2);
+  twoEngines.replace(twoEngines.find("execution: {trials: 2}"), std::string("execution: {trials: 2}").size(),
+                     "execution: {trials: 2, engines: [ode, bullet]}");
+  writeText(dir.file("sweep.yaml"), twoEngines);
+  if (builtinEngines().has("bullet")) {
+    try {
+      runSweep(loadSweep(dir.file("sweep.yaml")), options, context);
+      FAIL("resumed over a row never executed in bullet where the sweep now executes in it");
+    } catch (const Error& e) {
+      CHECK(e.diagnostics().front().message.find("no execution in bullet") != std::string::npos);
+    }
+  }
 }
 
 TEST_CASE("only with a shard that does not hold the run is an error", "[bench][runner]") {
