@@ -300,6 +300,8 @@ void ensureEngine() {
       throw Error("knowledge: the built-in Prolog bridge did not load");
   } catch (const PlException& e) {
     throw Error("knowledge: the built-in Prolog bridge did not load: " + e.as_string());
+  } catch (const PlFail&) {
+    throw Error("knowledge: the built-in Prolog bridge did not load (a term operation failed)");
   }
   ready = true;
 }
@@ -559,6 +561,11 @@ ManipulationKnowledge reason(const SceneDescription& scene, const KnowledgeConfi
     d.key = "knowledge.rules";
     d.message = "Prolog error: " + e.as_string();
     throw Error(d);
+  } catch (const PlFail&) {
+    // PlCheck on a term operation that failed (SWI-cpp2 9.0 throws PlFail, no std::exception):
+    // Prolog ran out of memory building or reading a term.
+    throw Error(Diagnostic{config.rules, 0, 0, "knowledge.rules",
+                           "SWI-Prolog could not build or read a term of the reasoning (out of memory?)"});
   }
 }
 
