@@ -390,7 +390,9 @@ WorldState OdeWorld::state() const {
   s.q.reserve(arm_.size());
   s.qd.reserve(arm_.size());
   for (dJointID j : arm_) {
-    s.q.push_back(armAngle(s.q.size()));
+    // step() has unwrapped the angles of this pose already (not after a blow-up: read them).
+    const std::size_t i = s.q.size();
+    s.q.push_back(!blownUp_ && i < qReference_.size() ? qReference_[i] : armAngle(i));
     s.qd.push_back(dJointGetHingeAngleRate(j));
   }
   for (dJointID j : fingers_) {

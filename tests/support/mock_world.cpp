@@ -191,13 +191,7 @@ std::unique_ptr<IPhysicsWorld> MockWorld::clone() const {
   return copy;
 }
 
-EngineRegistry mockRegistry() {
-  EngineRegistry registry;
-  registry.add("mock", [](SceneHandle scene, const PhysicsOptions& options) {
-    return std::unique_ptr<IPhysicsWorld>(new MockWorld(std::move(scene), options));
-  });
-  return registry;
-}
+EngineRegistry mockRegistry() { return mockRegistry(Vec3::Zero()); }
 
 EngineRegistry mockRegistry(const Vec3& tcpOffset) {
   EngineRegistry registry;
