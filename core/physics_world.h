@@ -19,8 +19,9 @@
 //      thread, whatever ran before. Clear or rebuild every hidden cache (contacts, warm start,
 //      island and pair order). setState rejects a wrong-shaped or non-finite state with Error.
 //      setState also resets the joint-velocity command to zero.
-//  [ ] contacts(): the contacts found by the last step() (after setState: none until the next
-//      step), each with both bodies, point, normal (from a to b), depth and normal velocity.
+//  [ ] contacts(): the contacts of the state the last step() left, so a touch a step makes is
+//      reported by that step (after setState: none until the next step), each with both bodies,
+//      point, normal (from a to b), depth and normal velocity.
 //  [ ] clone(): an independent world, same scene and current state. Worlds share only the
 //      immutable scene; no global locks, no shared mutable state. A world itself is not
 //      thread-safe: one world per thread.

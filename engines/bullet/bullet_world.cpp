@@ -225,6 +225,12 @@ StepStatus BulletWorld::step() {
     contacts_.clear();
     return StepStatus::BlownUp;
   }
+  // Bullet collides at the poses a step starts from and re-evaluating those points finds no
+  // pair the step brought together (box-box pairs have no speculative points): collide again
+  // at the poses the step reached, so what it reports are the contacts of the state it leaves.
+  // The next step collides at these same poses and finds the same points (the manifolds keep
+  // their impulses), so the pass changes no later step.
+  world_->performDiscreteCollisionDetection();
   refreshContacts(true);
   return StepStatus::Ok;
 }
@@ -328,8 +334,8 @@ void BulletWorld::refreshContacts(bool solved) {
     const btTransform& trB = objB->getWorldTransform();
     for (int i = 0; i < n; ++i) {
       const btManifoldPoint& pt = manifold->getContactPoint(i);
-      // The points were found before this step integrated: re-evaluate them at the new poses
-      // (what Bullet's refreshContactPoints would do) without touching the manifold.
+      // The point's distance at the bodies' current poses (detectContacts reads points its own
+      // pass just found; a step's closing pass has refreshed them to these poses too).
       const btVector3 pA = trA * pt.m_localPointA;
       const btVector3 pB = trB * pt.m_localPointB;
       const double distance = (pA - pB).dot(pt.m_normalWorldOnB);

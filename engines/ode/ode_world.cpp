@@ -48,20 +48,20 @@ void odeFault(int errnum, const char* format, va_list args) {
 
 enum class OdeFault { None, InCollision, InStep };
 
-/// Collides and steps `world`; where ODE failed an internal check on the way, if it did. No
-/// object with a destructor lives in this frame: the jump back into it skips nothing of ours.
-/// `volatile`: a local changed between setjmp and longjmp is otherwise indeterminate after it.
-OdeFault guardedCollideAndStep(dSpaceID space, void* data, dNearCallback* callback, dWorldID world, double dt) {
+/// Collides the space (`world` null) or steps the world (`space` null); where ODE failed an
+/// internal check, if it did. No object with a destructor lives in this frame: the jump back into
+/// it skips nothing of ours. `volatile`: a local changed between setjmp and longjmp is otherwise
+/// indeterminate after it.
+OdeFault guardedCollideOrStep(dSpaceID space, void* data, dNearCallback* callback, dWorldID world, double dt) {
   std::jmp_buf here;
   std::jmp_buf* const outer = tOdeFaultJump;
-  volatile OdeFault phase = OdeFault::InCollision;
+  volatile OdeFault phase = space ? OdeFault::InCollision : OdeFault::InStep;
   tOdeFaultJump = &here;
   if (setjmp(here) != 0) {
     tOdeFaultJump = outer;
     return phase;
   }
-  dSpaceCollide(space, data, callback);
-  phase = OdeFault::InStep;
+  if (space) dSpaceCollide(space, data, callback);
   if (world) dWorldStep(world, dt);
   tOdeFaultJump = outer;
   return OdeFault::None;
@@ -201,6 +201,9 @@ class OdeWorld final : public IPhysicsWorld {
   static void nearCallback(void* data, dGeomID g1, dGeomID g2);
   void collide(dGeomID g1, dGeomID g2);
   void addContacts(int geomA, int geomB, const dContactGeom* points, int count);
+  /// Collides the current poses: contacts_ and the contact joints of the next step. False (and
+  /// the world blown up) where ODE failed an internal check.
+  bool collideForStep();
   bool checkBlownUp() const;
 
   std::shared_ptr<const Plan> plan_;
@@ -214,6 +217,7 @@ class OdeWorld final : public IPhysicsWorld {
   std::vector<Pose> staticPose_;  ///< per BodyId, poses of static bodies
   std::vector<double> command_;
   std::vector<Contact> contacts_;
+  bool contactJointsCurrent_ = false;  ///< contactGroup_ holds the joints of the current poses
   double time_ = 0.0;
   bool blownUp_ = false;
   bool faulted_ = false;  ///< ODE failed an internal check: rebuild before the next setState
@@ -473,6 +477,7 @@ void OdeWorld::setState(const WorldState& s) {
   for (dGeomID g : geoms_) dSpaceAdd(space_, g);
 
   dJointGroupEmpty(contactGroup_);
+  contactJointsCurrent_ = false;
   contacts_.clear();
   std::fill(command_.begin(), command_.end(), 0.0);
   time_ = s.time;
@@ -624,20 +629,41 @@ StepStatus OdeWorld::step() {
     const double error = plan_->fingerTarget - dJointGetSliderPosition(fingers_[i]);
     dJointSetSliderParam(fingers_[i], dParamVel, std::clamp(gain * error, -limit, limit));
   }
-  contacts_.clear();
-  if (const OdeFault fault = guardedCollideAndStep(space_, this, &OdeWorld::nearCallback, world_, plan_->options.timeStep);
-      fault != OdeFault::None) {
+  // The contact joints of the current poses: made by the last step's closing collision pass,
+  // or, after setState or detectContacts, by this one.
+  if (!contactJointsCurrent_ && !collideForStep()) {
+    time_ += plan_->options.timeStep;
+    return StepStatus::BlownUp;
+  }
+  contactJointsCurrent_ = false;
+  if (guardedCollideOrStep(nullptr, nullptr, nullptr, world_, plan_->options.timeStep) != OdeFault::None) {
     faulted_ = blownUp_ = true;
-    spaceLocked_ = fault == OdeFault::InCollision;
+    contacts_.clear();
     time_ += plan_->options.timeStep;
     return StepStatus::BlownUp;
   }
   dJointGroupEmpty(contactGroup_);
   time_ += plan_->options.timeStep;
   blownUp_ = checkBlownUp();
-  if (!blownUp_)
-    for (std::size_t i = 0; i < arm_.size() && i < qReference_.size(); ++i) qReference_[i] = armAngle(i);
-  return blownUp_ ? StepStatus::BlownUp : StepStatus::Ok;
+  if (blownUp_) {
+    contacts_.clear();
+    return StepStatus::BlownUp;
+  }
+  for (std::size_t i = 0; i < arm_.size() && i < qReference_.size(); ++i) qReference_[i] = armAngle(i);
+  // Collide at the poses the step reached: what it reports are the contacts of the state it
+  // leaves (as Bullet's step does), so a contact this step made is judged with this step. The
+  // joints this pass makes are the ones the next step needs, so a step still collides once.
+  if (!collideForStep()) return StepStatus::BlownUp;
+  contactJointsCurrent_ = true;
+  return StepStatus::Ok;
+}
+
+bool OdeWorld::collideForStep() {
+  contacts_.clear();
+  if (guardedCollideOrStep(space_, this, &OdeWorld::nearCallback, nullptr, 0.0) == OdeFault::None) return true;
+  faulted_ = blownUp_ = spaceLocked_ = true;
+  contacts_.clear();
+  return false;
 }
 
 double OdeWorld::armAngle(std::size_t i) const {
@@ -655,14 +681,12 @@ const std::vector<Contact>& OdeWorld::detectContacts() {
   if (blownUp_) return contacts_;
   // The near callback records each contact and makes its joint; emptying the group drops the
   // joints before any step could use them.
-  if (guardedCollideAndStep(space_, this, &OdeWorld::nearCallback, nullptr, 0.0) != OdeFault::None) {
-    faulted_ = blownUp_ = true;
-    spaceLocked_ = true;
-    contacts_.clear();
-    // An empty list would say "no contact": a caller checking a state must not trust it.
-    throw Error("ode: collision detection failed in this state (ODE internal error)");
-  }
   dJointGroupEmpty(contactGroup_);
+  contactJointsCurrent_ = false;
+  // An empty list would say "no contact": a caller checking a state must not trust it.
+  if (!collideForStep()) throw Error("ode: collision detection failed in this state (ODE internal error)");
+  // The joints this pass made are the next step's, as after a step.
+  contactJointsCurrent_ = true;
   return contacts_;
 }
 

@@ -522,6 +522,37 @@ TEST_CASE("contacts name the touching bodies with the normal from a to b", "[eng
   }
 }
 
+// The validity checker judges each step by the contacts it reports: a contact the step made must be
+// among them, or a propagation could end in a touch nobody checked.
+TEST_CASE("a step reports the contacts of the state it leaves, so a landing is seen on the step that lands",
+          "[engines][contacts]") {
+  const std::string engine = GENERATE(from_range(engineNames()));
+  INFO("engine " << engine);
+  auto drop = test::boxOnTable("drop", BodyRole::Manipulatable, Vec3(0.05, 0.05, 0.05), 0.7, 0.35);
+  drop.pose.position.z() += 0.05;
+  const auto scene = test::makeTestScene({drop});
+  auto world = makeWorld(engine, scene);
+  auto probe = makeWorld(engine, scene);
+  const BodyId id = idOf(*world, "drop");
+  const BodyId table = world->bodies().table();
+  auto touchesTable = [&](const std::vector<Contact>& contacts, double minDepth) {
+    for (const Contact& c : contacts)
+      if (((c.a == id && c.b == table) || (c.a == table && c.b == id)) && c.depth >= minDepth) return true;
+    return false;
+  };
+  int landed = 0;
+  for (int i = 0; i < stepsFor(*world, 0.2); ++i) {
+    REQUIRE(world->step() == StepStatus::Ok);
+    probe->setState(world->state());
+    // 0.5 mm: deeper than any engine's margin, so the probe's touch is a real one.
+    if (!touchesTable(probe->detectContacts(), 5e-4)) continue;
+    INFO("step " << i);
+    CHECK(touchesTable(world->contacts(), 0.0));
+    ++landed;
+  }
+  CHECK(landed > 0);
+}
+
 TEST_CASE("detectContacts finds a penetration by collision detection alone and changes no later step",
           "[engines][contacts]") {
   const std::string engine = GENERATE(from_range(engineNames()));
