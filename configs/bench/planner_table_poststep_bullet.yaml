@@ -1,7 +1,9 @@
 # The planner table, Bullet half, re-recorded in session 26 when both engines' step() began to report
-# the contacts of the state it leaves (a second collision pass after the step; before, ODE
-# reported those of the poses the step started from and Bullet missed the pairs a step brought
-# together). The dynamics are unchanged to the bit; only what the validity checker sees differs.
+# the contacts of the state it leaves: ODE collides at the end of each step (the joints serve the
+# next step) and its first step after setState reports the start's contacts too; Bullet runs a
+# second collision pass after the step for the pairs it brought together. Before, ODE reported the
+# contacts of the poses a step started from and Bullet missed those pairs. The dynamics are
+# unchanged to the bit; only what the validity checker sees differs.
 # Everything else as planner_table_ordered_bullet.yaml (every cell: 10 seeds, T_max = 60 s,
 # R = 0.3 / 0.6 / 0.9, two planner threads, one run at a time on 2 cores, plans executed 20 times
 # in both engines). The other half: planner_table_poststep_ode.yaml.

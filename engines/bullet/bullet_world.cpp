@@ -225,13 +225,16 @@ StepStatus BulletWorld::step() {
     contacts_.clear();
     return StepStatus::BlownUp;
   }
-  // Bullet collides at the poses a step starts from and re-evaluating those points finds no
-  // pair the step brought together (box-box pairs have no speculative points): collide again
-  // at the poses the step reached, so what it reports are the contacts of the state it leaves.
-  // The next step collides at these same poses and finds the same points (the manifolds keep
-  // their impulses), so the pass changes no later step.
+  // First the points the step was solved with, at the poses it reached (before a collision pass
+  // can drop one the step pushed clear). Bullet found them at the poses the step started from,
+  // so a pair the step brought together has none (box-box pairs have no speculative points):
+  // collide again at the new poses and add the touching points of every pair not yet reported,
+  // so what a step reports are the contacts of the state it leaves too. The next step collides
+  // at these same poses and finds the same points (the manifolds keep their impulses), so the
+  // pass changes no later step.
+  refreshContacts(ContactPass::Solved);
   world_->performDiscreteCollisionDetection();
-  refreshContacts(true);
+  refreshContacts(ContactPass::Closing);
   return StepStatus::Ok;
 }
 
@@ -243,7 +246,7 @@ const std::vector<Contact>& BulletWorld::detectContacts() {
   preStepTwist_ = comTwist_;
   preStepComPosition_ = comPosition_;
   world_->performDiscreteCollisionDetection();
-  refreshContacts(false);
+  refreshContacts(ContactPass::Detected);
   // The manifolds just filled must not warm-start the next step: empty them as setState does.
   std::vector<Contact> found = std::move(contacts_);
   clearContactCaches();
@@ -315,11 +318,25 @@ bool BulletWorld::blownUp() const {
   return false;
 }
 
-void BulletWorld::refreshContacts(bool solved) {
-  contacts_.clear();
+void BulletWorld::refreshContacts(ContactPass pass) {
+  const bool solved = pass == ContactPass::Solved;
+  const bool closing = pass == ContactPass::Closing;
+  // The closing pass adds to the solved points, pair by pair.
+  const std::size_t solvedCount = closing ? contacts_.size() : 0;
+  if (!closing) contacts_.clear();
+  auto reported = [&](BodyId a, BodyId b) {
+    if (a > b) std::swap(a, b);
+    for (std::size_t i = 0; i < solvedCount; ++i)
+      if (contacts_[i].a == a && contacts_[i].b == b) return true;
+    return false;
+  };
+  // A point the closing pass found is one the step did not resolve: the bodies approach it at
+  // the velocities they leave the step with.
+  const std::vector<Twist>& twist = closing ? comTwist_ : preStepTwist_;
+  const std::vector<Vec3>& com = closing ? comPosition_ : preStepComPosition_;
   auto velocityAt = [&](BodyId id, const Vec3& p) -> Vec3 {
-    const Twist& t = preStepTwist_[static_cast<std::size_t>(id)];
-    return t.linear + t.angular.cross(p - preStepComPosition_[static_cast<std::size_t>(id)]);
+    const Twist& t = twist[static_cast<std::size_t>(id)];
+    return t.linear + t.angular.cross(p - com[static_cast<std::size_t>(id)]);
   };
   for (int m = 0; m < dispatcher_->getNumManifolds(); ++m) {
     const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
@@ -330,12 +347,14 @@ void BulletWorld::refreshContacts(bool solved) {
     BodyId a = objA->getUserIndex();
     BodyId b = objB->getUserIndex();
     if (a < 0 || b < 0) continue;
+    if (closing && reported(a, b)) continue;
     const btTransform& trA = objA->getWorldTransform();
     const btTransform& trB = objB->getWorldTransform();
     for (int i = 0; i < n; ++i) {
       const btManifoldPoint& pt = manifold->getContactPoint(i);
-      // The point's distance at the bodies' current poses (detectContacts reads points its own
-      // pass just found; a step's closing pass has refreshed them to these poses too).
+      // The point's distance at the bodies' current poses: the solved points were found where
+      // the step began (what Bullet's refreshContactPoints would do, without touching the
+      // manifold); the closing pass's and detectContacts' points are already at these poses.
       const btVector3 pA = trA * pt.m_localPointA;
       const btVector3 pB = trB * pt.m_localPointB;
       const double distance = (pA - pB).dot(pt.m_normalWorldOnB);

@@ -31,12 +31,16 @@
 // scene and restores state() and the current command into it: like any restore it starts with
 // empty manifolds, so a clone continues exactly like the original after setState(state()).
 //
-// Contacts: the points of Bullet's manifolds after the step, re-evaluated at the new poses and
-// reported when the surfaces meet or overlap, or when the solver applied an impulse on the point
-// in the step (Bullet also keeps speculative points up to ~1 cm apart; one that holds an
-// approaching body a hair off another is a touch). a < b always. normalVelocity is the approach speed the step resolved: the relative
-// velocity along the normal with which the bodies entered the step (after the solve it is ~0 for
-// every contact, which would hide impacts from the validity checker).
+// Contacts: the points a step was solved with (Bullet finds them at the poses the step starts
+// from), evaluated at the new poses and reported when the surfaces meet or overlap, or when the
+// solver applied an impulse on the point in the step (Bullet also keeps speculative points up to
+// ~1 cm apart; one that holds an approaching body a hair off another is a touch); then a second
+// collision pass at the new poses adds the touching points of the pairs the step brought
+// together, so a step reports the contacts of the state it leaves. a < b always. normalVelocity
+// of a solved point is the approach speed the step resolved: the relative velocity along the
+// normal with which the bodies entered the step (after the solve it is ~0 for every contact,
+// which would hide impacts from the validity checker); of a point the second pass found, the
+// speed with which the bodies leave the step towards it.
 //
 // Thread-safety: a world is not thread-safe; worlds (and clones) share only the immutable scene
 // and may run concurrently on different threads.

@@ -144,7 +144,11 @@ class BulletWorld final : public IPhysicsWorld {
   void refreshCache();
   /// `solved`: after a step, whose solver impulses make a touch of a point with a gap; not after
   /// collision detection alone, where a point's impulse is the last step's.
-  void refreshContacts(bool solved);
+  /// Which points contacts_ takes: Solved, the points a step was solved with (a pushed one counts
+  /// whatever its gap); Detected, a collision pass's alone; Closing, a collision pass after the
+  /// step, adding the touching points of pairs the solved points do not report.
+  enum class ContactPass { Solved, Detected, Closing };
+  void refreshContacts(ContactPass pass);
   bool blownUp() const;
 
   SceneHandle scene_;

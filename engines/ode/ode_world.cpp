@@ -217,6 +217,7 @@ class OdeWorld final : public IPhysicsWorld {
   std::vector<Pose> staticPose_;  ///< per BodyId, poses of static bodies
   std::vector<double> command_;
   std::vector<Contact> contacts_;
+  std::vector<Contact> startContacts_;  ///< a step's pass at its start poses (after setState)
   bool contactJointsCurrent_ = false;  ///< contactGroup_ holds the joints of the current poses
   double time_ = 0.0;
   bool blownUp_ = false;
@@ -629,11 +630,16 @@ StepStatus OdeWorld::step() {
     const double error = plan_->fingerTarget - dJointGetSliderPosition(fingers_[i]);
     dJointSetSliderParam(fingers_[i], dParamVel, std::clamp(gain * error, -limit, limit));
   }
-  // The contact joints of the current poses: made by the last step's closing collision pass,
-  // or, after setState or detectContacts, by this one.
-  if (!contactJointsCurrent_ && !collideForStep()) {
-    time_ += plan_->options.timeStep;
-    return StepStatus::BlownUp;
+  // The contact joints of the current poses: made by the last step's closing collision pass or
+  // by detectContacts, else (after setState) by this one, whose contacts are then reported too
+  // (below): no step reported them, and the step is solved with them.
+  const bool fromStart = !contactJointsCurrent_;
+  if (fromStart) {
+    if (!collideForStep()) {
+      time_ += plan_->options.timeStep;
+      return StepStatus::BlownUp;
+    }
+    startContacts_.swap(contacts_);
   }
   contactJointsCurrent_ = false;
   if (guardedCollideOrStep(nullptr, nullptr, nullptr, world_, plan_->options.timeStep) != OdeFault::None) {
@@ -652,9 +658,22 @@ StepStatus OdeWorld::step() {
   for (std::size_t i = 0; i < arm_.size() && i < qReference_.size(); ++i) qReference_[i] = armAngle(i);
   // Collide at the poses the step reached: what it reports are the contacts of the state it
   // leaves (as Bullet's step does), so a contact this step made is judged with this step. The
-  // joints this pass makes are the ones the next step needs, so a step still collides once.
+  // joints this pass makes are the ones the next step needs: a run of n steps from setState
+  // collides n + 1 times. A fault here blows up a step whose dynamics were fine: its contacts
+  // cannot be told, so it cannot be judged.
   if (!collideForStep()) return StepStatus::BlownUp;
   contactJointsCurrent_ = true;
+  // The first step after setState also reports the start's contacts of the pairs it leaves
+  // apart, as Bullet reports a point its solver pushed on: a drawn start touching the target is
+  // judged even where one step separates the two.
+  if (fromStart) {
+    const std::size_t leaving = contacts_.size();
+    for (const Contact& c : startContacts_) {
+      bool reported = false;
+      for (std::size_t i = 0; i < leaving && !reported; ++i) reported = contacts_[i].a == c.a && contacts_[i].b == c.b;
+      if (!reported) contacts_.push_back(c);
+    }
+  }
   return StepStatus::Ok;
 }
 
@@ -679,13 +698,13 @@ const std::vector<Contact>& OdeWorld::detectContacts() {
   ensureOdeForThisThread();
   contacts_.clear();
   if (blownUp_) return contacts_;
-  // The near callback records each contact and makes its joint; emptying the group drops the
-  // joints before any step could use them.
+  // The near callback records each contact and makes its joint: the joints of these poses, which
+  // the next step uses as it would after its own pass (the group is emptied first, so no joint
+  // of other poses survives).
   dJointGroupEmpty(contactGroup_);
   contactJointsCurrent_ = false;
   // An empty list would say "no contact": a caller checking a state must not trust it.
   if (!collideForStep()) throw Error("ode: collision detection failed in this state (ODE internal error)");
-  // The joints this pass made are the next step's, as after a step.
   contactJointsCurrent_ = true;
   return contacts_;
 }
