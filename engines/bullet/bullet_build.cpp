@@ -97,12 +97,16 @@ void BulletWorld::buildWorld() {
   // The arm's motors solved as one block each sweep (motor_block_solver.h: plain Gauss-Seidel
   // lags the command where ODE does not, and plans did not transfer).
   solver_ = std::make_unique<MotorBlockSolver>();
-  world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
-                                                      solver_.get(), collisionConfig_.get());
+  world_ = std::make_unique<SteppedWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
+                                          collisionConfig_.get());
   world_->setGravity(toBt(scene_->gravity));
   // Pairs processed, and manifolds handed to the solver, in proxy-id order instead of the
   // history-dependent order of the pair cache and the dispatcher's manifold array.
   world_->getDispatchInfo().m_deterministicOverlappingPairs = true;
+  // Bounding boxes from the bodies' poses alone, not swept along the velocity they would move
+  // with (kpmp uses no continuous collision detection): a step's own pass and the pass at the
+  // end of the step before it (SteppedWorld) then see the same boxes at the same poses.
+  world_->getDispatchInfo().m_useContinuous = false;
   btContactSolverInfo& solverInfo = world_->getSolverInfo();
   solverInfo.m_numIterations = options_.solverIterations;
   // Two friction rows per contact point (the dynamics world already defaults to it; stated so a

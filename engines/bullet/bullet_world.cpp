@@ -165,6 +165,7 @@ void BulletWorld::restoreObjects(const WorldState& s) {
 }
 
 void BulletWorld::clearContactCaches() {
+  world_->discardCollision();
   // Empties every persistent manifold (points, warm-start impulses, cached friction directions);
   // the manifold objects stay owned by their collision algorithms.
   for (int i = 0; i < dispatcher_->getNumManifolds(); ++i)
@@ -229,12 +230,13 @@ StepStatus BulletWorld::step() {
   // can drop one the step pushed clear). Bullet found them at the poses the step started from,
   // so a pair the step brought together has none (box-box pairs have no speculative points):
   // collide again at the new poses and add the touching points of every pair not yet reported,
-  // so what a step reports are the contacts of the state it leaves too. The next step collides
-  // at these same poses and finds the same points (the manifolds keep their impulses), so the
-  // pass changes no later step.
+  // so what a step reports are the contacts of the state it leaves too. The next step is solved
+  // with this pass instead of its own at the same poses (SteppedWorld): one pass per step.
   refreshContacts(ContactPass::Solved);
+  world_->discardCollision();  // the step consumed it; a pass of its own here, whatever happened
   world_->performDiscreteCollisionDetection();
   refreshContacts(ContactPass::Closing);
+  world_->reuseCollisionOnce();
   return StepStatus::Ok;
 }
 
@@ -245,6 +247,7 @@ const std::vector<Contact>& BulletWorld::detectContacts() {
   }
   preStepTwist_ = comTwist_;
   preStepComPosition_ = comPosition_;
+  world_->discardCollision();
   world_->performDiscreteCollisionDetection();
   refreshContacts(ContactPass::Detected);
   // The manifolds just filled must not warm-start the next step: empty them as setState does.

@@ -103,6 +103,28 @@ class ObjectMultipointCreateFunc final : public btConvexConvexAlgorithm::CreateF
                                                  const btCollisionObjectWrapper* body1) override;
 };
 
+/// Bullet's dynamics world, colliding once per step. A step reports the contacts of the state it
+/// leaves, so BulletWorld::step runs a collision pass at the poses the step reached; the next step
+/// would run the same pass at the same poses first thing, so it is solved with this one instead
+/// (reuseCollisionOnce). Anything that empties the manifolds (setState, detectContacts) must
+/// discardCollision: the next step then collides for itself.
+class SteppedWorld final : public btMultiBodyDynamicsWorld {
+ public:
+  using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
+  void reuseCollisionOnce() { reuse_ = true; }
+  void discardCollision() { reuse_ = false; }
+  void performDiscreteCollisionDetection() override {
+    if (reuse_) {
+      reuse_ = false;
+      return;
+    }
+    btMultiBodyDynamicsWorld::performDiscreteCollisionDetection();
+  }
+
+ private:
+  bool reuse_ = false;
+};
+
 /// Everything Bullet owns for one world. Destruction order matters (world before its parts), so it
 /// is spelled out in the destructor.
 class BulletWorld final : public IPhysicsWorld {
@@ -161,7 +183,7 @@ class BulletWorld final : public IPhysicsWorld {
   std::unique_ptr<btCollisionDispatcher> dispatcher_;
   std::unique_ptr<btBroadphaseInterface> broadphase_;
   std::unique_ptr<btMultiBodyConstraintSolver> solver_;
-  std::unique_ptr<btMultiBodyDynamicsWorld> world_;
+  std::unique_ptr<SteppedWorld> world_;
 
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<std::unique_ptr<btRigidBody>> rigidBodies_;  ///< table and objects, BodyTable order
