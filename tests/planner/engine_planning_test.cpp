@@ -89,14 +89,15 @@ TEST_CASE("KRRT with the paper's control search (all k candidates) plans scenari
   // Alg. 4 line 7 as the paper states it: all k candidates propagated, the valid one ending
   // nearest p_rand kept. The scene cases below run the default, predicted order.
   run.planner.predictedCandidates = 0;
-  // Seed 1 solves it in 904 iterations (session 19's separated draws, `kpmp plan --iterations`).
-  RunConfig budget = budgeted(run, 1, 1000);
+  // Seed 1 solves it in 1687 iterations (session 26's contacts of the state a step leaves,
+  // `kpmp plan --iterations`; seeds 2-6 not within 2500).
+  RunConfig budget = budgeted(run, 1, 1860);
   const ExecutionReport r = planReplayExecute(s, budget, "ode");
   INFO("perturbed successes " << r.task.successes << "/20 by the task, " << r.rules.successes << " by every rule");
-  // Measured 18/20 both ways (session 16's plan of seed 1: 9/20); far above a non-robust plan's
-  // near zero.
-  CHECK(r.rules.successes >= 18);
-  CHECK(r.task.successes >= 18);
+  // Measured 9/20 by every rule and 11/20 by the task (session 19's plan: 18/20 both ways, with
+  // the touches of an edge's last state unseen); far above a non-robust plan's near zero.
+  CHECK(r.rules.successes >= 9);
+  CHECK(r.task.successes >= 11);
 }
 
 TEST_CASE("KRRT with path confidence plans scenario1 in ODE: confidence never rises along the plan, which "
@@ -108,9 +109,9 @@ TEST_CASE("KRRT with path confidence plans scenario1 in ODE: confidence never ri
   run.planner.pathConfidence = 1;
   run.planner.predictedCandidates = 0;
   run.planner.robustnessThreshold = 0.6;
-  // Seed 2 solves it in 736 iterations (session 19's separated draws, `kpmp plan --iterations`;
-  // seed 1 in 2212, after 19 goal-reaching paths too few of whose trials were graspable).
-  run = budgeted(run, 2, 810);
+  // Seed 2 solves it in 624 iterations (session 26, `kpmp plan --iterations`; seed 1 in 984,
+  // seed 3 in 1459, seeds 4-6 not within 2500).
+  run = budgeted(run, 2, 690);
   PlanOptions options;
   options.engines = builtinEngines();
   options.engine = "ode";
@@ -130,9 +131,9 @@ TEST_CASE("KRRT with path confidence plans scenario1 in ODE: confidence never ri
   const ExecutionReport perturbed = executePlan(plan, s.run, s.km, exec);
   INFO("perturbed successes " << perturbed.task.successes << "/20 by the task, " << perturbed.rules.successes
                                << " by every rule");
-  // Measured 14/20 by every rule (session 16's plan of seed 4: 6/20); the planner's own estimate
-  // was c > 0.6 of its 10 trials. The bound is that, far above near zero.
-  CHECK(perturbed.rules.successes >= 14);
+  // Measured 13/20 by every rule (session 16's plan of seed 4: 6/20); the planner's own estimate
+  // was c > 0.6 of its 10 trials. The bound is about that, far above near zero.
+  CHECK(perturbed.rules.successes >= 13);
   // Measured 19/20 by the task: most.
   CHECK(perturbed.task.successes >= 19);
 }
@@ -154,23 +155,24 @@ TEST_CASE("KRRT plans every shipped scene in both engines, and the plans execute
   // Each case is a seed and an iteration budget (about 10 % above what the seed needs; counts do
   // not depend on the thread count), executed from the bench's execution stream (seed +
   // kBenchExecutionSeedOffset), so each plan's successes are what a planner-table row of that
-  // seed records in its own engine. Chosen again in session 19, when separated draws changed every
-  // plan, from that session's planner table (bench/results/planner_table_separated_{ode,bullet}):
+  // seed records in its own engine. Chosen again in session 26, when judging each step by the
+  // contacts of the state it leaves changed every plan, from that session's planner table
+  // (bench/results/planner_table_poststep_{ode,bullet}):
   // of the seeds whose plan does the task in most (>= 11) of its 20 executions, the one solved in
   // the fewest iterations, or a close second that keeps more rules (`bench/pin_seeds.py` lists
   // them from a table's CSVs).
   const SceneCase c = GENERATE(values<SceneCase>({
-      {"scenario1.yaml", "ode", 0.6, 9, 960, 19, 19},       // 871 iterations, 19/20 (task 19/20)
-      {"scenario1.yaml", "bullet", 0.6, 1, 1300, 16, 19},   // 1178, 16/20 (19/20)
-      {"real_robot.yaml", "ode", 0.6, 10, 1210, 13, 15},    // 1101, 13/20 (15/20)
-      {"real_robot.yaml", "bullet", 0.6, 4, 620, 4, 12},    // 561, 4/20 (12/20)
+      {"scenario1.yaml", "ode", 0.6, 7, 540, 5, 17},        // 490 iterations, 5/20 (task 17/20)
+      {"scenario1.yaml", "bullet", 0.6, 9, 850, 13, 16},    // 772, 13/20 (16/20)
+      {"real_robot.yaml", "ode", 0.6, 3, 1240, 12, 18},     // 1127, 12/20 (18/20)
+      {"real_robot.yaml", "bullet", 0.6, 10, 820, 16, 17},  // 739, 16/20 (17/20)
       {"scenario3.yaml", "ode", 0.6, 4, 310, 15, 15},       // 281, 15/20 (15/20)
-      {"scenario3.yaml", "bullet", 0.6, 4, 335, 13, 17},    // 303, 13/20 (17/20)
-      {"scenario3.yaml", "ode", 0.9, 3, 590, 7, 13},        // 538, 7/20 (13/20)
-      {"scenario3.yaml", "bullet", 0.9, 10, 470, 6, 13},    // 428, 6/20 (13/20)
-      {"scenario2.yaml", "ode", 0.6, 6, 1230, 2, 16},       // 1115, 2/20 (16/20)
-      {"scenario2.yaml", "ode", 0.9, 9, 1760, 7, 18},       // 1597, 7/20 (18/20)
-      {"scenario2.yaml", "bullet", 0.6, 10, 715, 1, 14},    // 648, 1/20 (14/20)
+      {"scenario3.yaml", "bullet", 0.6, 3, 300, 10, 15},    // 269, 10/20 (15/20)
+      {"scenario3.yaml", "ode", 0.9, 5, 590, 9, 18},        // 536, 9/20 (18/20)
+      {"scenario3.yaml", "bullet", 0.9, 6, 620, 10, 17},    // 563, 10/20 (17/20)
+      {"scenario2.yaml", "ode", 0.6, 4, 1080, 1, 15},       // 974, 1/20 (15/20)
+      {"scenario2.yaml", "ode", 0.9, 8, 3820, 16, 19},      // 3466, 16/20 (19/20)
+      {"scenario2.yaml", "bullet", 0.6, 8, 3390, 0, 12},    // 3075, 0/20 (12/20)
   }));
   if (!builtinEngines().has(c.engine)) return;
   const Shipped s = load(c.run);
@@ -191,14 +193,14 @@ TEST_CASE("KRRT with the planning margins plans scenario1 in ODE, and its replay
   RunConfig run = s.run;
   run.validity.jointLimitMargin = 0.02;
   run.validity.selfClearance = 0.005;
-  // Seed 9 solves it in 442 iterations with the margins (session 22's planner table with them,
-  // bench/results/planner_table_margins_ode: 18/20 by the task, 15/20 by every rule).
-  run = budgeted(run, 9, 490);
+  // Seed 9 solves it in 467 iterations with the margins (session 26, `kpmp plan --iterations`
+  // over seeds 1-10: 7, 9 and 10 solve within 2000; 17/20 by the task, 13/20 by every rule).
+  run = budgeted(run, 9, 520);
   Plan plan;
   const ExecutionReport r = planReplayExecute(s, run, "ode", &plan, 9 + kBenchExecutionSeedOffset);
   INFO("perturbed successes " << r.task.successes << "/20 by the task, " << r.rules.successes << " by every rule");
-  CHECK(r.task.successes >= 18);
-  CHECK(r.rules.successes >= 15);
+  CHECK(r.task.successes >= 17);
+  CHECK(r.rules.successes >= 13);
   CHECK(r.task.failures.count("self_collision") == 0);
   // The margins were checked: some propagation came too close.
   auto rejected = [&](const char* reason) {
@@ -212,8 +214,8 @@ TEST_CASE("settling free motions' trials leaves the real engines' scenario1 plan
           "[engine][krrt][free_motion]") {
   // The pinned scenario1 cases above, planned again with every
   // trial simulated to its end: the same tree, so the same plan, from about a third more steps.
-  for (const auto& [engine, seed, iterations] : {std::tuple<const char*, int, int>{"ode", 9, 960},
-                                                 std::tuple<const char*, int, int>{"bullet", 1, 1300}}) {
+  for (const auto& [engine, seed, iterations] : {std::tuple<const char*, int, int>{"ode", 7, 540},
+                                                 std::tuple<const char*, int, int>{"bullet", 9, 850}}) {
     if (!builtinEngines().has(engine)) continue;
     INFO("engine " << engine);
     const RunConfig run = budgeted(scenario1().run, seed, iterations);
@@ -343,11 +345,11 @@ TEST_CASE("a target just in front of a fixed wall is planned in both engines: dr
 TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that passes its replays",
           "[engine][krrt][validation]") {
   // The defaults with validation_trials 20, validation_success 0.6, scenario3, chosen again in
-  // session 19 (separated draws) with `kpmp plan --iterations` among seeds 1-6: in ODE, seed 3
-  // rejects 8 goal-reaching paths before one passes its replays (2196 iterations; a rejected goal
-  // node leaves selection; seed 4 solves in 235 but passes its first path, seeds 1, 2, 5, 6 not
-  // within 2500); in Bullet, seed 4 passes its first goal path (303 iterations; seed 3 rejects 4
-  // before one passes, in 2196, seed 5 10 in 2450, seeds 1 and 2 not within 2500). The executions draw their
+  // session 26 (contacts of the state a step leaves) with `kpmp plan --iterations` among seeds
+  // 1-6: in ODE, seed 4 rejects 1 goal-reaching path before one passes its replays (281
+  // iterations; a rejected goal node leaves selection; seed 3 rejects 36 in 2639, seeds 1, 2, 5, 6
+  // not within 3000); in Bullet, seed 4 passes its first goal path (341 iterations; seed 3
+  // rejects 7 before one passes, in 980, seeds 1 and 2 not within 2500). The executions draw their
   // own initial states (execution seed 1), not the validation's replays. A plan that passes 12 of
   // 20 replays after others failed is partly chosen by the replays' luck
   // (bench/results/planner_table_validated: 58-66 % of executions succeed in the planning engine
@@ -362,8 +364,8 @@ TEST_CASE("KRRT with plan validation rejects weak goal paths and keeps one that 
     int minTaskSuccesses;  ///< of the same 20, judged by the task
   };
   const ValidatedCase c = GENERATE(values<ValidatedCase>({
-      {"scenario3.yaml", "ode", 3, 2420, true, 14, 19},    // 2196 iterations, 8 paths rejected; 14/20 (task 19/20)
-      {"scenario3.yaml", "bullet", 4, 335, false, 10, 15},  // 303, none rejected; 10/20 (15/20)
+      {"scenario3.yaml", "ode", 4, 310, true, 10, 14},      // 281 iterations, 1 path rejected; 10/20 (task 14/20)
+      {"scenario3.yaml", "bullet", 4, 380, false, 10, 15},  // 341, none rejected; 10/20 (15/20)
   }));
   if (!builtinEngines().has(c.engine)) return;
   const Shipped s = load(c.run);
