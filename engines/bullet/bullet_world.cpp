@@ -233,7 +233,7 @@ StepStatus BulletWorld::step() {
   // so what a step reports are the contacts of the state it leaves too. The next step is solved
   // with this pass instead of its own at the same poses (SteppedWorld): one pass per step.
   refreshContacts(ContactPass::Solved);
-  world_->discardCollision();  // the step consumed it; a pass of its own here, whatever happened
+  world_->discardCollision();  // never skip this pass (the step has consumed any reuse already)
   world_->performDiscreteCollisionDetection();
   refreshContacts(ContactPass::Closing);
   world_->reuseCollisionOnce();

@@ -164,11 +164,10 @@ class BulletWorld final : public IPhysicsWorld {
   void clearContactCaches();
   void applyCommand();
   void refreshCache();
-  /// `solved`: after a step, whose solver impulses make a touch of a point with a gap; not after
-  /// collision detection alone, where a point's impulse is the last step's.
-  /// Which points contacts_ takes: Solved, the points a step was solved with (a pushed one counts
-  /// whatever its gap); Detected, a collision pass's alone; Closing, a collision pass after the
-  /// step, adding the touching points of pairs the solved points do not report.
+  /// Which points contacts_ takes: Solved, the points a step was solved with (its impulses make a
+  /// touch of a point with a gap); Detected, a collision pass's alone (a point's impulse is then
+  /// the last step's, so only touching points count); Closing, a collision pass after the step,
+  /// adding the touching points of pairs the solved points do not report.
   enum class ContactPass { Solved, Detected, Closing };
   void refreshContacts(ContactPass pass);
   bool blownUp() const;
