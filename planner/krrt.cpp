@@ -89,7 +89,7 @@ void KRRT::clear() {
   ob::Planner::clear();
   freeMemory();
   if (nn_) nn_->clear();
-  iterations_ = rejectedByConfidence_ = noValidControl_ = rejectedPlans_ = lazilyRejected_ = settledEdges_ = 0;
+  iterations_ = rejectedByConfidence_ = noValidControl_ = rejectedPlans_ = lazilyRejected_ = settledEdges_ = deadEnds_ = 0;
 }
 
 KRRT::Node* KRRT::addNode(Node* parent, const WorldState& state, std::vector<double> u, int steps,
@@ -158,6 +158,12 @@ int KRRT::arrangementOf(const WorldState& state, const UncertaintyRegion& region
 }
 
 namespace {
+// The rules objects break by their own motion, whatever the arm does next (KRRT::deadEnds).
+bool objectsBrokeRule(Validity v) {
+  return v == Validity::ObjectFell || v == Validity::ObjectHitTarget || v == Validity::TargetMoved ||
+         v == Validity::BlownUp || v == Validity::EngineError;
+}
+
 // GNAT finds the element to remove by a nearest query, so a node with the same TCP pose may
 // answer instead and remove() fails; the structure is then rebuilt without the node.
 void removeExactly(ompl::NearestNeighbors<KRRT::Node*>& nn, KRRT::Node* n) {
@@ -821,6 +827,19 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     if (interrupted_) break;  // T_max inside a candidate: nothing to count
     if (chosen < 0) {
       ++noValidControl_;
+      // A dead end: no control lasted past the shortest duration (so none could have made a
+      // child), and the objects broke a rule by their own motion in at least one (a ball rolling
+      // off, a can tipping onto the target), which no other control would have stopped. When none
+      // was valid, every candidate ran (none was superseded).
+      const auto within = [&](const Candidate& c) { return c.propagated && c.outcome.steps <= settings_.minSteps; };
+      const bool dead = std::all_of(candidates_.begin(), candidates_.end(), within) &&
+                        std::any_of(candidates_.begin(), candidates_.end(),
+                                    [](const Candidate& c) { return objectsBrokeRule(c.outcome.validity); });
+      if (dead && near->parent) {
+        near->deadEnd = true;
+        ++deadEnds_;
+        removeFromSelection(near);
+      }
     } else {
       const Candidate& cand = candidates_[static_cast<std::size_t>(chosen)];
       const WorldState& end = candidateStates_[static_cast<std::size_t>(chosen)];

@@ -166,6 +166,9 @@ class KRRT : public ompl::base::Planner {
     bool goalRejected = false;
     std::uint64_t iteration = 0;
     bool freeMotion = false;  ///< the edge from the parent is a free motion (free_motion.h)
+    /// Every one of an iteration's k controls left it invalid on their first step: out of
+    /// nearest-neighbour selection (deadEnds()).
+    bool deadEnd = false;
     int arrangement = -1;     ///< index into arrangements_ (KrrtSettings::arrangementBias)
     std::size_t order = 0;    ///< creation order (the root is 0): breaks ties of nearest()
   };
@@ -199,6 +202,13 @@ class KRRT : public ompl::base::Planner {
   double bestGoalDistance() const { return bestGoalDistance_; }
   /// Evaluated edges whose trials were settled as free motions (KrrtSettings::settleFreeTrials).
   std::uint64_t settledEdges() const { return settledEdges_; }
+  /// Nodes taken out of selection because all k controls of an expansion failed on their first
+  /// step: a state whose objects are already on their way to breaking a rule (a ball rolling off
+  /// the table, a can tipping onto the target) whatever the arm does. Such a node can have no
+  /// child, and the nearest-node and arrangement draws would pick it again and again (a node
+  /// alone in its arrangement gets 1/#arrangements of those draws). The root is never taken out.
+  /// An extension: the paper's Alg. 4 keeps every node.
+  std::uint64_t deadEnds() const { return deadEnds_; }
 
   // Steps of Alg. 4, public for tests.
   /// SearchControls: returns the chosen candidate index or -1; fills `candidateStates_`.
@@ -367,6 +377,7 @@ class KRRT : public ompl::base::Planner {
   std::uint64_t rejectedPlans_ = 0;
   std::uint64_t lazilyRejected_ = 0;
   std::uint64_t settledEdges_ = 0;
+  std::uint64_t deadEnds_ = 0;
   double bestGoalDistance_ = 0.0;
 };
 

@@ -457,6 +457,7 @@ json statsJson(const PlanStatistics& s) {
               {"steps", s.steps}, {"trial_steps", s.trialSteps}, {"validity_checks", s.validityChecks},
               {"rejected_by_confidence", s.rejectedByConfidence},
               {"rejected_plans", s.rejectedPlans}, {"no_valid_control", s.noValidControl},
+              {"dead_ends", s.deadEnds},
               {"settled_edges", s.settledEdges}, {"refused_draws", s.refusedDraws},
               {"superseded_steps", s.supersededSteps}, {"arrangements", s.arrangements},
               {"open_arrangements", s.openArrangements}, {"start_arrangement_open", s.startArrangementOpen},
@@ -483,6 +484,8 @@ void readStats(const json& j, PlanStatistics& s) {
   const auto rejected = j.find("rejected_plans");  // absent before plan validation existed
   s.rejectedPlans = rejected == j.end() ? 0 : unsignedInteger(*rejected, "statistics.rejected_plans");
   s.noValidControl = unsignedAt(j, "statistics", "no_valid_control");
+  const auto deadEnds = j.find("dead_ends");  // absent before session 27
+  s.deadEnds = deadEnds == j.end() ? 0 : unsignedInteger(*deadEnds, "statistics.dead_ends");
   const auto settled = j.find("settled_edges");  // absent before free-motion trials were settled
   s.settledEdges = settled == j.end() ? 0 : unsignedInteger(*settled, "statistics.settled_edges");
   const auto refused = j.find("refused_draws");  // absent before session 19

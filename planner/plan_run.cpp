@@ -340,6 +340,7 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
     plan.stats.rejectedByConfidence = krrt->rejectedByConfidence();
     plan.stats.rejectedPlans = krrt->rejectedPlans();
     plan.stats.noValidControl = krrt->noValidControl();
+    plan.stats.deadEnds = krrt->deadEnds();
     plan.stats.settledEdges = krrt->settledEdges();
     plan.stats.arrangements = krrt->arrangementCount();
     for (std::size_t a = 0; a < krrt->arrangementCount(); ++a)

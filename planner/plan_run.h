@@ -108,6 +108,8 @@ struct PlanStatistics {
   std::uint64_t rejectedByConfidence = 0;
   std::uint64_t rejectedPlans = 0;  ///< KRRT: goal-reaching paths rejected by plan validation or path confidence's graspable check
   std::uint64_t noValidControl = 0;        ///< KRRT: iterations where all k controls failed
+  /// KRRT: nodes out of selection because every control of an expansion failed on its first step (KRRT::deadEnds).
+  std::uint64_t deadEnds = 0;
   /// KRRT: evaluated edges whose trials were settled as free motions (KrrtSettings::settleFreeTrials).
   std::uint64_t settledEdges = 0;
   /// KRRT: draws of trial starts (confidence trials, particles, validation replays) drawn again

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <thread>
 
 #include "planner/approach_clearance.h"
@@ -212,7 +213,9 @@ TEST_CASE("arrangement bias: nodes are grouped by where the movable objects are 
     const int a = static_cast<int>(static_cast<std::size_t>(i) % h.krrt->arrangementCount());
     double bestD = 1e300;
     for (const auto* n : nodes)
-      if (n->arrangement == a) bestD = std::min(bestD, poseDistance(n->state->ee, p, run.planner.rotationWeight));
+      if (n->arrangement == a && !n->deadEnd && !n->goalRejected)  // those left selection
+        bestD = std::min(bestD, poseDistance(n->state->ee, p, run.planner.rotationWeight));
+    if (bestD == 1e300) continue;  // every node of this arrangement left selection
     const KRRT::Node* got = h.krrt->nearest(p, a);
     REQUIRE(got);
     CHECK(got->arrangement == a);
@@ -497,6 +500,43 @@ TEST_CASE("an unsolved KRRT run returns the path to the node nearest R_goal as a
   CHECK(nominal.results[0].finalStateHash == plan.edges.back().stateHash);
   // And it does not depend on the thread count either.
   requireSamePlan(plan, planMock(run, 1, 5));
+}
+
+// A ball rolling off the table makes every node after the push a dead end once the fall is a
+// step away: the arm cannot stop it, yet nearest-node selection would pick those nodes again
+// and again. Here the target is shoved on the first step of any propagation that starts with
+// joint 1 past 0.05 rad, whatever the control.
+TEST_CASE("a node every control leaves invalid on its first step by the objects' own motion is expanded once, then leaves selection",
+          "[krrt]") {
+  // The free scene: nothing else there can break an object's rule by itself.
+  auto scene = makeFreeScene();
+  RunConfig run = makeRun(scene);
+  constexpr double kThreshold = 0.05;
+  // Expansions started from each node past the threshold (by its joint values, to 1e-9 rad).
+  auto started = std::make_shared<std::map<std::vector<long long>, int>>();
+  EngineRegistry registry;
+  registry.add("mock", [started](SceneHandle s, const PhysicsOptions& options) {
+    auto world = std::make_unique<MockWorld>(s, options);
+    const BodyId target = BodyTable(*s).target();
+    const double dt = options.timeStep;
+    world->setStepHook([=](WorldState& st, int stepIndex) {
+      if (stepIndex != 0) return;
+      // The mock integrates q += u dt exactly and reports qd = u: the start's joints.
+      std::vector<long long> from;
+      for (std::size_t i = 0; i < st.q.size(); ++i) from.push_back(std::llround((st.q[i] - st.qd[i] * dt) * 1e9));
+      if (from[0] <= std::llround(kThreshold * 1e9)) return;
+      ++(*started)[from];
+      st.bodies[static_cast<std::size_t>(target)].pose.position.x() += 0.05;
+    });
+    return std::unique_ptr<IPhysicsWorld>(std::move(world));
+  });
+  const KrrtSettings settings = smallSearch(300);
+  KrrtHarness h(run, makeKnowledge(*scene), registry, 1, settings);
+  h.krrt->solve(ompl::base::plannerNonTerminatingCondition());
+  INFO("tree " << h.krrt->treeSize() << ", iterations without a valid control " << h.krrt->noValidControl());
+  REQUIRE(h.krrt->deadEnds() > 0);
+  CHECK(started->size() == h.krrt->deadEnds());
+  for (const auto& [from, candidates] : *started) CHECK(candidates == settings.controlSamples);
 }
 
 TEST_CASE("planRun rejects bad input", "[krrt]") {

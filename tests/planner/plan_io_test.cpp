@@ -85,6 +85,7 @@ TEST_CASE("a plan file round-trips bit for bit", "[planio]") {
   CHECK(back.stats.treeSize == plan.stats.treeSize);
   CHECK(back.stats.trialSteps == plan.stats.trialSteps);
   CHECK(back.stats.settledEdges == plan.stats.settledEdges);
+  CHECK(back.stats.deadEnds == plan.stats.deadEnds);
   CHECK(back.stats.refusedDraws == plan.stats.refusedDraws);
   CHECK(back.stats.drawSeconds == plan.stats.drawSeconds);
   CHECK(back.stats.planningTime == plan.stats.planningTime);
@@ -467,7 +468,7 @@ TEST_CASE("integers of a plan file that do not fit are refused with their real v
   expectRefused(plan, "edges[0].steps", "got 1.5e+300",
                 [&](nlohmann::json& j) { j["edges"][0]["steps"] = nlohmann::json::parse("1.5e300"); });
   for (const char* key : {"iterations", "tree_size", "propagations", "steps", "validity_checks",
-                          "rejected_by_confidence", "rejected_plans", "no_valid_control"})
+                          "rejected_by_confidence", "rejected_plans", "no_valid_control", "dead_ends"})
     expectRefused(plan, std::string("statistics.") + key, "got -3", [&](nlohmann::json& j) { j["statistics"][key] = -3; });
   expectRefused(plan, "statistics.rejections.robot_hit_fixed", "got -1",
                 [&](nlohmann::json& j) { j["statistics"]["rejections"]["robot_hit_fixed"] = -1; });
