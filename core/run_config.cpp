@@ -14,7 +14,7 @@
 //               rotation_weight, steered_controls, goal_steered_controls, goal_bias, push_bias,
 //               arrangement_bias, approach_clearance (0 | 1), push_pad_inset (0 | 1), validation_trials,
 //               validation_success, path_confidence (0 | 1),
-//               predicted_candidates (0 | 1), seed,
+//               predicted_candidates (0 | 1), coast_horizon (s, 0 = off), seed,
 //               threads}
 #include "core/run_config.h"
 
@@ -127,7 +127,7 @@ void parsePlanner(MapReader& top, PlannerConfig& planner) {
                  "push_bias", "arrangement_bias", "approach_clearance", "push_pad_inset", "validation_trials",
                  "validation_success",
                  "path_confidence",
-                 "predicted_candidates", "seed", "threads"});
+                 "predicted_candidates", "coast_horizon", "seed", "threads"});
   if (!map.ok()) return;
   map.string("type", planner.type, Need::Optional);
   map.number("max_time", planner.maxTime, Need::Optional);
@@ -165,6 +165,7 @@ void parsePlanner(MapReader& top, PlannerConfig& planner) {
   map.number("validation_success", planner.validationSuccess, Need::Optional);
   readInt(map, "path_confidence", planner.pathConfidence);
   readInt(map, "predicted_candidates", planner.predictedCandidates);
+  map.number("coast_horizon", planner.coastHorizon, Need::Optional);
   map.unsignedInteger("seed", planner.seed, Need::Optional);
   readInt(map, "threads", planner.threads);
 }
@@ -443,6 +444,10 @@ std::vector<Diagnostic> validateRunParameters(const RunConfig& run) {
     add("planner.predicted_candidates",
         "must be 0 (propagate all k controls, the paper) or 1 (in predicted order until one is valid), got " +
             std::to_string(p.predictedCandidates));
+  if (!(p.coastHorizon >= 0.0 && p.coastHorizon <= 10.0))
+    add("planner.coast_horizon",
+        "must be from 0 (off) to 10 s of coasting a node's moving objects with the arm stopped, got " +
+            formatGeneral(p.coastHorizon));
   if (p.threads < 1 || p.threads > kMaxThreads)
     add("planner.threads", "must be from 1 to " + std::to_string(kMaxThreads) + ", got " + std::to_string(p.threads));
   return out;

@@ -89,6 +89,7 @@ struct PlannerConfig {
   double validationSuccess = 0.5;  ///< fraction of those replays that must succeed
   int pathConfidence = 0;       ///< 1: the n trials are carried along the path (c = survivors / n)
   int predictedCandidates = 1;  ///< 1: controls propagated in predicted order until one is valid
+  double coastHorizon = 0.0;    ///< s: a node's moving objects coasted this long with the arm stopped (0 = off)
   std::uint64_t seed = 1;
   int threads = 2;
 };

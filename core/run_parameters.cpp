@@ -61,6 +61,8 @@ const std::vector<Entry>& entries() {
        KPMP_FIELD(planner.pathConfidence), true},
       {{"predicted_candidates", true, 0, 1, "KRRT 1 = controls propagated in predicted order"},
        KPMP_FIELD(planner.predictedCandidates), true},
+      {{"coast_horizon", false, 0.0, 10.0, "KRRT s a node's moving objects are coasted with the arm stopped", false, 0.0},
+       KPMP_FIELD(planner.coastHorizon), true},
       {{"joint_limit_margin", false, 0.0, 0.5, "rad planning keeps the arm joints inside their limits", false, 0.0},
        KPMP_FIELD(validity.jointLimitMargin)},
       {{"self_clearance", false, 0.0, 0.1, "m planning keeps between robot links that may collide", false, 0.0},

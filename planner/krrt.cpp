@@ -89,7 +89,8 @@ void KRRT::clear() {
   ob::Planner::clear();
   freeMemory();
   if (nn_) nn_->clear();
-  iterations_ = rejectedByConfidence_ = noValidControl_ = rejectedPlans_ = lazilyRejected_ = settledEdges_ = deadEnds_ = 0;
+  iterations_ = rejectedByConfidence_ = noValidControl_ = rejectedPlans_ = lazilyRejected_ = settledEdges_ = deadEnds_ =
+      coastRejected_ = 0;
 }
 
 KRRT::Node* KRRT::addNode(Node* parent, const WorldState& state, std::vector<double> u, int steps,
@@ -190,6 +191,65 @@ void KRRT::removeFromSelection(Node* n) {
   if (!n->pending && !n->rejected) countEvaluated(*n, -1);
   removeExactly(*arrangements_[static_cast<std::size_t>(n->arrangement)], n);
   if (arrangementOpen_[static_cast<std::size_t>(n->arrangement)]) removeExactly(*openNodes_, n);
+}
+
+bool KRRT::coastsClear(const WorldState& end) {
+  // At rest: slower than a resting object's solver jitter by far, faster than anything that
+  // could still reach a neighbour within a plan's time.
+  constexpr double kRestSpeed = 0.01;        // m/s
+  constexpr double kRestAngularSpeed = 0.1;  // rad/s
+  const BodyTable& bodies = context_.bodies();
+  auto moving = [&](const WorldState& s) {
+    for (std::size_t id = 0; id < s.bodies.size(); ++id) {
+      const BodyRole role = bodies[static_cast<BodyId>(id)].role;
+      if (role != BodyRole::Manipulatable && role != BodyRole::Target) continue;
+      const Twist& t = s.bodies[id].twist;
+      if (t.linear.norm() > kRestSpeed || t.angular.norm() > kRestAngularSpeed) return true;
+    }
+    return false;
+  };
+  if (!moving(end)) return true;
+  // On the search's own thread, between parallel sections: worker 0's world is free.
+  IPhysicsWorld& world = context_.pool().world(0);
+  ProfileCounters& counters = context_.counters().front();
+  const ValidityChecker& checker = context_.checker();
+  const Pose reference = context_.startTargetPose();
+  double t0 = nowSeconds();
+  try {
+    world.setState(end);
+    world.setJointVelocityCommand(std::vector<double>(end.q.size(), 0.0));
+  } catch (const Error&) {
+    return false;  // the engine refused its own state: nothing to build on
+  }
+  counters.restoreSeconds += nowSeconds() - t0;
+  ++counters.propagations;
+  bool clear = true;
+  for (int i = 0; i < settings_.coastSteps && clear; ++i) {
+    t0 = nowSeconds();
+    const StepStatus status = world.step();
+    const WorldState s = world.state();
+    const double t1 = nowSeconds();
+    counters.stepSeconds += t1 - t0;
+    ++counters.steps;
+    ++counters.validityChecks;
+    Validity v = status == StepStatus::BlownUp ? Validity::BlownUp : Validity::Valid;
+    for (const Contact& c : world.contacts())
+      if (v == Validity::Valid && checker.checkContact(s, c, Rules::Task) == Validity::ObjectHitTarget)
+        v = Validity::ObjectHitTarget;
+    if (v == Validity::Valid) {
+      const Validity w = checker.checkWithoutContacts(s, reference);
+      if (w == Validity::ObjectFell || w == Validity::TargetMoved || w == Validity::BlownUp) v = w;
+    }
+    if (v != Validity::Valid) {
+      ++counters.rejections[static_cast<std::size_t>(v)];
+      clear = false;
+    } else if (!moving(s)) {
+      counters.validitySeconds += nowSeconds() - t1;
+      break;
+    }
+    counters.validitySeconds += nowSeconds() - t1;
+  }
+  return clear;
 }
 
 double KRRT::goalDistanceOf(const Node& node) const {
@@ -840,6 +900,8 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
         ++deadEnds_;
         removeFromSelection(near);
       }
+    } else if (settings_.coastSteps > 0 && !coastsClear(candidateStates_[static_cast<std::size_t>(chosen)])) {
+      ++coastRejected_;
     } else {
       const Candidate& cand = candidates_[static_cast<std::size_t>(chosen)];
       const WorldState& end = candidateStates_[static_cast<std::size_t>(chosen)];

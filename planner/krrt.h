@@ -133,6 +133,15 @@ struct KrrtSettings {
   /// choice may differ from the paper's when contact bends a motion away from its prediction.
   /// false = the paper's rule.
   bool predictedCandidates = true;
+  /// Physics steps a chosen control's end state is coasted with the arm commanded to stop, when
+  /// an object in it is still moving (planner.coast_horizon / time_step; 0 = off, the paper).
+  /// The control is refused (coastRejected()) if on the way an object falls, touches the target
+  /// or moves the target; the coast ends once every object is at rest. Why: a push that sets a
+  /// ball rolling towards the table's edge passes every check up to the fall, and the subtree
+  /// grown after it dies there (deadEnds()); a plan may also end with an object still sliding
+  /// onto the target. Only the objects' rules are asked: the arm's own contacts while it brakes
+  /// are the next edge's to judge.
+  int coastSteps = 0;
   /// Settle the confidence trials of free motions in FreeMotionProbe::kSettleSteps steps
   /// (free_motion.h): an edge whose nominal propagation never touches a movable object nor comes
   /// near an uncertain one, from a state with every movable object at rest, moves the robot in
@@ -209,6 +218,11 @@ class KRRT : public ompl::base::Planner {
   /// alone in its arrangement gets 1/#arrangements of those draws). The root is never taken out.
   /// An extension: the paper's Alg. 4 keeps every node.
   std::uint64_t deadEnds() const { return deadEnds_; }
+  /// Chosen controls refused by KrrtSettings::coastSteps.
+  std::uint64_t coastRejected() const { return coastRejected_; }
+  /// Whether `end`'s objects, coasted with the arm stopped (KrrtSettings::coastSteps), come to
+  /// rest without breaking an object's rule; true at once when none is moving.
+  bool coastsClear(const WorldState& end);
 
   // Steps of Alg. 4, public for tests.
   /// SearchControls: returns the chosen candidate index or -1; fills `candidateStates_`.
@@ -378,6 +392,7 @@ class KRRT : public ompl::base::Planner {
   std::uint64_t lazilyRejected_ = 0;
   std::uint64_t settledEdges_ = 0;
   std::uint64_t deadEnds_ = 0;
+  std::uint64_t coastRejected_ = 0;
   double bestGoalDistance_ = 0.0;
 };
 

@@ -387,6 +387,7 @@ json configJson(const RunConfig& c) {
                    {"validation_success", p.validationSuccess},
                    {"path_confidence", p.pathConfidence},
                    {"predicted_candidates", p.predictedCandidates},
+                   {"coast_horizon", p.coastHorizon},
                    {"seed", p.seed}, {"threads", p.threads}}}};
 }
 void readConfig(const json& j, RunConfig& c) {
@@ -447,6 +448,7 @@ void readConfig(const json& j, RunConfig& c) {
   q.pathConfidence = optionalInt(p, "path_confidence", "config.planner.path_confidence", 0, 0, 1);
   // Before it existed: all k propagated.
   q.predictedCandidates = optionalInt(p, "predicted_candidates", "config.planner.predicted_candidates", 0, 0, 1);
+  q.coastHorizon = optionalNumber(p, "coast_horizon", "config.planner.coast_horizon", 0.0);  // before session 27
   q.seed = unsignedAt(p, "config.planner", "seed");
   q.threads = intAt(p, "config.planner", "threads", 1, kMaxThreads);
 }
@@ -457,7 +459,7 @@ json statsJson(const PlanStatistics& s) {
               {"steps", s.steps}, {"trial_steps", s.trialSteps}, {"validity_checks", s.validityChecks},
               {"rejected_by_confidence", s.rejectedByConfidence},
               {"rejected_plans", s.rejectedPlans}, {"no_valid_control", s.noValidControl},
-              {"dead_ends", s.deadEnds},
+              {"dead_ends", s.deadEnds}, {"coast_rejected", s.coastRejected},
               {"settled_edges", s.settledEdges}, {"refused_draws", s.refusedDraws},
               {"superseded_steps", s.supersededSteps}, {"arrangements", s.arrangements},
               {"open_arrangements", s.openArrangements}, {"start_arrangement_open", s.startArrangementOpen},
@@ -486,6 +488,8 @@ void readStats(const json& j, PlanStatistics& s) {
   s.noValidControl = unsignedAt(j, "statistics", "no_valid_control");
   const auto deadEnds = j.find("dead_ends");  // absent before session 27
   s.deadEnds = deadEnds == j.end() ? 0 : unsignedInteger(*deadEnds, "statistics.dead_ends");
+  const auto coast = j.find("coast_rejected");  // the same
+  s.coastRejected = coast == j.end() ? 0 : unsignedInteger(*coast, "statistics.coast_rejected");
   const auto settled = j.find("settled_edges");  // absent before free-motion trials were settled
   s.settledEdges = settled == j.end() ? 0 : unsignedInteger(*settled, "statistics.settled_edges");
   const auto refused = j.find("refused_draws");  // absent before session 19

@@ -275,6 +275,7 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
     s.validationSuccess = run.planner.validationSuccess;
     s.pathConfidence = run.planner.pathConfidence != 0;
     s.predictedCandidates = run.planner.predictedCandidates != 0;
+    s.coastSteps = static_cast<int>(std::lround(run.planner.coastHorizon / run.physics.timeStep));
     s.lazyConfidence = options.lazyConfidence;
     s.settleFreeTrials = options.settleFreeTrials;
     krrt = std::make_shared<KRRT>(si, context, s);
@@ -341,6 +342,7 @@ Plan planRun(const RunConfig& runIn, const ManipulationKnowledge& km, const Plan
     plan.stats.rejectedPlans = krrt->rejectedPlans();
     plan.stats.noValidControl = krrt->noValidControl();
     plan.stats.deadEnds = krrt->deadEnds();
+    plan.stats.coastRejected = krrt->coastRejected();
     plan.stats.settledEdges = krrt->settledEdges();
     plan.stats.arrangements = krrt->arrangementCount();
     for (std::size_t a = 0; a < krrt->arrangementCount(); ++a)

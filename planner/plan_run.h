@@ -110,6 +110,9 @@ struct PlanStatistics {
   std::uint64_t noValidControl = 0;        ///< KRRT: iterations where all k controls failed
   /// KRRT: nodes out of selection because every control of an expansion failed on its first step (KRRT::deadEnds).
   std::uint64_t deadEnds = 0;
+  /// KRRT: chosen controls refused because their end state's objects, coasted with the arm
+  /// stopped (planner.coast_horizon), broke a rule (KRRT::coastRejected).
+  std::uint64_t coastRejected = 0;
   /// KRRT: evaluated edges whose trials were settled as free motions (KrrtSettings::settleFreeTrials).
   std::uint64_t settledEdges = 0;
   /// KRRT: draws of trial starts (confidence trials, particles, validation replays) drawn again

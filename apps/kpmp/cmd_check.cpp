@@ -20,6 +20,7 @@
 
 #include "apps/kpmp/commands.h"
 #include "core/body_table.h"
+#include "core/decimal.h"
 #include "core/error.h"
 #include "core/input_file.h"
 #ifdef KPMP_CLI_PLAN
@@ -214,7 +215,11 @@ void printRun(const RunConfig& run, std::ostream& out) {
       << (p.pathConfidence ? "carried along the path (c = survivors / n)" : "drawn per edge from U_E (the paper)")
       << "\n"
       << "    control search: "
-      << (p.predictedCandidates ? "in predicted order until one is valid" : "all k propagated (the paper)") << "\n";
+      << (p.predictedCandidates ? "in predicted order until one is valid" : "all k propagated (the paper)") << "\n"
+      << "    coasting: "
+      << (p.coastHorizon > 0 ? "a node's moving objects coasted up to " + formatGeneral(p.coastHorizon) + " s with the arm stopped"
+                             : std::string("off (the paper)"))
+      << "\n";
 }
 
 std::string lowerExtension(const std::string& path) {

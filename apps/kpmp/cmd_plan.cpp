@@ -182,6 +182,8 @@ int runPlan(const PlanArgs& args) {
                 static_cast<unsigned long long>(s.rejectedByConfidence), static_cast<unsigned long long>(s.noValidControl));
   if (plan.plannerType == "krrt" && s.deadEnds > 0)
     std::printf(" (%llu of them at a dead end, out of selection since)", static_cast<unsigned long long>(s.deadEnds));
+  if (plan.plannerType == "krrt" && plan.config.planner.coastHorizon > 0)
+    std::printf(", %llu chosen controls refused by coasting their objects", static_cast<unsigned long long>(s.coastRejected));
   if (plan.plannerType == "krrt" && s.settledEdges > 0)
     std::printf(", %llu free motions' trials settled early", static_cast<unsigned long long>(s.settledEdges));
   if (plan.plannerType == "krrt" && s.refusedDraws > 0)

@@ -553,6 +553,40 @@ TEST_CASE("a step reports the contacts of the state it leaves, so a landing is s
   CHECK(landed > 0);
 }
 
+// ODE collides a restored state on its first step (no earlier step left joints for it) and
+// reports those contacts too for a pair the step separates: a drawn start that touches is judged
+// even when one step parts the two. (Bullet reports the points its solver pushed on, which a
+// separating pair does not get; the contract asks only for the state a step leaves.)
+TEST_CASE("ode: the first step after setState also reports the start's contact of a pair it separates",
+          "[engines][contacts]") {
+  if (!builtinEngines().has("ode")) return;
+  auto box = test::boxOnTable("box", BodyRole::Manipulatable, Vec3(0.05, 0.05, 0.05), 0.7, 0.35);
+  const auto scene = test::makeTestScene({box});
+  auto world = makeWorld("ode", scene);
+  auto probe = makeWorld("ode", scene);
+  const BodyId id = idOf(*world, "box");
+  const BodyId table = world->bodies().table();
+  auto touchesTable = [&](const std::vector<Contact>& contacts) {
+    for (const Contact& c : contacts)
+      if ((c.a == id && c.b == table) || (c.a == table && c.b == id)) return true;
+    return false;
+  };
+  // 1 mm into the table, leaving it at 2 m/s: 1 cm clear after one 5 ms step.
+  WorldState s = world->state();
+  s.bodies[static_cast<std::size_t>(id)].pose.position.z() -= 0.001;
+  s.bodies[static_cast<std::size_t>(id)].twist.linear = Vec3(0, 0, 2.0);
+  world->setState(s);
+  probe->setState(s);
+  REQUIRE(touchesTable(probe->detectContacts()));
+  REQUIRE(world->step() == StepStatus::Ok);
+  probe->setState(world->state());
+  REQUIRE_FALSE(touchesTable(probe->detectContacts()));  // the step left them apart
+  CHECK(touchesTable(world->contacts()));
+  // A second step reports the state it leaves only.
+  REQUIRE(world->step() == StepStatus::Ok);
+  CHECK_FALSE(touchesTable(world->contacts()));
+}
+
 TEST_CASE("detectContacts finds a penetration by collision detection alone and changes no later step",
           "[engines][contacts]") {
   const std::string engine = GENERATE(from_range(engineNames()));

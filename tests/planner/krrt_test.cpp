@@ -539,6 +539,43 @@ TEST_CASE("a node every control leaves invalid on its first step by the objects'
   for (const auto& [from, candidates] : *started) CHECK(candidates == settings.controlSamples);
 }
 
+// A ball a push sets rolling passes every check until it falls off the table. Here the blocker
+// starts rolling in +y at 0.5 m/s on any step that leaves joint 1 past 0.05 rad, and rolls on
+// (the mock's twist is its last step's displacement) until it leaves the table a second later.
+TEST_CASE("coasting refuses a control that leaves an object rolling towards a fall the arm cannot stop", "[krrt]") {
+  auto scene = makeBlockedScene();
+  RunConfig run = makeRun(scene);
+  EngineRegistry registry;
+  registry.add("mock", [](SceneHandle s, const PhysicsOptions& options) {
+    auto world = std::make_unique<MockWorld>(s, options);
+    const BodyId blocker = BodyTable(*s).find("blocker");
+    const double dt = options.timeStep;
+    world->setStepHook([=](WorldState& st, int) {
+      BodyState& b = st.bodies[static_cast<std::size_t>(blocker)];
+      if (b.twist.linear.y() > 0.4 || st.q[0] > 0.05) b.pose.position.y() += 0.5 * dt;
+    });
+    return std::unique_ptr<IPhysicsWorld>(std::move(world));
+  });
+  const BodyId blocker = BodyTable(*scene).find("blocker");
+  auto rolling = [&](const KrrtHarness& h) {
+    std::size_t n = 0;
+    for (const auto* node : h.krrt->nodes())
+      n += node->state->world.bodies[static_cast<std::size_t>(blocker)].twist.linear.y() > 0.4 ? 1 : 0;
+    return n;
+  };
+  KrrtSettings settings = smallSearch(300);
+  KrrtHarness without(run, makeKnowledge(*scene), registry, 1, settings);
+  without.krrt->solve(ompl::base::plannerNonTerminatingCondition());
+  REQUIRE(rolling(without) > 0);  // the premise: without coasting the tree grows past the push
+  CHECK(without.krrt->coastRejected() == 0);
+  settings.coastSteps = 200;  // 2 s: the roll reaches the table's edge in about 1 s
+  KrrtHarness with(run, makeKnowledge(*scene), registry, 1, settings);
+  with.krrt->solve(ompl::base::plannerNonTerminatingCondition());
+  CHECK(with.krrt->coastRejected() > 0);
+  CHECK(rolling(with) == 0);
+  CHECK(with.krrt->treeSize() > 100);  // the rest of the search goes on
+}
+
 TEST_CASE("planRun rejects bad input", "[krrt]") {
   auto scene = makeFreeScene();
   RunConfig run = makeRun(scene);

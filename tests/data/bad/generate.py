@@ -220,6 +220,9 @@ case('push_pad_inset_not_a_flag.yaml', 'push pad inset 2, not 0 or 1', R,
 case('predicted_candidates_not_a_flag.yaml', 'predicted candidates -1, not 0 or 1', R,
      [('seed:', 0, ['  predicted_candidates: -1', '  seed: 1'])], 'planner.predicted_candidates',
      expect_at=lambda L: idx(L, 'predicted_candidates:'))
+case('negative_coast_horizon.yaml', 'a coast horizon of -1 s', R,
+     [('seed:', 0, ['  coast_horizon: -1', '  seed: 1'])], 'planner.coast_horizon',
+     expect_at=lambda L: idx(L, 'coast_horizon:'))
 case('zero_threads.yaml', 'zero worker threads', R, [('threads:', 0, '  threads: 0')], 'planner.threads')
 case('nonpositive_time_step.yaml', 'a physics time step of 0', R,
      [('physics:', 0, 'physics: {time_step: 0}')], 'physics.time_step')
