@@ -194,8 +194,8 @@ void KRRT::removeFromSelection(Node* n) {
 }
 
 bool KRRT::coastsClear(const WorldState& end) {
-  // At rest: slower than a resting object's solver jitter by far, faster than anything that
-  // could still reach a neighbour within a plan's time.
+  // Moving: faster than a resting object's solver jitter by far (a rolling object that stays
+  // faster coasts the whole horizon: ODE has no rolling resistance).
   constexpr double kRestSpeed = 0.01;        // m/s
   constexpr double kRestAngularSpeed = 0.1;  // rad/s
   const BodyTable& bodies = context_.bodies();
@@ -240,14 +240,13 @@ bool KRRT::coastsClear(const WorldState& end) {
       const Validity w = checker.checkWithoutContacts(s, reference);
       if (w == Validity::ObjectFell || w == Validity::TargetMoved || w == Validity::BlownUp) v = w;
     }
+    const bool rest = v == Validity::Valid && !moving(s);
+    counters.validitySeconds += nowSeconds() - t1;
     if (v != Validity::Valid) {
       ++counters.rejections[static_cast<std::size_t>(v)];
       clear = false;
-    } else if (!moving(s)) {
-      counters.validitySeconds += nowSeconds() - t1;
-      break;
     }
-    counters.validitySeconds += nowSeconds() - t1;
+    if (rest) break;
   }
   return clear;
 }

@@ -175,8 +175,8 @@ class KRRT : public ompl::base::Planner {
     bool goalRejected = false;
     std::uint64_t iteration = 0;
     bool freeMotion = false;  ///< the edge from the parent is a free motion (free_motion.h)
-    /// Every one of an iteration's k controls left it invalid on their first step: out of
-    /// nearest-neighbour selection (deadEnds()).
+    /// An expansion's k controls all failed within the shortest duration, one by an object's own
+    /// rule: out of nearest-neighbour selection (deadEnds()).
     bool deadEnd = false;
     int arrangement = -1;     ///< index into arrangements_ (KrrtSettings::arrangementBias)
     std::size_t order = 0;    ///< creation order (the root is 0): breaks ties of nearest()
@@ -211,10 +211,11 @@ class KRRT : public ompl::base::Planner {
   double bestGoalDistance() const { return bestGoalDistance_; }
   /// Evaluated edges whose trials were settled as free motions (KrrtSettings::settleFreeTrials).
   std::uint64_t settledEdges() const { return settledEdges_; }
-  /// Nodes taken out of selection because all k controls of an expansion failed on their first
-  /// step: a state whose objects are already on their way to breaking a rule (a ball rolling off
-  /// the table, a can tipping onto the target) whatever the arm does. Such a node can have no
-  /// child, and the nearest-node and arrangement draws would pick it again and again (a node
+  /// Nodes taken out of selection because all k controls of an expansion failed within the
+  /// shortest control duration, at least one by a rule an object breaks by its own motion (fell,
+  /// onto the target, target moved, a blow-up): a state whose objects are already on their way
+  /// to breaking a rule (a ball rolling off the table, a can tipping onto the target) whatever
+  /// the arm does. Such a node can have no child, and the nearest-node and arrangement draws would pick it again and again (a node
   /// alone in its arrangement gets 1/#arrangements of those draws). The root is never taken out.
   /// An extension: the paper's Alg. 4 keeps every node.
   std::uint64_t deadEnds() const { return deadEnds_; }

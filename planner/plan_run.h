@@ -108,7 +108,7 @@ struct PlanStatistics {
   std::uint64_t rejectedByConfidence = 0;
   std::uint64_t rejectedPlans = 0;  ///< KRRT: goal-reaching paths rejected by plan validation or path confidence's graspable check
   std::uint64_t noValidControl = 0;        ///< KRRT: iterations where all k controls failed
-  /// KRRT: nodes out of selection because every control of an expansion failed on its first step (KRRT::deadEnds).
+  /// KRRT: nodes out of selection because an expansion found them a dead end (KRRT::deadEnds).
   std::uint64_t deadEnds = 0;
   /// KRRT: chosen controls refused because their end state's objects, coasted with the arm
   /// stopped (planner.coast_horizon), broke a rule (KRRT::coastRejected).
