@@ -159,12 +159,6 @@ int KRRT::arrangementOf(const WorldState& state, const UncertaintyRegion& region
 }
 
 namespace {
-// The rules objects break by their own motion, whatever the arm does next (KRRT::deadEnds).
-bool objectsBrokeRule(Validity v) {
-  return v == Validity::ObjectFell || v == Validity::ObjectHitTarget || v == Validity::TargetMoved ||
-         v == Validity::BlownUp || v == Validity::EngineError;
-}
-
 // GNAT finds the element to remove by a nearest query, so a node with the same TCP pose may
 // answer instead and remove() fails; the structure is then rebuilt without the node.
 void removeExactly(ompl::NearestNeighbors<KRRT::Node*>& nn, KRRT::Node* n) {
@@ -232,14 +226,7 @@ bool KRRT::coastsClear(const WorldState& end) {
     counters.stepSeconds += t1 - t0;
     ++counters.steps;
     ++counters.validityChecks;
-    Validity v = status == StepStatus::BlownUp ? Validity::BlownUp : Validity::Valid;
-    for (const Contact& c : world.contacts())
-      if (v == Validity::Valid && checker.checkContact(s, c, Rules::Task) == Validity::ObjectHitTarget)
-        v = Validity::ObjectHitTarget;
-    if (v == Validity::Valid) {
-      const Validity w = checker.checkWithoutContacts(s, reference);
-      if (w == Validity::ObjectFell || w == Validity::TargetMoved || w == Validity::BlownUp) v = w;
-    }
+    const Validity v = checker.checkObjects(s, world.contacts(), reference, status);
     const bool rest = v == Validity::Valid && !moving(s);
     counters.validitySeconds += nowSeconds() - t1;
     if (v != Validity::Valid) {
@@ -893,7 +880,7 @@ ob::PlannerStatus KRRT::solve(const ob::PlannerTerminationCondition& ptc) {
       const auto within = [&](const Candidate& c) { return c.propagated && c.outcome.steps <= settings_.minSteps; };
       const bool dead = std::all_of(candidates_.begin(), candidates_.end(), within) &&
                         std::any_of(candidates_.begin(), candidates_.end(),
-                                    [](const Candidate& c) { return objectsBrokeRule(c.outcome.validity); });
+                                    [](const Candidate& c) { return isObjectRule(c.outcome.validity); });
       if (dead && near->parent) {
         near->deadEnd = true;
         ++deadEnds_;

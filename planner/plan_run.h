@@ -55,6 +55,11 @@ const char* toString(Validity v);
 /// does not end a trial on a guard.
 bool isPlanningGuard(Validity v);
 
+/// True for the rules an object breaks by its own motion, whatever the arm does next: it fell,
+/// it touched the target, the target moved; and a blow-up or an engine error, after which nothing
+/// goes on (KRRT's dead ends and coasting).
+bool isObjectRule(Validity v);
+
 /// Which rules end a trajectory: every rule (planning, and `kpmp execute --judge rules`), or the
 /// task's failures alone (every rule but the planning guards; `kpmp execute`'s default).
 enum class Rules { All, Task };

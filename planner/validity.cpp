@@ -45,6 +45,11 @@ bool isPlanningGuard(Validity v) {
          v == Validity::NearJointLimit || v == Validity::NearSelfCollision;
 }
 
+bool isObjectRule(Validity v) {
+  return v == Validity::ObjectFell || v == Validity::ObjectHitTarget || v == Validity::TargetMoved ||
+         v == Validity::BlownUp || v == Validity::EngineError;
+}
+
 const char* toString(Rules r) { return r == Rules::All ? "rules" : "task"; }
 
 Rules rulesFromString(const std::string& name) {
@@ -240,6 +245,15 @@ Validity ValidityChecker::checkWithoutContacts(const WorldState& state, const Po
     if ((p - targetReference.position).norm() > config_.targetMoveTolerance) return Validity::TargetMoved;
   }
   return Validity::Valid;
+}
+
+Validity ValidityChecker::checkObjects(const WorldState& state, const std::vector<Contact>& contacts,
+                                       const Pose& targetReference, StepStatus status) const {
+  if (status == StepStatus::BlownUp) return Validity::BlownUp;
+  for (const Contact& c : contacts)
+    if (checkContact(state, c, Rules::Task) == Validity::ObjectHitTarget) return Validity::ObjectHitTarget;
+  const Validity v = checkWithoutContacts(state, targetReference);
+  return isObjectRule(v) ? v : Validity::Valid;
 }
 
 Validity ValidityChecker::check(const WorldState& state, const std::vector<Contact>& contacts,

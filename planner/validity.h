@@ -30,6 +30,12 @@ class ValidityChecker {
                  const Pose& targetReference, StepStatus status = StepStatus::Ok,
                  Rules rules = Rules::All) const;
 
+  /// Only the objects' rules (isObjectRule), the robot's contacts and limits left out: the first
+  /// of a blow-up, a manipulatable object touching the target, a fall or the target moved (the
+  /// last two as checkWithoutContacts finds them), or Valid.
+  Validity checkObjects(const WorldState& state, const std::vector<Contact>& contacts,
+                        const Pose& targetReference, StepStatus status = StepStatus::Ok) const;
+
   /// Only the checks that need no contacts: finiteness, joint limits, falls, target moved.
   Validity checkWithoutContacts(const WorldState& state, const Pose& targetReference) const;
 
